@@ -1,0 +1,1 @@
+"""feederplan: sensorless part-orienting plans from push-stability diagrams."""

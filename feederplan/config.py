@@ -1,0 +1,307 @@
+"""Reading part files (YAML) into a :class:`~feederplan.part.Part` and its settings.
+
+Schema (every key but ``outline`` optional; unknown keys are rejected)::
+
+    name: l-bracket
+    units: mm
+    outline:
+      polygon: [[0, 0], [30, 0], [30, 10], [10, 10], [10, 20], [0, 20]]
+      # or  path: [{line: [[x, y], [x, y]]}, {arc: {center: [x, y], radius: r,
+      #             start_deg: a, end_deg: b}}, {bezier: [[x, y], ...]}, ...]
+      # or  svg: "M 0 0 L 30 0 ... Z"
+    holes: [[[x, y], ...], ...]
+    com: [x, y]
+    friction:
+      mu: 0.3            # or [0.2, 0.4]
+    feeder:
+      model: push        # or conveyor
+      delta_deg: [5, 175]
+      beta_deg: [10, 75]
+      alternate: true
+      belt_width: 100
+      max_length: 10
+
+Every error is a :class:`~feederplan.errors.ConfigError` (or
+:class:`~feederplan.errors.GeometryError`) with a one-line message that
+starts with the file name and the key path.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ConfigError, FeederplanError, GeometryError
+from .feeder import MODELS, FeederSpec
+from .friction import Friction
+from .part import Part, make_part
+
+__all__ = ["PartFile", "load_part_file", "part_file_from_mapping", "MAX_FILE_BYTES",
+           "MAX_POINTS", "DEFAULT_MU"]
+
+#: Larger files are not parts.
+MAX_FILE_BYTES = 1 << 20
+#: Most outline points a part may have after sampling its curves.
+MAX_POINTS = 200_000
+DEFAULT_MU = 0.0
+
+TOP_KEYS = ("name", "units", "outline", "holes", "com", "friction", "feeder")
+OUTLINE_KEYS = ("polygon", "path", "svg")
+FRICTION_KEYS = ("mu",)
+FEEDER_KEYS = ("model", "delta_deg", "beta_deg", "alternate", "belt_width", "max_length")
+UNITS = ("mm", "cm", "m", "in", "um")
+
+
+@dataclass(frozen=True)
+class PartFile:
+    """A loaded part file: the part, its friction and its feeder settings."""
+
+    part: Part
+    friction: Friction
+    feeder: FeederSpec
+    path: str = ""
+    friction_given: bool = False
+
+
+def _unknown(mapping, allowed, where):
+    for key in mapping:
+        if key not in allowed:
+            near = difflib.get_close_matches(str(key), allowed, n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise ConfigError(f"{where}: unknown key {key!r}{hint}; expected one of "
+                              + ", ".join(repr(a) for a in allowed))
+
+
+def _number(v, where, *, positive=False, nonneg=False):
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ConfigError(f"{where}: expected a number, got {v!r}")
+    f = float(v)
+    if not math.isfinite(f):
+        raise ConfigError(f"{where}: expected a finite number, got {v!r}")
+    if positive and f <= 0:
+        raise ConfigError(f"{where}: expected a number > 0, got {v!r}")
+    if nonneg and f < 0:
+        raise ConfigError(f"{where}: expected a number >= 0, got {v!r}")
+    return f
+
+
+def _points(v, where, *, min_points=3):
+    if not isinstance(v, (list, tuple)):
+        raise ConfigError(f"{where}: expected a list of [x, y] points, got {type(v).__name__} {v!r:.60}")
+    if len(v) > MAX_POINTS:
+        raise ConfigError(f"{where}: expected at most {MAX_POINTS} points, got {len(v)}")
+    out = np.empty((len(v), 2))
+    for i, p in enumerate(v):
+        if not isinstance(p, (list, tuple)) or len(p) != 2:
+            raise ConfigError(f"{where}[{i}]: expected a point [x, y], got {p!r:.60}")
+        out[i, 0] = _number(p[0], f"{where}[{i}][0]")
+        out[i, 1] = _number(p[1], f"{where}[{i}][1]")
+    if len(out) and np.allclose(out[0], out[-1]) and len(out) > 1:
+        out = out[:-1]
+    distinct = len(np.unique(out, axis=0)) if len(out) else 0
+    if distinct < min_points:
+        raise GeometryError(f"{where}: expected at least {min_points} distinct points, got {distinct}")
+    return out
+
+
+def _range(v, where, *, lo=None, hi=None, unit=""):
+    if not isinstance(v, (list, tuple)) or len(v) != 2:
+        raise ConfigError(f"{where}: expected a range [min, max], got {v!r}")
+    a, b = _number(v[0], f"{where}[0]"), _number(v[1], f"{where}[1]")
+    if a > b:
+        raise ConfigError(f"{where}: expected a range [min, max] with min <= max, got [{a:g}, {b:g}]")
+    if (lo is not None and a <= lo) or (hi is not None and b >= hi):
+        raise ConfigError(f"{where}: expected values strictly between {lo:g} and {hi:g}{unit}, got [{a:g}, {b:g}]")
+    return a, b
+
+
+def _outline(data, where):
+    from . import outline as ol  # noqa: PLC0415
+
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where}: expected a mapping with one of 'polygon', 'path', 'svg', got {data!r:.60}")
+    _unknown(data, OUTLINE_KEYS, where)
+    given = [k for k in OUTLINE_KEYS if k in data]
+    if len(given) != 1:
+        raise ConfigError(f"{where}: expected exactly one of 'polygon', 'path', 'svg', got "
+                          + (", ".join(repr(g) for g in given) if given else "none"))
+    kind = given[0]
+    if kind == "polygon":
+        pts = _points(data["polygon"], f"{where}.polygon")
+        return pts, np.zeros(len(pts), bool), f"{where}.polygon"
+    if kind == "path":
+        segs = ol.segments_from_yaml(data["path"], f"{where}.path")
+        ol.check_closed(segs, f"{where}.path")
+        key = f"{where}.path"
+    else:
+        d = data["svg"]
+        if not isinstance(d, str):
+            raise ConfigError(f"{where}.svg: expected an SVG path string, got {d!r:.60}")
+        segs = ol.parse_svg_path(d, f"{where}.svg")
+        key = f"{where}.svg"
+    sampled = ol.sample_segments(segs, where=key)
+    if len(sampled.points) > MAX_POINTS:
+        raise ConfigError(f"{key}: expected an outline of at most {MAX_POINTS} sampled points, got {len(sampled.points)}")
+    return sampled.points, sampled.curved, key
+
+
+def _friction(data, where):
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where}: expected a mapping with key 'mu', got {data!r:.60}")
+    _unknown(data, FRICTION_KEYS, where)
+    if "mu" not in data:
+        raise ConfigError(f"{where}.mu: expected a number >= 0 or a range [min, max], got nothing")
+    mu = data["mu"]
+    if isinstance(mu, (list, tuple)):
+        a, b = _range(mu, f"{where}.mu")
+        if a < 0:
+            raise ConfigError(f"{where}.mu: expected friction >= 0, got [{a:g}, {b:g}]")
+        return Friction(a, b)
+    try:
+        v = _number(mu, f"{where}.mu")
+    except ConfigError:
+        raise ConfigError(f"{where}.mu: expected a number >= 0 or a range [min, max], got {mu!r}") from None
+    if v < 0:
+        raise ConfigError(f"{where}.mu: expected a number >= 0, got {mu!r}")
+    return Friction(v)
+
+
+def _feeder(data, where):
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where}: expected a mapping, got {data!r:.60}")
+    _unknown(data, FEEDER_KEYS, where)
+    kw = {}
+    if "model" in data:
+        m = data["model"]
+        if m not in MODELS:
+            near = difflib.get_close_matches(str(m), MODELS, n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise ConfigError(f"{where}.model: expected one of 'push', 'conveyor', got {m!r}{hint}")
+        kw["model"] = m
+    if "delta_deg" in data:
+        a, b = _range(data["delta_deg"], f"{where}.delta_deg", lo=0, hi=180, unit=" deg")
+        kw["delta_range"] = (math.radians(a), math.radians(b))
+    if "beta_deg" in data:
+        a, b = _range(data["beta_deg"], f"{where}.beta_deg", lo=0, hi=90, unit=" deg")
+        kw["beta_range"] = (math.radians(a), math.radians(b))
+    if "alternate" in data:
+        if not isinstance(data["alternate"], bool):
+            raise ConfigError(f"{where}.alternate: expected true or false, got {data['alternate']!r}")
+        kw["alternate"] = data["alternate"]
+    if "belt_width" in data:
+        kw["belt_width"] = _number(data["belt_width"], f"{where}.belt_width", positive=True)
+    if "max_length" in data:
+        n = data["max_length"]
+        if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 50:
+            raise ConfigError(f"{where}.max_length: expected a whole number from 1 to 50, got {n!r}")
+        kw["max_length"] = n
+    return FeederSpec(**kw)
+
+
+def part_file_from_mapping(data, where: str = "part") -> PartFile:
+    """Build a :class:`PartFile` from parsed YAML.
+
+    Parameters
+    ----------
+    data : dict
+        The parsed document.
+    where : str
+        Name used at the start of every error message (the file name).
+
+    Examples
+    --------
+    >>> pf = part_file_from_mapping({"outline": {"polygon": [[0, 0], [2, 0], [2, 1], [0, 1]]},
+    ...                              "friction": {"mu": 0.3}})
+    >>> pf.part.com.tolist(), pf.friction.mu_lo
+    ([1.0, 0.5], 0.3)
+    >>> part_file_from_mapping({"outline": {"polygon": [[0, 0], [1, 0], [0, 1]]}, "frction": {}})
+    Traceback (most recent call last):
+    ...
+    feederplan.errors.ConfigError: part: unknown key 'frction' (did you mean 'friction'?); expected one of 'name', 'units', 'outline', 'holes', 'com', 'friction', 'feeder'
+    """
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where}: expected a YAML mapping with at least the key 'outline', got {type(data).__name__}")
+    _unknown(data, TOP_KEYS, where)
+    if "outline" not in data:
+        raise ConfigError(f"{where}: outline: expected an outline (polygon, path or svg), got nothing")
+    name = data.get("name", os.path.splitext(os.path.basename(where))[0] or "part")
+    if not isinstance(name, (str, int)):
+        raise ConfigError(f"{where}: name: expected a string, got {name!r:.60}")
+    units = data.get("units", "mm")
+    if units not in UNITS:
+        near = difflib.get_close_matches(str(units), UNITS, n=1)
+        hint = f" (did you mean {near[0]!r}?)" if near else ""
+        raise ConfigError(f"{where}: units: expected one of " + ", ".join(map(repr, UNITS))
+                          + f", got {units!r}{hint}")
+    pts, curved, key = _outline(data["outline"], f"{where}: outline")
+    holes = []
+    if "holes" in data:
+        hs = data["holes"]
+        if not isinstance(hs, (list, tuple)):
+            raise ConfigError(f"{where}: holes: expected a list of polygons, got {hs!r:.60}")
+        for i, h in enumerate(hs):
+            holes.append(_points(h, f"{where}: holes[{i}]"))
+    com = None
+    if "com" in data:
+        c = data["com"]
+        if not isinstance(c, (list, tuple)) or len(c) != 2:
+            raise ConfigError(f"{where}: com: expected a point [x, y], got {c!r:.60}")
+        com = [_number(c[0], f"{where}: com[0]"), _number(c[1], f"{where}: com[1]")]
+    part = make_part(pts, outline_curved=curved, holes=holes, com=com, name=str(name),
+                     units=units, where=key, source=where)
+    friction_given = "friction" in data
+    friction = _friction(data["friction"], f"{where}: friction") if friction_given else Friction(DEFAULT_MU)
+    feeder = _feeder(data["feeder"], f"{where}: feeder") if "feeder" in data else FeederSpec()
+    return PartFile(part=part, friction=friction, feeder=feeder, path=where,
+                    friction_given=friction_given)
+
+
+def load_part_file(path) -> PartFile:
+    """Read and validate a part file.
+
+    Raises
+    ------
+    ConfigError
+        Missing or unreadable file, a file too large to be a part, YAML
+        syntax errors, unknown keys, bad values.
+    GeometryError
+        An outline that is not a valid part.
+    """
+    import yaml
+
+    path = os.fspath(path)
+    if not os.path.exists(path):
+        raise ConfigError(f"{path}: no such file")
+    if os.path.isdir(path):
+        raise ConfigError(f"{path}: expected a part file, got a directory")
+    size = os.path.getsize(path)
+    if size > MAX_FILE_BYTES:
+        raise ConfigError(f"{path}: file too large to be a part ({size} bytes; expected at most {MAX_FILE_BYTES})")
+    try:
+        with open(path, "rb") as fh:
+            raw = fh.read()
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path}: expected a UTF-8 YAML text file, got binary data") from None
+    except OSError as err:
+        raise ConfigError(f"{path}: cannot read file ({err.strerror})") from None
+    try:
+        data = yaml.safe_load(text)
+    except yaml.MarkedYAMLError as err:
+        mark = err.problem_mark
+        loc = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
+        raise ConfigError(f"{path}: {loc}YAML syntax error: {err.problem}") from None
+    except yaml.YAMLError as err:
+        raise ConfigError(f"{path}: YAML syntax error: {str(err).splitlines()[0]}") from None
+    if data is None:
+        raise ConfigError(f"{path}: expected a part description, got an empty file")
+    try:
+        return part_file_from_mapping(data, where=path)
+    except FeederplanError:
+        raise
+    except (TypeError, ValueError) as err:  # pragma: no cover - a last guard
+        raise ConfigError(f"{path}: {err}") from None

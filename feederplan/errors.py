@@ -1,0 +1,44 @@
+"""One family of errors for feederplan.
+
+Every error the library raises on bad input is a :class:`FeederplanError`,
+which also subclasses :class:`ValueError`, so callers may catch either.
+Messages are one line: where (file and key path), what was expected, what
+was received.
+
+Examples
+--------
+>>> try:
+...     raise ConfigError("part.yaml: friction.mu: expected a number >= 0, got -1")
+... except ValueError as err:
+...     print(err)
+part.yaml: friction.mu: expected a number >= 0, got -1
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "FeederplanError",
+    "ConfigError",
+    "GeometryError",
+    "NoPlanError",
+]
+
+
+class FeederplanError(ValueError):
+    """Base class of every error feederplan raises on bad input."""
+
+
+class ConfigError(FeederplanError):
+    """A part or feeder file is missing, malformed, or has a bad value."""
+
+
+class GeometryError(FeederplanError):
+    """An outline is not a valid part (too few points, self-intersecting, ...)."""
+
+
+class NoPlanError(FeederplanError):
+    """No orienting plan exists within the search limits; ``reason`` says why."""
+
+    def __init__(self, message: str, reason: str = ""):
+        super().__init__(message)
+        self.reason = reason or message

@@ -1,0 +1,213 @@
+"""The vote transition curve psi(phi) of a part's convex hull.
+
+At orientation phi the hull touches the fence at its lowest point p; psi is
+the direction of c - p, anticlockwise from the fence. Mason's voting rule
+reduces to comparing psi with the effective force direction tau (see
+:mod:`feederplan.part` for the frames): the part turns anticlockwise where
+psi > tau and clockwise where psi < tau.
+
+The curve is stored as knots joined by straight pieces, with a jump allowed
+at every knot. For a polygon hull this is exact: each knot is a hull edge
+lying flat (psi jumps down from the edge's right end to its left end) and
+between knots a vertex pivots, psi = const + phi (slope 1). For a curved
+outline the knots are the chords of the densely sampled curve, each taken at
+its midpoint (no jump), and the pieces between them interpolate the smooth
+curve; true corners still pivot with slope 1.
+
+References
+----------
+.. [1] M. T. Mason, "Mechanics and planning of manipulator pushing
+   operations", IJRR 5(3), 1986.
+.. [2] R. C. Brost, "Automatic grasp planning in the presence of
+   uncertainty", IJRR 7(1), 1988.
+.. [3] The seed paper: "Qualitative transitions in object reorienting
+   behaviour, Part 1: the effects of varying friction", sections 2-3.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .part import Part
+
+__all__ = ["VoteCurve", "vote_curve", "TWO_PI", "wrap"]
+
+TWO_PI = 2.0 * np.pi
+
+
+def wrap(x, period: float = TWO_PI):
+    """Reduce angles to [0, period), snapping values a hair below the period to 0.
+
+    Examples
+    --------
+    >>> float(wrap(-1e-18)), float(wrap(7.0, 2.0))
+    (0.0, 1.0)
+    """
+    y = np.mod(np.asarray(x, dtype=float), period)
+    return np.where(y >= period * (1.0 - 1e-13), 0.0, y)
+
+
+@dataclass(frozen=True, eq=False)
+class VoteCurve:
+    """psi(phi) as knots with left and right limits, linear in between.
+
+    Attributes
+    ----------
+    phi : ndarray, shape (k,)
+        Knot orientations in [0, 2*pi), ascending (radians).
+    psi_minus, psi_plus : ndarray, shape (k,)
+        psi just below and just above each knot (radians, in (0, pi)).
+    side : ndarray of int, shape (k,)
+        The hull side lying flat at each knot.
+    flat : ndarray of bool, shape (k,)
+        True where the knot is a real flat edge (a jump), False for a chord
+        of a curve.
+    contact_minus, contact_plus : ndarray, shape (k, 2)
+        Contact point (body frame) just below / above each knot.
+    exact : bool
+        True when the hull is a polygon: then the curve is exact.
+    """
+
+    phi: np.ndarray
+    psi_minus: np.ndarray
+    psi_plus: np.ndarray
+    side: np.ndarray
+    flat: np.ndarray
+    contact_minus: np.ndarray
+    contact_plus: np.ndarray
+    exact: bool
+
+    @property
+    def lengths(self) -> np.ndarray:
+        """Length of the piece from knot i to knot i+1 (wrapping), radians."""
+        return np.diff(np.append(self.phi, self.phi[0] + TWO_PI))
+
+    @property
+    def slopes(self) -> np.ndarray:
+        """d psi / d phi on each piece."""
+        return (np.roll(self.psi_minus, -1) - self.psi_plus) / self.lengths
+
+    def __call__(self, phi) -> np.ndarray:
+        """Evaluate psi at orientations ``phi`` (radians, any real values).
+
+        Right-continuous at the knots.
+
+        Examples
+        --------
+        >>> from feederplan.part import make_part
+        >>> vc = vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
+        >>> round(float(np.degrees(vc(0.0))), 2)   # long edge flat, left corner
+        26.57
+        """
+        x = wrap(phi)
+        i = np.searchsorted(self.phi, x, side="right") - 1  # -1 wraps to last
+        start = self.phi[i]
+        dx = np.where(i < 0, x + TWO_PI - self.phi[-1], x - start)
+        return self.psi_plus[i] + dx * self.slopes[i]
+
+    def extrema(self, *, tol: float = 1e-9) -> np.ndarray:
+        """Local extrema of psi around the circle (radians).
+
+        The curve is walked as the closed polyline of limits
+        psi_plus[0], psi_minus[1], psi_plus[1], ...; plateaus are merged and
+        wiggles smaller than ``tol`` dropped.
+        """
+        seq = np.column_stack([self.psi_minus, self.psi_plus]).ravel()
+        return _cyclic_extrema(seq, tol)
+
+    def pieces(self):
+        """Yield (phi0, length, psi0, psi1, knot) for each linear piece."""
+        L = self.lengths
+        end = np.roll(self.psi_minus, -1)
+        for k in range(len(self.phi)):
+            yield self.phi[k], L[k], self.psi_plus[k], end[k], k
+
+
+def _cyclic_extrema(seq: np.ndarray, tol: float) -> np.ndarray:
+    """Values of the strict local extrema of a cyclic sequence."""
+    vals = [float(v) for v in seq]
+    # merge plateaus
+    merged = []
+    for v in vals:
+        if not merged or abs(v - merged[-1]) > tol:
+            merged.append(v)
+    if len(merged) > 1 and abs(merged[0] - merged[-1]) <= tol:
+        merged.pop()
+    if len(merged) < 2:
+        return np.array([])
+    # keep turning points of the cyclic sequence
+    changed = True
+    ext = merged
+    while changed and len(ext) > 2:
+        changed = False
+        n = len(ext)
+        out = []
+        for i in range(n):
+            a, b, c = ext[i - 1], ext[i], ext[(i + 1) % n]
+            if (b - a) * (c - b) < 0:
+                out.append(b)
+        # drop pairs of neighbouring extrema closer than tol (noise)
+        if len(out) > 2:
+            n2 = len(out)
+            keep = np.ones(n2, bool)
+            for i in range(n2):
+                if keep[i] and keep[(i + 1) % n2] and abs(out[i] - out[(i + 1) % n2]) <= tol:
+                    keep[i] = keep[(i + 1) % n2] = False
+                    changed = True
+            out = [v for v, k in zip(out, keep) if k]
+        ext = out
+    return np.array(ext)
+
+
+def vote_curve(part: Part) -> VoteCurve:
+    """Compute the vote transition curve of ``part``'s hull.
+
+    Parameters
+    ----------
+    part : Part
+        The part; its hull and true centre of mass are used.
+
+    Returns
+    -------
+    VoteCurve
+
+    Notes
+    -----
+    Hull side i runs from a = hull[i] to b = hull[i+1] (anticlockwise), with
+    direction angle e_i. It lies flat at phi_i = -e_i; then a is its left
+    end and b its right end, psi jumps from psi_b = arg(c - b) - e_i down to
+    psi_a = arg(c - a) - e_i as phi increases through phi_i.
+
+    Examples
+    --------
+    >>> from feederplan.part import make_part
+    >>> vc = vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
+    >>> np.round(np.degrees(vc.phi), 2).tolist()
+    [0.0, 90.0, 180.0, 270.0]
+    >>> np.round(np.degrees(vc.psi_plus), 2).tolist()
+    [26.57, 63.43, 26.57, 63.43]
+    """
+    a = part.hull
+    b = np.roll(a, -1, axis=0)
+    c = part.com
+    d = b - a
+    e = np.arctan2(d[:, 1], d[:, 0])
+    phi = wrap(-e)
+    ang_a = np.arctan2(c[1] - a[:, 1], c[0] - a[:, 0])
+    ang_b = np.arctan2(c[1] - b[:, 1], c[0] - b[:, 0])
+    psi_a = np.mod(ang_a - e, TWO_PI)
+    psi_b = np.mod(ang_b - e, TWO_PI)
+    curved = part.hull_curved
+    mid = 0.5 * (a + b)
+    ang_m = np.arctan2(c[1] - mid[:, 1], c[0] - mid[:, 0])
+    psi_m = np.mod(ang_m - e, TWO_PI)
+    psi_minus = np.where(curved, psi_m, psi_b)
+    psi_plus = np.where(curved, psi_m, psi_a)
+    cm = np.where(curved[:, None], mid, b)
+    cp = np.where(curved[:, None], mid, a)
+    order = np.argsort(phi, kind="stable")
+    return VoteCurve(phi=phi[order], psi_minus=psi_minus[order], psi_plus=psi_plus[order],
+                     side=order, flat=~curved[order], contact_minus=cm[order],
+                     contact_plus=cp[order], exact=not part.curved)
