@@ -1,0 +1,289 @@
+"""The command line: ``feederplan COMMAND part.yaml [options]``.
+
+Thin by design: read the part file, call the public API, print or write
+the result. Bad input gives a one-line error and exit code 2; "no plan
+exists" gives exit code 1; nothing is written unless the whole result is.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+
+import numpy as np
+
+from .errors import ConfigError, FeederplanError, NoPlanError
+
+__all__ = ["main"]
+
+PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):  # one line, exit 2, no traceback
+        self.print_usage(sys.stderr)
+        self.exit(2, f"feederplan: error: {message}\n")
+
+
+def _mu(text: str):
+    """Parse --mu: '0.3', '0.2:0.4' or '0.2,0.4'."""
+    from .friction import Friction
+
+    parts = text.replace(",", ":").split(":")
+    try:
+        vals = [float(p) for p in parts]
+    except ValueError:
+        raise ConfigError(f"--mu: expected a number or a range MIN:MAX, got {text!r}") from None
+    if len(vals) not in (1, 2) or not all(np.isfinite(vals)):
+        raise ConfigError(f"--mu: expected a finite number or a range MIN:MAX, got {text!r}")
+    if any(v < 0 for v in vals):
+        raise ConfigError(f"--mu: expected friction >= 0, got {text!r}")
+    if len(vals) == 2 and vals[0] > vals[1]:
+        raise ConfigError(f"--mu: expected a range MIN:MAX with MIN <= MAX, got {text!r}")
+    return Friction(*vals)
+
+
+def _check_output(path, suffixes, flag):
+    if path is None:
+        return
+    ext = os.path.splitext(path)[1].lower()
+    if ext not in suffixes:
+        raise ConfigError(f"{flag} {path}: expected a file ending in {', '.join(suffixes)}, got {ext or 'no suffix'!r}")
+    d = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(d):
+        raise ConfigError(f"{flag} {path}: the directory {d} does not exist")
+
+
+def _save_figure(fig, path):
+    import io
+
+    from .report import write_atomic
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format=os.path.splitext(path)[1][1:].lower(), dpi=150, bbox_inches="tight")
+    write_atomic(path, buf.getvalue())
+
+
+def _load(args):
+    from .config import load_part_file
+
+    pf = load_part_file(args.part)
+    friction = _mu(args.mu) if getattr(args, "mu", None) is not None else pf.friction
+    return pf, friction
+
+
+def _cmd_show(args):
+    from .report import part_summary
+    from .vote import vote_curve
+
+    _check_output(args.output, PICTURE_SUFFIXES, "-o")
+    pf, _ = _load(args)
+    vote = vote_curve(pf.part)
+    if args.output:
+        from . import plotting
+        ax = plotting.plot_part(pf.part)
+        _save_figure(ax.figure, args.output)
+    print(part_summary(pf.part, vote))
+    return 0
+
+
+def _cmd_psd(args):
+    from .psd import push_stability_diagram
+    from .vote import vote_curve
+
+    _check_output(args.output, PICTURE_SUFFIXES, "-o")
+    if not 0.01 <= args.resolution <= 10:
+        raise ConfigError(f"--resolution: expected degrees from 0.01 to 10, got {args.resolution:g}")
+    pf, friction = _load(args)
+    if friction.is_range:
+        raise ConfigError(f"--mu: a PSD is drawn for one friction value, got the range {friction}")
+    vote = vote_curve(pf.part)
+    psd = push_stability_diagram(vote, friction.mu_lo, resolution=np.radians(args.resolution))
+    from . import plotting
+    ax = plotting.plot_psd(psd, vote)
+    _save_figure(ax.figure, args.output)
+    print(f"PSD of {pf.part.name} at mu = {friction.mu_lo:g}: {psd.shape[0]} x {psd.shape[1]} pixels "
+          f"({args.resolution:g} deg) written to {args.output}")
+    return 0
+
+
+def _cmd_vote(args):
+    from .vote import vote_curve
+
+    _check_output(args.output, PICTURE_SUFFIXES, "-o")
+    pf, friction = _load(args)
+    from . import plotting
+    ax = plotting.plot_vote_curve(vote_curve(pf.part), friction.mu_hi)
+    _save_figure(ax.figure, args.output)
+    print(f"vote transition curve of {pf.part.name} written to {args.output}")
+    return 0
+
+
+def _cmd_radius(args):
+    _check_output(args.output, PICTURE_SUFFIXES, "-o")
+    pf, _ = _load(args)
+    from . import plotting
+    ax = plotting.plot_radius(pf.part)
+    _save_figure(ax.figure, args.output)
+    print(f"radius function of {pf.part.name} written to {args.output}")
+    return 0
+
+
+def _cmd_epsd(args):
+    from .critical import extended_psd
+    from .vote import vote_curve
+
+    _check_output(args.output, PICTURE_SUFFIXES, "-o")
+    if not (np.isfinite(args.mu_max) and args.mu_max > 0):
+        raise ConfigError(f"--mu-max: expected a number > 0, got {args.mu_max:g}")
+    pf, _ = _load(args)
+    vote = vote_curve(pf.part)
+    e = extended_psd(vote, args.mu_max)
+    from . import plotting
+    if args.slices:
+        mus = np.linspace(0, args.mu_max, 6)
+        fig = plotting.plot_epsd_slices(e, vote, mus)
+    else:
+        fig = plotting.plot_epsd(e).figure
+    _save_figure(fig, args.output)
+    crit = ", ".join(f"{m:.6g}" for m in e.critical_mu) or "none"
+    print(f"extended PSD of {pf.part.name} for mu in [0, {args.mu_max:g}] (critical mu: {crit}) "
+          f"written to {args.output}")
+    return 0
+
+
+def _cmd_critical(args):
+    from .report import critical_dict, critical_table
+    from .vote import vote_curve
+
+    pf, _ = _load(args)
+    d = critical_dict(pf.part, vote_curve(pf.part))
+    print(json.dumps(d, indent=2) if args.json else critical_table(d))
+    return 0
+
+
+def _cmd_stable(args):
+    from .funnels import effective_direction, push_function
+    from .report import stable_dict, stable_table
+    from .vote import vote_curve
+
+    if not (np.isfinite(args.delta) and 0 < args.delta < 180):
+        raise ConfigError(f"--delta: expected a push direction strictly between 0 and 180 deg, got {args.delta:g}")
+    pf, friction = _load(args)
+    if friction.is_range:
+        raise ConfigError(f"--mu: stable orientations are for one friction value, got the range {friction}")
+    delta = np.radians(args.delta)
+    tau = float(effective_direction(delta, friction.theta_lo))
+    p = push_function(vote_curve(pf.part), tau)
+    d = stable_dict(pf.part, p, friction.mu_lo, delta)
+    print(json.dumps(d, indent=2) if args.json else stable_table(d))
+    return 0
+
+
+def _cmd_solve(args):
+    from .plan import solve
+    from .report import plan_json, plan_table, plan_yaml, write_atomic
+
+    _check_output(args.plot, PICTURE_SUFFIXES, "--plot")
+    _check_output(args.layout, PICTURE_SUFFIXES, "--layout")
+    _check_output(args.output, (".yaml", ".yml", ".json"), "-o")
+    if args.starts < 1000:
+        raise ConfigError(f"--starts: expected at least 1000 initial orientations, got {args.starts}")
+    pf, friction = _load(args)
+    spec = pf.feeder
+    if args.model:
+        spec = spec.with_model(args.model)
+    if args.max_length is not None:
+        if not 1 <= args.max_length <= 50:
+            raise ConfigError(f"--max-length: expected a whole number from 1 to 50, got {args.max_length}")
+        from dataclasses import replace
+        spec = replace(spec, max_length=args.max_length)
+    if args.layout and spec.model != "conveyor":
+        raise ConfigError("--layout: a fence layout is drawn for conveyor plans, got model 'push' "
+                          "(add --model conveyor)")
+    plan = solve(pf.part, friction, spec, n_starts=args.starts, where=f"{args.part}: feeder")
+    figures = []
+    if args.plot or args.layout:
+        from . import plotting
+        if args.plot:
+            figures.append((plotting.plot_plan(plan), args.plot))
+        if args.layout:
+            figures.append((plotting.plot_layout(plan), args.layout))
+    if args.output:
+        text = plan_json(plan) if args.output.endswith(".json") else plan_yaml(plan)
+        write_atomic(args.output, text)
+    for fig, path in figures:
+        _save_figure(fig, path)
+    print(plan_json(plan) if args.json else plan_table(plan))
+    return 0
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="feederplan", description="Sensorless part-orienting plans from push-stability diagrams.")
+    p.add_argument("--version", action="version", version="feederplan 0.1.0")
+    sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    def cmd(name, help, func):
+        s = sub.add_parser(name, help=help, description=help)
+        s.add_argument("part", help="part file (YAML)")
+        s.set_defaults(func=func)
+        return s
+
+    s = cmd("show", "describe a part; draw it with -o", _cmd_show)
+    s.add_argument("-o", "--output", help="picture file (.png, .svg, .pdf)")
+    s = cmd("psd", "draw the push-stability diagram", _cmd_psd)
+    s.add_argument("--mu", help="friction coefficient (overrides the file)")
+    s.add_argument("--resolution", type=float, default=0.5, help="pixel size in degrees (default 0.5)")
+    s.add_argument("-o", "--output", required=True, help="picture file (.png, .svg, .pdf)")
+    s = cmd("vote", "draw the vote transition curve with the friction-cone lines", _cmd_vote)
+    s.add_argument("--mu", help="friction coefficient (overrides the file)")
+    s.add_argument("-o", "--output", required=True, help="picture file")
+    s = cmd("radius", "draw the radius function", _cmd_radius)
+    s.add_argument("-o", "--output", required=True, help="picture file")
+    s = cmd("epsd", "draw the extended PSD over friction", _cmd_epsd)
+    s.add_argument("--mu-max", type=float, default=2.5, help="top of the friction axis (default 2.5)")
+    s.add_argument("--slices", action="store_true", help="a stack of PSD slices instead of the 3-D view")
+    s.add_argument("-o", "--output", required=True, help="picture file")
+    s = cmd("critical", "critical friction values and what pushes can do between them", _cmd_critical)
+    s.add_argument("--json", action="store_true")
+    s = cmd("stable", "stable orientations and funnels of one push", _cmd_stable)
+    s.add_argument("--mu", help="friction coefficient (overrides the file)")
+    s.add_argument("--delta", type=float, required=True, help="push direction in degrees (0..180)")
+    s.add_argument("--json", action="store_true")
+    s = cmd("solve", "shortest verified orienting plan", _cmd_solve)
+    s.add_argument("--mu", help="friction: a value or a range MIN:MAX (overrides the file)")
+    s.add_argument("--model", choices=("push", "conveyor"), help="action model (overrides the file)")
+    s.add_argument("--max-length", type=int, help="longest plan searched (default 10)")
+    s.add_argument("--starts", type=int, default=10_000, help="initial orientations verified (default 10000)")
+    s.add_argument("--json", action="store_true", help="print the plan as JSON")
+    s.add_argument("-o", "--output", help="write the plan (.yaml or .json)")
+    s.add_argument("--plot", help="draw the plan trace (.png, .svg, .pdf)")
+    s.add_argument("--layout", help="draw the conveyor's fences to scale (.png, .svg, .pdf)")
+    return p
+
+
+def main(argv=None) -> int:
+    """Run the command line; returns the exit code."""
+    parser = _parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except NoPlanError as err:
+        print(f"feederplan: no plan: {err}", file=sys.stderr)
+        return 1
+    except FeederplanError as err:
+        print(f"feederplan: error: {err}", file=sys.stderr)
+        return 2
+    except ImportError as err:  # a picture asked for without matplotlib
+        if "matplotlib" in str(err):
+            print("feederplan: error: pictures need matplotlib: pip install 'feederplan[plot]'", file=sys.stderr)
+            return 2
+        raise
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
