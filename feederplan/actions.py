@@ -108,6 +108,7 @@ class _Base:
         self.friction = friction
         self.extrema = np.unique(np.round(vote.extrema(), 12))
         self._pf = lru_cache(maxsize=4096)(self._push_function)
+        self._blocked = lru_cache(maxsize=4096)(lambda lo, hi: blocked_regions(self.vote, lo, hi))
 
     def _push_function(self, tau: float) -> PushFunction:
         return push_function(self.vote, tau)
@@ -122,9 +123,45 @@ class _Base:
         return TauSet(lo, hi, tuple(reps))
 
     def outcome(self, states: np.ndarray, a: float, ts: TauSet) -> np.ndarray:
+        """The orientations after shifting ``states`` by ``a`` and pushing."""
         x = states + a
         out = [p(x) for p in ts.reps]
         return unique_orientations(np.concatenate(out), self.period)
+
+    def outcomes(self, states: np.ndarray, shifts: np.ndarray, ts: TauSet, margins=None):
+        """Outcomes of many shifts at once, grouped by equal outcome.
+
+        Returns a list of (index into ``shifts``, outcome orientations), one
+        per distinct outcome; the index is the shift with the largest margin
+        (when ``margins`` is given) among those giving that outcome.
+        """
+        P = self.period
+        x = np.asarray(states)[None, :] + np.asarray(shifts)[:, None]
+        fin = wrap(np.concatenate([p(x) for p in ts.reps], axis=1), P)
+        allv = unique_orientations(fin.ravel(), P)
+        i = np.minimum(np.searchsorted(allv, fin - 2 * ORIENT_TOL), len(allv) - 1)
+        i = np.where(np.abs(allv[i] - fin) <= 2 * ORIENT_TOL, i, 0)  # the rest wrapped past P
+        if len(allv) <= 63:
+            code = np.bitwise_or.reduce(np.left_shift(np.uint64(1), i.astype(np.uint64)), axis=1)
+            _, first, inverse = np.unique(code, return_index=True, return_inverse=True)
+            member = None
+        else:
+            member = np.zeros((len(shifts), len(allv)), bool)
+            np.put_along_axis(member, i, True, axis=1)
+            rows = np.ascontiguousarray(np.packbits(member, axis=1))
+            rows = rows.view(np.dtype((np.void, rows.shape[1]))).ravel()
+            _, first, inverse = np.unique(rows, return_index=True, return_inverse=True)
+        inverse = inverse.ravel()
+        if margins is not None:
+            order = np.lexsort((-np.asarray(margins), inverse))
+            starts = np.searchsorted(inverse[order], np.arange(len(first)))
+            first = order[starts]
+        if member is None:
+            bits = np.right_shift(code[first][:, None], np.arange(len(allv), dtype=np.uint64))
+            rows_sel = (bits & np.uint64(1)).astype(bool)
+        else:
+            rows_sel = member[first]
+        return [(int(j), allv[r]) for j, r in zip(first, rows_sel)]
 
     def cells(self, states, ts: TauSet, lo=None, hi=None):
         """Candidate shifts a: the middles of the event-free cells.
@@ -133,7 +170,7 @@ class _Base:
         (an unwrapped interval) given, a list of (a, margin, usable, cell):
         the cell clipped to [lo, hi], and the whole event-free cell.
         """
-        d0, d1 = blocked_regions(self.vote, ts.lo, ts.hi)
+        d0, d1 = self._blocked(ts.lo, ts.hi)
         P = self.period
         if len(d0) == 0:
             return []
@@ -230,16 +267,17 @@ def free_cells(lo, hi, period: float):
 
 
 def _canonical(x: np.ndarray, period: float, nd: int = 7):
-    """Rotation-invariant key of a cyclic set and the rotation used."""
+    """Rotation-invariant key of a cyclic set and the rotation used.
+
+    The key is the lexicographically smallest rotation of the sequence of
+    gaps between consecutive orientations (rounded to ``nd`` decimals).
+    """
     n = len(x)
     gaps = np.diff(np.append(x, x[0] + period))
-    rg = np.round(gaps, nd)
-    best = None
-    for i in range(n):
-        key = tuple(np.roll(rg, -i))
-        if best is None or key < best[0]:
-            best = (key, i)
-    return best[0], float(x[best[1]])
+    rg = np.rint(gaps * 10.0 ** nd).astype(np.int64).tolist()
+    doubled = rg + rg
+    best_i = min(range(n), key=lambda i: doubled[i:i + n])
+    return tuple(doubled[best_i:best_i + n]), float(x[best_i])
 
 
 @dataclass(frozen=True)
@@ -303,14 +341,21 @@ class PushModel(_Base):
         return list(out.values())
 
     def successors(self, x):
+        """(action, state, margin) for every distinct outcome of one push."""
         out = {}
         for d, ts in self.candidates:
             dm = self.direction_margin[d]
-            for a, margin in self.cells(x, ts):
-                y = self.outcome(x, a, ts)
-                k = self.key(y)
+            cells = self.cells(x, ts)
+            if not cells:
+                continue
+            shifts = np.array([c[0] for c in cells])
+            margins = np.array([c[1] for c in cells])
+            for j, y in self.outcomes(x, shifts, ts, margins):
+                margin = float(margins[j])
+                k = tuple(np.rint(y * 1e7).astype(np.int64).tolist())
                 if k not in out or (out[k][2], out[k][0].direction_margin) < (margin, dm):
-                    out[k] = (PushAction(float(wrap(a, self.period)), d, ts.lo, ts.hi, dm), y, margin)
+                    out[k] = (PushAction(float(wrap(shifts[j], self.period)), d, ts.lo, ts.hi, dm),
+                              y, margin)
         return list(out.values())
 
 
@@ -370,8 +415,17 @@ class ConveyorModel(_Base):
                 continue
             # alpha = f - o with f in F (last fence), o in O (this fence)
             lo, hi = F[0] - O[1], F[1] - O[0]
-            for a, margin, (u0, u1), cell in self.cells(x, ts, lo, hi):
-                y = self.outcome(x, a, ts)
+            cells = self.cells(x, ts, lo, hi)
+            if not cells:
+                continue
+            shifts = np.array([c[0] for c in cells])
+            result = [None] * len(cells)
+            P = self.period
+            xs = np.asarray(x)[None, :] + shifts[:, None]
+            fin = np.concatenate([p(xs) for p in ts.reps], axis=1)
+            for j in range(len(cells)):
+                result[j] = unique_orientations(fin[j], P)
+            for (a, margin, (u0, u1), cell), y in zip(cells, result):
                 # offsets of this fence compatible with some alpha in the usable cell
                 newF = (max(O[0], F[0] - u1), min(O[1], F[1] - u0))
                 if newF[1] < newF[0]:

@@ -51,6 +51,8 @@ def _check_output(path, suffixes, flag):
     ext = os.path.splitext(path)[1].lower()
     if ext not in suffixes:
         raise ConfigError(f"{flag} {path}: expected a file ending in {', '.join(suffixes)}, got {ext or 'no suffix'!r}")
+    if os.path.isdir(path):
+        raise ConfigError(f"{flag} {path}: expected a file name, got a directory")
     d = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(d):
         raise ConfigError(f"{flag} {path}: the directory {d} does not exist")

@@ -79,7 +79,10 @@ def _unknown(mapping, allowed, where):
 def _number(v, where, *, positive=False, nonneg=False):
     if isinstance(v, bool) or not isinstance(v, (int, float)):
         raise ConfigError(f"{where}: expected a number, got {v!r}")
-    f = float(v)
+    try:
+        f = float(v)
+    except OverflowError:
+        raise ConfigError(f"{where}: expected a finite number, got an integer too large ({str(v)[:20]}...)") from None
     if not math.isfinite(f):
         raise ConfigError(f"{where}: expected a finite number, got {v!r}")
     if positive and f <= 0:

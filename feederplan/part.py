@@ -29,6 +29,7 @@ import numpy as np
 import shapely
 from shapely.geometry import Point, Polygon
 from shapely.geometry.polygon import orient
+from shapely.validation import explain_validity
 
 from .errors import GeometryError
 
@@ -251,12 +252,13 @@ def make_part(outline, *, outline_curved=None, holes=(), com=None, name="part",
             raise GeometryError(f"{hw}: expected finite coordinates, got NaN or infinity")
         hole_list.append(h)
     shell = Polygon(pts)
-    if shell.area <= 0 or not np.isfinite(shell.area):
-        raise GeometryError(f"{where}: expected an outline with positive area, got area 0")
-    if not shell.is_valid:
-        why = shapely.validation.explain_validity(shell)
-        raise GeometryError(f"{where}: expected a simple (not self-intersecting) outline, got {why}")
     size = float(np.max(pts.max(axis=0) - pts.min(axis=0)))
+    if shapely.MultiPoint(pts).convex_hull.area <= 1e-12 * size * size:
+        raise GeometryError(f"{where}: expected an outline with positive area, got area 0 "
+                            "(all points on one line)")
+    if not shell.is_valid:
+        why = explain_validity(shell)
+        raise GeometryError(f"{where}: expected a simple (not self-intersecting) outline, got {why}")
     if shell.area <= 1e-12 * size * size:
         raise GeometryError(f"{where}: expected an outline with positive area, got area {shell.area:.3g}")
     for i, h in enumerate(hole_list):
@@ -268,7 +270,7 @@ def make_part(outline, *, outline_curved=None, holes=(), com=None, name="part",
             raise GeometryError(f"{hw}: expected a hole strictly inside the outline, got one that crosses or leaves it")
     poly = Polygon(pts, hole_list)
     if not poly.is_valid:
-        why = shapely.validation.explain_validity(poly)
+        why = explain_validity(poly)
         raise GeometryError(f"{where}: expected holes that do not touch each other, got {why}")
     area = float(poly.area)
 

@@ -74,16 +74,24 @@ def shortest_plan(model, max_length: int, *, max_states: int = MAX_STATES) -> Se
             return max(goals, key=_score)
         if depth == max_length:
             break
-        nxt = {}
+        # all successors first: keys (the costly part) only when no goal is found
+        found = []
         for node in level.values():
             for action, state, margin in model.successors(node.state):
-                k = model.key(state)
-                if k in seen:
-                    continue
-                cand = SearchNode(state, action, node, min(node.margin, margin), depth + 1)
-                old = nxt.get(k)
-                if old is None or _score(old) < _score(cand):
-                    nxt[k] = cand
+                found.append((node, action, state, margin))
+        goals = [SearchNode(s, a, n, min(n.margin, m), depth + 1)
+                 for n, a, s, m in found if len(model.orientations(s)) == 1]
+        if goals:
+            return max(goals, key=_score)
+        nxt = {}
+        for node, action, state, margin in found:
+            k = model.key(state)
+            if k in seen:
+                continue
+            cand = SearchNode(state, action, node, min(node.margin, margin), depth + 1)
+            old = nxt.get(k)
+            if old is None or _score(old) < _score(cand):
+                nxt[k] = cand
             if len(nxt) > max_states:
                 raise NoPlanError(f"search stopped: more than {max_states} states at depth {depth + 1}",
                                   reason="too many states")
