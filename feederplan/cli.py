@@ -23,8 +23,8 @@ PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
 
 class _Parser(argparse.ArgumentParser):
     def error(self, message):  # one line, exit 2, no traceback
-        self.print_usage(sys.stderr)
-        self.exit(2, f"feederplan: error: {message}\n")
+        where = self.prog.split(" ", 1)[1] + ": " if " " in self.prog else ""
+        self.exit(2, f"feederplan: error: {where}{message} (see --help)\n")
 
 
 def _mu(text: str):
@@ -55,7 +55,8 @@ def _check_output(path, suffixes, flag):
         raise ConfigError(f"{flag} {path}: expected a file name, got a directory")
     d = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(d):
-        raise ConfigError(f"{flag} {path}: the directory {d} does not exist")
+        what = "is not a directory" if os.path.exists(d) else "does not exist"
+        raise ConfigError(f"{flag} {path}: {d} {what}")
 
 
 def _save_figure(fig, path):
@@ -269,7 +270,10 @@ def _parser() -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     """Run the command line; returns the exit code."""
     parser = _parser()
-    args = parser.parse_args(argv)
+    try:
+        args = parser.parse_args(argv)
+    except SystemExit as exc:  # argparse: --help, --version, usage errors
+        return int(exc.code or 0)
     try:
         return args.func(args)
     except NoPlanError as err:

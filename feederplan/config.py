@@ -164,10 +164,9 @@ def _friction(data, where):
         if a < 0:
             raise ConfigError(f"{where}.mu: expected friction >= 0, got [{a:g}, {b:g}]")
         return Friction(a, b)
-    try:
-        v = _number(mu, f"{where}.mu")
-    except ConfigError:
-        raise ConfigError(f"{where}.mu: expected a number >= 0 or a range [min, max], got {mu!r}") from None
+    if isinstance(mu, bool) or not isinstance(mu, (int, float)):
+        raise ConfigError(f"{where}.mu: expected a number >= 0 or a range [min, max], got {mu!r:.40}")
+    v = _number(mu, f"{where}.mu")
     if v < 0:
         raise ConfigError(f"{where}.mu: expected a number >= 0, got {mu!r}")
     return Friction(v)
@@ -236,7 +235,7 @@ def part_file_from_mapping(data, where: str = "part") -> PartFile:
         raise ConfigError(f"{where}: name: expected a string, got {name!r:.60}")
     units = data.get("units", "mm")
     if units not in UNITS:
-        near = difflib.get_close_matches(str(units), UNITS, n=1)
+        near = difflib.get_close_matches(str(units).lower(), UNITS, n=1)
         hint = f" (did you mean {near[0]!r}?)" if near else ""
         raise ConfigError(f"{where}: units: expected one of " + ", ".join(map(repr, UNITS))
                           + f", got {units!r}{hint}")
@@ -261,6 +260,33 @@ def part_file_from_mapping(data, where: str = "part") -> PartFile:
     feeder = _feeder(data["feeder"], f"{where}: feeder") if "feeder" in data else FeederSpec()
     return PartFile(part=part, friction=friction, feeder=feeder, path=where,
                     friction_given=friction_given)
+
+
+def _loader():
+    """A safe YAML loader that reads 1e-3 as a number and refuses duplicate keys."""
+    import re
+
+    import yaml
+
+    class Loader(yaml.SafeLoader):
+        pass
+
+    float_re = re.compile(r"""^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$""")
+    Loader.add_implicit_resolver("tag:yaml.org,2002:float", float_re, list("-+0123456789."))
+
+    def mapping(loader, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = loader.construct_object(key_node, deep=deep)
+            if key in seen:
+                mark = key_node.start_mark
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key {key!r} (each key may appear once)", mark)
+            seen.add(key)
+        return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+    Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
+    return Loader
 
 
 def load_part_file(path) -> PartFile:
@@ -293,7 +319,7 @@ def load_part_file(path) -> PartFile:
     except OSError as err:
         raise ConfigError(f"{path}: cannot read file ({err.strerror})") from None
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_loader())
     except yaml.MarkedYAMLError as err:
         mark = err.problem_mark
         loc = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""

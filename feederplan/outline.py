@@ -123,7 +123,10 @@ def _number(value, path: str, *, positive: bool = False, error=ConfigError) -> f
     expected = "a positive finite number" if positive else "a finite number"
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
         raise error(f"{path}: expected {expected}, got {_describe(value)}")
-    number = float(value)
+    try:
+        number = float(value)
+    except OverflowError:
+        raise error(f"{path}: expected {expected}, got an integer too large for a float") from None
     if not math.isfinite(number) or (positive and number <= 0.0):
         raise error(f"{path}: expected {expected}, got {_describe(value)}")
     return number

@@ -223,12 +223,18 @@ def _conveyor_offsets(model: ConveyorModel, nodes):
 
 
 def _final_contact(vote, period, final, tau_lo, tau_hi):
+    """The resting edge (or contact) of orientation ``final``; for a symmetric
+    part the copy at ``final`` itself is preferred over its symmetric twins."""
+    best = None
     for tau in (tau_lo, tau_hi, 0.5 * (tau_lo + tau_hi)):
         p = push_function(vote, tau)
         for so in p.orientations:
             d = abs(wrap(so.phi - final + 0.5 * period, period) - 0.5 * period)
-            if d < 1e-6:
-                return so.edge, so.contact
+            exact = abs(wrap(so.phi - final + np.pi) - np.pi)
+            if d < 1e-6 and (best is None or exact < best[0]):
+                best = (exact, so.edge, so.contact)
+    if best is not None:
+        return best[1], best[2]
     raise NoPlanError("internal: the final orientation is not a stable orientation", reason="internal")
 
 

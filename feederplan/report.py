@@ -9,6 +9,7 @@ import tempfile
 import numpy as np
 
 from .critical import critical_mu, friction_intervals
+from .errors import ConfigError
 from .funnels import PushFunction
 from .part import Part
 from .plan import Plan
@@ -172,11 +173,21 @@ def write_atomic(path: str, data: bytes | str) -> None:
     """Write a file completely or not at all."""
     path = os.fspath(path)
     d = os.path.dirname(os.path.abspath(path))
-    fd, tmp = tempfile.mkstemp(dir=d, prefix=".feederplan-", suffix=os.path.splitext(path)[1])
+    try:
+        fd, tmp = tempfile.mkstemp(dir=d, prefix=".feederplan-", suffix=os.path.splitext(path)[1])
+    except OSError as err:
+        raise ConfigError(f"{path}: cannot write the file ({err.strerror})") from None
     try:
         with os.fdopen(fd, "wb") as fh:
             fh.write(data.encode() if isinstance(data, str) else data)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         os.replace(tmp, path)
+    except OSError as err:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise ConfigError(f"{path}: cannot write the file ({err.strerror})") from None
     except BaseException:
         if os.path.exists(tmp):
             os.unlink(tmp)
