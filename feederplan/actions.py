@@ -398,6 +398,10 @@ class ConveyorModel(_Base):
     def orientations(self, state):
         return state[0]
 
+    def covers(self, a, b, tol: float = 1e-12) -> bool:
+        """State a leaves the last fence at least the offsets state b does."""
+        return a[2][0] <= b[2][0] + tol and a[2][1] >= b[2][1] - tol
+
     def initial(self):
         out = []
         for side, (ts, O) in self.sides.items():
@@ -409,7 +413,7 @@ class ConveyorModel(_Base):
 
     def successors(self, state):
         x, last, F = state
-        out = {}
+        out = []
         for side, (ts, O) in self.sides.items():
             if ts.rolls or (self.alternate and side == last):
                 continue
@@ -430,13 +434,8 @@ class ConveyorModel(_Base):
                 newF = (max(O[0], F[0] - u1), min(O[1], F[1] - u0))
                 if newF[1] < newF[0]:
                     continue
-                k = (tuple(np.round(y, 7)), side)
-                width = newF[1] - newF[0]
-                best = out.get(k)
-                if best is None or (width, margin) > (best[1][2][1] - best[1][2][0], best[2]):
-                    out[k] = (FenceAction(side, a, cell, newF, ts.lo, ts.hi),
-                              (y, side, newF), margin)
-        return list(out.values())
+                out.append((FenceAction(side, a, cell, newF, ts.lo, ts.hi), (y, side, newF), margin))
+        return out
 
 
 def make_model(vote: VoteCurve, period: float, friction: Friction, spec: FeederSpec, *,

@@ -213,7 +213,7 @@ def _cmd_solve(args):
         if args.plot:
             figures.append((plotting.plot_plan(plan), args.plot))
         if args.layout:
-            figures.append((plotting.plot_layout(plan), args.layout))
+            figures.append((plotting.plot_layout(plan).figure, args.layout))
     if args.output:
         text = plan_json(plan) if args.output.endswith(".json") else plan_yaml(plan)
         write_atomic(args.output, text)

@@ -135,7 +135,7 @@ def _outline(data, where):
     kind = given[0]
     if kind == "polygon":
         pts = _points(data["polygon"], f"{where}.polygon")
-        return pts, np.zeros(len(pts), bool), f"{where}.polygon"
+        return pts, np.zeros(len(pts), bool), f"{where}.polygon", (), None
     if kind == "path":
         segs = ol.segments_from_yaml(data["path"], f"{where}.path")
         ol.check_closed(segs, f"{where}.path")
@@ -149,7 +149,7 @@ def _outline(data, where):
     sampled = ol.sample_segments(segs, where=key)
     if len(sampled.points) > MAX_POINTS:
         raise ConfigError(f"{key}: expected an outline of at most {MAX_POINTS} sampled points, got {len(sampled.points)}")
-    return sampled.points, sampled.curved, key
+    return sampled.points, sampled.curved, key, tuple(segs), sampled.segment_index
 
 
 def _friction(data, where):
@@ -239,7 +239,7 @@ def part_file_from_mapping(data, where: str = "part") -> PartFile:
         hint = f" (did you mean {near[0]!r}?)" if near else ""
         raise ConfigError(f"{where}: units: expected one of " + ", ".join(map(repr, UNITS))
                           + f", got {units!r}{hint}")
-    pts, curved, key = _outline(data["outline"], f"{where}: outline")
+    pts, curved, key, segs, seg_index = _outline(data["outline"], f"{where}: outline")
     holes = []
     if "holes" in data:
         hs = data["holes"]
@@ -254,7 +254,7 @@ def part_file_from_mapping(data, where: str = "part") -> PartFile:
             raise ConfigError(f"{where}: com: expected a point [x, y], got {c!r:.60}")
         com = [_number(c[0], f"{where}: com[0]"), _number(c[1], f"{where}: com[1]")]
     part = make_part(pts, outline_curved=curved, holes=holes, com=com, name=str(name),
-                     units=units, where=key, source=where)
+                     units=units, where=key, source=where, segments=segs, outline_segment=seg_index)
     friction_given = "friction" in data
     friction = _friction(data["friction"], f"{where}: friction") if friction_given else Friction(DEFAULT_MU)
     feeder = _feeder(data["feeder"], f"{where}: feeder") if "feeder" in data else FeederSpec()

@@ -38,7 +38,9 @@ __all__ = [
 ]
 
 #: |psi - tau| below this (radians) counts as a tie.
-TIE_TOL = 1e-12
+TIE_TOL = 1e-9
+#: Crossings on exact curves are located to this (radians).
+REFINE_TOL = 1e-12
 
 
 def effective_direction(delta, theta):
@@ -155,6 +157,34 @@ class PushFunction:
         return d.min(axis=-1)
 
 
+def _refine(vote: VoteCurve, tau: float, knots: np.ndarray, phis: np.ndarray) -> np.ndarray:
+    """Crossings psi = tau on curved pieces, refined on the exact curves (brentq)."""
+    out = np.array(phis, dtype=float)
+    todo = [(i, k) for i, k in enumerate(knots) if vote.refinable(int(k))]
+    if not todo:
+        return out
+    from scipy.optimize import brentq
+
+    L = vote.lengths
+    for i, k in todo:
+        k = int(k)
+        segs = vote.refinable(k)
+        near = 0.5 * (vote.contact_plus[k] + vote.contact_minus[(k + 1) % len(vote.phi)])
+        a, b = vote.phi[k], vote.phi[k] + L[k]
+
+        def g(x):
+            return np.mod(vote.exact_contact(x, segs, near)[0] - tau + np.pi, TWO_PI) - np.pi
+
+        ga, gb = g(a), g(b)
+        if ga == 0.0:
+            out[i] = a
+        elif gb == 0.0:
+            out[i] = b
+        elif ga * gb < 0:
+            out[i] = brentq(g, a, b, xtol=REFINE_TOL)
+    return out
+
+
 def push_function(vote: VoteCurve, tau: float, *, tie_tol: float = TIE_TOL) -> PushFunction:
     """The push function of effective direction ``tau`` (radians).
 
@@ -216,6 +246,9 @@ def push_function(vote: VoteCurve, tau: float, *, tie_tol: float = TIE_TOL) -> P
         sense = 1 if np.all(gp >= 0) and np.any(gp > 0) else -1
         return PushFunction(tau=float(tau), breakpoints=np.array([]), stable=np.array([]),
                             orientations=(), sense=sense)
+    if not vote.exact and len(seg):
+        seg_phi = _refine(vote, tau, seg, seg_phi)
+        phis = np.concatenate([vote.phi[kc], vote.phi[kd], seg_phi])
     phis = wrap(phis)
     order = np.lexsort((~conv, phis))  # at equal phi the convergent comes first
     phis, conv, src_knot, src_t = phis[order], conv[order], src_knot[order], src_t[order]
@@ -247,6 +280,9 @@ def push_function(vote: VoteCurve, tau: float, *, tie_tol: float = TIE_TOL) -> P
             k2 = (k + 1) % len(vote.phi)
             tt = float(src_t[ci])
             contact = (1 - tt) * vote.contact_plus[k] + tt * vote.contact_minus[k2]
+            segs = vote.refinable(k)
+            if segs:
+                contact = vote.exact_contact(float(s), segs, contact)[1]
             edge = None
             side = int(vote.side[k] if tt < 0.5 else vote.side[k2])
         orients.append(StableOrientation(phi=float(s), funnel=(float(lo), float(hi)),

@@ -73,6 +73,11 @@ class Part:
     hull_curved : ndarray of bool, shape (h,)
         ``hull_curved[i]`` is True when hull side i -> i+1 samples a curve
         (it is then a short chord, not a real flat edge).
+    segments : tuple of Segment
+        The exact curves of the outline, when it was given as a path.
+    hull_segment : ndarray of int, shape (h,)
+        For each curved hull side, the index into ``segments`` of the curve
+        it samples (-1 for flat sides or when no segments are known).
     area : float
         Area of the outline minus holes.
     symmetry : int
@@ -96,6 +101,8 @@ class Part:
     outline_symmetry: int
     com_given: bool = False
     source: str = field(default="")
+    segments: tuple = ()
+    hull_segment: np.ndarray = field(default_factory=lambda: np.zeros(0, int))
 
     @property
     def curved(self) -> bool:
@@ -128,17 +135,17 @@ class Part:
         return Polygon(self.outline, [h for h in self.holes])
 
 
-def _ccw(points: np.ndarray, curved: np.ndarray):
-    """Return points and curved flags in anticlockwise order."""
+def _ccw(points: np.ndarray, curved: np.ndarray, segment: np.ndarray):
+    """Return points and per-side flags and segment indices in anticlockwise order."""
     x, y = points[:, 0], points[:, 1]
     signed = 0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y)
     if signed >= 0:
-        return points, curved
+        return points, curved, segment
     n = len(points)
     rev = points[::-1].copy()
     # side j of the reversed list is the original side n-2-j, reversed
-    flags = curved[(n - 2 - np.arange(n)) % n]
-    return rev, flags
+    side = (n - 2 - np.arange(n)) % n
+    return rev, curved[side], segment[side]
 
 
 def _drop_collinear(hull: np.ndarray, tol: float = COLLINEAR_TOL) -> np.ndarray:
@@ -190,7 +197,7 @@ def _outline_symmetry(poly: Polygon, com: np.ndarray, k_hull: int) -> int:
 
 
 def make_part(outline, *, outline_curved=None, holes=(), com=None, name="part",
-              units="mm", where="part", source="") -> Part:
+              units="mm", where="part", source="", segments=(), outline_segment=None) -> Part:
     """Build and validate a :class:`Part`.
 
     Parameters
@@ -199,6 +206,11 @@ def make_part(outline, *, outline_curved=None, holes=(), com=None, name="part",
         Outline vertices (either orientation, first point not repeated).
     outline_curved : array_like of bool, shape (n,), optional
         Which outline sides are chords of curves (default: none).
+    segments : sequence of Segment, optional
+        The exact curves the outline samples (:mod:`feederplan.outline`).
+    outline_segment : array_like of int, shape (n,), optional
+        For each outline side, the index of the segment it samples; with
+        ``segments`` it lets contacts on curves be computed exactly.
     holes : sequence of array_like
         Hole polygons; they are subtracted and move the centre of mass.
     com : array_like, shape (2,), optional
@@ -236,12 +248,14 @@ def make_part(outline, *, outline_curved=None, holes=(), com=None, name="part",
         raise GeometryError(f"{where}: expected finite coordinates, got NaN or infinity")
     flags = (np.zeros(len(pts), bool) if outline_curved is None
              else np.asarray(outline_curved, dtype=bool).copy())
-    if len(pts) > 1 and np.allclose(pts[0], pts[-1]):
-        pts, flags = pts[:-1], flags[:-1]
+    seg_index = (np.full(len(pts), -1) if outline_segment is None
+                 else np.asarray(outline_segment, dtype=int).copy())
+    if len(pts) > 1 and np.array_equal(pts[0], pts[-1]):
+        pts, flags, seg_index = pts[:-1], flags[:-1], seg_index[:-1]
     distinct = len(np.unique(pts, axis=0))
     if distinct < 3:
         raise GeometryError(f"{where}: expected at least 3 distinct points, got {distinct}")
-    pts, flags = _ccw(pts, flags)
+    pts, flags, seg_index = _ccw(pts, flags, seg_index)
     hole_list = []
     for i, h in enumerate(holes):
         h = np.asarray(h, dtype=float)
@@ -251,6 +265,10 @@ def make_part(outline, *, outline_curved=None, holes=(), com=None, name="part",
         if not np.all(np.isfinite(h)):
             raise GeometryError(f"{hw}: expected finite coordinates, got NaN or infinity")
         hole_list.append(h)
+    # shapely works relative to a local origin: centroids far from (0, 0) lose digits
+    origin = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
+    pts_abs, pts = pts, pts - origin
+    hole_list = [h - origin for h in hole_list]
     shell = Polygon(pts)
     size = float(np.max(pts.max(axis=0) - pts.min(axis=0)))
     if shapely.MultiPoint(pts).convex_hull.area <= 1e-12 * size * size:
@@ -281,11 +299,13 @@ def make_part(outline, *, outline_curved=None, holes=(), com=None, name="part",
     index = {tuple(p): i for i, p in enumerate(pts)}
     n = len(pts)
     hull_curved = np.zeros(len(hull), bool)
+    hull_segment = np.full(len(hull), -1)
     for i, p in enumerate(hull):
         k = index.get(tuple(p))
         q = hull[(i + 1) % len(hull)]
         if k is not None and flags[k] and np.array_equal(pts[(k + 1) % n], q):
             hull_curved[i] = True
+            hull_segment[i] = seg_index[k] if segments else -1
 
     given = com is not None
     if com is None:
@@ -296,15 +316,18 @@ def make_part(outline, *, outline_curved=None, holes=(), com=None, name="part",
         cw = f"{where.rsplit(':', 1)[0]}: com" if ":" in where else "com"
         if c.shape != (2,) or not np.all(np.isfinite(c)):
             raise GeometryError(f"{cw}: expected a finite point [x, y], got {np.asarray(com).tolist()!r}")
+        c = c - origin
     hp = Polygon(hull)
     if not hp.contains(Point(c)) or hp.exterior.distance(Point(c)) <= INSIDE_TOL * size:
         cw = f"{where.rsplit(':', 1)[0]}: com" if ":" in where else "com"
+        ca = c + origin
         raise GeometryError(
             f"{cw}: expected a centre of mass strictly inside the convex hull "
-            f"(physically possible), got [{c[0]:.6g}, {c[1]:.6g}]")
+            f"(physically possible), got [{ca[0]:.6g}, {ca[1]:.6g}]")
     k = _rotational_symmetry(hull, c, size)
     k_out = _outline_symmetry(poly, c, k) if k > 1 else 1
-    return Part(name=name, units=units, outline=pts, outline_curved=flags,
-                holes=tuple(hole_list), com=c, hull=hull, hull_curved=hull_curved,
+    return Part(name=name, units=units, outline=pts_abs, outline_curved=flags,
+                holes=tuple(h + origin for h in hole_list), com=c + origin, hull=hull + origin,
+                hull_curved=hull_curved,
                 area=area, symmetry=k, outline_symmetry=k_out, com_given=given,
-                source=source)
+                source=source, segments=tuple(segments), hull_segment=hull_segment)

@@ -292,12 +292,8 @@ def solve(part: Part, friction: Friction, spec: FeederSpec = FeederSpec(), *,
             a = n.action
             steps.append(PlanStep(alpha=a.alpha, delta=a.delta, tau_range=(a.tau_lo, a.tau_hi),
                                   orientations=tuple(float(v) for v in n.state),
-                                  margin=n.margin if n.parent else np.inf,
+                                  margin=n.step_margin if n.parent else np.inf,
                                   direction_margin=a.direction_margin))
-        # per-step margins: the margin stored on a node is the path minimum
-        margins = []
-        for n in nodes:
-            margins.append(np.inf)
         belt = None
         margin = goal.margin
     else:

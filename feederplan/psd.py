@@ -64,9 +64,9 @@ class PushStabilityDiagram:
 
     def at(self, phi, delta) -> np.ndarray:
         """The pixel value nearest to (phi, delta) (radians)."""
-        i = np.clip(np.round(np.mod(phi, TWO_PI) / (TWO_PI / len(self.phi)) - 0.5).astype(int),
+        i = np.clip(np.floor(np.mod(phi, TWO_PI) / (TWO_PI / len(self.phi))).astype(int),
                     0, len(self.phi) - 1)
-        j = np.clip(np.round(np.asarray(delta) / (np.pi / len(self.delta)) - 0.5).astype(int),
+        j = np.clip(np.floor(np.asarray(delta) / (np.pi / len(self.delta))).astype(int),
                     0, len(self.delta) - 1)
         return self.values[i, j]
 

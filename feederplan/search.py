@@ -25,6 +25,8 @@ __all__ = ["SearchNode", "shortest_plan", "MAX_STATES"]
 
 #: Stop when a level would hold more states than this.
 MAX_STATES = 200_000
+#: Most mutually non-dominated nodes kept for one key.
+MAX_PER_KEY = 6
 
 
 @dataclass(frozen=True, eq=False)
@@ -36,6 +38,7 @@ class SearchNode:
     parent: Optional["SearchNode"]
     margin: float          # smallest orientation margin along the path (radians)
     depth: int
+    step_margin: float = float("inf")   # this step's own margin
 
     def path(self) -> list["SearchNode"]:
         out, n = [], self
@@ -50,8 +53,31 @@ def _score(node: SearchNode):
     return (node.margin, dm)
 
 
+def _covers(model, a, b) -> bool:
+    """Whether state ``a`` can do all that state ``b`` (of the same key) can."""
+    f = getattr(model, "covers", None)
+    return True if f is None else f(a, b)
+
+
+def _insert(model, bucket: list, cand: SearchNode) -> None:
+    """Keep the nodes of one key that no other node dominates."""
+    sc = _score(cand)
+    for e in bucket:
+        if _score(e) >= sc and _covers(model, e.state, cand.state):
+            return
+    bucket[:] = [e for e in bucket if not (sc >= _score(e) and _covers(model, cand.state, e.state))]
+    bucket.append(cand)
+    if len(bucket) > MAX_PER_KEY:
+        bucket.sort(key=_score, reverse=True)
+        del bucket[MAX_PER_KEY:]
+
+
 def shortest_plan(model, max_length: int, *, max_states: int = MAX_STATES) -> SearchNode:
     """The goal node of a shortest plan with the largest margin.
+
+    A model may define ``covers(a, b)``: state ``a`` can do all that state
+    ``b`` of the same key can (default: always). Nodes of one key that
+    neither covers with a better margin are all kept.
 
     Raises
     ------
@@ -60,48 +86,47 @@ def shortest_plan(model, max_length: int, *, max_states: int = MAX_STATES) -> Se
     """
     level = {}
     for action, state, margin in model.initial():
-        k = model.key(state)
-        node = SearchNode(state, action, None, margin, 1)
-        if k not in level or _score(level[k]) < _score(node):
-            level[k] = node
+        _insert(model, level.setdefault(model.key(state), []),
+                SearchNode(state, action, None, margin, 1, margin))
     if not level:
-        raise NoPlanError("no admissible action has a stable orientation: every push rolls the part",
-                          reason="rolls")
-    seen = set(level)
+        raise NoPlanError("no admissible action has a stable orientation: every push rolls the "
+                          "part or leaves it translating without turning", reason="rolls")
+    seen = {k: [n.state for n in b] for k, b in level.items()}
     for depth in range(1, max_length + 1):
-        goals = [n for n in level.values() if len(model.orientations(n.state)) == 1]
+        nodes = [n for b in level.values() for n in b]
+        goals = [n for n in nodes if len(model.orientations(n.state)) == 1]
         if goals:
             return max(goals, key=_score)
         if depth == max_length:
             break
         # all successors first: keys (the costly part) only when no goal is found
         found = []
-        for node in level.values():
+        for node in nodes:
             for action, state, margin in model.successors(node.state):
                 found.append((node, action, state, margin))
-        goals = [SearchNode(s, a, n, min(n.margin, m), depth + 1)
+        goals = [SearchNode(s, a, n, min(n.margin, m), depth + 1, m)
                  for n, a, s, m in found if len(model.orientations(s)) == 1]
         if goals:
             return max(goals, key=_score)
         nxt = {}
         for node, action, state, margin in found:
             k = model.key(state)
-            if k in seen:
+            if any(_covers(model, old, state) for old in seen.get(k, ())):
                 continue
-            cand = SearchNode(state, action, node, min(node.margin, margin), depth + 1)
-            old = nxt.get(k)
-            if old is None or _score(old) < _score(cand):
-                nxt[k] = cand
+            _insert(model, nxt.setdefault(k, []),
+                    SearchNode(state, action, node, min(node.margin, margin), depth + 1, margin))
             if len(nxt) > max_states:
                 raise NoPlanError(f"search stopped: more than {max_states} states at depth {depth + 1}",
                                   reason="too many states")
         if not nxt:
-            smallest = min(len(model.orientations(n.state)) for n in level.values())
+            smallest = min(len(model.orientations(n.state)) for n in nodes)
             raise NoPlanError(
                 f"no plan exists: no action reduces the uncertainty below {smallest} orientations",
                 reason="stuck")
-        seen.update(nxt)
+        for k, b in nxt.items():
+            seen.setdefault(k, []).extend(n.state for n in b)
         level = nxt
-    smallest = min(len(model.orientations(n.state)) for n in level.values())
-    raise NoPlanError(f"no plan of at most {max_length} steps: the best leaves {smallest} orientations",
+    smallest = min(len(model.orientations(n.state)) for b in level.values() for n in b)
+    steps = "step" if max_length == 1 else "steps"
+    raise NoPlanError(f"no plan of at most {max_length} {steps}: the best leaves {smallest} orientations",
                       reason="length")

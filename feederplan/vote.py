@@ -78,6 +78,31 @@ class VoteCurve:
     contact_minus: np.ndarray
     contact_plus: np.ndarray
     exact: bool
+    segment: np.ndarray = None
+    segments: tuple = ()
+    com: np.ndarray = None
+
+    def refinable(self, k: int) -> tuple:
+        """Indices of the exact curves on the piece from knot k to k+1 (empty if none)."""
+        if self.segment is None or not self.segments:
+            return ()
+        k2 = (k + 1) % len(self.phi)
+        return tuple(sorted({int(s) for s in (self.segment[k], self.segment[k2]) if s >= 0}))
+
+    def exact_contact(self, phi: float, segs: tuple, near=None) -> tuple:
+        """(psi, contact) at ``phi`` from the exact curves ``segs`` (indices).
+
+        The contact is the point of those curves lowest on the fence, i.e.
+        farthest along the body-frame direction u = (-sin phi, -cos phi).
+        """
+        from .outline import support_point
+
+        u = np.array([-np.sin(phi), -np.cos(phi)])
+        pts = [support_point(self.segments[i], u, near) for i in segs]
+        p = max(pts, key=lambda q: float(q @ u))
+        d = self.com - p
+        psi = float(np.mod(np.arctan2(d[1], d[0]) + phi, TWO_PI))
+        return psi, p
 
     @property
     def lengths(self) -> np.ndarray:
@@ -161,6 +186,43 @@ def _cyclic_extrema(seq: np.ndarray, tol: float) -> np.ndarray:
     return np.array(ext)
 
 
+def _corner_knots(part: Part, a, b, e, seg, tol: float = 1e-9):
+    """Knots where a real corner's pivot ends and a curve takes over.
+
+    At a corner v where a sampled curve starts or ends, the contact is v
+    itself until the curve's own tangent at v lies flat, at phi_t = -arg(t);
+    psi = arg(c - v) + phi_t there. Returns (phi, psi, v, segment, side) tuples.
+    """
+    out = []
+    h = len(a)
+    c = part.com
+    size = part.size
+    for i in np.nonzero((seg >= 0) & part.hull_curved)[0]:
+        s = part.segments[seg[i]]
+        for end, v, nb in ((0, a[i], (i - 1) % h), (1, b[i], (i + 1) % h)):
+            if part.hull_curved[nb] and seg[nb] == seg[i]:
+                continue     # inside the curve, not at its end
+            t = None
+            for tt, q in ((0.0, s.start_point), (1.0, s.end_point)):
+                if np.hypot(*(q - v)) <= tol * max(1.0, size):
+                    t = tt
+            if t is None:
+                continue
+            d = s.derivative(np.array([t]))[0]
+            chord = b[i] - a[i]
+            if d @ chord < 0:
+                d = -d
+            phi_t = -np.arctan2(d[1], d[0])
+            # only where the curve's tangent differs from the neighbouring side
+            if abs(np.mod(phi_t - (-e[nb]) + np.pi, TWO_PI) - np.pi) <= 1e-9:
+                continue
+            if abs(np.mod(phi_t - (-e[i]) + np.pi, TWO_PI) - np.pi) <= 1e-12:
+                continue
+            psi = np.mod(np.arctan2(c[1] - v[1], c[0] - v[0]) + phi_t, TWO_PI)
+            out.append((phi_t, psi, np.array(v, float), int(seg[i]), int(i)))
+    return out
+
+
 def vote_curve(part: Part) -> VoteCurve:
     """Compute the vote transition curve of ``part``'s hull.
 
@@ -201,13 +263,38 @@ def vote_curve(part: Part) -> VoteCurve:
     psi_b = np.mod(ang_b - e, TWO_PI)
     curved = part.hull_curved
     mid = 0.5 * (a + b)
+    seg = part.hull_segment if len(part.hull_segment) == len(a) else np.full(len(a), -1)
+    if part.segments:
+        # chords of known curves: the exact tangent point for the chord's direction
+        from .outline import support_point
+        for i in np.nonzero(curved & (seg >= 0))[0]:
+            normal = np.array([np.sin(e[i]), -np.cos(e[i])])
+            mid[i] = support_point(part.segments[seg[i]], normal, mid[i])
     ang_m = np.arctan2(c[1] - mid[:, 1], c[0] - mid[:, 0])
     psi_m = np.mod(ang_m - e, TWO_PI)
     psi_minus = np.where(curved, psi_m, psi_b)
     psi_plus = np.where(curved, psi_m, psi_a)
     cm = np.where(curved[:, None], mid, b)
     cp = np.where(curved[:, None], mid, a)
+    flat = ~curved
+    seg_k = np.where(curved, seg, -1)
+    extra = _corner_knots(part, a, b, e, seg) if part.segments else []
+    if extra:
+        ex = np.array(extra, dtype=object)
+        phi = np.concatenate([phi, wrap(ex[:, 0].astype(float))])
+        psi_minus = np.concatenate([psi_minus, ex[:, 1].astype(float)])
+        psi_plus = np.concatenate([psi_plus, ex[:, 1].astype(float)])
+        pts = np.array([x for x in ex[:, 2]], dtype=float)
+        cm = np.concatenate([cm, pts])
+        cp = np.concatenate([cp, pts])
+        flat = np.concatenate([flat, np.zeros(len(extra), bool)])
+        seg_k = np.concatenate([seg_k, ex[:, 3].astype(int)])
+        sides = np.concatenate([np.arange(len(a)), ex[:, 4].astype(int)])
+    else:
+        sides = np.arange(len(a))
     order = np.argsort(phi, kind="stable")
     return VoteCurve(phi=phi[order], psi_minus=psi_minus[order], psi_plus=psi_plus[order],
-                     side=order, flat=~curved[order], contact_minus=cm[order],
-                     contact_plus=cp[order], exact=not part.curved)
+                     side=sides[order], flat=flat[order], contact_minus=cm[order],
+                     contact_plus=cp[order], exact=not part.curved,
+                     segment=seg_k[order], segments=part.segments,
+                     com=np.asarray(c, float))

@@ -1,0 +1,515 @@
+"""Tests for feederplan.plan: exact plans on worked examples, every bundled part
+verified by an independent brute-force integrator (tests/bruteforce.py),
+invariance properties, optimality against an exhaustive grid search, and the
+error cases."""
+
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(__file__))
+
+import glob  # noqa: E402
+import zlib  # noqa: E402
+from pathlib import Path  # noqa: E402
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from hypothesis import given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+from shapely.geometry import Polygon  # noqa: E402
+
+from bruteforce import DEFAULT_STEP, simulate_plan  # noqa: E402
+from feederplan.config import load_part_file  # noqa: E402
+from feederplan.errors import ConfigError, FeederplanError, NoPlanError  # noqa: E402
+from feederplan.feeder import FeederSpec  # noqa: E402
+from feederplan.friction import Friction  # noqa: E402
+from feederplan.funnels import push_function  # noqa: E402
+from feederplan.outline import Arc, sample_segments  # noqa: E402
+from feederplan.part import make_part  # noqa: E402
+from feederplan.plan import solve  # noqa: E402
+from feederplan.vote import vote_curve  # noqa: E402
+
+ROOT = Path(__file__).resolve().parent.parent
+PART_FILES = sorted(glob.glob(str(ROOT / "configs" / "parts" / "*.yaml")))
+
+RECT = [[0, 0], [2, 0], [2, 1], [0, 1]]
+TRIANGLE = [[0, 0], [4, 0], [0, 3]]
+TRAPEZOID = [[0, 0], [40, 0], [30, 15], [8, 15]]
+HEXAGON = [[np.cos(a), np.sin(a)] for a in np.radians(np.arange(0, 360, 60))]
+
+#: Planner verification sample (kept small for speed).
+N_STARTS = 2000
+#: Brute-force starts for polygons and for densely sampled curved hulls.
+N_BRUTE = 1000
+N_BRUTE_CURVED = 1000
+#: Finals within this of the plan's count as equal (3 integration steps).
+FINAL_TOL = 3 * DEFAULT_STEP
+#: Curved parts: starts this close to a divergent boundary of the first push are
+#: left out of the brute-force check (see :func:`check_brute_force`).
+CURVED_START_EXCLUSION = np.radians(1.0)
+
+ATAN_HALF_DEG = float(np.degrees(np.arctan(0.5)))     # 26.565...
+
+
+def cyclic_distance(x, y, period):
+    """|x - y| modulo ``period`` (radians)."""
+    return np.abs(np.mod(np.asarray(x) - y + 0.5 * period, period) - 0.5 * period)
+
+
+def _first_push_input(plan, mu, phi0):
+    """Orientation relative to the first fence and the first push's tau."""
+    st0 = plan.steps[0]
+    theta = np.arctan(mu)
+    if plan.model == "push":
+        return phi0 + st0.alpha, float(np.clip(st0.delta, 0.5 * np.pi - theta, 0.5 * np.pi + theta))
+    if st0.side == "left":
+        return phi0 - (np.pi - st0.beta), 0.5 * np.pi - theta
+    return phi0 - st0.beta, 0.5 * np.pi + theta
+
+
+def check_brute_force(part, plan, mus, n, seed, *, where=""):
+    """Run ``plan`` by brute force from n random starts at each mu.
+
+    Curved parts: the brute force pushes the densely sampled hull *as a
+    polygon*. Where the smooth psi rises slowly through tau (a divergent
+    boundary of a curved piece), the sampled polygon's small sawtooth
+    (one chord's turn, 0.25 deg) crosses tau several times and creates
+    stable chords that the real curved part does not have. Starts within
+    CURVED_START_EXCLUSION of a divergent boundary of the *first* push are
+    therefore left out for curved parts (later pushes are kept away from
+    every boundary by the plan's margin, so nothing else is excluded).
+    """
+    rng = np.random.default_rng(seed)
+    steps = plan.to_dict()["steps"]
+    vote = vote_curve(part) if part.curved else None
+    for mu in mus:
+        phi0 = rng.uniform(0.0, 2 * np.pi, n)
+        if part.curved:
+            x, tau = _first_push_input(plan, mu, phi0)
+            bp = push_function(vote, tau).breakpoints
+            near = cyclic_distance(x[:, None], bp[None, :], 2 * np.pi).min(axis=1)
+            phi0 = phi0[near > CURVED_START_EXCLUSION]
+            assert len(phi0) > 0.9 * n
+        fin, ok = simulate_plan(part.hull, part.com, plan.model, steps, float(mu), phi0)
+        bad = ~ok
+        assert not bad.any(), (
+            f"{where} mu={mu}: {bad.sum()} of {len(phi0)} starts rolled or jammed, "
+            f"e.g. phi0={np.degrees(phi0[bad][:5]).round(3).tolist()} deg")
+        d = cyclic_distance(fin, plan.final, part.period)
+        wrong = d > FINAL_TOL
+        assert not wrong.any(), (
+            f"{where} mu={mu}: {wrong.sum()} of {len(phi0)} starts end elsewhere than "
+            f"{np.degrees(plan.final):.4f} deg (mod {np.degrees(part.period):.4g}), e.g. "
+            f"phi0={np.degrees(phi0[wrong][:5]).round(3).tolist()} -> "
+            f"{np.degrees(fin[wrong][:5]).round(3).tolist()} deg")
+
+
+def mu_samples(friction):
+    if friction.is_range:
+        return [friction.mu_lo, 0.5 * (friction.mu_lo + friction.mu_hi), friction.mu_hi]
+    return [friction.mu_lo]
+
+
+# ---------------------------------------------------------------------------
+# Worked examples with exact answers
+# ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("mu, length", [(0.0, 2), (0.3, 2), (0.6, 1)])
+def test_rectangle_free_pushes(mu, length):
+    rect = make_part(RECT)
+    plan = solve(rect, Friction(mu), n_starts=N_STARTS)
+    assert plan.length == length
+    assert plan.model == "push"
+    assert plan.verification.ok and plan.verification.success_fraction == 1.0
+    d = plan.to_dict()
+    assert d["length"] == length and len(d["steps"]) == length
+    assert set(d["steps"][0]) >= {"alpha_deg", "delta_deg"}
+    # the plan ends on a long edge: orientation 0 modulo the half-turn symmetry
+    assert rect.period == pytest.approx(np.pi)
+    assert cyclic_distance(plan.final, 0.0, rect.period) < 1e-9
+    check_brute_force(rect, plan, [mu], N_BRUTE, seed=1, where=f"rectangle mu={mu}")
+
+
+def test_rectangle_one_oblique_push_above_critical_friction():
+    plan = solve(make_part(RECT), Friction(0.6), n_starts=N_STARTS)
+    (step,) = plan.steps
+    # outside 90 +- atan(0.5): the short edges are unstable and the part rolls onto a long edge
+    assert abs(np.degrees(step.delta) - 90.0) > ATAN_HALF_DEG
+    assert abs(plan.to_dict()["steps"][0]["delta_deg"] - 90.0) > ATAN_HALF_DEG
+    assert plan.margin == np.inf
+    assert plan.to_dict()["margin_deg"] is None
+
+
+def test_rectangle_margin_at_zero_friction():
+    plan = solve(make_part(RECT), Friction(0.0), n_starts=N_STARTS)
+    assert np.degrees(plan.margin) == pytest.approx(45.0 - ATAN_HALF_DEG, abs=1e-6)
+    assert plan.to_dict()["margin_deg"] == pytest.approx(45.0 - ATAN_HALF_DEG, abs=1e-6)
+    # both pushes are normal pushes (mu = 0: nothing else exists)
+    assert [np.degrees(s.delta) for s in plan.steps] == pytest.approx([90.0, 90.0])
+
+
+def test_push_step_margins_are_per_step():
+    # trapezoid, mu = 0: the plan's 3rd push stays 18.72 deg from every breakpoint,
+    # its 2nd and 4th 12.16 deg; PlanStep.margin should say so (as conveyor steps do)
+    part = make_part(TRAPEZOID)
+    vote = vote_curve(part)
+    plan = solve(part, Friction(0.0), n_starts=N_STARTS)
+    assert plan.steps[0].margin == np.inf
+    for prev, st_ in zip(plan.steps, plan.steps[1:]):
+        p = push_function(vote, st_.delta)           # mu = 0: tau = delta = 90 deg
+        own = p.margin(np.asarray(prev.orientations) + st_.alpha).min()
+        assert st_.margin == pytest.approx(own, abs=1e-9)
+    assert plan.margin == pytest.approx(min(s.margin for s in plan.steps[1:]), abs=1e-12)
+
+
+def test_regular_hexagon_one_push():
+    hexagon = make_part(HEXAGON)
+    assert hexagon.symmetry == 6
+    for mu in (0.0, 0.3):
+        plan = solve(hexagon, Friction(mu), n_starts=N_STARTS)
+        assert plan.length == 1
+        check_brute_force(hexagon, plan, [mu], N_BRUTE, seed=2, where="hexagon")
+
+
+# ---------------------------------------------------------------------------
+# Every bundled part, both models, two friction values and a range
+# ---------------------------------------------------------------------------
+
+FRICTIONS = {"mu0": Friction(0.0), "mu0.3": Friction(0.3), "mu0.2-0.4": Friction(0.2, 0.4)}
+BUNDLED = [pytest.param(f, model, fkey, id=f"{Path(f).stem}-{model}-{fkey}")
+           for f in PART_FILES for model in ("push", "conveyor") for fkey in FRICTIONS]
+
+
+def test_bundled_parts_are_there():
+    names = {Path(f).stem for f in PART_FILES}
+    assert {"rectangle", "right-triangle", "trapezoid", "hexagon", "l-bracket",
+            "rounded-rectangle", "svg-cam"} <= names
+
+
+@pytest.mark.parametrize("path, model, fkey", BUNDLED)
+def test_bundled_part_plan_verifies(path, model, fkey):
+    part = load_part_file(path).part
+    friction = FRICTIONS[fkey]
+    plan = solve(part, friction, FeederSpec(model), n_starts=N_STARTS)
+    assert 1 <= plan.length <= FeederSpec().max_length
+    assert plan.verification.ok
+    assert plan.verification.success_fraction == 1.0
+    assert plan.verification.n_starts == N_STARTS
+    if plan.length > 1:
+        assert plan.margin > 0
+        assert np.isfinite(plan.margin)
+    else:
+        assert plan.margin == np.inf
+    assert 0.0 <= plan.final < part.period
+    d = plan.to_dict()
+    key = {"alpha_deg", "delta_deg"} if model == "push" else {"side", "beta_deg"}
+    assert all(key <= set(s) for s in d["steps"])
+    if model == "conveyor":
+        assert all(s["side"] in ("left", "right") for s in d["steps"])
+        # alternating sides, every fence slides (below the jamming angle)
+        sides = [s["side"] for s in d["steps"]]
+        assert all(a != b for a, b in zip(sides, sides[1:]))
+        jam = 90.0 - np.degrees(friction.theta_hi)
+        assert all(0 < s["beta_deg"] < jam for s in d["steps"])
+    n = N_BRUTE_CURVED if part.curved else N_BRUTE
+    seed = zlib.crc32(f"{Path(path).stem}-{model}-{fkey}".encode())
+    check_brute_force(part, plan, mu_samples(friction), n, seed=seed,
+                      where=f"{Path(path).stem} {model} {friction}")
+
+
+# ---------------------------------------------------------------------------
+# Friction ranges
+# ---------------------------------------------------------------------------
+
+
+def test_rectangle_conveyor_friction_range():
+    rect = make_part(RECT)
+    plan = solve(rect, Friction(0.2, 0.4), FeederSpec("conveyor"), n_starts=N_STARTS)
+    assert plan.verification.ok
+    assert len(plan.verification.mu) == 21
+    assert plan.verification.mu[0] == pytest.approx(0.2)
+    assert plan.verification.mu[-1] == pytest.approx(0.4)
+    assert plan.to_dict()["mu"] == [0.2, 0.4]
+    check_brute_force(rect, plan, np.linspace(0.2, 0.4, 5), N_BRUTE, seed=3,
+                      where="rectangle conveyor [0.2, 0.4]")
+
+
+# ---------------------------------------------------------------------------
+# No plan, bad settings
+# ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("model", ["push", "conveyor"])
+def test_circle_has_no_plan(model):
+    sampled = sample_segments([Arc((0, 0), 1, 0, 2 * np.pi)])
+    circle = make_part(sampled.points, outline_curved=sampled.curved)
+    with pytest.raises(NoPlanError) as info:
+        solve(circle, Friction(0.3), FeederSpec(model), n_starts=500)
+    assert isinstance(info.value, ValueError)
+
+
+def test_rectangle_every_push_rolls():
+    spec = FeederSpec("push", delta_range=(np.radians(5), np.radians(20)))
+    with pytest.raises(NoPlanError, match="rolls") as info:
+        solve(make_part(RECT), Friction(3.0), spec, n_starts=500)
+    assert info.value.reason == "rolls"
+
+
+def test_triangle_max_length_one():
+    with pytest.raises(NoPlanError, match=r"at most 1 step") as info:
+        solve(make_part(TRIANGLE), Friction(0.3), FeederSpec("push", max_length=1), n_starts=500)
+    assert info.value.reason == "length"
+
+
+def test_conveyor_beta_range_must_be_below_jamming_angle():
+    spec = FeederSpec("conveyor", beta_range=(np.radians(10), np.radians(80)))
+    with pytest.raises(ConfigError, match=r"beta_deg.*73\.3") as info:
+        solve(make_part(RECT), Friction(0.3), spec, n_starts=500)
+    assert "\n" not in str(info.value)
+    assert isinstance(info.value, FeederplanError) and isinstance(info.value, ValueError)
+
+
+def test_unknown_model_did_you_mean():
+    with pytest.raises(ConfigError, match=r"model.*'conveyer'.*did you mean 'conveyor'") as info:
+        FeederSpec("conveyer")
+    assert "\n" not in str(info.value)
+
+
+# ---------------------------------------------------------------------------
+# Property tests over random polygons
+# ---------------------------------------------------------------------------
+
+
+def _convex_polygon(rng, k):
+    """k points on a randomly stretched ellipse, with a little radial noise."""
+    while True:
+        gaps = rng.uniform(0.4, 1.0, k)
+        ang = np.cumsum(gaps / gaps.sum() * 2 * np.pi) + rng.uniform(0, 2 * np.pi)
+        b = rng.uniform(0.3, 1.0)
+        r = 1.0 + rng.uniform(-0.05, 0.05, k)
+        pts = np.column_stack([r * np.cos(ang), b * r * np.sin(ang)])
+        poly = Polygon(pts)
+        if poly.is_valid and len(poly.convex_hull.exterior.coords) - 1 == k \
+                and poly.area > 0.999999 * poly.convex_hull.area:
+            return pts
+
+
+def _star_polygon(rng, k):
+    """A concave polygon, star-shaped about the origin."""
+    while True:
+        gaps = rng.uniform(0.4, 1.0, k)
+        ang = np.cumsum(gaps / gaps.sum() * 2 * np.pi)
+        r = rng.uniform(0.3, 1.0, k)
+        pts = np.column_stack([r * np.cos(ang), r * np.sin(ang)])
+        poly = Polygon(pts)
+        if poly.is_valid and poly.area < 0.98 * poly.convex_hull.area:
+            return pts
+
+
+def _transform(pts, angle, shift, scale):
+    c, s = np.cos(angle), np.sin(angle)
+    R = np.array([[c, -s], [s, c]])
+    return scale * (np.asarray(pts) @ R.T) + shift
+
+
+def _outcome(part, model):
+    """Plan length, or the NoPlanError reason."""
+    try:
+        return solve(part, Friction(0.3), FeederSpec(model), n_starts=500).length
+    except NoPlanError as err:
+        return f"NoPlanError({err.reason})"
+
+
+POLYGONS = {"convex": _convex_polygon, "star": _star_polygon}
+
+
+@pytest.mark.parametrize("kind", sorted(POLYGONS))
+@settings(derandomize=True, max_examples=15, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), k=st.integers(4, 9),
+       angle=st.floats(0, 2 * np.pi), shift=st.tuples(st.floats(-100, 100), st.floats(-100, 100)),
+       log_scale=st.floats(-2, 2))
+def test_random_polygon_plans(kind, seed, k, angle, shift, log_scale):
+    rng = np.random.default_rng(seed)
+    pts = POLYGONS[kind](rng, k)
+    part = make_part(pts)
+    plan = solve(part, Friction(0.3), FeederSpec("push"), n_starts=N_STARTS)
+    assert plan.verification.ok
+    if plan.length > 1:
+        assert plan.margin > 0
+    check_brute_force(part, plan, [0.3], 500, seed=seed, where=f"{kind} {pts.tolist()}")
+
+    scale = 10.0 ** log_scale
+    moved = make_part(_transform(pts, angle, np.array(shift), scale))
+    assert moved.symmetry == part.symmetry
+    assert _outcome(moved, "push") == plan.length
+    # the conveyor's world frame is fixed: only translation and scale leave it unchanged
+    shifted = make_part(_transform(pts, 0.0, np.array(shift), scale))
+    assert _outcome(shifted, "conveyor") == _outcome(part, "conveyor")
+
+
+# ---------------------------------------------------------------------------
+# Optimality: an exhaustive search over a fine grid of actions
+# ---------------------------------------------------------------------------
+#
+# States are sets of orientations (rounded tuples modulo the period); a
+# grid plan's margin is the smallest distance, at pushes 2..n, from a
+# possible orientation (relative to that fence) to a breakpoint of the push
+# function. Per state the search keeps the best bottleneck margin, so at the
+# first depth with a goal it knows the shortest grid length and the largest
+# margin a grid plan of that length has. A grid plan is a real plan, so the
+# planner's plan can be no longer, and (among the shortest) its margin no
+# smaller.
+
+#: Grid plans may lose up to about half a grid step of margin per step.
+GRID_MARGIN_SLACK = np.radians(2.0)
+
+
+def _key(x, period):
+    """Orientations as a sorted tuple, rounded, modulo the period."""
+    p = round(period, 9)
+    r = np.mod(np.round(np.mod(x, period), 9), p)
+    return tuple(np.unique(r))
+
+
+def _push_grid(theta):
+    """Effective directions tau of the grid of deltas (2 deg within the cone, and its edges)."""
+    lo, hi = 0.5 * np.pi - theta, 0.5 * np.pi + theta
+    grid = np.radians(np.arange(0.0, 180.0, 2.0))
+    return np.unique(np.concatenate([[lo, hi, 0.5 * np.pi], grid[(grid > lo) & (grid < hi)]]))
+
+
+def _breakpoint_distance(x, p):
+    """Distance (radians) from each row of orientations x to p's nearest breakpoint."""
+    d = np.abs(np.mod(x[..., None] - p.breakpoints + np.pi, 2 * np.pi) - np.pi)
+    return d.min(axis=(-1, -2))
+
+
+def _merge(nxt, rows, margins, period):
+    """Merge outcome rows (sets of orientations) into nxt, keeping the best margin per state."""
+    uniq, inv = np.unique(rows, axis=0, return_inverse=True)
+    best = np.full(len(uniq), -np.inf)
+    np.maximum.at(best, inv.ravel(), margins)
+    for row, m in zip(uniq, best):
+        k = _key(row, period)
+        if nxt.get(k, -np.inf) < m:
+            nxt[k] = m
+
+
+def exhaustive_push(part, mu, max_depth):
+    """(shortest grid length, its best margin) for free pushes, or (None, None).
+
+    alpha every 1 deg, delta every 2 deg within 90 +- theta (and the cone edges).
+    """
+    vote = vote_curve(part)
+    P = part.period
+    pfs = [push_function(vote, t) for t in _push_grid(np.arctan(mu))]
+    pfs = [p for p in pfs if len(p.stable)]
+    alphas = np.radians(np.arange(0.0, 360.0, 1.0))
+    level = {_key(p.stable, P): np.inf for p in pfs}
+    for depth in range(1, max_depth + 1):
+        goals = [m for s, m in level.items() if len(s) == 1]
+        if goals:
+            return depth, max(goals)
+        if depth == max_depth:
+            return None, None
+        nxt = {}
+        for s, m in level.items():
+            x = np.asarray(s)[None, :] + alphas[:, None]
+            for p in pfs:
+                rows = np.round(np.mod(p(x), P), 9)
+                margins = np.minimum(m, _breakpoint_distance(x, p))
+                _merge(nxt, rows, margins, P)
+        level = nxt
+    return None, None
+
+
+def exhaustive_conveyor(part, mu, max_depth):
+    """(shortest grid length, its best margin) for alternating fences, or (None, None).
+
+    beta on a 1-deg grid within the default (jam-checked) range.
+    """
+    vote = vote_curve(part)
+    P = part.period
+    theta = np.arctan(mu)
+    blo, bhi = FeederSpec("conveyor").checked_beta_range(Friction(mu))
+    betas = np.radians(np.arange(np.ceil(np.degrees(blo)), np.degrees(bhi) + 1e-9, 1.0))
+    sides = {"left": (push_function(vote, 0.5 * np.pi - theta), np.pi - betas),
+             "right": (push_function(vote, 0.5 * np.pi + theta), betas)}
+    # state: (orientations relative to the last fence, its side, index of its offset)
+    level = {}
+    for side, (p, offs) in sides.items():
+        if len(p.stable):
+            for j in range(len(offs)):
+                level[(_key(p.stable, P), side, j)] = np.inf
+    for depth in range(1, max_depth + 1):
+        goals = [m for s, m in level.items() if len(s[0]) == 1]
+        if goals:
+            return depth, max(goals)
+        if depth == max_depth:
+            return None, None
+        nxt = {}
+        for (x, last, j), m in level.items():
+            o_prev = sides[last][1][j]
+            side = "right" if last == "left" else "left"
+            p, offs = sides[side]
+            xin = np.asarray(x)[None, :] + o_prev - offs[:, None]
+            rows = np.round(np.mod(p(xin), P), 9)
+            margins = np.minimum(m, _breakpoint_distance(xin, p))
+            for i, (row, mi) in enumerate(zip(rows, margins)):
+                k = (_key(row, P), side, i)
+                if nxt.get(k, -np.inf) < mi:
+                    nxt[k] = mi
+        level = nxt
+    return None, None
+
+
+def test_exhaustive_search_sanity():
+    # the test's own search on the worked example: 2 normal pushes, margin 45 - 26.57 deg
+    rect = make_part(RECT)
+    n, m = exhaustive_push(rect, 0.0, 3)
+    assert n == 2 and np.degrees(m) == pytest.approx(45.0 - ATAN_HALF_DEG, abs=1e-6)
+    assert exhaustive_push(rect, 0.6, 3)[0] == 1
+    assert exhaustive_conveyor(rect, 0.3, 3)[0] == 2
+
+
+@pytest.mark.parametrize("mu", [0.0, 0.3])
+@pytest.mark.parametrize("name, pts", [("rectangle", RECT), ("triangle", TRIANGLE),
+                                        ("trapezoid", TRAPEZOID)])
+def test_push_plan_is_shortest_with_largest_margin(name, pts, mu):
+    part = make_part(pts)
+    plan = solve(part, Friction(mu), FeederSpec("push"), n_starts=N_STARTS)
+    # up to plan.length - 1 the grid finds nothing: no shorter plan exists
+    assert exhaustive_push(part, mu, plan.length - 1) == (None, None), (
+        f"{name} mu={mu}: a grid plan shorter than {plan.length} exists")
+    # at plan.length the grid finds plans too (the grid is fine enough), none with a larger margin
+    n, m = exhaustive_push(part, mu, plan.length)
+    assert n == plan.length
+    if plan.length > 1:
+        assert m <= plan.margin + 1e-9, (
+            f"{name} mu={mu}: a grid plan of length {n} has margin {np.degrees(m):.4f} deg "
+            f"> the plan's {np.degrees(plan.margin):.4f} deg")
+        assert m >= plan.margin - GRID_MARGIN_SLACK
+
+
+@pytest.mark.parametrize("name, pts", [("rectangle", RECT), ("triangle", TRIANGLE)])
+def test_conveyor_plan_is_shortest(name, pts):
+    part = make_part(pts)
+    plan = solve(part, Friction(0.3), FeederSpec("conveyor"), n_starts=N_STARTS)
+    assert exhaustive_conveyor(part, 0.3, plan.length - 1) == (None, None), (
+        f"{name}: a grid conveyor plan shorter than {plan.length} exists")
+    assert exhaustive_conveyor(part, 0.3, plan.length)[0] == plan.length
+
+
+@pytest.mark.parametrize("name, pts", [
+    ("rectangle", RECT),
+    pytest.param("triangle", TRIANGLE),
+])
+def test_conveyor_plan_has_largest_margin(name, pts):
+    part = make_part(pts)
+    plan = solve(part, Friction(0.3), FeederSpec("conveyor"), n_starts=N_STARTS)
+    n, m = exhaustive_conveyor(part, 0.3, plan.length)
+    assert n == plan.length
+    assert m <= plan.margin + 1e-9, (
+        f"{name}: a grid conveyor plan of length {n} has margin {np.degrees(m):.4f} deg "
+        f"> the plan's {np.degrees(plan.margin):.4f} deg")
