@@ -326,6 +326,38 @@ class PushModel(_Base):
     def key(self, x):
         return _canonical(x, self.period)[0]
 
+    def dominated(self, states, scores) -> np.ndarray:
+        """States that are supersets of another state with no smaller margin.
+
+        A set A of orientations inside a set B (same fence frame) can be
+        oriented by every plan that orients B, with no smaller margins: B
+        is redundant unless its path so far has the larger margin.
+        """
+        n = len(states)
+        drop = np.zeros(n, bool)
+        if n < 2:
+            return drop
+        allv = unique_orientations(np.concatenate(states), self.period)
+        masks = []
+        for x in states:
+            i = np.minimum(np.searchsorted(allv, x - 2 * ORIENT_TOL), len(allv) - 1)
+            i = np.where(np.abs(allv[i] - x) <= 2 * ORIENT_TOL, i, 0)
+            m = 0
+            for b in set(i.tolist()):
+                m |= 1 << b
+            masks.append(m)
+        order = sorted(range(n), key=lambda j: bin(masks[j]).count("1"))
+        kept = []
+        for j in order:
+            mj = masks[j]
+            for k in kept:
+                if masks[k] & ~mj == 0 and masks[k] != mj and scores[k] >= scores[j]:
+                    drop[j] = True
+                    break
+            if not drop[j]:
+                kept.append(j)
+        return drop
+
     def orientations(self, state):
         return state
 

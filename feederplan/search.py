@@ -72,12 +72,31 @@ def _insert(model, bucket: list, cand: SearchNode) -> None:
         del bucket[MAX_PER_KEY:]
 
 
+def _prune(model, level: dict) -> dict:
+    """Drop nodes the model says are dominated by others of the level (``model.dominated``)."""
+    f = getattr(model, "dominated", None)
+    if f is None:
+        return level
+    nodes = [n for b in level.values() for n in b]
+    drop = f([n.state for n in nodes], [_score(n) for n in nodes])
+    if not drop.any():
+        return level
+    out = {}
+    for n, d in zip(nodes, drop):
+        if not d:
+            out.setdefault(model.key(n.state), []).append(n)
+    return out
+
+
 def shortest_plan(model, max_length: int, *, max_states: int = MAX_STATES) -> SearchNode:
     """The goal node of a shortest plan with the largest margin.
 
     A model may define ``covers(a, b)``: state ``a`` can do all that state
     ``b`` of the same key can (default: always). Nodes of one key that
-    neither covers with a better margin are all kept.
+    neither covers with a better margin are all kept. A model may also define
+    ``dominated(states, scores)``: a boolean mask of the states that another
+    state of the level makes redundant (it can do all they can, with no
+    smaller margin so far).
 
     Raises
     ------
@@ -91,6 +110,7 @@ def shortest_plan(model, max_length: int, *, max_states: int = MAX_STATES) -> Se
     if not level:
         raise NoPlanError("no admissible action has a stable orientation: every push rolls the "
                           "part or leaves it translating without turning", reason="rolls")
+    level = _prune(model, level)
     seen = {k: [n.state for n in b] for k, b in level.items()}
     for depth in range(1, max_length + 1):
         nodes = [n for b in level.values() for n in b]
@@ -123,6 +143,7 @@ def shortest_plan(model, max_length: int, *, max_states: int = MAX_STATES) -> Se
             raise NoPlanError(
                 f"no plan exists: no action reduces the uncertainty below {smallest} orientations",
                 reason="stuck")
+        nxt = _prune(model, nxt)
         for k, b in nxt.items():
             seen.setdefault(k, []).extend(n.state for n in b)
         level = nxt
