@@ -160,8 +160,10 @@ class ExtendedPSD:
 
 def _crossings(phi, psi, level):
     g = psi - level
-    s = np.nonzero(np.sign(g[:-1]) != np.sign(g[1:]))[0]
-    t = g[s] / (g[s] - g[s + 1])
+    pos = g > 0                       # a sample exactly on the level counts once
+    s = np.nonzero(pos[:-1] != pos[1:])[0]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = np.where(g[s] == g[s + 1], 0.0, g[s] / (g[s] - g[s + 1]))
     return phi[s] + t * (phi[s + 1] - phi[s])
 
 
