@@ -276,8 +276,8 @@ def solve(part: Part, friction: Friction, spec: FeederSpec = FeederSpec(), *,
     period = part.period
     model = make_model(vote, period, friction, spec, where=where)
     if isinstance(model, PushModel) and not model.candidates:
-        raise NoPlanError("no plan exists: every admissible push rolls the part along the fence",
-                          reason="rolls")
+        raise NoPlanError("no plan exists: no admissible push has a stable orientation (each rolls "
+                          "the part along the fence, or it translates without turning)", reason="rolls")
     try:
         goal = shortest_plan(model, spec.max_length)
     except NoPlanError as err:
