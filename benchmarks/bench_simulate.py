@@ -1,0 +1,84 @@
+"""Speed figures for the MuJoCo push rig (prints them; asserts nothing).
+
+Run:  python benchmarks/bench_simulate.py [--starts N] [--jobs J]
+
+* CPU seconds per push (model compile excluded) for the 2 x 1 rectangle,
+  the 3-4-5 triangle and the rounded rectangle (1444 hull vertices), on
+  random pushes and near a threshold (where the part turns slowly).
+* One bundled plan per model simulated from N random starts: CPU seconds
+  per push and wall seconds for the report.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, ROOT)
+
+from feederplan.config import load_part_file  # noqa: E402
+from feederplan.feeder import FeederSpec  # noqa: E402
+from feederplan.friction import Friction  # noqa: E402
+from feederplan.part import make_part  # noqa: E402
+from feederplan.plan import solve  # noqa: E402
+from feederplan import simulate as sim  # noqa: E402
+
+
+def per_push(part, cases):
+    rig = sim.make_rig(part)                 # compile outside the timing
+    cpu, steps = [], []
+    for phi0, delta, mu in cases:
+        r = sim.push_once(part, phi0, delta, mu, rig=rig)
+        cpu.append(r.cpu_time)
+        steps.append(r.poses[-1, 0] / sim.TIMESTEP)
+    cpu = np.array(cpu)
+    return cpu.mean(), cpu.max(), 1e6 * cpu.sum() / np.sum(steps)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--starts", type=int, default=6)
+    ap.add_argument("--jobs", type=int, default=1)
+    args = ap.parse_args(argv)
+    sim.require_mujoco()
+    rng = np.random.default_rng(0)
+    parts = {
+        "rectangle 2x1": make_part([[0, 0], [2, 0], [2, 1], [0, 1]]),
+        "triangle 3-4-5": make_part([[0, 0], [4, 0], [0, 3]]),
+        "rounded-rectangle": load_part_file(os.path.join(ROOT, "configs/parts/rounded-rectangle.yaml")).part,
+    }
+    print(f"timestep {sim.TIMESTEP * 1e3:g} ms, fence {sim.FENCE_SPEED} m/s, part {sim.PART_SIZE} m")
+    print("CPU per push (model compile excluded), 10 random pushes:")
+    print(f"  {'part':>18} {'hull':>5} {'mean':>7} {'max':>7} {'per step':>9}")
+    for name, p in parts.items():
+        t0 = time.process_time()
+        sim.make_rig(p)
+        compile_s = time.process_time() - t0
+        cases = [(rng.uniform(0, 2 * np.pi), rng.uniform(0.2, np.pi - 0.2), rng.uniform(0, 1))
+                 for _ in range(10)]
+        mean, mx, us = per_push(p, cases)
+        print(f"  {name:>18} {len(p.hull):5d} {mean:6.2f}s {mx:6.2f}s {us:7.1f}us"
+              f"   (compile {compile_s:.2f}s)")
+    rect = parts["rectangle 2x1"]
+    near = [(np.radians(a), np.pi / 2, 0.0) for a in (63.3, 63.6)]
+    mean, mx, _ = per_push(rect, near)
+    print(f"  rectangle within 0.2 deg of its 63.43 deg threshold: mean {mean:.2f}s, max {mx:.2f}s")
+
+    print(f"\nplans from {args.starts} random starts (jobs={args.jobs}):")
+    for file, model in (("right-triangle.yaml", "conveyor"), ("l-bracket.yaml", "push")):
+        part = load_part_file(os.path.join(ROOT, "configs/parts", file)).part
+        plan = solve(part, Friction(0.3), FeederSpec(model), n_starts=2000)
+        rep = sim.simulate_plan(part, plan, starts=args.starts, jobs=args.jobs)
+        pushes = sum(len(r.steps) for r in rep.runs)
+        print(f"  {part.name:>18} {model:>9} {plan.length} steps: {rep.successes}/{rep.starts} oriented, "
+              f"{rep.cpu_time / pushes:.2f} s CPU per push, {rep.wall_time:.1f} s wall")
+
+
+if __name__ == "__main__":
+    main()
