@@ -1,0 +1,90 @@
+"""The ``feederplan simulate`` command: wiring, plan files, bad input, no MuJoCo."""
+
+import json
+import sys
+
+import pytest
+import yaml
+
+from feederplan.cli import main
+
+RECT = "configs/parts/rectangle.yaml"
+TRI = "configs/parts/right-triangle.yaml"
+
+
+def run(argv, capsys):
+    code = main(argv)
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def one_line_error(code, out, err, *fragments):
+    assert code == 2
+    assert out == ""
+    lines = err.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("feederplan: error: ")
+    for f in fragments:
+        assert f in lines[0]
+
+
+def test_without_mujoco_says_how_to_install(monkeypatch, capsys):
+    monkeypatch.setitem(sys.modules, "mujoco", None)
+    one_line_error(*run(["simulate", RECT, "--starts", "1"], capsys), "pip install 'feederplan[sim]'")
+
+
+def test_missing_plan_file(tmp_path, capsys):
+    pytest.importorskip("mujoco")
+    one_line_error(*run(["simulate", RECT, "--plan", str(tmp_path / "nope.yaml")], capsys),
+                   "nope.yaml", "no such plan file")
+
+
+@pytest.mark.parametrize("text, fragments", [
+    ("[1, 2]", ("expected a plan mapping",)),
+    ("model: push\nmu: 0.3\nfinal: {orientation_deg: 0}\n", ("steps",)),
+    ("model: pusher\nmu: 0.3\nsteps: [{alpha_deg: 0, delta_deg: 90}]\nfinal: {orientation_deg: 0}\n",
+     ("model", "expected 'push' or 'conveyor'")),
+    ("model: push\nmu: 0.3\nsteps: [{alpha_deg: 0, delta_deg: 190}]\nfinal: {orientation_deg: 0}\n",
+     ("steps[0].delta_deg", "between 0 and 180")),
+    ("model: conveyor\nmu: 0.3\nsteps: [{side: up, beta_deg: 30}]\nfinal: {orientation_deg: 0}\n",
+     ("steps[0].side",)),
+    ("model: push\nmu: 0.3\nsteps: [{alpha_deg: x, delta_deg: 90}]\nfinal: {orientation_deg: 0}\n",
+     ("steps[0].alpha_deg", "finite number")),
+    ("model: [unclosed\n", ("expected a plan file",)),
+])
+def test_bad_plan_files(tmp_path, capsys, text, fragments):
+    pytest.importorskip("mujoco")
+    path = tmp_path / "plan.yaml"
+    path.write_text(text)
+    one_line_error(*run(["simulate", RECT, "--plan", str(path), "--starts", "1"], capsys),
+                   str(path), *fragments)
+
+
+def test_bad_flags(tmp_path, capsys):
+    one_line_error(*run(["simulate", RECT, "--starts", "0"], capsys), "--starts")
+    one_line_error(*run(["simulate", RECT, "--jobs", "0"], capsys), "--jobs")
+    one_line_error(*run(["simulate", RECT, "--movie", str(tmp_path / "m.png")], capsys), "--movie")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_plan_file_round_trip_and_a_broken_plan(tmp_path, capsys):
+    pytest.importorskip("mujoco")
+    good = tmp_path / "tri.yaml"
+    assert main(["solve", TRI, "--model", "conveyor", "--starts", "1000", "-o", str(good)]) == 0
+    capsys.readouterr()
+    code, out, _ = run(["simulate", TRI, "--plan", str(good), "--starts", "3", "--json"], capsys)
+    assert code == 0
+    d = json.loads(out)
+    assert d["starts"] == 3 and len(d["runs"]) == 3 and d["success_fraction"] == 1.0
+    assert d["plan"]["verified"]["success_fraction"] == 1.0
+    # one fence removed: the paper check and the simulator both see it fail
+    plan = yaml.safe_load(good.read_text())
+    plan["steps"] = plan["steps"][1:]
+    bad = tmp_path / "tri-bad.yaml"
+    bad.write_text(yaml.safe_dump(plan))
+    code, out, _ = run(["simulate", TRI, "--plan", str(bad), "--starts", "8", "--json",
+                        "--movie", str(tmp_path / "run.gif")], capsys)
+    assert code == 0
+    d = json.loads(out)
+    assert d["plan"]["verified"]["success_fraction"] < 1.0
+    assert d["success_fraction"] < 1.0
+    assert (tmp_path / "run.gif").stat().st_size > 1000
