@@ -46,6 +46,8 @@ __all__ = ["ORIENT_TOL", "TauSet", "PushModel", "ConveyorModel", "make_model",
 
 #: Orientations closer than this (radians) are one orientation.
 ORIENT_TOL = 1e-7
+#: A tau this close (radians) to an extremum of psi is taken on both sides of it.
+CRITICAL_TAU_TOL = 1e-7
 #: Grid step (radians) of the extra push directions tried on curved parts.
 CURVED_TAU_STEP = np.radians(2.0)
 
@@ -117,9 +119,21 @@ class _Base:
         return self._pf(float(tau))
 
     def tau_set(self, lo: float, hi: float) -> TauSet:
+        """The push functions an action with tau in [lo, hi] may have.
+
+        A tau within ``CRITICAL_TAU_TOL`` of an extremum of psi sits on a
+        topology change (a tie, where an edge is only half stable): the set
+        is widened by ``CRITICAL_TAU_TOL`` to take both sides, so no plan
+        relies on the tie.
+        """
+        ext = self.extrema
+        if len(ext) and np.min(np.abs(ext - lo)) <= CRITICAL_TAU_TOL:
+            lo = lo - CRITICAL_TAU_TOL
+        if len(ext) and np.min(np.abs(ext - hi)) <= CRITICAL_TAU_TOL:
+            hi = hi + CRITICAL_TAU_TOL
         if hi - lo <= 1e-15:
             return TauSet(lo, lo, (self.pf(lo),))
-        reps = [self.pf(t) for t in _cells(lo, hi, self.extrema, include_ends=True)]
+        reps = [self.pf(t) for t in _cells(lo, hi, ext, include_ends=True)]
         return TauSet(lo, hi, tuple(reps))
 
     def outcome(self, states: np.ndarray, a: float, ts: TauSet) -> np.ndarray:

@@ -283,7 +283,7 @@ def _simulation_table(plan, report) -> str:
     return "\n".join(lines)
 
 
-def _parser() -> argparse.ArgumentParser:
+def _parser(sweep: bool = False) -> argparse.ArgumentParser:
     p = _Parser(prog="feederplan", description="Sensorless part-orienting plans from push-stability diagrams.")
     p.add_argument("--version", action="version", version="feederplan 0.1.0")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
@@ -333,12 +333,21 @@ def _parser() -> argparse.ArgumentParser:
     s.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")
     s.add_argument("--movie", help="animate one run (.gif or .mp4): the first failing one, else the first")
     s.add_argument("--json", action="store_true")
+    help_ = "plan length, margin and stability across a friction grid; a recommended fence friction"
+    s = sub.add_parser("sweep", help=help_, description=help_)
+    if sweep:   # its module is imported only when it is the command
+        from . import sweep as sw
+        sw.add_arguments(s)
+        s.set_defaults(func=sw.run)
+    else:
+        s.add_argument("parts", nargs="+", metavar="part")
     return p
 
 
 def main(argv=None) -> int:
     """Run the command line; returns the exit code."""
-    parser = _parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = _parser(sweep="sweep" in argv)
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse: --help, --version, usage errors

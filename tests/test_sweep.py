@@ -1,0 +1,367 @@
+"""Tests for feederplan.sweep and feederplan.htmlreport (``feederplan sweep``).
+
+The worked example is the 2 x 1 rectangle of MECHANICS.md: critical friction
+mu = 0.5 and 2; free pushes need 2 steps below mu = 0.5 and 1 above it.
+"""
+
+import argparse
+import io
+import json
+import math
+import re
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from feederplan import htmlreport
+from feederplan import sweep as sw
+from feederplan.errors import ConfigError
+
+ROOT = Path(__file__).resolve().parents[1]
+PARTS = ROOT / "configs" / "parts"
+RECT = str(PARTS / "rectangle.yaml")
+TRIANGLE = str(PARTS / "right-triangle.yaml")
+SVG_CAM = str(PARTS / "svg-cam.yaml")
+GRID = "0:1.0:0.05"
+STARTS = 1000
+
+
+def parse(argv):
+    """Parse like ``feederplan sweep ...`` will (cli.py calls add_arguments)."""
+    p = argparse.ArgumentParser(prog="feederplan sweep")
+    sw.add_arguments(p)
+    return p.parse_args(argv)
+
+
+@pytest.fixture(scope="module")
+def rect():
+    return sw.sweep([RECT], GRID, models="both", n_starts=STARTS)
+
+
+# --------------------------------------------------------------------------
+# the worked example
+
+
+def test_rectangle_push_length_jumps_at_the_critical_value(rect):
+    grid = sw.parse_mu_grid(GRID)
+    push = [(r.mu, r.length("push")) for r in rect.rows]
+    assert [m for m, _ in push] == grid.tolist()
+    assert all(n == 2 for m, n in push if m <= 0.5)
+    assert all(n == 1 for m, n in push if m > 0.5)
+    first_one = min(m for m, n in push if n == 1)
+    assert first_one == min(g for g in grid if g > 0.5) == 0.55
+    ps = rect.parts[0]
+    assert ps.critical_mu.tolist() == pytest.approx([0.5, 2.0], abs=1e-12)
+    by_mu = {r.mu: r for r in rect.rows}
+    assert by_mu[0.5].at_critical and by_mu[0.5].critical_interval == pytest.approx((0.5, 0.5))
+    assert by_mu[0.3].critical_interval == pytest.approx((0.0, 0.5)) and not by_mu[0.3].at_critical
+    assert by_mu[0.7].critical_interval == pytest.approx((0.5, 2.0))
+    # normal push: all 4 edges; cone-line pushes lose the short edges above mu = 0.5
+    assert {r.stable_normal for r in rect.rows} == {4}
+    assert all(r.stable_right_line == 4 and r.stable_left_line == 4 for r in rect.rows if r.mu < 0.5)
+    assert all(r.stable_right_line == 2 and r.stable_left_line == 2 for r in rect.rows if r.mu > 0.5)
+    assert not any(r.rolls for r in rect.rows)
+    # margins: the 2-push plan keeps 18.43 deg = 45 deg - atan(1/2); a one-push plan has
+    # none (JSON null)
+    d = {r["mu"]: r for r in rect.to_dict()["rows"]}
+    assert d[0.3]["push_margin_deg"] == pytest.approx(18.434948823, abs=1e-6)
+    assert d[0.7]["push_length"] == 1 and d[0.7]["push_margin_deg"] is None
+
+
+def test_rectangle_rolls_above_mu_2():
+    res = sw.sweep([RECT], "2.5", models="push", n_starts=STARTS)
+    (row,) = res.rows
+    assert row.rolls and row.stable_right_line == 0 and row.stable_left_line == 0
+    assert row.stable_normal == 4
+    assert row.critical_interval == (pytest.approx(2.0), math.inf)
+    assert res.to_dict()["rows"][0]["critical_interval"][1] is None
+
+
+def test_recommendation_is_reverified_at_every_grid_mu_of_its_interval(rect):
+    grid = sw.parse_mu_grid(GRID)
+    for model in ("push", "conveyor"):
+        rec = rect.recommendation("rectangle-2x1", model)
+        assert rec.length == 1
+        # the widest interval of one-step plans, not ending on the critical value 0.5
+        assert rec.interval == (0.55, 1.0)
+        inside = [float(m) for m in grid if rec.interval[0] <= m <= rec.interval[1]]
+        assert [m for m, _ in rec.reverification] == inside
+        assert all(v.ok and v.trials == STARTS for _, v in rec.reverification)
+        assert rec.reverified_ok
+        assert rec.plan.friction.mu_lo == 0.55 and rec.plan.friction.mu_hi == 1.0
+        d = rec.to_dict()
+        assert d["reverification"]["all_ok"] is True
+        assert d["reverification"]["grid_mu"] == inside
+        assert d["reverification"]["success_fraction"] == [1.0] * len(inside)
+        assert d["plan"]["length"] == 1 and d["plan"]["mu"] == [0.55, 1.0]
+
+
+def test_recommendation_prefers_short_then_wide():
+    from feederplan.feeder import FeederSpec
+    from feederplan.part import make_part
+
+    rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="r")
+    mu = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
+    rec = sw.recommend(rect, FeederSpec(), "push", mu, [2, 2, 2, 1, 1, 1], n_starts=STARTS)
+    assert rec.interval == (0.6, 1.0) and rec.length == 1
+    rec = sw.recommend(rect, FeederSpec(), "push", mu[:3], [2, 2, 2], n_starts=STARTS)
+    assert rec.interval == (0.0, 0.4) and rec.length == 2
+    rec = sw.recommend(rect, FeederSpec(), "push", mu[:2], [None, None])
+    assert rec.plan is None and rec.to_dict()["interval"] is None
+
+
+def test_search_helpers():
+    assert sw._runs([False, True, True, False, True]) == [(1, 2), (4, 4)]
+    # windows of at most 3 points are feasible
+    feas = lambda i, j: j - i <= 2
+    assert sw._maximal_windows(0, 5, feas) == [(0, 2), (1, 3), (2, 4), (3, 5)]
+    assert sw._maximal_windows(2, 2, feas) == [(2, 2)]
+    assert sw._last_true(lambda k: k <= 7, 0, 9) == 7
+    assert sw._first_true(lambda k: k >= 4, 1, 9) == 4
+
+
+# --------------------------------------------------------------------------
+# outputs
+
+
+def test_json_rows_and_recommendation_keys(rect):
+    d = json.loads(rect.to_json())
+    assert set(d) >= {"rows", "recommendation", "parts", "mu_grid", "models"}
+    row = d["rows"][0]
+    for key in ("part", "mu", "push_length", "conveyor_length", "push_margin_deg", "conveyor_margin_deg",
+                "stable_normal", "stable_right_line", "stable_left_line", "rolls", "critical_interval"):
+        assert key in row
+    assert row["part"] == "rectangle-2x1" and row["critical_interval"] == [0.0, 0.5]
+    assert d["parts"][0]["critical_mu"] == pytest.approx([0.5, 2.0])
+    rec = d["recommendation"]["rectangle-2x1"]
+    assert set(rec) == {"push", "conveyor"}
+    assert rec["push"]["interval"] == [0.55, 1.0] and rec["push"]["length"] == 1
+
+
+def test_no_plan_gives_null_length_and_the_reason():
+    # a hexagon on a conveyor above its critical mu = tan(30 deg): both fences roll it
+    res = sw.sweep([str(PARTS / "hexagon.yaml")], "1.0", models="conveyor", n_starts=STARTS)
+    (r,) = res.to_dict()["rows"]
+    assert r["conveyor_length"] is None and r["conveyor_margin_deg"] is None
+    assert "rolls" in r["conveyor_reason"] and r["rolls"] is True
+    assert r["push_length"] is None and r["push_reason"] is None      # not swept
+    assert res.to_dict()["recommendation"]["hexagon"]["conveyor"]["reason"] == "no plan at any grid mu"
+
+
+def test_fences_that_would_jam_are_cut():
+    res = sw.sweep([SVG_CAM], "1.0", models="conveyor", n_starts=STARTS, recommend_plans=False)
+    (r,) = res.to_dict()["rows"]
+    assert r["conveyor_note"].startswith("beta_deg cut to [15, 43")   # 90 - 45 - 2 deg
+    assert r["conveyor_length"] is not None or r["conveyor_reason"]
+
+
+def test_no_plan_row_from_the_jamming_rule():
+    from feederplan.config import part_file_from_mapping
+
+    pf = part_file_from_mapping({"outline": {"polygon": [[0, 0], [2, 0], [2, 1], [0, 1]]},
+                                 "feeder": {"model": "conveyor", "beta_deg": [40, 60]}}, where="r.yaml")
+    res = sw.sweep([pf], "0:1.2:1.2", models="conveyor", n_starts=STARTS)
+    lo, hi = res.to_dict()["rows"]
+    assert lo["conveyor_length"] is not None
+    assert hi["conveyor_length"] is None and "jams" in hi["conveyor_reason"]
+
+
+def test_catalogue_table_csv(rect, tmp_path):
+    res = sw.sweep([RECT, TRIANGLE], "0:1:0.5", models="push", n_starts=STARTS)
+    table = res.table()
+    lines = table.splitlines()
+    assert lines[0].split()[:3] == ["part", "mu", "push"]
+    assert sum(1 for ln in lines if ln.startswith("rectangle-2x1 ")) == 3
+    assert sum(1 for ln in lines if ln.startswith("triangle-3-4-5 ")) == 3
+    assert "critical mu of rectangle-2x1: 0.5, 2" in table
+    text = res.to_csv()
+    import csv
+    rows = list(csv.DictReader(io.StringIO(text)))
+    assert len(rows) == 6 and rows[0]["part"] == "rectangle-2x1" and rows[-1]["part"] == "triangle-3-4-5"
+    assert rows[1]["critical_lo"] == "0.5" and rows[1]["critical_hi"] == "0.5"
+    assert rows[1]["at_critical"] == "True"
+
+
+def test_run_writes_every_output(tmp_path, capsys):
+    out = tmp_path / "report"
+    args = parse([RECT, TRIANGLE, "--mu", "0:1:0.25", "--model", "push", "--starts", "1000", "--json",
+                  "--csv", str(tmp_path / "s.csv"), "--plot", str(tmp_path / "s.png"), "-o", str(out)])
+    assert sw.run(args) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert len(d["rows"]) == 10
+    assert (tmp_path / "s.csv").read_text().count("\n") == 11
+    assert (tmp_path / "s.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert sorted(p.name for p in out.iterdir()) == ["index.html", "rectangle-2x1.html", "triangle-3-4-5.html"]
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".feederplan")]
+    index = (out / "index.html").read_text()
+    for href in re.findall(r'href="([^"]+)"', index):
+        assert (out / href).is_file(), href
+    page = (out / "rectangle-2x1.html").read_text()
+    assert page.count("<img ") >= 4 and 'src="data:image/png;base64,' in page
+    assert "plan for rectangle-2x1" in page
+
+
+def test_report_for_conveyors_has_the_layout(rect):
+    pages = htmlreport.render_report(rect)
+    page = pages["rectangle-2x1.html"]
+    assert "Recommended conveyor plan" in page and "fence layout" in page
+    # every image is embedded: no relative picture to go missing
+    srcs = re.findall(r'<img src="([^"]+)"', page)
+    assert srcs and all(s.startswith("data:image/png;base64,") for s in srcs)
+
+
+def test_nothing_is_written_when_rendering_fails(tmp_path, monkeypatch):
+    def boom(*a, **k):
+        raise RuntimeError("render failed")
+
+    monkeypatch.setattr(htmlreport, "render_index", boom)
+    args = parse([RECT, "--mu", "0:1:0.5", "--csv", str(tmp_path / "s.csv"), "-o", str(tmp_path / "rep")])
+    with pytest.raises(RuntimeError):
+        sw.run(args)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_write_pages_into_an_existing_directory(tmp_path):
+    (tmp_path / "keep.txt").write_text("x")
+    written = htmlreport.write_pages({"a.html": "<p>a</p>", "index.html": "<p>i</p>"}, tmp_path)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.html", "index.html", "keep.txt"]
+    assert [p.name for p in written] == ["a.html", "index.html"]
+    assert not [p for p in tmp_path.parent.iterdir() if p.name.startswith(".feederplan-report-")]
+
+
+def test_plots_carry_the_data(rect):
+    ps = rect.parts[0]
+    ax = htmlreport.plot_lengths(ps, rect.mu, rect.models)
+    (steps,) = [ln for ln in ax.lines if ln.get_gid() == "steps push"]
+    x, y = steps.get_xdata(), steps.get_ydata()
+    jump = [x[k] for k in range(1, len(y)) if y[k] != y[k - 1]]
+    assert jump == [pytest.approx(0.5)]          # drawn at the exact critical value
+    assert [ln.get_xdata()[0] for ln in ax.lines if ln.get_gid() == "critical"] == [pytest.approx(0.5)]
+    assert len([p for p in ax.patches if p.get_gid() == "recommended push"]) == 1
+    ax3 = htmlreport.plot_epsd_interval(ps, 1.0, rect.models)
+    slabs = [c for c in ax3.collections if c.get_gid() == "recommended push"]
+    assert len(slabs) == 1
+    fig = rect.plot()
+    assert len(fig.axes) == 2
+
+
+# --------------------------------------------------------------------------
+# parallel and distributed runs
+
+
+def test_jobs_do_not_change_the_result():
+    a = sw.sweep([RECT, TRIANGLE], "0:1:0.1", models="both", jobs=1, n_starts=STARTS).to_json()
+    b = sw.sweep([RECT, TRIANGLE], "0:1:0.1", models="both", jobs=2, n_starts=STARTS).to_json()
+    assert a == b
+
+
+def test_dask_cluster_gives_the_same_result():
+    distributed = pytest.importorskip("distributed")
+    serial = sw.sweep([RECT, TRIANGLE], "0:1:0.2", models="both", n_starts=STARTS).to_json()
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        res = sw.sweep([RECT, TRIANGLE], "0:1:0.2", models="both", n_starts=STARTS,
+                       dask=cluster.scheduler_address)
+    assert res.to_json() == serial
+
+
+def test_dask_missing_names_the_extra(monkeypatch):
+    monkeypatch.setitem(sys.modules, "distributed", None)   # import distributed -> ImportError
+    with pytest.raises(ConfigError, match=r"^--dask: .*pip install 'feederplan\[dask\]'"):
+        sw.run(parse([RECT, "--mu", "0.3", "--dask", "tcp://127.0.0.1:1"]))
+
+
+def test_progress_bar_only_when_asked_or_on_a_terminal():
+    buf = io.StringIO()
+    bar = sw._Progress(4, stream=buf)             # a StringIO is not a terminal
+    bar.update(4)
+    bar.close()
+    assert buf.getvalue() == ""
+    buf = io.StringIO()
+    bar = sw._Progress(4, enabled=True, stream=buf, delay=0.0)
+    for _ in range(4):
+        bar.update()
+    bar.close()
+    assert "4/4" in buf.getvalue() and "#" * 30 in buf.getvalue() and buf.getvalue().endswith("\n")
+
+
+# --------------------------------------------------------------------------
+# bad input
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["--mu", "1:0:0.1"], r"^--mu: expected LO:HI:STEP with LO <= HI, got '1:0:0.1'$"),
+    (["--mu", "abc"], r"^--mu: expected LO:HI:STEP .*got 'abc'$"),
+    (["--mu", "0:1:0"], r"^--mu: .*STEP > 0"),
+    (["--mu=-1:1:0.1"], r"^--mu: expected friction >= 0"),
+    (["--mu", "0:1000:0.0001"], r"^--mu: expected at most 10000 friction values"),
+    (["--jobs", "0"], r"^--jobs: expected a whole number >= 1, got 0$"),
+    (["--model", "pushh"], r"^--model: expected one of 'push', 'conveyor', 'both', got 'pushh'"),
+    (["--starts", "10"], r"^--starts: expected a whole number >= 1000, got 10$"),
+    (["--plot", "x.jpg"], r"^--plot x.jpg: expected a file ending in \.png"),
+    (["--csv", "/no/such/dir/x.csv"], r"^--csv /no/such/dir/x.csv: the directory"),
+])
+def test_bad_flags_name_the_flag(argv, match):
+    with pytest.raises(ConfigError, match=match):
+        sw.run(parse([RECT] + argv))
+
+
+def test_bad_part_file_names_the_file(tmp_path):
+    with pytest.raises(ConfigError, match="nope.yaml: no such file"):
+        sw.run(parse([str(tmp_path / "nope.yaml"), "--mu", "0.3"]))
+
+
+def test_output_must_be_a_directory(tmp_path):
+    f = tmp_path / "file"
+    f.write_text("x")
+    with pytest.raises(ConfigError, match=r"^-o .*: expected a directory, got a file$"):
+        sw.run(parse([RECT, "--mu", "0.3", "-o", str(f)]))
+
+
+# --------------------------------------------------------------------------
+# the report in a browser
+
+CHECK_SCRIPT = (
+    "<script>window.addEventListener('load', function () {"
+    " var im = document.images, bad = 0;"
+    " for (var i = 0; i < im.length; i++) { if (!im[i].complete || im[i].naturalWidth === 0) bad++; }"
+    " document.title = 'images=' + im.length + ' broken=' + bad; });</script>")
+
+
+def _browser_count(chromium, page: Path, profile: Path):
+    """(images, broken) in ``page`` as a headless Chromium loads it."""
+    probe = page.with_name("_probe_" + page.name)
+    probe.write_text(page.read_text(encoding="utf-8").replace("</body>", CHECK_SCRIPT + "</body>"),
+                     encoding="utf-8")
+    try:
+        out = subprocess.run(
+            [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+             "--disable-component-update", "--disable-sync", "--no-first-run",
+             f"--user-data-dir={profile}", "--virtual-time-budget=5000", "--dump-dom",
+             probe.as_uri()], check=False, capture_output=True, text=True, timeout=90).stdout
+    finally:
+        probe.unlink()
+    m = re.search(r"<title>images=(\d+) broken=(\d+)</title>", out)
+    assert m, f"no result from the browser for {page.name}: {out[:200]!r}"
+    return int(m.group(1)), int(m.group(2))
+
+
+def test_report_opens_in_a_browser_with_no_missing_image(rect, tmp_path):
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    if chromium is None:
+        pytest.skip("no chromium (apt-get install -y chromium)")
+    out = tmp_path / "report"
+    htmlreport.write_html_report(rect, out)
+    profile = tmp_path / "profile"
+    # the probe sees a missing picture (a control for the check itself)
+    control = tmp_path / "control.html"
+    control.write_text("<!DOCTYPE html><html><head><title>x</title></head><body>"
+                       "<img src='missing.png' alt=''></body></html>")
+    assert _browser_count(chromium, control, profile) == (1, 1)
+    n, broken = _browser_count(chromium, out / "rectangle-2x1.html", profile)
+    assert n >= 5 and broken == 0        # part, lengths, PSD, extended PSD, fence layout
+    n, broken = _browser_count(chromium, out / "index.html", profile)
+    assert n == 1 and broken == 0
