@@ -92,6 +92,12 @@ class TauSet:
         return any(len(p.stable) == 0 for p in self.reps)
 
 
+@lru_cache(maxsize=8192)
+def _cached_push_function(vote: VoteCurve, tau: float) -> PushFunction:
+    """Push functions shared by every model (and every solve) of one vote curve."""
+    return push_function(vote, tau)
+
+
 def _cells(lo, hi, cuts, *, include_ends):
     cut = np.sort(np.asarray([c for c in cuts if lo < c < hi]))
     edges = np.concatenate([[lo], cut, [hi]])
@@ -109,14 +115,11 @@ class _Base:
         self.period = period
         self.friction = friction
         self.extrema = np.unique(np.round(vote.extrema(), 12))
-        self._pf = lru_cache(maxsize=4096)(self._push_function)
+        self._pf = _cached_push_function
         self._blocked = lru_cache(maxsize=4096)(lambda lo, hi: blocked_regions(self.vote, lo, hi))
 
-    def _push_function(self, tau: float) -> PushFunction:
-        return push_function(self.vote, tau)
-
     def pf(self, tau: float) -> PushFunction:
-        return self._pf(float(tau))
+        return self._pf(self.vote, float(tau))
 
     def tau_set(self, lo: float, hi: float) -> TauSet:
         """The push functions an action with tau in [lo, hi] may have.

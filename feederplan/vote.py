@@ -27,6 +27,7 @@ References
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -223,8 +224,9 @@ def _corner_knots(part: Part, a, b, e, seg, tol: float = 1e-9):
     return out
 
 
+@lru_cache(maxsize=256)
 def vote_curve(part: Part) -> VoteCurve:
-    """Compute the vote transition curve of ``part``'s hull.
+    """Compute the vote transition curve of ``part``'s hull (cached per part).
 
     Parameters
     ----------
