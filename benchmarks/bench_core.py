@@ -57,7 +57,7 @@ def main():
     for name in ("50-gon", "rounded-rectangle"):
         p = parts[name]
         vc = vote_curve(p)
-        dt = best_of(lambda: push_stability_diagram(vc, 0.3, resolution=np.radians(0.1)))
+        dt = best_of(lambda vc=vc: push_stability_diagram(vc, 0.3, resolution=np.radians(0.1)))
         print(f"  {name:>18} ({len(p.hull)} hull vertices): {dt * 1000:7.1f} ms")
     print("\nplan time (search + 10,000-start verification), best of 3:")
     print(f"  {'part':>18} {'model':>9} {'mu':>10} {'length':>6} {'time':>9}")
@@ -67,7 +67,7 @@ def main():
                 spec = FeederSpec(model)
                 try:
                     length = solve(p, fr, spec).length
-                    dt = best_of(lambda: solve(p, fr, spec), repeat=3)
+                    dt = best_of(lambda p=p, fr=fr, spec=spec: solve(p, fr, spec), repeat=3)
                     print(f"  {name:>18} {model:>9} {str(fr):>10} {length:6d} {dt * 1000:7.0f} ms")
                 except NoPlanError as err:
                     print(f"  {name:>18} {model:>9} {str(fr):>10}   none  ({err})")
@@ -80,7 +80,7 @@ def main():
                      + "\nfriction:\n  mu: 0.3\n")
         for model in ("push", "conveyor"):
             cmd = [sys.executable, "-m", "feederplan", "solve", path, "--model", model]
-            dt = best_of(lambda: subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT), repeat=3)
+            dt = best_of(lambda cmd=cmd: subprocess.run(cmd, check=True, capture_output=True, cwd=ROOT), repeat=3)
             print(f"  {model:>9}: {dt:.2f} s")
 
 

@@ -39,7 +39,7 @@ from .errors import ConfigError
 from .feeder import FeederSpec
 from .friction import Friction
 from .funnels import PushFunction, effective_direction, push_function
-from .vote import TWO_PI, VoteCurve, wrap
+from .vote import VoteCurve, wrap
 
 __all__ = ["ORIENT_TOL", "TauSet", "PushModel", "ConveyorModel", "make_model",
            "blocked_regions", "free_cells", "unique_orientations"]

@@ -236,8 +236,9 @@ def _cmd_simulate(args):
     sim.require_mujoco()
     pf, friction = _load(args)
     if args.plan:
-        from .config import _loader  # the same strict YAML reader as part files
         import yaml
+
+        from .config import _loader  # the same strict YAML reader as part files
 
         if not os.path.isfile(args.plan):
             raise ConfigError(f"{args.plan}: no such plan file")

@@ -148,7 +148,8 @@ def _outline(data, where):
         key = f"{where}.svg"
     sampled = ol.sample_segments(segs, where=key)
     if len(sampled.points) > MAX_POINTS:
-        raise ConfigError(f"{key}: expected an outline of at most {MAX_POINTS} sampled points, got {len(sampled.points)}")
+        raise ConfigError(f"{key}: expected an outline of at most {MAX_POINTS} sampled points, "
+                          f"got {len(sampled.points)}")
     return sampled.points, sampled.curved, key, tuple(segs), sampled.segment_index
 
 
@@ -226,7 +227,8 @@ def part_file_from_mapping(data, where: str = "part") -> PartFile:
     feederplan.errors.ConfigError: part: unknown key 'frction' (did you mean 'friction'?); expected one of 'name', 'units', 'outline', 'holes', 'com', 'friction', 'feeder'
     """
     if not isinstance(data, dict):
-        raise ConfigError(f"{where}: expected a YAML mapping with at least the key 'outline', got {type(data).__name__}")
+        raise ConfigError(f"{where}: expected a YAML mapping with at least the key 'outline', "
+                          f"got {type(data).__name__}")
     _unknown(data, TOP_KEYS, where)
     if "outline" not in data:
         raise ConfigError(f"{where}: outline: expected an outline (polygon, path or svg), got nothing")

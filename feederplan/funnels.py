@@ -172,7 +172,7 @@ def _refine(vote: VoteCurve, tau: float, knots: np.ndarray, phis: np.ndarray) ->
         near = 0.5 * (vote.contact_plus[k] + vote.contact_minus[(k + 1) % len(vote.phi)])
         a, b = vote.phi[k], vote.phi[k] + L[k]
 
-        def g(x):
+        def g(x, segs=segs, near=near):
             return np.mod(vote.exact_contact(x, segs, near)[0] - tau + np.pi, TWO_PI) - np.pi
 
         ga, gb = g(a), g(b)

@@ -1261,5 +1261,6 @@ def support_point(segment, u, near=None) -> np.ndarray:
         interior = pts[2:]
         d = np.hypot(*(interior - near).T)
         cand = interior[np.argmin(d)]
-        return cand if cand @ u >= best @ u - 1e-9 * (1 + abs(best @ u)) or np.min(d) < np.hypot(*(best - near)) else best
+        good = cand @ u >= best @ u - 1e-9 * (1 + abs(best @ u))
+        return cand if good or np.min(d) < np.hypot(*(best - near)) else best
     return pts[np.argmax(pts @ u)]

@@ -238,7 +238,7 @@ def _final_contact(vote, period, final, tau_lo, tau_hi):
     raise NoPlanError("internal: the final orientation is not a stable orientation", reason="internal")
 
 
-def solve(part: Part, friction: Friction, spec: FeederSpec = FeederSpec(), *,
+def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
           n_starts: int = N_STARTS, n_mu: int = N_MU, where: str = "feeder") -> Plan:
     """The shortest, largest-margin verified plan for ``part``.
 
@@ -247,8 +247,8 @@ def solve(part: Part, friction: Friction, spec: FeederSpec = FeederSpec(), *,
     part : Part
     friction : Friction
         One value or a range; a plan for a range works for every mu in it.
-    spec : FeederSpec
-        Action model and its limits.
+    spec : FeederSpec, optional
+        Action model and its limits (default: free pushes).
     n_starts, n_mu : int
         Verification sample: initial orientations and friction values.
     where : str
@@ -272,6 +272,7 @@ def solve(part: Part, friction: Friction, spec: FeederSpec = FeederSpec(), *,
     >>> [solve(rect, Friction(mu), n_starts=500).length for mu in (0.0, 0.3, 0.6)]
     [2, 2, 1]
     """
+    spec = FeederSpec() if spec is None else spec
     vote = vote_curve(part)
     period = part.period
     model = make_model(vote, period, friction, spec, where=where)

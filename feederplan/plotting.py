@@ -1209,9 +1209,8 @@ def plot_layout(plan: "Plan", ax: "Axes | None" = None, *,
     feederplan.errors.FeederplanError: plot_layout: a fence layout ... got a 'push' plan
     """
     from matplotlib.lines import Line2D
-    from matplotlib.patches import Patch
+    from matplotlib.patches import Patch, Rectangle
     from matplotlib.patches import Polygon as PolygonPatch
-    from matplotlib.patches import Rectangle
 
     if plan.model != "conveyor":
         raise FeederplanError("plot_layout: a fence layout is drawn for conveyor plans, "

@@ -119,9 +119,8 @@ def plan_table(plan: Plan) -> str:
     """A readable table of a plan with its verification figures."""
     part = plan.part
     ver = plan.verification
-    head = (f"plan for {part.name}: {plan.length} "
-            + ("push" if plan.model == "push" else "fence") + ("es" if plan.model == "push" and plan.length != 1 else "s" if plan.length != 1 else "")
-            + f", mu = {plan.friction}, symmetry {part.symmetry}-fold")
+    noun = {"push": ("push", "pushes"), "conveyor": ("fence", "fences")}[plan.model][plan.length != 1]
+    head = f"plan for {part.name}: {plan.length} {noun}, mu = {plan.friction}, symmetry {part.symmetry}-fold"
     lines = [head]
     if plan.model == "push":
         lines.append(f"{'step':>4} {'alpha':>9} {'delta':>8} {'tau':>15} {'margin':>8}  orientations after (deg)")

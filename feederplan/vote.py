@@ -200,7 +200,7 @@ def _corner_knots(part: Part, a, b, e, seg, tol: float = 1e-9):
     size = part.size
     for i in np.nonzero((seg >= 0) & part.hull_curved)[0]:
         s = part.segments[seg[i]]
-        for end, v, nb in ((0, a[i], (i - 1) % h), (1, b[i], (i + 1) % h)):
+        for v, nb in ((a[i], (i - 1) % h), (b[i], (i + 1) % h)):
             if part.hull_curved[nb] and seg[nb] == seg[i]:
                 continue     # inside the curve, not at its end
             t = None

@@ -11,12 +11,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from bruteforce import DEFAULT_STEP, effective_tau, rest_orientation, simulate_plan
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from scipy.optimize import minimize_scalar
 from shapely.geometry import MultiPoint
 
-from bruteforce import DEFAULT_STEP, effective_tau, rest_orientation, simulate_plan
 from feederplan.config import load_part_file
 from feederplan.critical import critical_mu, friction_intervals
 from feederplan.feeder import FeederSpec

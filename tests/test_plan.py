@@ -14,11 +14,11 @@ from pathlib import Path  # noqa: E402
 
 import numpy as np  # noqa: E402
 import pytest  # noqa: E402
+from bruteforce import DEFAULT_STEP, simulate_plan  # noqa: E402
 from hypothesis import given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 from shapely.geometry import Polygon  # noqa: E402
 
-from bruteforce import DEFAULT_STEP, simulate_plan  # noqa: E402
 from feederplan.config import load_part_file  # noqa: E402
 from feederplan.errors import ConfigError, FeederplanError, NoPlanError  # noqa: E402
 from feederplan.feeder import FeederSpec  # noqa: E402
