@@ -627,6 +627,17 @@ def _runs(flags):
     return runs
 
 
+def _boundary(pred, good, bad):
+    """Narrow ``good`` (pred True) and ``bad`` (pred False) to neighbours; return ``good``."""
+    while abs(bad - good) > 1:
+        mid = (good + bad) // 2
+        if pred(mid):
+            good = mid
+        else:
+            bad = mid
+    return good
+
+
 def _last_true(pred, lo, hi):
     """Largest k in [lo, hi] with pred(k), pred(lo) known True, pred monotone (True then False)."""
     if lo == hi or pred(hi):
@@ -639,25 +650,12 @@ def _last_true(pred, lo, hi):
         else:
             bad = good + step
             break
-    while bad - good > 1:
-        mid = (good + bad) // 2
-        if pred(mid):
-            good = mid
-        else:
-            bad = mid
-    return good
+    return _boundary(pred, good, bad)
 
 
 def _first_true(pred, lo, hi):
     """Smallest k in [lo, hi] with pred(k), pred(hi) known True, pred monotone (False then True)."""
-    bad, good = lo - 1, hi
-    while good - bad > 1:
-        mid = (good + bad) // 2
-        if pred(mid):
-            good = mid
-        else:
-            bad = mid
-    return good
+    return _boundary(pred, hi, lo - 1)
 
 
 def _maximal_windows(s, e, feasible):
