@@ -203,6 +203,11 @@ def _cmd_solve(args):
             raise ConfigError(f"--max-length: expected a whole number from 1 to 50, got {args.max_length}")
         from dataclasses import replace
         spec = replace(spec, max_length=args.max_length)
+    if args.min_margin is not None:
+        if not (np.isfinite(args.min_margin) and 0 <= args.min_margin < 45):
+            raise ConfigError(f"--min-margin: expected degrees from 0 to 45, got {args.min_margin:g}")
+        from dataclasses import replace
+        spec = replace(spec, min_margin=np.radians(args.min_margin))
     if args.layout and spec.model != "conveyor":
         raise ConfigError("--layout: a fence layout is drawn for conveyor plans, got model 'push' "
                           "(add --model conveyor)")
@@ -320,6 +325,8 @@ def _parser(sweep: bool = False) -> argparse.ArgumentParser:
     s.add_argument("--mu", help="friction: a value or a range MIN:MAX (overrides the file)")
     s.add_argument("--model", choices=("push", "conveyor"), help="action model (overrides the file)")
     s.add_argument("--max-length", type=int, help="longest plan searched (default 10)")
+    s.add_argument("--min-margin", type=float, metavar="DEG",
+                   help="keep every step at least DEG from a funnel boundary (may lengthen the plan)")
     s.add_argument("--starts", type=int, default=10_000, help="initial orientations verified (default 10000)")
     s.add_argument("--json", action="store_true", help="print the plan as JSON")
     s.add_argument("-o", "--output", help="write the plan (.yaml or .json)")

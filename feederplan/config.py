@@ -20,6 +20,7 @@ Schema (every key but ``outline`` optional; unknown keys are rejected)::
       alternate: true
       belt_width: 100
       max_length: 10
+      min_margin_deg: 0  # shifts closer to a funnel boundary are not used
 
 Every error is a :class:`~feederplan.errors.ConfigError` (or
 :class:`~feederplan.errors.GeometryError`) with a one-line message that
@@ -52,7 +53,7 @@ DEFAULT_MU = 0.0
 TOP_KEYS = ("name", "units", "outline", "holes", "com", "friction", "feeder")
 OUTLINE_KEYS = ("polygon", "path", "svg")
 FRICTION_KEYS = ("mu",)
-FEEDER_KEYS = ("model", "delta_deg", "beta_deg", "alternate", "belt_width", "max_length")
+FEEDER_KEYS = ("model", "delta_deg", "beta_deg", "alternate", "belt_width", "max_length", "min_margin_deg")
 UNITS = ("mm", "cm", "m", "in", "um")
 
 
@@ -202,6 +203,11 @@ def _feeder(data, where):
         if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 50:
             raise ConfigError(f"{where}.max_length: expected a whole number from 1 to 50, got {n!r}")
         kw["max_length"] = n
+    if "min_margin_deg" in data:
+        m = _number(data["min_margin_deg"], f"{where}.min_margin_deg", nonneg=True)
+        if m >= 45:
+            raise ConfigError(f"{where}.min_margin_deg: expected degrees from 0 to 45, got {m:g}")
+        kw["min_margin"] = math.radians(m)
     return FeederSpec(**kw)
 
 

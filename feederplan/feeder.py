@@ -47,6 +47,10 @@ class FeederSpec:
         Belt width in the part's units (default: 4 x the part's size).
     max_length : int
         Longest plan searched.
+    min_margin : float
+        Smallest margin (radians) a step after the first may have; shifts
+        closer than this to a funnel boundary are not used, so the search
+        may return a longer plan with a safer margin (default 0).
 
     Examples
     --------
@@ -63,6 +67,7 @@ class FeederSpec:
     alternate: bool = True
     belt_width: float | None = None
     max_length: int = DEFAULT_MAX_LENGTH
+    min_margin: float = 0.0
 
     def __post_init__(self):
         if self.model not in MODELS:

@@ -169,6 +169,8 @@ class Plan:
             out["belt_width"] = float(self.belt_width)
         if self.part.outline_symmetry < self.part.symmetry:
             out["outline_symmetry"] = self.part.outline_symmetry
+        from .critical import critical_mu
+        out["critical_mu"] = [float(m) for m in critical_mu(vote_curve(self.part))]
         return out
 
 
@@ -280,7 +282,7 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
         raise NoPlanError("no plan exists: no admissible push has a stable orientation (each rolls "
                           "the part along the fence, or it translates without turning)", reason="rolls")
     try:
-        goal = shortest_plan(model, spec.max_length)
+        goal = shortest_plan(model, spec.max_length, min_margin=spec.min_margin)
     except NoPlanError as err:
         if friction.is_range and err.reason in ("stuck", "length"):
             raise NoPlanError(f"{err} (for every mu in {friction}; a narrower friction range may help)",

@@ -13,7 +13,10 @@ from .errors import ConfigError
 from .funnels import PushFunction
 from .part import Part
 from .plan import Plan
-from .vote import VoteCurve
+from .vote import VoteCurve, vote_curve
+
+#: Plans with a smaller margin (radians) get a warning.
+SMALL_MARGIN = np.radians(1.0)
 
 __all__ = ["part_summary", "stable_dict", "stable_table", "critical_dict", "critical_table",
            "plan_table", "plan_json", "plan_yaml", "write_atomic"]
@@ -153,6 +156,15 @@ def plan_table(plan: Plan) -> str:
     lines.append(f"verified: {ver.successes}/{ver.trials} trials ({ver.n_starts} starts x "
                  f"{len(ver.mu)} friction value{'s' if len(ver.mu) != 1 else ''}) ended in the final "
                  f"orientation ({ver.success_fraction:.2%})")
+    if np.isfinite(plan.margin) and plan.margin < SMALL_MARGIN:
+        lines.append(f"warning: a margin below {np.degrees(SMALL_MARGIN):g} deg leaves the plan balanced near a "
+                     "funnel boundary (in a rigid-body simulator such plans failed on half their starts); "
+                     "--min-margin 2 asks for a safer, possibly longer plan")
+    crit = critical_mu(vote_curve(part))
+    if len(crit):
+        lo, hi = plan.friction.mu_lo, plan.friction.mu_hi
+        near = crit[np.argmin(np.minimum(np.abs(crit - lo), np.abs(crit - hi)))]
+        lines.append(f"nearest critical friction: mu = {near:.6g} (the push-stability diagram changes there)")
     if part.outline_symmetry < part.symmetry:
         lines.append(f"warning: the outline is only {part.outline_symmetry}-fold symmetric; the fence "
                      f"leaves it in one of {part.symmetry // part.outline_symmetry} orientations")

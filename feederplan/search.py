@@ -88,7 +88,8 @@ def _prune(model, level: dict) -> dict:
     return out
 
 
-def shortest_plan(model, max_length: int, *, max_states: int = MAX_STATES) -> SearchNode:
+def shortest_plan(model, max_length: int, *, max_states: int = MAX_STATES,
+                  min_margin: float = 0.0) -> SearchNode:
     """The goal node of a shortest plan with the largest margin.
 
     A model may define ``covers(a, b)``: state ``a`` can do all that state
@@ -123,7 +124,8 @@ def shortest_plan(model, max_length: int, *, max_states: int = MAX_STATES) -> Se
         found = []
         for node in nodes:
             for action, state, margin in model.successors(node.state):
-                found.append((node, action, state, margin))
+                if margin >= min_margin:
+                    found.append((node, action, state, margin))
         goals = [SearchNode(s, a, n, min(n.margin, m), depth + 1, m)
                  for n, a, s, m in found if len(model.orientations(s)) == 1]
         if goals:
@@ -140,8 +142,10 @@ def shortest_plan(model, max_length: int, *, max_states: int = MAX_STATES) -> Se
                                   reason="too many states")
         if not nxt:
             smallest = min(len(model.orientations(n.state)) for n in nodes)
+            safe = (f" while keeping {np.degrees(min_margin):g} deg from every funnel boundary"
+                    if min_margin > 0 else "")
             raise NoPlanError(
-                f"no plan exists: no action reduces the uncertainty below {smallest} orientations",
+                f"no plan exists: no action reduces the uncertainty below {smallest} orientations{safe}",
                 reason="stuck")
         nxt = _prune(model, nxt)
         for k, b in nxt.items():
@@ -149,5 +153,6 @@ def shortest_plan(model, max_length: int, *, max_states: int = MAX_STATES) -> Se
         level = nxt
     smallest = min(len(model.orientations(n.state)) for b in level.values() for n in b)
     steps = "step" if max_length == 1 else "steps"
-    raise NoPlanError(f"no plan of at most {max_length} {steps}: the best leaves {smallest} orientations",
-                      reason="length")
+    safe = f" with margins of at least {np.degrees(min_margin):g} deg" if min_margin > 0 else ""
+    raise NoPlanError(f"no plan of at most {max_length} {steps}{safe}: the best leaves {smallest} "
+                      "orientations", reason="length")

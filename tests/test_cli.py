@@ -601,3 +601,12 @@ def test_solve_layout_writes_png(tmp_path, capsys):
                         "--layout", tmp_path / "layout.png"], capsys)
     assert code == 0, err
     _assert_png(tmp_path / "layout.png")
+
+
+def test_min_margin_flag(capsys):
+    code, out, err = run(["solve", "configs/parts/thin-l.yaml", "--starts", "1000"], capsys)
+    assert code == 0 and "warning: a margin below 1 deg" in out
+    code, out, err = run(["solve", "configs/parts/thin-l.yaml", "--starts", "1000", "--min-margin", "3",
+                          "--json"], capsys)
+    assert code == 0 and json.loads(out)["margin_deg"] >= 3
+    assert_one_line_error(*run(["solve", str(RECT), "--min-margin", "-2"], capsys), "--min-margin")

@@ -709,3 +709,13 @@ def test_bundled_rounded_rectangle_as_svg(tmp_path):
     assert from_svg.area == pytest.approx(bundled.area, rel=1e-9)
     assert from_svg.com.tolist() == pytest.approx(bundled.com.tolist(), abs=1e-9)
     assert from_svg.symmetry == bundled.symmetry == 2
+
+
+def test_min_margin_deg_is_read_and_checked(tmp_path):
+    p = tmp_path / "part.yaml"
+    p.write_text(SQUARE + "feeder: {min_margin_deg: 2}\n")
+    assert load_part_file(p).feeder.min_margin == pytest.approx(math.radians(2))
+    _bad(tmp_path, SQUARE + "feeder: {min_margin_deg: -1}\n", ConfigError,
+         "feeder.min_margin_deg", "expected a number >= 0")
+    _bad(tmp_path, SQUARE + "feeder: {min_margin_deg: 50}\n", ConfigError,
+         "feeder.min_margin_deg", "expected degrees from 0 to 45")

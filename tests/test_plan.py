@@ -513,3 +513,26 @@ def test_conveyor_plan_has_largest_margin(name, pts):
     assert m <= plan.margin + 1e-9, (
         f"{name}: a grid conveyor plan of length {n} has margin {np.degrees(m):.4f} deg "
         f"> the plan's {np.degrees(plan.margin):.4f} deg")
+
+
+# ---------------------------------------------------------------------------
+# a minimum margin trades length for safety
+# ---------------------------------------------------------------------------
+
+
+def test_min_margin_gives_a_safer_longer_plan():
+    thin_l = load_part_file(ROOT / "configs" / "parts" / "thin-l.yaml").part
+    short = solve(thin_l, Friction(0.3), FeederSpec("push"), n_starts=2000)
+    safe = solve(thin_l, Friction(0.3), FeederSpec("push", min_margin=np.radians(3)), n_starts=2000)
+    assert short.margin < np.radians(1)
+    assert safe.length > short.length
+    assert safe.margin >= np.radians(3)
+    assert all(s.margin >= np.radians(3) for s in safe.steps[1:])
+    assert safe.verification.ok
+
+
+def test_min_margin_too_large_says_so():
+    rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
+    with pytest.raises(NoPlanError, match="margins of at least 40 deg|keeping 40 deg"):
+        solve(rect, Friction(0.0), FeederSpec("push", min_margin=np.radians(40), max_length=4),
+              n_starts=1000)
