@@ -115,11 +115,13 @@ class _Base:
         self.period = period
         self.friction = friction
         self.extrema = np.unique(np.round(vote.extrema(), 12))
-        self._pf = _cached_push_function
-        self._blocked = lru_cache(maxsize=4096)(lambda lo, hi: blocked_regions(self.vote, lo, hi))
+        self._blocked = lru_cache(maxsize=4096)(self._blocked_regions)
 
     def pf(self, tau: float) -> PushFunction:
-        return self._pf(self.vote, float(tau))
+        return _cached_push_function(self.vote, float(tau))
+
+    def _blocked_regions(self, lo: float, hi: float):
+        return blocked_regions(self.vote, lo, hi)
 
     def tau_set(self, lo: float, hi: float) -> TauSet:
         """The push functions an action with tau in [lo, hi] may have.
@@ -138,12 +140,6 @@ class _Base:
             return TauSet(lo, lo, (self.pf(lo),))
         reps = [self.pf(t) for t in _cells(lo, hi, ext, include_ends=True)]
         return TauSet(lo, hi, tuple(reps))
-
-    def outcome(self, states: np.ndarray, a: float, ts: TauSet) -> np.ndarray:
-        """The orientations after shifting ``states`` by ``a`` and pushing."""
-        x = states + a
-        out = [p(x) for p in ts.reps]
-        return unique_orientations(np.concatenate(out), self.period)
 
     def outcomes(self, states: np.ndarray, shifts: np.ndarray, ts: TauSet, margins=None):
         """Outcomes of many shifts at once, grouped by equal outcome.

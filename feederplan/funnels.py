@@ -64,7 +64,7 @@ class StableOrientation:
         The orientation (radians, [0, 2*pi)).
     funnel : (float, float)
         The funnel (lo, hi) in radians: every orientation in it ends at
-        ``phi``; lo < phi < hi, hi may exceed 2*pi (unwrapped).
+        ``phi``; lo < phi < hi, unwrapped (the funnel through 0 has lo < 0).
     contact : ndarray, shape (2,)
         Contact point in the body frame (an edge's midpoint for a flat edge).
     edge : ndarray, shape (2, 2) or None
@@ -267,10 +267,8 @@ def push_function(vote: VoteCurve, tau: float, *, tie_tol: float = TIE_TOL) -> P
         lo = div[j]
         hi = div[(j + 1) % m] + (TWO_PI if j + 1 >= m else 0.0)
         s = stable[j]
-        if s < lo:
-            s_un = s + TWO_PI
-        else:
-            s_un = s
+        if s < lo:          # the funnel that wraps through 0: keep lo < phi < hi
+            lo, hi = lo - TWO_PI, hi - TWO_PI
         k = int(src_knot[ci])
         if src_t[ci] < 0:  # flat edge at a knot
             edge = np.array([vote.contact_plus[k], vote.contact_minus[k]])
@@ -287,6 +285,5 @@ def push_function(vote: VoteCurve, tau: float, *, tie_tol: float = TIE_TOL) -> P
             side = int(vote.side[k] if tt < 0.5 else vote.side[k2])
         orients.append(StableOrientation(phi=float(s), funnel=(float(lo), float(hi)),
                                          contact=contact, edge=edge, side=side))
-        del s_un
     return PushFunction(tau=float(tau), breakpoints=div.copy(), stable=stable.copy(),
                         orientations=tuple(orients), sense=0)

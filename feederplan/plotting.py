@@ -820,6 +820,8 @@ def _stair_pieces(p, tol=STAIR_TOL):
     for so in p.orientations:
         lo, hi = np.degrees(so.funnel)
         s = float(np.degrees(so.phi))
+        if lo < 0.0:                      # the funnel through 0: draw it from lo + 360
+            lo, hi, s = lo + 360.0, hi + 360.0, s + 360.0
         s_un = s if s >= lo - tol else s + 360.0
         if hi <= 360.0 + tol:
             pieces.append((lo, min(hi, 360.0), s_un))
