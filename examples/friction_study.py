@@ -1,0 +1,27 @@
+"""Friction as a design parameter: which fence surface gives the best feeder?
+
+    python examples/friction_study.py [part.yaml ...]
+
+Solves each part on a friction grid for both models and prints, per model,
+the plan length against mu, the critical friction values, and the widest
+friction interval one single design covers (the surface tolerance to buy).
+"""
+
+import os
+import sys
+
+from feederplan import sweep
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def main(argv=None):
+    argv = sys.argv[1:] if argv is None else argv
+    parts = argv or [os.path.join(HERE, "..", "configs", "parts", name)
+                     for name in ("rectangle.yaml", "l-bracket.yaml")]
+    result = sweep.sweep(parts, mu="0:1.2:0.05", models="both", jobs=1, n_starts=2000)
+    print(result.table())
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,42 @@
+"""The scripts in examples/ run and say what they promise."""
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def run(script, *args):
+    env = dict(os.environ, PYTHONPATH=str(ROOT) + os.pathsep + os.environ.get("PYTHONPATH", ""),
+               MPLBACKEND="Agg")
+    out = subprocess.run([sys.executable, str(ROOT / "examples" / script), *map(str, args)],
+                         capture_output=True, text=True, env=env, cwd=ROOT, timeout=300)
+    assert out.returncode == 0, out.stderr
+    return out.stdout
+
+
+def test_quickstart_solves_and_draws(tmp_path):
+    pytest.importorskip("matplotlib")
+    out = run("quickstart.py", "--out", tmp_path)
+    assert "critical mu: 0.1429" in out
+    assert "push: 3 steps" in out and "verified 100%" in out
+    for name in ("part.png", "psd.png", "plan.png", "fences.png"):
+        assert (tmp_path / name).stat().st_size > 5000
+
+
+def test_centre_of_mass_example_shows_the_hull_centroid_plan_failing():
+    out = run("centre_of_mass.py").splitlines()
+    true_line = next(line for line in out if "true centre of mass" in line)
+    hull_line = next(line for line in out if "with the hull centroid" in line)
+    assert "100.0%" in true_line
+    assert "100.0%" not in hull_line
+
+
+def test_friction_study_recommends_a_surface():
+    out = run("friction_study.py", ROOT / "configs" / "parts" / "rectangle.yaml")
+    assert "critical mu of rectangle-2x1: 0.5, 2" in out
+    assert "rectangle-2x1 push: 1 push for mu in [0.55" in out
