@@ -426,6 +426,7 @@ class ConveyorModel(_Base):
         blo, bhi = spec.checked_beta_range(friction, where=where)
         self.beta_range = (blo, bhi)
         self.alternate = spec.alternate
+        self.min_margin = spec.min_margin
         tl, th = friction.theta_lo, friction.theta_hi
         self.sides = {
             "left": (self.tau_set(0.5 * np.pi - th, 0.5 * np.pi - tl), (np.pi - bhi, np.pi - blo)),
@@ -474,7 +475,14 @@ class ConveyorModel(_Base):
             fin = np.concatenate([p(xs) for p in ts.reps], axis=1)
             for j in range(len(cells)):
                 result[j] = unique_orientations(fin[j], P)
+            mm = self.min_margin
             for (a, margin, (u0, u1), cell), y in zip(cells, result):
+                if mm > 0:   # keep alpha at least min_margin inside its cell
+                    u0, u1 = max(u0, cell[0] + mm), min(u1, cell[1] - mm)
+                    if u1 < u0:
+                        continue
+                    a = min(max(a, u0), u1)
+                    margin = min(a - cell[0], cell[1] - a)
                 # offsets of this fence compatible with some alpha in the usable cell
                 newF = (max(O[0], F[0] - u1), min(O[1], F[1] - u0))
                 if newF[1] < newF[0]:

@@ -536,3 +536,15 @@ def test_min_margin_too_large_says_so():
     with pytest.raises(NoPlanError, match="margins of at least 40 deg|keeping 40 deg"):
         solve(rect, Friction(0.0), FeederSpec("push", min_margin=np.radians(40), max_length=4),
               n_starts=1000)
+
+
+def test_min_margin_holds_for_conveyor_fences_too():
+    thin_l = load_part_file(ROOT / "configs" / "parts" / "thin-l.yaml").part
+    safe = solve(thin_l, Friction(0.3), FeederSpec("conveyor", min_margin=np.radians(3)), n_starts=2000)
+    assert safe.margin >= np.radians(3) - 1e-9
+    assert safe.verification.ok and safe.verification.min_margin >= np.radians(3) - 1e-6
+    finals, ok = simulate_plan(thin_l.hull, thin_l.com, "conveyor", safe.to_dict()["steps"], 0.3,
+                               np.random.default_rng(3).uniform(0, 2 * np.pi, 500))
+    assert ok.all()
+    d = np.abs((finals - safe.final + np.pi) % (2 * np.pi) - np.pi)
+    assert np.all(d < FINAL_TOL)
