@@ -395,12 +395,12 @@ class PushModel(_Base):
                 continue
             shifts = np.array([c[0] for c in cells])
             margins = np.array([c[1] for c in cells])
+            wrapped = wrap(shifts, self.period).tolist()
             for j, y in self.outcomes(x, shifts, ts, margins):
                 margin = float(margins[j])
                 k = tuple(np.rint(y * 1e7).astype(np.int64).tolist())
                 if k not in out or (out[k][2], out[k][0].direction_margin) < (margin, dm):
-                    out[k] = (PushAction(float(wrap(shifts[j], self.period)), d, ts.lo, ts.hi, dm),
-                              y, margin)
+                    out[k] = (PushAction(wrapped[j], d, ts.lo, ts.hi, dm), y, margin)
         return list(out.values())
 
 
