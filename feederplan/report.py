@@ -134,7 +134,7 @@ def plan_table(plan: Plan) -> str:
             lines.append(f"{i:4d} {_d(s.alpha, 2):>9} {_d(s.delta, 2):>8} {tau:>15} {m:>8}  "
                          + ", ".join(_d(o, 2) for o in s.orientations))
         lines.append("alpha: rotation of the part relative to the fence before the push; "
-                     "delta: push direction (deg, MECHANICS.md)")
+                     "delta: push direction (deg; see the README, Conventions)")
     else:
         lines.append(f"{'step':>4} {'side':>5} {'beta':>8} {'length':>9} {'margin':>8}  orientations after (deg)")
         for i, s in enumerate(plan.steps, 1):
