@@ -1,16 +1,24 @@
-"""Orienting plans: search, refine, verify.
+"""Orienting plans: plan over arcs, then prove and verify.
 
 :func:`solve` finds the shortest sequence of free pushes or of conveyor
 fences that takes every initial orientation of a part to one final
 orientation (modulo the part's symmetry), for one friction value or for
 every value of a range; among the shortest it takes the one with the
-largest margin, then re-simulates it (:mod:`feederplan.verify`). A plan that
-fails verification is never returned.
+largest margin. Free pushes are planned by Goldberg's chain of widest arcs
+(:mod:`feederplan.arcs`), fences by an exact forward search over arcs and
+fence offsets (:mod:`feederplan.fences`); both are exact and polynomial,
+with no length cap, so "no plan" is a proof. The plan is then proved by an
+exact composition of its step functions (polygons) and re-simulated
+(:mod:`feederplan.verify`). A plan that fails either check is never
+returned. ``planner="bitmap"`` uses the seed paper's bitmap planner
+(:mod:`feederplan.bitmaps`) instead, and checks its plan the same way.
 
 References
 ----------
 .. [1] K. Y. Goldberg, "Orienting polygonal parts without sensors", 1993.
-.. [2] The seed paper, section 5 (plans from shifted PSD bitmaps).
+.. [2] R.-P. Berretty, K. Goldberg, M. H. Overmars, A. F. van der Stappen,
+   "Computing fence designs for orienting parts", Comput. Geom. 10, 1998.
+.. [3] The seed paper, section 5 (plans from shifted PSD bitmaps).
 """
 
 from __future__ import annotations
@@ -20,17 +28,26 @@ from typing import Optional
 
 import numpy as np
 
-from .actions import ConveyorModel, PushModel, make_model
-from .errors import NoPlanError
+from .actions import fence_sides, push_actions
+from .arcs import free_plan
+from .errors import ConfigError, NoPlanError
 from .feeder import FeederSpec
+from .fences import fence_plan
 from .friction import Friction
 from .funnels import effective_direction, push_function
 from .part import Part
-from .search import shortest_plan
 from .verify import N_MU, N_STARTS, Verification, verify_plan
 from .vote import vote_curve, wrap
 
-__all__ = ["PlanStep", "Plan", "solve", "plan_from_dict", "DEFAULT_BELT_FACTOR"]
+__all__ = ["PlanStep", "Plan", "solve", "plan_from_dict", "DEFAULT_BELT_FACTOR", "PLANNERS",
+           "LONG_PLAN", "SMALL_MARGIN"]
+
+#: The planners :func:`solve` offers.
+PLANNERS = ("arcs", "bitmap")
+#: A plan this long or longer gets a warning.
+LONG_PLAN = 10
+#: A plan with a smaller margin (radians) gets a warning.
+SMALL_MARGIN = np.radians(1.0)
 
 #: Default belt width as a multiple of the part's size.
 DEFAULT_BELT_FACTOR = 4.0
@@ -112,6 +129,11 @@ class Plan:
     verification : Verification
     belt_width : float or None
         Conveyor plans: the belt width used for fence lengths.
+    planner : str
+        Which planner found it ("arcs" or "bitmap").
+    notes : tuple of str
+        What the planner changed or noticed (for instance fence angles cut
+        below the jamming angle).
     """
 
     part: Part
@@ -125,6 +147,8 @@ class Plan:
     direction_margin: float
     verification: Verification
     belt_width: Optional[float] = None
+    planner: str = "arcs"
+    notes: tuple = ()
 
     @property
     def length(self) -> int:
@@ -161,67 +185,20 @@ class Plan:
             "margin_deg": _deg(self.margin) if np.isfinite(self.margin) else None,
             "direction_margin_deg": (_deg(self.direction_margin)
                                      if np.isfinite(self.direction_margin) else None),
+            "planner": self.planner,
             "verified": self.verification.to_dict(),
             "final": final,
             "steps": [s.to_dict() for s in self.steps],
         }
         if self.model == "conveyor":
             out["belt_width"] = float(self.belt_width)
+        if self.notes:
+            out["notes"] = list(self.notes)
         if self.part.outline_symmetry < self.part.symmetry:
             out["outline_symmetry"] = self.part.outline_symmetry
         from .critical import critical_mu
         out["critical_mu"] = [float(m) for m in critical_mu(vote_curve(self.part))]
         return out
-
-
-def _conveyor_offsets(model: ConveyorModel, nodes):
-    """Concrete fence offsets along a path, maximising the smallest alpha margin.
-
-    Offsets o_k lie in the admissible interval of fence k; the shift
-    alpha_k = o_{k-1} - o_k must lie in the event-free cell C_k, shrunk by
-    the margin m on both sides. m is found by bisection.
-    """
-    acts = [n.action for n in nodes]
-    O = [model.sides[a.side][1] for a in acts]
-    cells = [a.alpha_cell for a in acts]
-
-    def forward(m):
-        P = [O[0]]
-        for k in range(1, len(acts)):
-            c0, c1 = cells[k][0] + m, cells[k][1] - m
-            if c1 < c0:
-                return None
-            lo = max(P[-1][0] - c1, O[k][0])
-            hi = min(P[-1][1] - c0, O[k][1])
-            if hi < lo:
-                return None
-            P.append((lo, hi))
-        return P
-
-    hi_m = min([0.5 * (c[1] - c[0]) for c in cells[1:]] or [0.0])
-    lo_m = 0.0
-    if forward(0.0) is None:
-        raise NoPlanError("internal: the fence angles found by the search are not feasible",
-                          reason="internal")
-    for _ in range(60):
-        mid = 0.5 * (lo_m + hi_m)
-        if forward(mid) is not None:
-            lo_m = mid
-        else:
-            hi_m = mid
-    m = lo_m
-    P = forward(m)
-    o = [0.0] * len(acts)
-    o[-1] = 0.5 * (P[-1][0] + P[-1][1])
-    for k in range(len(acts) - 1, 0, -1):
-        c0, c1 = cells[k][0] + m, cells[k][1] - m
-        lo = max(P[k - 1][0], o[k] + c0)
-        hi = min(P[k - 1][1], o[k] + c1)
-        o[k - 1] = 0.5 * (lo + hi)
-    alphas = [0.0] + [o[k - 1] - o[k] for k in range(1, len(acts))]
-    margins = [np.inf] + [min(alphas[k] - cells[k][0], cells[k][1] - alphas[k])
-                          for k in range(1, len(acts))]
-    return o, margins
 
 
 def _final_contact(vote, period, final, tau_lo, tau_hi):
@@ -240,9 +217,56 @@ def _final_contact(vote, period, final, tau_lo, tau_hi):
     raise NoPlanError("internal: the final orientation is not a stable orientation", reason="internal")
 
 
+def _steps_push(fp) -> list:
+    steps = []
+    for k, st in enumerate(fp.steps):
+        a = st.label
+        steps.append(PlanStep(alpha=float(st.alpha), delta=float(a.delta), tau_range=(a.tau_lo, a.tau_hi),
+                              orientations=tuple(float(v) for v in st.orientations),
+                              margin=st.margin if k else np.inf, direction_margin=a.direction_margin))
+    return steps
+
+
+def _steps_conveyor(fp, sides, belt) -> list:
+    steps = []
+    for st in fp.steps:
+        beta = np.pi - st.offset if st.side == "left" else st.offset
+        s = sides[st.side]
+        steps.append(PlanStep(side=st.side, beta=float(beta), fence_length=float(belt / np.sin(beta)),
+                              tau_range=(s.tau_lo, s.tau_hi),
+                              orientations=tuple(float(v) for v in st.orientations), margin=st.margin))
+    return steps
+
+
+def _plan_bitmap(part, vote, friction, spec, resolution, belt):
+    """Steps of the bitmap planner's plan (see :mod:`feederplan.bitmaps`)."""
+    from .bitmaps import RESOLUTION, bitmap_plan
+
+    bp = bitmap_plan(part, friction, spec, resolution=resolution or RESOLUTION)
+    tl, th = friction.theta_lo, friction.theta_hi
+    steps = []
+    for a, b in bp.actions:
+        if spec.model == "push":
+            t = sorted(float(effective_direction(b, v)) for v in (tl, th))
+            steps.append(PlanStep(alpha=float(a), delta=float(b), tau_range=tuple(t)))
+        else:
+            t = ((0.5 * np.pi - th, 0.5 * np.pi - tl) if a == "left" else (0.5 * np.pi + tl, 0.5 * np.pi + th))
+            steps.append(PlanStep(side=a, beta=float(b), fence_length=float(belt / np.sin(b)), tau_range=t))
+    return steps
+
+
+def _final_of(vote, period, model, steps, friction) -> float:
+    """The final orientation of concrete steps (their proof's last set, or a sampled run)."""
+    from .verify import simulate
+
+    x, _ = simulate(vote, model, steps, friction.mu_lo, np.array([0.1234567]))
+    return float(wrap(x[0], period))
+
+
 def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
-          n_starts: int = N_STARTS, n_mu: int = N_MU, where: str = "feeder") -> Plan:
-    """The shortest, largest-margin verified plan for ``part``.
+          n_starts: int = N_STARTS, n_mu: int = N_MU, where: str = "feeder",
+          planner: str = "arcs", resolution: Optional[float] = None) -> Plan:
+    """The shortest, largest-margin, proved and verified plan for ``part``.
 
     Parameters
     ----------
@@ -250,11 +274,15 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
     friction : Friction
         One value or a range; a plan for a range works for every mu in it.
     spec : FeederSpec, optional
-        Action model and its limits (default: free pushes).
+        Action model and its limits (default: free pushes). ``max_length``
+        None (the default) means no limit: the optimum decides the length.
     n_starts, n_mu : int
-        Verification sample: initial orientations and friction values.
+        Re-simulation sample: initial orientations and friction values.
     where : str
         Prefix for configuration errors (file and key).
+    planner : {"arcs", "bitmap"}
+        The exact arc planner, or the seed paper's bitmap planner (a grid of
+        ``resolution`` radians) as an independent cross-check.
 
     Returns
     -------
@@ -263,9 +291,11 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
     Raises
     ------
     NoPlanError
-        No plan within ``spec.max_length`` steps, with the reason.
+        No plan exists (``reason="stuck"`` or ``"rolls"``: a proof), or none
+        within ``spec.max_length`` steps (``"length"``; the message gives
+        the shortest length).
     ConfigError
-        Bad feeder settings (for instance fence angles that jam the part).
+        Bad feeder settings (for instance fence angles that all jam the part).
 
     Examples
     --------
@@ -273,57 +303,79 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
     >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
     >>> [solve(rect, Friction(mu), n_starts=500).length for mu in (0.0, 0.3, 0.6)]
     [2, 2, 1]
+    >>> solve(rect, Friction(0.0), n_starts=500).verification.method
+    'proof'
     """
+    if planner not in PLANNERS:
+        raise ConfigError(f"planner: expected one of {', '.join(PLANNERS)}, got {planner!r}")
     spec = FeederSpec() if spec is None else spec
     vote = vote_curve(part)
     period = part.period
-    model = make_model(vote, period, friction, spec, where=where)
-    if isinstance(model, PushModel) and not model.candidates:
-        raise NoPlanError("no plan exists: no admissible push has a stable orientation (each rolls "
-                          "the part along the fence, or it translates without turning)", reason="rolls")
+    notes = []
+    belt = None
     try:
-        goal = shortest_plan(model, spec.max_length, min_margin=spec.min_margin)
+        if spec.model == "push":
+            if planner == "bitmap":
+                steps = _plan_bitmap(part, vote, friction, spec, resolution, None)
+            else:
+                maps = push_actions(vote, period, friction, spec)
+                if not maps:
+                    raise NoPlanError("no plan exists: no admissible push has a stable orientation (each "
+                                      "rolls the part along the fence, or it translates without turning)",
+                                      reason="rolls")
+                steps = _steps_push(free_plan(maps, min_margin=spec.min_margin, max_length=spec.max_length))
+        elif spec.model == "conveyor":
+            beta_range, note = spec.usable_beta_range(friction, where=where)
+            if note:
+                notes.append(note)
+            from dataclasses import replace
+            spec = replace(spec, beta_range=beta_range)
+            belt = spec.belt_width or DEFAULT_BELT_FACTOR * part.size
+            if planner == "bitmap":
+                steps = _plan_bitmap(part, vote, friction, spec, resolution, belt)
+            else:
+                sides = fence_sides(vote, period, friction, beta_range)
+                fp = fence_plan({k: (v.map, v.offsets) for k, v in sides.items()}, alternate=spec.alternate,
+                                min_margin=spec.min_margin, max_length=spec.max_length)
+                steps = _steps_conveyor(fp, sides, belt)
+        else:
+            raise ConfigError(f"{where}.model: expected one of 'push', 'conveyor', got {spec.model!r}")
     except NoPlanError as err:
-        if friction.is_range and err.reason in ("stuck", "length"):
+        if friction.is_range and err.reason == "stuck":
             raise NoPlanError(f"{err} (for every mu in {friction}; a narrower friction range may help)",
                               reason=err.reason) from None
         raise
-    nodes = goal.path()
-    steps = []
-    if isinstance(model, PushModel):
-        for n in nodes:
-            a = n.action
-            steps.append(PlanStep(alpha=a.alpha, delta=a.delta, tau_range=(a.tau_lo, a.tau_hi),
-                                  orientations=tuple(float(v) for v in n.state),
-                                  margin=n.step_margin if n.parent else np.inf,
-                                  direction_margin=a.direction_margin))
-        belt = None
-        margin = goal.margin
+    if planner == "arcs" or not steps[-1].orientations:
+        final = (float(steps[-1].orientations[0]) if steps[-1].orientations
+                 else _final_of(vote, period, spec.model, steps, friction))
     else:
-        offsets, margins = _conveyor_offsets(model, nodes)
-        belt = spec.belt_width or DEFAULT_BELT_FACTOR * part.size
-        for n, o, m in zip(nodes, offsets, margins):
-            a = n.action
-            beta = model.beta_from_offset(a.side, o)
-            steps.append(PlanStep(side=a.side, beta=float(beta),
-                                  fence_length=float(belt / np.sin(beta)),
-                                  tau_range=(a.tau_lo, a.tau_hi),
-                                  orientations=tuple(float(v) for v in n.state[0]),
-                                  margin=m))
-        margin = min(margins)
-    final = float(model.orientations(goal.state)[0])
-    last = nodes[-1].action
-    edge, contact = _final_contact(vote, period, final, last.tau_lo, last.tau_hi)
-    ver = verify_plan(vote, period, model.name, steps, final, friction,
-                      n_starts=n_starts, n_mu=n_mu)
+        final = float(steps[-1].orientations[0])
+    ver = verify_plan(vote, period, spec.model, steps, final, friction, n_starts=n_starts, n_mu=n_mu)
     if not ver.ok:
-        raise NoPlanError(
-            f"internal: the plan found failed verification ({ver.success_fraction:.4%} of "
-            f"{ver.trials} trials succeeded); not printed", reason="unverified")
-    dm = min((s.direction_margin for s in steps), default=np.inf)
-    return Plan(part=part, model=model.name, friction=friction, steps=tuple(steps), final=final,
-                final_edge=edge, final_contact=contact, margin=margin, direction_margin=dm,
-                verification=ver, belt_width=belt)
+        what = (ver.proof.detail if ver.proof is not None and not ver.proof.ok
+                else f"{ver.success_fraction:.4%} of {ver.trials} trials succeeded")
+        hint = " (a finer --resolution may help)" if planner == "bitmap" else ""
+        raise NoPlanError(f"{'' if planner == 'bitmap' else 'internal: '}the plan found failed "
+                          f"verification ({what}){hint}; not printed", reason="unverified")
+    if planner == "bitmap" and ver.proof is not None:
+        steps = [replace_orientations(st, X) for st, X in zip(steps, ver.proof.sets)]
+    edge, contact = _final_contact(vote, period, final, *steps[-1].tau_range)
+    if spec.model == "push":
+        margin = min((st.margin for st in steps[1:]), default=np.inf)
+    else:
+        margin = min((st.margin for st in steps), default=np.inf)
+    if planner == "bitmap":
+        margin = ver.min_margin if len(steps) > 1 else np.inf
+    dm = min((st.direction_margin for st in steps), default=np.inf)
+    return Plan(part=part, model=spec.model, friction=friction, steps=tuple(steps), final=final,
+                final_edge=edge, final_contact=contact, margin=float(margin), direction_margin=dm,
+                verification=ver, belt_width=belt, planner=planner, notes=tuple(notes))
+
+
+def replace_orientations(step: PlanStep, X) -> PlanStep:
+    """The step with the orientations a proof found after it."""
+    from dataclasses import replace
+    return replace(step, orientations=tuple(float(v) for v in X))
 
 
 def plan_from_dict(part: Part, data, *, where: str = "plan", n_starts: int = N_STARTS,
