@@ -14,9 +14,10 @@ Arcs, not sets
 --------------
 The orientations a plan must still collapse form an **arc**. A closed arc
 J = [x, x + L] whose ends lie in the free cells i and j (i <= j, lifted) is
-mapped into the arc from the smallest outcome of cell i to the largest of
-cell j, and it contains the images of its two ends, so the image's span is
-``S(i, j) = out_hi[j] - out_lo[i]`` whatever lies in between; the widest
+mapped, by each representative step function r, into the arc from its
+outcome at cell i to its outcome at cell j, and it contains the images of
+its two ends; so the image lies in the smallest arc holding those R arcs,
+of span ``S(i, j)`` (:func:`cover`), whatever lies in between. The widest
 arc that lands in cells i..j has width ``W(i, j) = hi[j] - lo[i]``. A finite
 set of orientations can therefore be collapsed exactly when its smallest
 covering arc can, and only its span matters when the action may be rotated
@@ -61,7 +62,7 @@ import numpy as np
 
 from .errors import NoPlanError
 
-__all__ = ["StepMap", "step_map", "lifted_outcome", "FreeStep", "FreePlan", "free_plan", "span_of", "free_gaps",
+__all__ = ["StepMap", "step_map", "lifted_outcome", "cover", "FreeStep", "FreePlan", "free_plan", "span_of", "free_gaps",
            "MARGIN_EPS", "SPAN_TOL"]
 
 #: The smallest margin (radians) a plan may have: an arc end closer than this
@@ -182,21 +183,28 @@ class StepMap:
         """Span of the outcomes of the action applied to every orientation."""
         return span_of(self.values, self.period)[1]
 
+    def lifted(self, t) -> np.ndarray:
+        """Outcomes (one column per representative) of the lifted cells t."""
+        t = np.asarray(t)
+        K = self.n_cells
+        return self.outcomes[np.mod(t, K)] + (self.period * np.floor_divide(t, K))[..., None]
+
     def runs(self):
         """Width W and image span S of every run of cells i..j (flattened).
 
-        Returns (W, S, i, j) with j lifted (i <= j < i + K).
+        The image of an arc whose ends lie in cells i and j is, for each
+        representative r, the arc from its outcome at cell i to its outcome
+        at cell j; S is the span of the smallest arc holding all of them
+        (:func:`cover`). Returns (W, S, i, j) with j lifted (i <= j < i + K);
+        runs whose image may go all the way round are left out.
         """
         K = self.n_cells
         P = self.period
-        lo, hi = self.lo, self.hi
-        olo, ohi = self.out_lo, self.out_hi
-        hi2 = np.concatenate([hi, hi + P])
-        ohi2 = np.concatenate([ohi, ohi + P])
         i = np.repeat(np.arange(K), K)
         j = i + np.tile(np.arange(K), K)
-        W = hi2[j] - lo[i]
-        S = ohi2[j] - olo[i]
+        hi2 = np.concatenate([self.hi, self.hi + P])
+        W = hi2[j] - self.lo[i]
+        _, S = cover(self.lifted(i), self.lifted(j), P)
         ok = S < P - SPAN_TOL
         return W[ok], S[ok], i[ok], j[ok]
 
@@ -204,9 +212,9 @@ class StepMap:
         """Every possible outcome (modulo the period) of the orientations ``x``.
 
         A point in a free cell gives that cell's outcomes; a point in a
-        blocked interval may end anywhere from the smallest outcome of the
-        cell before it to the largest of the cell after it (monotonicity),
-        so every outcome in that lifted range is included.
+        blocked interval may end, for each representative, anywhere between
+        its outcomes at the cells before and after (monotonicity), so every
+        outcome in those arcs is included.
         """
         P = self.period
         K = self.n_cells
@@ -219,13 +227,46 @@ class StepMap:
         out = [self.outcomes[ci[inside]].ravel()]
         v = self.values
         for t in (c[~inside] - K).tolist():     # lifted index of the cell before the point
-            before = self.outcomes[t % K].min() + P * (t // K)
-            after = self.outcomes[(t + 1) % K].max() + P * ((t + 1) // K)
-            lifts = np.concatenate([v + P * r for r in range(int(np.floor(before / P)) - 1,
-                                                            int(np.ceil(after / P)) + 2)])
-            out.append(lifts[(lifts >= before - SPAN_TOL) & (lifts <= after + SPAN_TOL)])
+            before, after = self.lifted(t), self.lifted(t + 1)
+            for a, b in zip(before.tolist(), after.tolist()):
+                lifts = np.concatenate([v + P * r for r in range(int(np.floor(a / P)) - 1,
+                                                                int(np.ceil(b / P)) + 2)])
+                out.append(lifts[(lifts >= a - SPAN_TOL) & (lifts <= b + SPAN_TOL)])
         allv = np.mod(np.concatenate(out), P)
         return _distinct(allv, P)
+
+
+def cover(a, b, period: float):
+    """(start, span) of the smallest arc holding the arcs [a_r, b_r] (last axis).
+
+    Each row holds R arcs from ``a`` to ``b`` (lifted, b >= a); the result
+    is the complement of the largest gap their union leaves on the circle
+    (span >= period when they cover it).
+
+    Examples
+    --------
+    >>> s, L = cover(np.array([[0.0, 5.5]]), np.array([[1.0, 6.5]]), 2 * np.pi)
+    >>> round(float(s[0]), 3), round(float(L[0]), 3)
+    (5.5, 1.0)
+    """
+    a = np.atleast_2d(np.asarray(a, float))
+    b = np.atleast_2d(np.asarray(b, float))
+    if a.shape[-1] == 1:
+        return a[..., 0], (b - a)[..., 0]
+    s = np.mod(a, period)
+    e = s + (b - a)
+    order = np.argsort(s, axis=-1)
+    s = np.take_along_axis(s, order, -1)
+    e = np.take_along_axis(e, order, -1)
+    reach = np.maximum.accumulate(e, axis=-1)
+    inner = s[..., 1:] - reach[..., :-1]
+    wrap_gap = s[..., 0] + period - reach[..., -1]
+    gaps = np.concatenate([inner, wrap_gap[..., None]], axis=-1)
+    g = np.argmax(gaps, axis=-1)
+    G = np.take_along_axis(gaps, g[..., None], -1)[..., 0]
+    nxt = np.where(g == gaps.shape[-1] - 1, 0, g + 1)
+    start = np.take_along_axis(s, nxt[..., None], -1)[..., 0]
+    return start, np.where(G > 0, period - G, np.inf)
 
 
 def _distinct(v, period: float, tol: float = 1e-9) -> np.ndarray:

@@ -55,20 +55,22 @@ References
 
 from __future__ import annotations
 
+from bisect import bisect_left, bisect_right
 from dataclasses import dataclass
 from typing import Optional
 
 import numpy as np
 
-from .arcs import MARGIN_EPS, SPAN_TOL, StepMap
+from .arcs import MARGIN_EPS, SPAN_TOL, StepMap, cover
 from .errors import NoPlanError
 
 __all__ = ["FenceStep", "FencePlan", "fence_plan", "OFFSET_TOL"]
 
 #: Offset intervals thinner than this (radians) are not kept.
 OFFSET_TOL = 1e-9
-#: Bisection steps for the largest margin of a design.
-MARGIN_BISECTIONS = 24
+#: Bisection steps for the largest margin of a design, and the bracket (radians) that ends it.
+MARGIN_BISECTIONS = 30
+MARGIN_TOL = 2e-4
 
 
 @dataclass(frozen=True)
@@ -124,22 +126,24 @@ class _Side:
         self.n = len(U)
         self.P = P
 
-        def index(v):
-            r = np.mod(v, P)
-            d = np.abs(r[:, None] - U[None, :])
-            d = np.minimum(d, P - d)
-            j = np.argmin(d, axis=1)
-            lift = np.floor((v - U[j]) / P + 0.5).astype(int)
-            return j + self.n * lift
+        self.cache = {}
 
-        self.ilo = index(m.out_lo)
-        self.ihi = index(m.out_hi)
+    def index(self, v) -> np.ndarray:
+        """Lifted index into the sorted outcomes of lifted outcome values v."""
+        v = np.asarray(v, float)
+        P, U = self.P, self.U
+        r = np.mod(v, P)
+        d = np.abs(r[:, None] - U[None, :])
+        d = np.minimum(d, P - d)
+        j = np.argmin(d, axis=1)
+        lift = np.floor((v - U[j]) / P + 0.5).astype(int)
+        return j + self.n * lift
 
     def position(self, idx: int) -> float:
         return float(self.U[idx % self.n] + self.P * (idx // self.n))
 
     def cells_over(self, a: float, b: float):
-        """Lifted cells (lo, hi, outcome index lo, outcome index hi) meeting [a, b]."""
+        """Lifted cells (lo, hi, lifted cell index) meeting [a, b]."""
         m, P, K = self.map, self.P, self.map.n_cells
         t0 = int(np.floor(a / P)) - 1
         t1 = int(np.floor(b / P)) + 1
@@ -148,8 +152,7 @@ class _Side:
         lo = m.lo[i] + t * P
         hi = m.hi[i] + t * P
         keep = (hi >= a) & (lo <= b)
-        t, i = t[keep], i[keep]
-        return lo[keep], hi[keep], self.ilo[i] + t * self.n, self.ihi[i] + t * self.n
+        return lo[keep], hi[keep], (i + t * K)[keep]
 
 
 @dataclass(eq=False)
@@ -194,44 +197,100 @@ def _add(have, iv):
     return out
 
 
+def _arc_cells(src: _Side, a: int, b: int, dst: _Side):
+    """Every shift cell of an arc onto the next side's cells, over one period.
+
+    Returns arrays (c0, c1, na, nb): the shifts alpha in (c0, c1) put the
+    arc's start in one free cell and its end in another, and the image arc
+    then runs from outcome index na to nb (na in [0, n)). Cells whose image
+    would go all the way round are left out.
+    """
+    key = (a, b, dst.name)
+    hit = src.cache.get(key)
+    if hit is not None:
+        return hit
+    x0, x1 = src.position(a), src.position(b)
+    P = dst.P
+    # start cells and end cells over a window of shifts one period long (plus slack)
+    slo, shi, sc = dst.cells_over(x0 - P, x0 + 2 * P)
+    elo, ehi, ec = dst.cells_over(x1 - P, x1 + 2 * P)
+    s0, s1 = slo - x0, shi - x0
+    e0, e1 = elo - x1, ehi - x1
+    # sweep both sorted lists of intervals for their intersections
+    i = np.searchsorted(e1, s0, side="right")
+    j = np.searchsorted(e0, s1, side="left")
+    rows = []
+    for u in range(len(s0)):
+        for v in range(int(i[u]), int(j[u])):
+            c0, c1 = max(s0[u], e0[v]), min(s1[u], e1[v])
+            if c1 > c0 and 0.0 <= c0 < P:
+                rows.append((c0, c1, int(sc[u]), int(ec[v])))
+    n = dst.n
+    if rows:
+        c0, c1, tp, tq = (np.array(col) for col in zip(*rows))
+        # the image: every arc that holds each representative's arc (one per gap
+        # their union leaves; for one representative, the arc between the two)
+        A, B = dst.map.lifted(tp), dst.map.lifted(tq)
+        if A.shape[1] == 1:
+            start, span = A[:, 0], B[:, 0] - A[:, 0]
+        else:
+            idx, start, span = covers_all(A, B, P)
+            c0, c1 = c0[idx], c1[idx]
+        ok = span < P - SPAN_TOL
+        c0, c1, start, span = c0[ok], c1[ok], start[ok], span[ok]
+        na = dst.index(start) if len(start) else np.zeros(0, int)
+        nb = dst.index(start + span) if len(start) else np.zeros(0, int)
+        ok = nb - na < n
+        c0, c1, na, nb = c0[ok], c1[ok], na[ok], nb[ok]
+        shift = na - np.mod(na, n)
+        na, nb = na - shift, nb - shift
+        order = np.argsort(c0)
+        hit = tuple(v[order].tolist() for v in (c0, c1, na, nb))
+    else:
+        hit = ([], [], [], [])
+    src.cache[key] = hit
+    return hit
+
+
+def covers_all(a, b, period: float):
+    """Every arc holding the arcs [a_r, b_r] of each row: (row, start, span), one per gap of their union."""
+    s = np.mod(a, period)
+    e = s + (b - a)
+    order = np.argsort(s, axis=1)
+    s = np.take_along_axis(s, order, 1)
+    e = np.take_along_axis(e, order, 1)
+    reach = np.maximum.accumulate(e, axis=1)
+    gaps = np.concatenate([s[:, 1:] - reach[:, :-1], (s[:, 0] + period - reach[:, -1])[:, None]], axis=1)
+    rows, g = np.nonzero(gaps > SPAN_TOL)
+    nxt = np.where(g == gaps.shape[1] - 1, 0, g + 1)
+    start = s[rows, nxt]
+    return rows, start, period - gaps[rows, g]
+
+
 def _transitions(src: _Side, a: int, b: int, F: tuple, dst: _Side, m: float):
     """(new a, new b, alpha interval, alpha cell, new offsets) for one offset interval F."""
-    x0, x1 = src.position(a), src.position(b)
+    c0, c1, na, nb = _arc_cells(src, a, b, dst)
+    if not c0:
+        return []
     O0, O1 = dst.offsets
     A0, A1 = F[0] - O1, F[1] - O0
-    slo, shi, sil, _ = dst.cells_over(x0 + A0, x0 + A1)
-    elo, ehi, _, eih = dst.cells_over(x1 + A0, x1 + A1)
-    if len(slo) == 0 or len(elo) == 0:
-        return []
-    # shifts putting the start in cell p (margin m) and the end in cell q
-    p0 = np.maximum(slo + m - x0, A0)
-    p1 = np.minimum(shi - m - x0, A1)
-    q0 = np.maximum(elo + m - x1, A0)
-    q1 = np.minimum(ehi - m - x1, A1)
-    sp = p1 >= p0
-    sq = q1 >= q0
-    if not sp.any() or not sq.any():
-        return []
-    P_ = np.nonzero(sp)[0]
-    Q_ = np.nonzero(sq)[0]
-    lo = np.maximum(p0[P_][:, None], q0[Q_][None, :])
-    hi = np.minimum(p1[P_][:, None], q1[Q_][None, :])
-    ii, jj = np.nonzero(hi >= lo)
+    P = dst.P
     out = []
-    n = dst.n
-    for u, v in zip(ii.tolist(), jj.tolist()):
-        p, q = P_[u], Q_[v]
-        na, nb = int(sil[p]), int(eih[q])
-        if nb - na >= n:
-            continue                      # the image would go all the way round
-        shift = na - na % n
-        na, nb = na - shift, nb - shift
-        i0, i1 = float(lo[u, v]), float(hi[u, v])
-        cell = (max(slo[p] - x0, elo[q] - x1), min(shi[p] - x0, ehi[q] - x1))
-        g0, g1 = max(O0, F[0] - i1), min(O1, F[1] - i0)
-        if g1 - g0 <= OFFSET_TOL and not (g1 >= g0 and O1 - O0 <= OFFSET_TOL):
-            continue
-        out.append((na, nb, (i0, i1), (float(cell[0]), float(cell[1])), (g0, g1)))
+    thin = O1 - O0 <= OFFSET_TOL
+    for k in range(int(np.floor(A0 / P)) - 1, int(np.floor(A1 / P)) + 1):
+        base = k * P
+        # cells with c1 + base - m >= A0 and c0 + base + m <= A1 (both lists ascend)
+        t0 = bisect_left(c1, A0 - base + m)
+        t1 = bisect_right(c0, A1 - base - m)
+        for t in range(t0, t1):
+            u0 = max(c0[t] + base + m, A0)
+            u1 = min(c1[t] + base - m, A1)
+            if u1 < u0:
+                continue
+            g0, g1 = max(O0, F[0] - u1), min(O1, F[1] - u0)
+            if g1 - g0 <= OFFSET_TOL and not (thin and g1 >= g0):
+                continue
+            out.append((na[t], nb[t], (u0, u1), (c0[t] + base, c1[t] + base), (g0, g1)))
     return out
 
 
@@ -263,17 +322,19 @@ def _search(sides: dict, alternate: bool, margin: float, limit: Optional[int]):
                     continue
                 for na, nb, I, cell, G in _transitions(src, a, b, piece.interval, dst, margin):
                     key = (dname, na, nb)
+                    if na == nb:
+                        child = _Piece(key, G, piece, I, cell, depth + 1)
+                        if goal is None or (G[1] - G[0]) > (goal.interval[1] - goal.interval[0]):
+                            goal = child
+                        continue
                     have = reached.get(key, [])
-                    for iv in _subtract(G, have) if have else [G]:
-                        child = _Piece(key, iv, piece, I, cell, depth + 1)
-                        if na == nb:
-                            if goal is None or (iv[1] - iv[0]) > (goal.interval[1] - goal.interval[0]):
-                                goal = child
-                            continue
+                    fresh = _subtract(G, have) if have else [G]
+                    if not fresh:
+                        continue
+                    for iv in fresh:
                         have = _add(have, iv)
-                        nxt.append(child)
-                    if have:
-                        reached[key] = have
+                        nxt.append(_Piece(key, iv, piece, I, cell, depth + 1))
+                    reached[key] = have
         if goal is not None:
             return goal, explored, depth + 1
         frontier = nxt
@@ -378,24 +439,33 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
                           f"({explored} states, up to {depth} fences) and none leaves one orientation",
                           reason="stuck")
     n = goal.depth
-    # the largest margin that keeps the length
-    good, bad = floor, 0.5 * next(iter(S.values())).P
-    if n > 1:
-        for _ in range(MARGIN_BISECTIONS):
-            mid = 0.5 * (good + bad)
-            g, e, _ = _search(S, alternate, mid, n)
-            explored += e
-            if g is not None and g.depth == n:
-                good, goal = mid, g
-            else:
-                bad = mid
-    path = []
-    p = goal
-    while p is not None:
-        path.append(p)
-        p = p.parent
-    path.reverse()
+
+    def chain(g):
+        path = []
+        while g is not None:
+            path.append(g)
+            g = g.parent
+        return path[::-1]
+
+    # the largest margin that keeps the length: bisection, each success raised to
+    # the margin its own path reaches with the best fence angles
+    path = chain(goal)
     offsets, alphas, margins = _path_offsets(path, S)
+    good = max(floor, min(margins[1:], default=floor))
+    bad = 0.5 * next(iter(S.values())).P
+    for _ in range(MARGIN_BISECTIONS if n > 1 else 0):
+        if bad - good <= MARGIN_TOL:
+            break
+        mid = 0.5 * (good + bad)
+        g, e, _ = _search(S, alternate, mid, n)
+        explored += e
+        if g is not None and g.depth == n:
+            cand = chain(g)
+            res = _path_offsets(cand, S)
+            path, (offsets, alphas, margins) = cand, res
+            good = max(mid, min(res[2][1:]))
+        else:
+            bad = mid
     steps = []
     X = S[path[0].key[0]].U
     for k, (piece, o, al, mg) in enumerate(zip(path, offsets, alphas, margins)):

@@ -1,6 +1,9 @@
-"""Tests for feederplan.search (breadth-first search on hand-built models) and
-the interval/orientation helpers of feederplan.actions."""
+"""Tests for the set-based test oracle (tests/oracle.py: breadth-first search on
+hand-built models), the gaps of interval unions (feederplan.arcs.free_gaps,
+through the oracle's free_cells) and feederplan.actions.unique_orientations."""
 
+import os
+import sys
 from dataclasses import dataclass
 
 import numpy as np
@@ -8,9 +11,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from feederplan.actions import ORIENT_TOL, free_cells, unique_orientations
-from feederplan.errors import FeederplanError, NoPlanError
-from feederplan.search import SearchNode, shortest_plan
+sys.path.insert(0, os.path.dirname(__file__))
+
+from oracle import SearchNode, free_cells, shortest_plan  # noqa: E402
+
+from feederplan.actions import ORIENT_TOL, unique_orientations  # noqa: E402
+from feederplan.errors import FeederplanError, NoPlanError  # noqa: E402
 
 # ---------------------------------------------------------------------------
 # A toy model: states are names, each with a set of "orientations"; the
