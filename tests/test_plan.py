@@ -149,18 +149,54 @@ def test_rectangle_margin_at_zero_friction():
     assert [np.degrees(s.delta) for s in plan.steps] == pytest.approx([90.0, 90.0])
 
 
+def _lifted(p, x):
+    """p(x) lifted next to x: the stable orientation of x's funnel, unwrapped into it."""
+    b, st_ = np.asarray(p.breakpoints), np.asarray(p.stable)
+    j = (np.searchsorted(b, np.mod(x, 2 * np.pi), side="right") - 1) % len(b)
+    xw = np.mod(x, 2 * np.pi)
+    xw = xw + 2 * np.pi if xw < b[j] else xw
+    s = st_[j] + 2 * np.pi if st_[j] < b[j] else st_[j]
+    return x + s - xw
+
+
+def arc_margin(x, p, period, *, every_gap=False):
+    """Distance from the ends of an arc holding x to the breakpoints beyond them.
+
+    Orientations inside the arc may lie anywhere: next to a breakpoint between
+    two funnels of the run they end in one of two outcomes that are both in
+    the image arc. Only the arc's two ends decide whether the arc stays in
+    its run of funnels. The arc is the smallest one holding x, or with
+    ``every_gap`` the best of the arcs that open at each gap of x and whose
+    image does not go all the way round (-inf when there is none).
+    """
+    v = np.sort(np.mod(np.asarray(x, float), period))
+    gaps = np.diff(np.append(v, v[0] + period))
+    b = np.mod(p.breakpoints, period)
+    best = -np.inf
+    for g in (range(len(v)) if every_gap else [int(np.argmax(gaps))]):
+        x0 = v[(g + 1) % len(v)]
+        x1 = x0 + period - gaps[g] if len(v) > 1 else x0
+        if every_gap and _lifted(p, x1) - _lifted(p, x0) >= period - 1e-9:
+            continue
+        before = np.min(np.mod(x0 - b, period))
+        after = np.min(np.mod(b - x1, period))
+        best = max(best, min(before, after))
+    return best
+
+
 def test_push_step_margins_are_per_step():
-    # trapezoid, mu = 0: the plan's 3rd push stays 18.72 deg from every breakpoint,
-    # its 2nd and 4th 12.16 deg; PlanStep.margin should say so (as conveyor steps do)
+    # trapezoid, mu = 0: each push's margin is how far the arc of orientations it
+    # takes stays from the funnel boundaries beyond its ends
     part = make_part(TRAPEZOID)
     vote = vote_curve(part)
     plan = solve(part, Friction(0.0), n_starts=N_STARTS)
     assert plan.steps[0].margin == np.inf
     for prev, st_ in zip(plan.steps, plan.steps[1:]):
         p = push_function(vote, st_.delta)           # mu = 0: tau = delta = 90 deg
-        own = p.margin(np.asarray(prev.orientations) + st_.alpha).min()
+        own = arc_margin(np.asarray(prev.orientations) + st_.alpha, p, part.period)
         assert st_.margin == pytest.approx(own, abs=1e-9)
     assert plan.margin == pytest.approx(min(s.margin for s in plan.steps[1:]), abs=1e-12)
+    assert np.degrees(plan.margin) == pytest.approx(12.161573, abs=1e-5)
 
 
 def test_regular_hexagon_one_push():
@@ -177,6 +213,19 @@ def test_regular_hexagon_one_push():
 # ---------------------------------------------------------------------------
 
 FRICTIONS = {"mu0": Friction(0.0), "mu0.3": Friction(0.3), "mu0.2-0.4": Friction(0.2, 0.4)}
+#: feederplan 0.1's (set-based) plan lengths for the bundled parts: the arc planner keeps them.
+BUNDLED_LENGTHS = {
+    (name, model, fkey): n
+    for name, rows in {
+        "hexagon": ((1, 1, 1), (1, 1, 1)), "l-bracket": ((4, 3, 3), (4, 4, 4)),
+        "off-centre": ((4, 4, 4), (4, 4, 5)), "rectangle": ((2, 2, 2), (2, 2, 2)),
+        "right-triangle": ((3, 3, 3), (4, 4, 4)), "rounded-rectangle": ((2, 1, 1), (2, 1, 1)),
+        "svg-cam": ((4, 2, 2), (4, 3, 3)), "thin-l": ((3, 3, 3), (3, 3, 5)),
+        "trapezoid": ((4, 3, 3), (4, 3, 3)),
+    }.items()
+    for model, lengths in zip(("push", "conveyor"), rows)
+    for fkey, n in zip(FRICTIONS, lengths)
+}
 BUNDLED = [pytest.param(f, model, fkey, id=f"{Path(f).stem}-{model}-{fkey}")
            for f in PART_FILES for model in ("push", "conveyor") for fkey in FRICTIONS]
 
@@ -192,8 +241,10 @@ def test_bundled_part_plan_verifies(path, model, fkey):
     part = load_part_file(path).part
     friction = FRICTIONS[fkey]
     plan = solve(part, friction, FeederSpec(model), n_starts=N_STARTS)
-    assert 1 <= plan.length <= FeederSpec().max_length
+    assert plan.length == BUNDLED_LENGTHS[(Path(path).stem, model, fkey)]
     assert plan.verification.ok
+    assert plan.verification.proved == (not part.curved)
+    assert plan.to_dict()["verified"]["method"] == ("sampled" if part.curved else "proof")
     assert plan.verification.success_fraction == 1.0
     assert plan.verification.n_starts == N_STARTS
     if plan.length > 1:
@@ -262,9 +313,18 @@ def test_triangle_max_length_one():
     assert info.value.reason == "length"
 
 
-def test_conveyor_beta_range_must_be_below_jamming_angle():
+def test_conveyor_beta_range_is_cut_below_jamming_angle():
+    # the hardware allows [10, 80] deg; at mu = 0.3 the part slides only below 73.3 deg
     spec = FeederSpec("conveyor", beta_range=(np.radians(10), np.radians(80)))
-    with pytest.raises(ConfigError, match=r"beta_deg.*73\.3") as info:
+    plan = solve(make_part(RECT), Friction(0.3), spec, n_starts=500)
+    assert plan.notes and "beta_deg cut to [10, 71.30]" in plan.notes[0] and "73.3" in plan.notes[0]
+    assert all(np.degrees(s.beta) <= 71.3 + 1e-9 for s in plan.steps)
+    assert plan.to_dict()["notes"] == list(plan.notes)
+
+
+def test_conveyor_beta_range_that_only_jams_is_refused():
+    spec = FeederSpec("conveyor", beta_range=(np.radians(74), np.radians(80)))
+    with pytest.raises(ConfigError, match=r"beta_deg.*73\.3.*every allowed fence jams") as info:
         solve(make_part(RECT), Friction(0.3), spec, n_starts=500)
     assert "\n" not in str(info.value)
     assert isinstance(info.value, FeederplanError) and isinstance(info.value, ValueError)
@@ -353,9 +413,8 @@ def test_random_polygon_plans(kind, seed, k, angle, shift, log_scale):
 # ---------------------------------------------------------------------------
 #
 # States are sets of orientations (rounded tuples modulo the period); a
-# grid plan's margin is the smallest distance, at pushes 2..n, from a
-# possible orientation (relative to that fence) to a breakpoint of the push
-# function. Per state the search keeps the best bottleneck margin, so at the
+# grid plan's margin is the smallest arc margin (:func:`arc_margin`) at
+# pushes 2..n. Per state the search keeps the best bottleneck margin, so at the
 # first depth with a goal it knows the shortest grid length and the largest
 # margin a grid plan of that length has. A grid plan is a real plan, so the
 # planner's plan can be no longer, and (among the shortest) its margin no
@@ -379,7 +438,7 @@ def _push_grid(theta):
     return np.unique(np.concatenate([[lo, hi, 0.5 * np.pi], grid[(grid > lo) & (grid < hi)]]))
 
 
-def _breakpoint_distance(x, p):
+def _breakpoint_distance(x, p, period):
     """Distance (radians) from each row of orientations x to p's nearest breakpoint."""
     d = np.abs(np.mod(x[..., None] - p.breakpoints + np.pi, 2 * np.pi) - np.pi)
     return d.min(axis=(-1, -2))
@@ -418,7 +477,7 @@ def exhaustive_push(part, mu, max_depth):
             x = np.asarray(s)[None, :] + alphas[:, None]
             for p in pfs:
                 rows = np.round(np.mod(p(x), P), 9)
-                margins = np.minimum(m, _breakpoint_distance(x, p))
+                margins = np.minimum(m, _breakpoint_distance(x, p, P))
                 _merge(nxt, rows, margins, P)
         level = nxt
     return None, None
@@ -455,7 +514,7 @@ def exhaustive_conveyor(part, mu, max_depth):
             p, offs = sides[side]
             xin = np.asarray(x)[None, :] + o_prev - offs[:, None]
             rows = np.round(np.mod(p(xin), P), 9)
-            margins = np.minimum(m, _breakpoint_distance(xin, p))
+            margins = np.minimum(m, _breakpoint_distance(xin, p, P))
             for i, (row, mi) in enumerate(zip(rows, margins)):
                 k = (_key(row, P), side, i)
                 if nxt.get(k, -np.inf) < mi:
@@ -464,11 +523,84 @@ def exhaustive_conveyor(part, mu, max_depth):
     return None, None
 
 
+# Margins are those of arcs (see arc_margin): a grid search over arcs gives the
+# largest margin an arc plan of a given length has on the grid of shifts.
+
+
+def _arc_step(p, x0, L, period):
+    """(new start, new span, margin) of the arc [x0, x0 + L] under push function p, or None."""
+    y0, y1 = _lifted(p, x0), _lifted(p, x0 + L)
+    if y1 - y0 >= period - 1e-9:
+        return None
+    b = np.mod(p.breakpoints, period)
+    m = min(np.min(np.mod(x0 - b, period)), np.min(np.mod(b - (x0 + L), period)))
+    return float(np.mod(y0, period)), float(y1 - y0), float(m)
+
+
+def _gap_arcs(values, period):
+    v = np.sort(np.unique(np.round(np.mod(values, period), 9)))
+    gaps = np.diff(np.append(v, v[0] + period))
+    return [(float(v[(g + 1) % len(v)]), float(period - gaps[g])) for g in range(len(v))]
+
+
+def grid_arc_push(part, mu, depth):
+    """Best arc margin of a free-push arc plan of exactly ``depth`` steps on a 0.5 deg grid of shifts."""
+    vote = vote_curve(part)
+    P = part.period
+    pfs = [q for q in (push_function(vote, t) for t in _push_grid(np.arctan(mu))) if len(q.stable)]
+    alphas = np.radians(np.arange(0.0, np.degrees(P), 0.5))
+    level = {}
+    for q in pfs:
+        for _, L in _gap_arcs(q.stable, P):
+            level[round(L, 9)] = np.inf
+    for _ in range(depth - 1):
+        nxt = {}
+        for L, m in level.items():
+            for q in pfs:
+                for a in alphas:
+                    r = _arc_step(q, a, L, P)
+                    if r is not None and r[2] > 1e-9:
+                        k = round(r[1], 9)
+                        nxt[k] = max(nxt.get(k, -np.inf), min(m, r[2]))
+        level = nxt
+    return level.get(0.0)
+
+
+def grid_arc_conveyor(part, mu, depth):
+    """Best arc margin of an alternating fence design of exactly ``depth`` fences (beta every 1 deg)."""
+    vote = vote_curve(part)
+    P = part.period
+    theta = np.arctan(mu)
+    blo, bhi = FeederSpec("conveyor").checked_beta_range(Friction(mu))
+    betas = np.radians(np.arange(np.ceil(np.degrees(blo)), np.degrees(bhi) + 1e-9, 1.0))
+    sides = {"left": (push_function(vote, 0.5 * np.pi - theta), np.pi - betas),
+             "right": (push_function(vote, 0.5 * np.pi + theta), betas)}
+    level = {}
+    for side, (q, offs) in sides.items():
+        for x0, L in _gap_arcs(q.stable, P):
+            for j in range(len(offs)):
+                level[(round(x0, 9), round(L, 9), side, j)] = np.inf
+    for _ in range(depth - 1):
+        nxt = {}
+        for (x0, L, last, j), m in level.items():
+            side = "right" if last == "left" else "left"
+            q, offs = sides[side]
+            for i, o in enumerate(offs):
+                r = _arc_step(q, x0 + sides[last][1][j] - o, L, P)
+                if r is not None and r[2] > 1e-9:
+                    k = (round(r[0], 9), round(r[1], 9), side, i)
+                    nxt[k] = max(nxt.get(k, -np.inf), min(m, r[2]))
+        level = nxt
+    goals = [m for (x0, L, _, _), m in level.items() if L == 0.0]
+    return max(goals) if goals else None
+
+
 def test_exhaustive_search_sanity():
     # the test's own search on the worked example: 2 normal pushes, margin 45 - 26.57 deg
     rect = make_part(RECT)
     n, m = exhaustive_push(rect, 0.0, 3)
     assert n == 2 and np.degrees(m) == pytest.approx(45.0 - ATAN_HALF_DEG, abs=1e-6)
+    assert np.degrees(grid_arc_push(rect, 0.0, 2)) == pytest.approx(45.0 - ATAN_HALF_DEG, abs=1e-6)
     assert exhaustive_push(rect, 0.6, 3)[0] == 1
     assert exhaustive_conveyor(rect, 0.3, 3)[0] == 2
 
@@ -483,8 +615,9 @@ def test_push_plan_is_shortest_with_largest_margin(name, pts, mu):
     assert exhaustive_push(part, mu, plan.length - 1) == (None, None), (
         f"{name} mu={mu}: a grid plan shorter than {plan.length} exists")
     # at plan.length the grid finds plans too (the grid is fine enough), none with a larger margin
-    n, m = exhaustive_push(part, mu, plan.length)
+    n, _ = exhaustive_push(part, mu, plan.length)
     assert n == plan.length
+    m = grid_arc_push(part, mu, plan.length)
     if plan.length > 1:
         assert m <= plan.margin + 1e-9, (
             f"{name} mu={mu}: a grid plan of length {n} has margin {np.degrees(m):.4f} deg "
@@ -508,8 +641,9 @@ def test_conveyor_plan_is_shortest(name, pts):
 def test_conveyor_plan_has_largest_margin(name, pts):
     part = make_part(pts)
     plan = solve(part, Friction(0.3), FeederSpec("conveyor"), n_starts=N_STARTS)
-    n, m = exhaustive_conveyor(part, 0.3, plan.length)
-    assert n == plan.length
+    m = grid_arc_conveyor(part, 0.3, plan.length)
+    assert m is not None
+    assert m >= plan.margin - GRID_MARGIN_SLACK
     assert m <= plan.margin + 1e-9, (
         f"{name}: a grid conveyor plan of length {n} has margin {np.degrees(m):.4f} deg "
         f"> the plan's {np.degrees(plan.margin):.4f} deg")
