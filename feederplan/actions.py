@@ -134,7 +134,7 @@ def tau_set(vote: VoteCurve, lo: float, hi: float) -> TauSet:
     1
     >>> t = np.arctan(0.5)                                 # a critical value: both sides
     >>> [len(p.stable) for p in tau_set(vc, np.pi / 2 - t, np.pi / 2 - t).reps]
-    [4, 2, 2]
+    [2, 2, 4, 4]
     """
     ext = _extrema(vote)
     if len(ext) and np.min(np.abs(ext - lo)) <= CRITICAL_TAU_TOL:
@@ -215,7 +215,7 @@ def push_actions(vote: VoteCurve, period: float, friction: Friction, spec: Feede
     >>> from feederplan.vote import vote_curve
     >>> vc = vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
     >>> [round(float(np.degrees(m.label.delta)), 2) for m in push_actions(vc, np.pi, Friction(0.6), FeederSpec())]
-    [90.0, 62.41, 117.59]
+    [90.0, 61.24, 118.76]
     """
     dlo, dhi = spec.delta_range
     tl, th = friction.theta_lo, friction.theta_hi

@@ -246,8 +246,8 @@ def cover(a, b, period: float):
     Examples
     --------
     >>> s, L = cover(np.array([[0.0, 5.5]]), np.array([[1.0, 6.5]]), 2 * np.pi)
-    >>> round(float(s[0]), 3), round(float(L[0]), 3)
-    (5.5, 1.0)
+    >>> round(float(s[0]), 3), round(float(L[0]), 3)      # from 5.5 round through 0 to 1
+    (5.5, 1.783)
     """
     a = np.atleast_2d(np.asarray(a, float))
     b = np.atleast_2d(np.asarray(b, float))
@@ -437,7 +437,8 @@ def _chain(front: _Front, margin: float, target: float, limit: Optional[int]):
 
 
 def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None, *,
-              min_margin: float = 0.0, max_length: Optional[int] = None) -> FreePlan:
+              min_margin: float = 0.0, max_length: Optional[int] = None,
+              lengths_only: bool = False) -> FreePlan:
     """The shortest plan of freely rotated actions, with the largest smallest margin.
 
     Parameters
@@ -445,11 +446,15 @@ def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None
     maps : sequence of StepMap
         The actions a step after the first may take (all of one period).
     first : sequence of StepMap, optional
-        The actions the first step may take (default ``maps``).
+        The actions the first step may take (default ``maps``). Earlier
+        actions are preferred where several give the same length and margin.
     min_margin : float
         Smallest margin (radians) every step after the first must keep.
     max_length : int, optional
         Longest plan wanted; None for no limit (the optimum decides).
+    lengths_only : bool
+        Skip the margin search (the steps are then not built: ``steps`` holds
+        only placeholders of the right length).
 
     Returns
     -------
@@ -502,6 +507,8 @@ def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None
     if max_length is not None and n > max_length:
         steps = "step" if max_length == 1 else "steps"
         raise NoPlanError(f"no plan of at most {max_length} {steps} (the shortest has {n})", reason="length")
+    if lengths_only:
+        return FreePlan(steps=(None,) * n, margin=np.nan, chain=tuple(A[1:]))
     # the largest margin that keeps the length
     good, bad = floor, 0.5 * period
     if n > 1:
@@ -515,9 +522,8 @@ def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None
                 break
     m = good
     _, A = length_at(m, n - 1)
-    # build forward: the first action with the smallest span that fits
-    fits = [k for k, s in enumerate(spans) if s <= A[n - 1] + SPAN_TOL]
-    f1 = min(fits, key=lambda k: spans[k])
+    # build forward: the first action that fits, in the caller's order of preference
+    f1 = next(k for k, s in enumerate(spans) if s <= A[n - 1] + SPAN_TOL)
     X = first[f1].values
     steps = [FreeStep(0.0, first[f1].label, np.inf, X)]
     for t in range(1, n):

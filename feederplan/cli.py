@@ -199,10 +199,20 @@ def _cmd_solve(args):
     if args.model:
         spec = spec.with_model(args.model)
     if args.max_length is not None:
-        if not 1 <= args.max_length <= 50:
-            raise ConfigError(f"--max-length: expected a whole number from 1 to 50, got {args.max_length}")
+        from .feeder import MAX_LENGTH_LIMIT
+        if not 1 <= args.max_length <= MAX_LENGTH_LIMIT:
+            raise ConfigError(f"--max-length: expected a whole number from 1 to {MAX_LENGTH_LIMIT}, "
+                              f"got {args.max_length}")
         from dataclasses import replace
         spec = replace(spec, max_length=args.max_length)
+    resolution = None
+    if args.resolution is not None:
+        if args.planner != "bitmap":
+            raise ConfigError("--resolution: the grid is the bitmap planner's (add --planner bitmap), "
+                              f"got --planner {args.planner}")
+        if not (np.isfinite(args.resolution) and 0.01 <= args.resolution <= 5):
+            raise ConfigError(f"--resolution: expected degrees from 0.01 to 5, got {args.resolution:g}")
+        resolution = np.radians(args.resolution)
     if args.min_margin is not None:
         if not (np.isfinite(args.min_margin) and 0 <= args.min_margin < 45):
             raise ConfigError(f"--min-margin: expected degrees from 0 to 45, got {args.min_margin:g}")
@@ -211,7 +221,13 @@ def _cmd_solve(args):
     if args.layout and spec.model != "conveyor":
         raise ConfigError("--layout: a fence layout is drawn for conveyor plans, got model 'push' "
                           "(add --model conveyor)")
-    plan = solve(pf.part, friction, spec, n_starts=args.starts, where=f"{args.part}: feeder")
+    plan = solve(pf.part, friction, spec, n_starts=args.starts, where=f"{args.part}: feeder",
+                 planner=args.planner, resolution=resolution)
+    hint = None
+    if not args.json:
+        from .plan import LONG_PLAN, SMALL_MARGIN, shorter_friction
+        if plan.length >= LONG_PLAN or plan.margin < SMALL_MARGIN:
+            hint = shorter_friction(plan)
     figures = []
     if args.plot or args.layout:
         from . import plotting
@@ -224,7 +240,7 @@ def _cmd_solve(args):
         write_atomic(args.output, text)
     for fig, path in figures:
         _save_figure(fig, path)
-    print(plan_json(plan) if args.json else plan_table(plan))
+    print(plan_json(plan) if args.json else plan_table(plan, hint=hint))
     return 0
 
 
@@ -324,7 +340,11 @@ def _parser(sweep: bool = False) -> argparse.ArgumentParser:
     s = cmd("solve", "shortest verified orienting plan", _cmd_solve)
     s.add_argument("--mu", help="friction: a value or a range MIN:MAX (overrides the file)")
     s.add_argument("--model", choices=("push", "conveyor"), help="action model (overrides the file)")
-    s.add_argument("--max-length", type=int, help="longest plan searched (default 10)")
+    s.add_argument("--max-length", type=int, help="longest plan wanted (default: no limit, the shortest is found)")
+    s.add_argument("--planner", choices=("arcs", "bitmap"), default="arcs",
+                   help="exact arc planner (default), or the seed paper's bitmap planner as a cross-check")
+    s.add_argument("--resolution", type=float, metavar="DEG",
+                   help="grid cell of the bitmap planner in degrees (default 0.5)")
     s.add_argument("--min-margin", type=float, metavar="DEG",
                    help="keep every step at least DEG from a funnel boundary (may lengthen the plan)")
     s.add_argument("--starts", type=int, default=10_000, help="initial orientations verified (default 10000)")

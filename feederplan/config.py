@@ -19,7 +19,7 @@ Schema (every key but ``outline`` optional; unknown keys are rejected)::
       beta_deg: [10, 75]
       alternate: true
       belt_width: 100
-      max_length: 10
+      max_length: 20     # optional: the longest plan wanted (default: no limit)
       min_margin_deg: 0  # shifts closer to a funnel boundary are not used
 
 Every error is a :class:`~feederplan.errors.ConfigError` (or
@@ -37,7 +37,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .errors import ConfigError, FeederplanError, GeometryError
-from .feeder import MODELS, FeederSpec
+from .feeder import MAX_LENGTH_LIMIT, MODELS, FeederSpec
 from .friction import Friction
 from .part import Part, make_part
 
@@ -200,8 +200,9 @@ def _feeder(data, where):
         kw["belt_width"] = _number(data["belt_width"], f"{where}.belt_width", positive=True)
     if "max_length" in data:
         n = data["max_length"]
-        if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= 50:
-            raise ConfigError(f"{where}.max_length: expected a whole number from 1 to 50, got {n!r}")
+        if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_LENGTH_LIMIT:
+            raise ConfigError(f"{where}.max_length: expected a whole number from 1 to {MAX_LENGTH_LIMIT}, "
+                              f"got {n!r}")
         kw["max_length"] = n
     if "min_margin_deg" in data:
         m = _number(data["min_margin_deg"], f"{where}.min_margin_deg", nonneg=True)

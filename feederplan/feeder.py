@@ -57,10 +57,8 @@ class FeederSpec:
     Examples
     --------
     >>> s = FeederSpec("conveyor", beta_range=(np.radians(10), np.radians(80)))
-    >>> s.checked_beta_range(Friction(0.3), where="f.yaml: feeder")
-    Traceback (most recent call last):
-    ...
-    feederplan.errors.ConfigError: f.yaml: feeder.beta_deg: expected fence angles below 90 - theta_max = 73.3 deg (mu up to 0.3), got [10, 80]
+    >>> np.degrees(s.checked_beta_range(Friction(0.3))).round(2).tolist()   # cut below jamming
+    [10.0, 71.3]
     """
 
     model: str = "push"

@@ -387,7 +387,7 @@ def _path_offsets(path, sides: dict):
 
 
 def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
-               max_length: Optional[int] = None) -> FencePlan:
+               max_length: Optional[int] = None, lengths_only: bool = False) -> FencePlan:
     """The shortest fence design with the largest smallest margin.
 
     Parameters
@@ -401,6 +401,8 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
         Smallest shift margin (radians) of every fence after the first.
     max_length : int, optional
         Longest design wanted (None: no limit, the optimum decides).
+    lengths_only : bool
+        Stop at the length (``steps`` then holds placeholders).
 
     Raises
     ------
@@ -439,6 +441,8 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
                           f"({explored} states, up to {depth} fences) and none leaves one orientation",
                           reason="stuck")
     n = goal.depth
+    if lengths_only:
+        return FencePlan(steps=(None,) * n, margin=np.nan, states=explored)
 
     def chain(g):
         path = []

@@ -40,7 +40,7 @@ from .verify import N_MU, N_STARTS, Verification, verify_plan
 from .vote import vote_curve, wrap
 
 __all__ = ["PlanStep", "Plan", "solve", "plan_from_dict", "DEFAULT_BELT_FACTOR", "PLANNERS",
-           "LONG_PLAN", "SMALL_MARGIN"]
+           "LONG_PLAN", "SMALL_MARGIN", "shortest_length", "shorter_friction", "FrictionHint"]
 
 #: The planners :func:`solve` offers.
 PLANNERS = ("arcs", "bitmap")
@@ -370,6 +370,80 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
     return Plan(part=part, model=spec.model, friction=friction, steps=tuple(steps), final=final,
                 final_edge=edge, final_contact=contact, margin=float(margin), direction_margin=dm,
                 verification=ver, belt_width=belt, planner=planner, notes=tuple(notes))
+
+
+def shortest_length(part: Part, friction: Friction, spec: Optional[FeederSpec] = None) -> Optional[int]:
+    """The length of the shortest plan (no margin search, no verification), or None.
+
+    Examples
+    --------
+    >>> from feederplan.part import make_part
+    >>> shortest_length(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]), Friction(0.6))
+    1
+    """
+    spec = FeederSpec() if spec is None else spec
+    vote = vote_curve(part)
+    try:
+        if spec.model == "push":
+            maps = push_actions(vote, part.period, friction, spec)
+            return free_plan(maps, min_margin=spec.min_margin, lengths_only=True).length if maps else None
+        beta_range, _ = spec.usable_beta_range(friction)
+        sides = fence_sides(vote, part.period, friction, beta_range)
+        return fence_plan({k: (v.map, v.offsets) for k, v in sides.items()}, alternate=spec.alternate,
+                          min_margin=spec.min_margin, lengths_only=True).length
+    except (NoPlanError, ConfigError):
+        return None
+
+
+@dataclass(frozen=True)
+class FrictionHint:
+    """A fence friction that would give a shorter plan.
+
+    Attributes
+    ----------
+    mu : float
+        A friction value inside the interval (the middle of a topology cell).
+    interval : (float, float)
+        The open interval between two critical friction values that holds mu:
+        the plan length is the same across it.
+    length : int
+        The shortest plan's length at mu.
+    """
+
+    mu: float
+    interval: tuple
+    length: int
+
+
+#: Friction values tried for a hint: one per topology cell up to this mu.
+HINT_MU_MAX = 1.0
+#: At most this many cells are tried (evenly spread).
+HINT_CELLS = 16
+
+
+def shorter_friction(plan: "Plan") -> Optional[FrictionHint]:
+    """The friction, among one value per topology cell of the PSD, with the shortest plan.
+
+    The plan length can only change where the push-stability diagram
+    changes (a critical friction value), so one friction value per interval
+    between critical values (up to ``HINT_MU_MAX``) is tried, as a sweep
+    would. Returns None when none is shorter than ``plan``.
+    """
+    from .critical import critical_mu
+
+    crit = [float(c) for c in critical_mu(vote_curve(plan.part)) if c < HINT_MU_MAX]
+    edges = [0.0] + crit + [HINT_MU_MAX]
+    cells = [(a, b) for a, b in zip(edges[:-1], edges[1:]) if b - a > 1e-9]
+    if len(cells) > HINT_CELLS:
+        cells = [cells[int(i)] for i in np.linspace(0, len(cells) - 1, HINT_CELLS).round()]
+    spec = FeederSpec(plan.model, belt_width=plan.belt_width)
+    best = None
+    for a, b in cells:
+        mu = 0.5 * (a + b)
+        n = shortest_length(plan.part, Friction(mu), spec)
+        if n is not None and n < plan.length and (best is None or n < best.length):
+            best = FrictionHint(mu, (a, b), n)
+    return best
 
 
 def replace_orientations(step: PlanStep, X) -> PlanStep:

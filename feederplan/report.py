@@ -12,11 +12,10 @@ from .critical import critical_mu, friction_intervals
 from .errors import ConfigError
 from .funnels import PushFunction
 from .part import Part
-from .plan import Plan
+from .plan import LONG_PLAN, SMALL_MARGIN, Plan
 from .vote import VoteCurve, vote_curve
 
 #: Plans with a smaller margin (radians) get a warning.
-SMALL_MARGIN = np.radians(1.0)
 
 __all__ = ["part_summary", "stable_dict", "stable_table", "critical_dict", "critical_table",
            "plan_table", "plan_json", "plan_yaml", "write_atomic"]
@@ -118,8 +117,12 @@ def critical_table(d: dict) -> str:
     return "\n".join(lines)
 
 
-def plan_table(plan: Plan) -> str:
-    """A readable table of a plan with its verification figures."""
+def plan_table(plan: Plan, hint=None) -> str:
+    """A readable table of a plan with its proof and verification figures.
+
+    ``hint`` (a :class:`feederplan.plan.FrictionHint`) is printed with the
+    warnings for a long plan or a small margin.
+    """
     part = plan.part
     ver = plan.verification
     noun = {"push": ("push", "pushes"), "conveyor": ("fence", "fences")}[plan.model][plan.length != 1]
@@ -153,13 +156,27 @@ def plan_table(plan: Plan) -> str:
     lines.append(f"margin: {mtxt}" + (
         f"; push directions may be off by {_d(plan.direction_margin, 3)} deg"
         if plan.model == "push" and np.isfinite(plan.direction_margin) else ""))
+    if ver.proof is not None:
+        lines.append(ver.proof.detail)
     lines.append(f"verified: {ver.successes}/{ver.trials} trials ({ver.n_starts} starts x "
                  f"{len(ver.mu)} friction value{'s' if len(ver.mu) != 1 else ''}) ended in the final "
-                 f"orientation ({ver.success_fraction:.2%})")
+                 f"orientation ({ver.success_fraction:.2%})"
+                 + ("" if ver.proof is not None else "; a curved outline is re-simulated, not proved"))
+    if plan.planner != "arcs":
+        lines.append(f"planner: {plan.planner} (the seed paper's shifted funnel bitmaps)")
+    for note in plan.notes:
+        lines.append(f"note: {note}")
+    if plan.length >= LONG_PLAN:
+        lines.append(f"warning: {plan.length} {noun} is a long plan (it is the shortest at this friction)")
     if np.isfinite(plan.margin) and plan.margin < SMALL_MARGIN:
         lines.append(f"warning: a margin below {np.degrees(SMALL_MARGIN):g} deg leaves the plan balanced near a "
                      "funnel boundary (in a rigid-body simulator such plans failed on half their starts); "
                      "--min-margin 2 asks for a safer, possibly longer plan")
+    if hint is not None:
+        unit = {"push": "push", "conveyor": "fence"}[plan.model]
+        lines.append(f"hint: a fence friction of mu = {hint.mu:.3g} (anywhere in ({hint.interval[0]:.4g}, "
+                     f"{hint.interval[1]:.4g}), between critical values) gives a {hint.length}-{unit} plan; "
+                     "'feederplan sweep' compares fence surfaces")
     crit = critical_mu(vote_curve(part))
     if len(crit):
         lo, hi = plan.friction.mu_lo, plan.friction.mu_hi

@@ -169,10 +169,22 @@ def test_bad_part_with_pictures_asked_for(tmp_path, capsys):
 JAMS = SQUARE + "friction: {mu: 0.3}\nfeeder: {beta_deg: [10, 80]}\n"
 
 
-def test_jamming_fence_angle_with_model_conveyor(tmp_path, capsys):
+def test_jamming_fence_angles_are_cut_with_a_note(tmp_path, capsys):
+    # the hardware allows [10, 80] deg; the part slides only below 73.3 deg at mu = 0.3
     part = write(tmp_path, JAMS)
+    code, out, err = run(["solve", part, "--model", "conveyor", *STARTS], capsys)
+    assert code == 0, err
+    notes = [ln for ln in out.splitlines() if ln.startswith("note: ")]
+    assert notes == ["note: beta_deg cut to [10, 71.30]: steeper fences jam the part at mu = 0.3 "
+                     "(it slides only below 73.3 deg)"]
+    code, out, err = run(["solve", part, "--model", "conveyor", "--json", *STARTS], capsys)
+    assert all(s["beta_deg"] <= 71.3 for s in json.loads(out)["steps"])
+
+
+def test_fence_angles_that_all_jam_are_refused(tmp_path, capsys):
+    part = write(tmp_path, SQUARE + "friction: {mu: 0.3}\nfeeder: {beta_deg: [75, 80]}\n")
     err = assert_one_line_error(*run(["solve", part, "--model", "conveyor", *STARTS], capsys),
-                                part, "feeder.beta_deg", "90 - theta_max = 73.3 deg")
+                                part, "feeder.beta_deg", "90 - theta_max = 73.3 deg", "every allowed fence jams")
     assert err.startswith(f"feederplan: error: {part}: feeder.beta_deg: ")
 
 
@@ -186,8 +198,13 @@ def test_jamming_fence_angle_ignored_by_the_push_model(tmp_path, capsys):
 def test_jamming_fence_angle_from_a_mu_override(tmp_path, capsys):
     # beta up to 70 is fine at mu = 0.3 (73.3 deg) but not at mu = 0.5 (63.4 deg)
     part = write(tmp_path, SQUARE + "friction: {mu: 0.3}\nfeeder: {model: conveyor, beta_deg: [10, 70]}\n")
-    code, _, err = run(["solve", part, *STARTS], capsys)
+    code, out, err = run(["solve", part, *STARTS], capsys)
     assert code == 0, err
+    assert "note:" not in out
+    code, out, err = run(["solve", part, "--mu", "0.5", *STARTS], capsys)
+    assert code == 0, err
+    assert "note: beta_deg cut to [10, 61.43]" in out and "below 63.4 deg" in out
+    part = write(tmp_path, SQUARE + "friction: {mu: 0.3}\nfeeder: {model: conveyor, beta_deg: [65, 70]}\n")
     assert_one_line_error(*run(["solve", part, "--mu", "0.5", *STARTS], capsys),
                           part, "feeder.beta_deg", "63.4 deg", "mu up to 0.5")
 
@@ -209,7 +226,7 @@ BAD_FLAGS = {
     "stable-delta-180": (["stable", RECT, "--delta", "180"], ["--delta"]),
     "stable-delta-nan": (["stable", RECT, "--delta", "nan"], ["--delta"]),
     "solve-starts": (["solve", RECT, "--starts", "10"], ["--starts", "at least 1000"]),
-    "solve-max-length": (["solve", RECT, "--max-length", "0", *STARTS], ["--max-length", "1 to 50"]),
+    "solve-max-length": (["solve", RECT, "--max-length", "0", *STARTS], ["--max-length", "1 to 1000"]),
     "psd-resolution": (["psd", RECT, "--resolution", "0", "-o", "{tmp}/p.png"], ["--resolution"]),
     "psd-mu-range": (["psd", RECT, "--mu", "0.2:0.4", "-o", "{tmp}/p.png"], ["--mu", "one friction value"]),
     "epsd-mu-max": (["epsd", RECT, "--mu-max", "0", "-o", "{tmp}/e.png"], ["--mu-max", "> 0"]),

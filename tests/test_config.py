@@ -476,22 +476,23 @@ def test_feeder_not_a_mapping(tmp_path):
 JAMS = SQUARE + "friction: {mu: 0.3}\nfeeder: {model: conveyor, beta_deg: [10, 80]}\n"
 
 
-def test_beta_not_below_the_jamming_angle_checked_beta_range(tmp_path):
-    # 90 - atan(0.3) = 73.3 deg: a fence at 80 deg jams the part
+def test_beta_above_the_jamming_angle_is_cut(tmp_path):
+    # 90 - atan(0.3) = 73.3 deg: fences steeper than that jam the part; the usable
+    # range stops 2 deg below it, and says so
     path = _write(tmp_path, JAMS)
     pf = load_part_file(path)  # the file alone is fine: jamming depends on friction
-    expected = (f"{path}: feeder.beta_deg: expected fence angles below "
-                "90 - theta_max = 73.3 deg (mu up to 0.3), got [10, 80]")
-    with pytest.raises(ConfigError, match=re.escape(expected)):
-        pf.feeder.checked_beta_range(pf.friction, where=f"{path}: feeder")
+    (lo, hi), note = pf.feeder.usable_beta_range(pf.friction, where=f"{path}: feeder")
+    assert np.degrees([lo, hi]) == pytest.approx([10.0, 90 - np.degrees(np.arctan(0.3)) - 2.0])
+    assert note.startswith("beta_deg cut to [10, 71.30]")
 
 
-def test_beta_not_below_the_jamming_angle_solve(tmp_path):
+def test_beta_entirely_above_the_jamming_angle_is_refused(tmp_path):
     from feederplan.plan import solve
 
-    path = _write(tmp_path, JAMS)
+    path = _write(tmp_path, SQUARE + "friction: {mu: 0.3}\nfeeder: {model: conveyor, beta_deg: [72, 80]}\n")
     pf = load_part_file(path)
-    expected = f"{path}: feeder.beta_deg: expected fence angles below 90"
+    expected = (f"{path}: feeder.beta_deg: expected fence angles below "
+                "90 - theta_max = 73.3 deg (mu up to 0.3), got [72, 80]: every allowed fence jams the part")
     with pytest.raises(ConfigError, match=re.escape(expected)):
         solve(pf.part, pf.friction, pf.feeder, n_starts=1000, where=f"{path}: feeder")
 
@@ -501,8 +502,9 @@ def test_beta_jamming_uses_the_top_of_a_mu_range(tmp_path):
     path = _write(tmp_path, SQUARE + "friction: {mu: [0.2, 0.4]}\n"
                             "feeder: {model: conveyor, beta_deg: [10, 70]}\n")
     pf = load_part_file(path)
-    with pytest.raises(ConfigError, match=re.escape("below 90 - theta_max = 68.2 deg (mu up to 0.4)")):
-        pf.feeder.checked_beta_range(pf.friction, where=f"{path}: feeder")
+    (lo, hi), note = pf.feeder.usable_beta_range(pf.friction, where=f"{path}: feeder")
+    assert np.degrees(hi) == pytest.approx(90 - np.degrees(np.arctan(0.4)) - 2.0)
+    assert "at mu = [0.2, 0.4]" in note and "below 68.2 deg" in note
 
 
 def test_beta_below_the_jamming_angle_is_accepted(tmp_path):
@@ -540,10 +542,10 @@ def test_feeder_delta_not_a_range(tmp_path, value):
     _bad(tmp_path, SQUARE + f"feeder: {{delta_deg: {value}}}\n", ConfigError, "feeder.delta_deg", "expected")
 
 
-@pytest.mark.parametrize("n", ["0", "51", "2.5", "true", "ten"])
+@pytest.mark.parametrize("n", ["0", "1001", "2.5", "true", "ten"])
 def test_feeder_bad_max_length(tmp_path, n):
     _bad(tmp_path, SQUARE + f"feeder: {{max_length: {n}}}\n", ConfigError, "feeder.max_length",
-         "expected a whole number from 1 to 50")
+         "expected a whole number from 1 to 1000")
 
 
 def test_feeder_alternate_not_a_bool(tmp_path):
