@@ -1,0 +1,37 @@
+"""Seeded random polygons for tests and benchmarks (not part of the package).
+
+Star-shaped polygons: vertex i at angle 2*pi*i/n + a small jitter and radius
+1 + 0.6*U(0, 1), so the outline is simple and its hull has many vertices.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["random_star_polygon"]
+
+
+def random_star_polygon(n: int, seed: int, *, spread: float = 0.6, jitter: float = 0.3) -> np.ndarray:
+    """Vertices (n, 2) of a random star-shaped polygon, anticlockwise.
+
+    Parameters
+    ----------
+    n : int
+        Number of vertices (>= 3).
+    seed : int
+        Seed of ``np.random.default_rng``.
+    spread : float
+        Radii are 1 + spread * U(0, 1).
+    jitter : float
+        Angles are 2*pi*(i + jitter * U(-0.5, 0.5)) / n, so they stay in order.
+
+    Examples
+    --------
+    >>> p = random_star_polygon(5, 0)
+    >>> p.shape, bool(np.all(np.hypot(*p.T) >= 1.0))
+    ((5, 2), True)
+    """
+    rng = np.random.default_rng(seed)
+    t = 2.0 * np.pi * (np.arange(n) + jitter * rng.uniform(-0.5, 0.5, n)) / n
+    r = 1.0 + spread * rng.uniform(0.0, 1.0, n)
+    return np.c_[r * np.cos(t), r * np.sin(t)]
