@@ -50,9 +50,17 @@ each), and cells a faster breakpoint sweeps map to the whole sweep. So the
 arc of cells of a state always contains the true orientations, shifts by
 whole cells keep them in their cells, and the last step requires one stable
 orientation (not one cell): every bitmap plan is a true plan, and its length
-is at least the exact optimum. Conversely an exact plan whose margins
+is at least the exact optimum. Conversely an exact *arc* plan whose margins
 exceed about two cells survives rounding its shifts to the grid (each arc
 grows by at most a cell at each end), so then the lengths are equal.
+
+Arcs against sets: the true state is a finite set of stable orientations,
+and the arc covering it can meet a funnel that no point of the set falls
+in. With free pushes this has not cost a push on any part tried; with
+fences, whose shifts are bounded, it can: the bundled trapezoid at mu = 0
+has a 4-fence plan on sets (2.7 deg margins) but needs 5 on arcs at any
+resolution. A planner on arcs is optimal among arc plans, not among all
+plans.
 
 References
 ----------
@@ -265,7 +273,7 @@ def _id_table(stables, period: float):
     return v[keep]
 
 
-def _ids(s: np.ndarray, table: np.ndarray, period: float, k: int) -> np.ndarray:
+def _ids(s: np.ndarray, table: np.ndarray, period: float) -> np.ndarray:
     """Lifted ids of stable orientations s (radians, any lap)."""
     m = len(table)
     q = np.floor((s + ORIENT_TOL) / period)
@@ -293,7 +301,7 @@ def _action_map(vote: VoteCurve, taus, k: int, P: int, sweeps=()):
     for p in pfs:
         s = _lifted_stable(p)
         cells = np.floor(s / h + 1e-12).astype(np.int64)
-        ids = _ids(s, table, period, k)
+        ids = _ids(s, table, period)
         cells_all.append(np.mod(cells, P))
         jf, jl = _cell_funnels(p, n)
         f, g = _lifted_values(cells, n, jf), _lifted_values(cells, n, jl)
@@ -322,7 +330,12 @@ def _action_map(vote: VoteCurve, taus, k: int, P: int, sweeps=()):
                       np.unique(np.concatenate(cells_all)), tuple(float(t) for t in taus))
 
 
-def _tau_samples(vote: VoteCurve, t0: float, t1: float, h: float):
+def _extrema(vote: VoteCurve) -> np.ndarray:
+    """The critical taus: extrema of psi (radians, sorted, distinct)."""
+    return np.unique(np.round(vote.extrema(), 12))
+
+
+def _tau_samples(vote: VoteCurve, ext: np.ndarray, t0: float, t1: float, h: float):
     """Taus covering [t0, t1] for a union map, and the sweeps the sampling misses.
 
     Returns (taus, sweeps): a grid on which a breakpoint moves less than half a
@@ -331,7 +344,6 @@ def _tau_samples(vote: VoteCurve, t0: float, t1: float, h: float):
     topology cell; ``sweeps`` are (c0, c1) cell ranges (unwrapped) of the
     breakpoints the grid follows too coarsely.
     """
-    ext = np.unique(np.round(vote.extrema(), 12))
     if len(ext) and np.min(np.abs(ext - t0)) <= CRITICAL_TAU_TOL:
         t0 -= 2 * CRITICAL_TAU_TOL
     if len(ext) and np.min(np.abs(ext - t1)) <= CRITICAL_TAU_TOL:
@@ -370,7 +382,7 @@ def _grid(part: Part, resolution: float):
     return k, P, TWO_PI / (k * P)
 
 
-def _stack(maps, attr, P, width):
+def _stack(maps, attr, width):
     return np.stack([getattr(mp, attr)[:width] for mp in maps])
 
 
@@ -379,8 +391,8 @@ class _Widest:
 
     def __init__(self, maps, P):
         self.P = P
-        lo, hi = _stack(maps, "lo", P, 2 * P), _stack(maps, "hi", P, 2 * P)
-        lo_i, hi_i = _stack(maps, "lo_id", P, 2 * P), _stack(maps, "hi_id", P, 2 * P)
+        lo, hi = _stack(maps, "lo", 2 * P), _stack(maps, "hi", 2 * P)
+        lo_i, hi_i = _stack(maps, "lo_id", 2 * P), _stack(maps, "hi_id", 2 * P)
         self.lo, self.hi, self.lo_i, self.hi_i = lo, hi, lo_i, hi_i
         span = max(int(hi.max() - lo.min()), int(hi_i.max() - lo_i.min())) + 4 * P + 8
         self.off = (np.arange(len(maps)) * span)[:, None]
@@ -464,14 +476,14 @@ def _push_plan(vote, friction, spec, k, P, h, tau_step, cap, grid):
         raise NoPlanError("bitmap planner: no friction-proof push direction is allowed "
                           f"(delta range [{_deg(dlo)}, {_deg(dhi)}] lies outside the friction cone)",
                           reason="rolls")
-    ext = np.unique(np.round(vote.extrema(), 12))
+    ext = _extrema(vote)
     inner = ext[(ext > lo) & (ext < hi)]
     cuts = np.concatenate([[lo], inner, [hi]])
     deltas = np.unique(np.concatenate([np.arange(lo, hi + 1e-12, tau_step), [lo, hi],
                                        0.5 * (cuts[:-1] + cuts[1:])]))
     groups = {}
     for d in deltas:   # friction-proof: tau = delta for every mu of the range
-        taus, _ = _tau_samples(vote, float(d), float(d), h)
+        taus, _ = _tau_samples(vote, ext, float(d), float(d), h)
         mp = _action_map(vote, taus, k, P)
         if mp is not None:
             groups.setdefault(mp.key(), (mp, []))[1].append(float(d))
@@ -480,12 +492,13 @@ def _push_plan(vote, friction, spec, k, P, h, tau_step, cap, grid):
                           reason="rolls")
     maps = [g[0] for g in groups.values()]
     dirs = [g[1][len(g[1]) // 2] for g in groups.values()]   # the middle of equal directions
+    for mp, d in zip(maps, dirs):
+        if len(mp.table) == 1:     # one stable orientation per period: one push
+            final = float(mp.table[0])
+            return BitmapPlan(1, "push", ((0.0, d),), int(np.floor(final / h + 1e-12)) % P, h, final)
     firsts = [mp.first_arc() for mp in maps]
     d0 = int(np.argmin([c for _, c in firsts]))
     start0, count0 = firsts[d0]
-    if len(maps[d0].table) == 1:
-        final = float(maps[d0].table[0])
-        return BitmapPlan(1, "push", ((0.0, dirs[d0]),), int(np.floor(final / h + 1e-12)) % P, h, final)
     if cap is not None and cap < 2:
         raise NoPlanError(f"bitmap planner: no plan of at most {cap} pushes", reason="length")
     widest = _Widest(maps, P)
@@ -535,10 +548,11 @@ def _conveyor_plan(vote, friction, spec, k, P, h, beta_step, cap, grid):
                           f"[{_deg(blo)}, {_deg(bhi)}]", reason="rolls")
     betas = jb * h
     tl, th = friction.theta_lo, friction.theta_hi
+    ext = _extrema(vote)
     sides, maps, offs = [], [], []
     for side, (t0, t1), off in (("left", (0.5 * np.pi - th, 0.5 * np.pi - tl), (n // 2 - jb) % P),
                                 ("right", (0.5 * np.pi + tl, 0.5 * np.pi + th), jb % P)):
-        taus, sweeps = _tau_samples(vote, t0, t1, h)
+        taus, sweeps = _tau_samples(vote, ext, t0, t1, h)
         mp = _action_map(vote, taus, k, P, sweeps)
         if mp is not None:
             sides.append(side)
