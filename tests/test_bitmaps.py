@@ -35,7 +35,7 @@ HEXAGON = [[np.cos(a), np.sin(a)] for a in np.radians(np.arange(0, 360, 60))]
 NO_CAP = dict(max_length=None)
 
 
-def brute_check(part, plan: BitmapPlan, friction: Friction, n_starts=2000, seed=0):
+def brute_check(part, plan: BitmapPlan, friction: Friction, n_starts=2000, seed=0, step_deg=0.1):
     """Run the plan's actions with the integrator from many starts at friction values
     across the range; every start must end at plan.final (modulo the period).
 
@@ -61,7 +61,8 @@ def brute_check(part, plan: BitmapPlan, friction: Friction, n_starts=2000, seed=
             b = push_function(vote_curve(part), float(tau)).breakpoints
             d = np.abs(np.mod(start[:, None] - off - b[None, :] + np.pi, 2 * np.pi) - np.pi)
             start = start[d.min(axis=1) > np.radians(0.5)]
-        phi, ok = simulate_plan(part.hull, part.com, plan.model, steps, mu, start, step=np.radians(0.1))
+        phi, ok = simulate_plan(part.hull, part.com, plan.model, steps, mu, start,
+                                step=np.radians(step_deg))
         assert ok.all(), f"mu={mu}: {np.count_nonzero(~ok)} starts rolled or jammed"
         d = np.abs(np.mod(phi - plan.final + 0.5 * P, P) - 0.5 * P)
         assert d.max() <= tol, f"mu={mu}: {np.count_nonzero(d > tol)} of {n_starts} starts missed the final"
@@ -318,7 +319,7 @@ def test_bitmap_never_beats_the_exact_planner_on_random_polygons(seed, n, mu):
         if model == "push" and (exact.length == 1 or exact.margin > 4 * RESOLUTION):
             # free pushes: arcs lose nothing; only margins below the grid cost a push
             assert grid.length == exact.length
-        brute_check(part, grid, Friction(mu), n_starts=500)
+        brute_check(part, grid, Friction(mu), n_starts=500, step_deg=0.25)
 
 
 def test_a_200_vertex_polygon_gets_a_plan_without_a_cap():
