@@ -331,3 +331,14 @@ def test_a_200_vertex_polygon_gets_a_plan_without_a_cap():
     p = bitmap_plan(part, Friction(0.0), FeederSpec(**NO_CAP))
     assert p.length == 12           # longer than the old default cap of 10
     brute_check(part, p, Friction(0.0), n_starts=500)
+
+
+@pytest.mark.parametrize("name", ["l-bracket", "trapezoid"])
+def test_fences_on_any_side_are_never_longer_than_alternating_ones(name):
+    part = load_part_file(os.path.join(ROOT, "configs", "parts", f"{name}.yaml")).part
+    alt = bitmap_plan(part, Friction(0.3), FeederSpec("conveyor", **NO_CAP))
+    free = bitmap_plan(part, Friction(0.3), FeederSpec("conveyor", alternate=False, **NO_CAP))
+    sides = [s for s, _ in alt.actions]
+    assert all(a != b for a, b in zip(sides, sides[1:]))
+    assert free.length <= alt.length
+    brute_check(part, free, Friction(0.3), n_starts=1000)
