@@ -3,8 +3,8 @@
 Run:  python benchmarks/bench_bitmap.py [--repeat N]
 
 * Seeded random star-shaped polygons (``tests/polygons.py``: radii
-  1 + 0.6 U(0, 1)) of 40, 200 and 1000 vertices, and convex ones (all
-  vertices on the hull: radii 1 + 0.01 U) of the same sizes.
+  1 + 0.6 U(0, 1)) of 40, 200 and 1000 vertices, and near-round ones
+  (radii 1 + 0.01 U: most vertices on the hull, long plans) of the same sizes.
 * Both models, mu = 0, 0.3 and the range [0.2, 0.4], grid 0.5 deg, no length cap.
 * Target: < 0.5 s for the 200-vertex star polygon at mu = 0, both models.
 """
@@ -52,7 +52,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     print(f"bitmap planner, grid {np.degrees(RESOLUTION):g} deg, no length cap, best of {args.repeat}")
     print(f"{'polygon':>14} {'hull':>5} {'model':>9} {'mu':>10} {'length':>12} {'time':>9}")
-    for kind, spread in (("star", 0.6), ("convex", 0.01)):
+    for kind, spread in (("star", 0.6), ("near-round", 0.01)):
         for n in (40, 200, 1000):
             part = make_part(random_star_polygon(n, seed=1, spread=spread) * 10)
             for model in ("push", "conveyor"):
