@@ -2,7 +2,7 @@
 
 Run:  python benchmarks/bench_scale.py [--sizes 10,40,200,1000,5000] [--seeds 1] [--cli]
 
-For seeded random star-shaped polygons (tests/randpoly.py: radii 1 + 0.6 U(0, 1)
+For seeded random star-shaped polygons (tests/polygons.py: radii 1 + 0.6 U(0, 1)
 at jittered angles, no symmetry) of 10 to 5000 vertices, both models, at mu = 0
 and mu = 0.3, it prints
 
@@ -33,7 +33,7 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
 sys.path.insert(0, os.path.join(ROOT, "tests"))
 
-from randpoly import star_polygon  # noqa: E402
+from polygons import star_polygon  # noqa: E402
 
 from feederplan.actions import fence_sides, push_actions  # noqa: E402
 from feederplan.arcs import free_plan  # noqa: E402

@@ -54,13 +54,14 @@ is at least the exact optimum. Conversely an exact *arc* plan whose margins
 exceed about two cells survives rounding its shifts to the grid (each arc
 grows by at most a cell at each end), so then the lengths are equal.
 
-Arcs against sets: the true state is a finite set of stable orientations,
-and the arc covering it can meet a funnel that no point of the set falls
-in. With free pushes this has not cost a push on any part tried; with
-fences, whose shifts are bounded, it can: the bundled trapezoid at mu = 0
-has a 4-fence plan on sets (2.7 deg margins) but needs 5 on arcs at any
-resolution. A planner on arcs is optimal among arc plans, not among all
-plans.
+Arcs against sets: the true state is a finite set of stable orientations.
+A plan that collapses the cyclic set of stable orientations left by the
+first step takes exactly one of its gaps round the circle (a monotone map
+of degree one), so the arc that opens at that gap collapses too. For free
+pushes the smallest such arc is the best; for fences, whose shifts are
+bounded, another gap can be the one: the bundled trapezoid at mu = 0 needs 4
+fences from the arc that opens at a smaller gap and 5 from the smallest
+arc. The fence search therefore starts from every gap.
 
 References
 ----------
@@ -255,14 +256,25 @@ class _ActionMap:
                 self.lo_id[:P].tobytes(), self.hi_id[:P].tobytes())
 
     def first_arc(self):
-        """(start, count) of the arc of cells covering every stable cell."""
+        """(start, count) of the smallest arc of cells covering every stable cell."""
+        starts, counts = self.first_arcs()
+        i = int(np.argmin(counts))
+        return int(starts[i]), int(counts[i])
+
+    def first_arcs(self):
+        """(starts, counts): the arc of cells covering every stable cell that opens at each gap.
+
+        A plan that collapses the cyclic set of stable cells takes exactly
+        one of its gaps round the circle (a monotone map of degree one), so
+        the arc that opens at that gap collapses: for fences, whose shifts
+        are not free, every gap must be tried.
+        """
         P = len(self.lo) // 3
-        c = self.cells
+        c = np.asarray(self.cells)
         if len(self.table) == 1:
-            return int(c[0]), 1
+            return np.array([int(c[0])]), np.array([1])
         gaps = np.diff(np.append(c, c[0] + P))
-        i = int(np.argmax(gaps))
-        return int(c[(i + 1) % len(c)]), int(P - gaps[i] + 1)
+        return np.roll(c, -1).astype(int), (P - gaps + 1).astype(int)
 
 
 def _id_table(stables, period: float):
@@ -574,17 +586,18 @@ def _conveyor_plan(vote, friction, spec, k, P, h, beta_step, cap, grid):
     fr_side, fr_start, fr_count = [], [], []
     parents = []      # per depth: (S, P) arrays of parent side, parent start, beta index
     par = (np.full((S, P), -1), np.full((S, P), -1), np.full((S, P), -1))
+    order = np.argsort(np.abs(np.arange(B) - mid), kind="stable")       # central betas first
     for i, mp in enumerate(maps):
-        s0, c0 = mp.first_arc()
-        w = (s0 + offs[i]) % P
-        order = np.argsort(np.abs(np.arange(B) - mid), kind="stable")   # central betas first
-        w, bidx = w[order], order
-        u, first = np.unique(w, return_index=True)
-        best[i, u] = c0
-        par[2][i, u] = bidx[first]
-        fr_side.append(np.full(len(u), i))
-        fr_start.append(u)
-        fr_count.append(np.full(len(u), c0))
+        for s0, c0 in zip(*mp.first_arcs()):                              # every gap
+            w = (s0 + offs[i][order]) % P
+            u, first = np.unique(w, return_index=True)
+            new = c0 < best[i, u]
+            u, first = u[new], first[new]
+            best[i, u] = c0
+            par[2][i, u] = order[first]
+            fr_side.append(np.full(len(u), i))
+            fr_start.append(u)
+            fr_count.append(np.full(len(u), c0))
     parents.append(par)
     fr_side, fr_start, fr_count = map(np.concatenate, (fr_side, fr_start, fr_count))
     depth = 1

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["random_star_polygon"]
+__all__ = ["random_star_polygon", "star_polygon", "convex_polygon"]
 
 
 def random_star_polygon(n: int, seed: int, *, spread: float = 0.6, jitter: float = 0.3) -> np.ndarray:
@@ -35,3 +35,17 @@ def random_star_polygon(n: int, seed: int, *, spread: float = 0.6, jitter: float
     t = 2.0 * np.pi * (np.arange(n) + jitter * rng.uniform(-0.5, 0.5, n)) / n
     r = 1.0 + spread * rng.uniform(0.0, 1.0, n)
     return np.c_[r * np.cos(t), r * np.sin(t)]
+
+
+def star_polygon(n: int, seed: int, *, spread: float = 0.6) -> np.ndarray:
+    """The benchmarks' and the arc tests' star polygon: angle jitter of +-0.3 of a step."""
+    return random_star_polygon(n, seed, spread=spread, jitter=0.6)
+
+
+def convex_polygon(n: int, seed: int) -> np.ndarray:
+    """n vertices of a random convex polygon (points on a randomly stretched ellipse)."""
+    rng = np.random.default_rng(seed)
+    gaps = rng.uniform(0.4, 1.0, n)
+    ang = np.cumsum(gaps / gaps.sum() * 2 * np.pi) + rng.uniform(0, 2 * np.pi)
+    b = rng.uniform(0.3, 1.0)
+    return np.column_stack([np.cos(ang), b * np.sin(ang)])

@@ -13,7 +13,7 @@ import pytest  # noqa: E402
 from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 from oracle import oracle_length  # noqa: E402
-from randpoly import convex_polygon, star_polygon  # noqa: E402
+from polygons import convex_polygon, star_polygon  # noqa: E402
 
 from feederplan.actions import fence_sides, push_actions  # noqa: E402
 from feederplan.arcs import cover, free_plan, span_of, step_map  # noqa: E402

@@ -182,6 +182,13 @@ def _naive_first(stab, n):
     return int(c[(i + 1) % len(c)]), int(n - g[i] + 1)
 
 
+def _naive_gaps(stab, n):
+    """The arc of cells holding every stable cell that opens at each gap."""
+    c = np.unique(stab % n)
+    g = np.diff(np.append(c, c[0] + n))
+    return [(int(c[(i + 1) % len(c)]), int(n - g[i] + 1)) for i in range(len(c))]
+
+
 def naive_push(part, deltas, n, depth_max=12):
     """Breadth-first over every arc (start, count) of the full circle, every shift."""
     fbs, stabs = _naive_maps(part, deltas, n)
@@ -218,7 +225,7 @@ def naive_conveyor(part, mu, n, betas_deg=(10, 75), depth_max=12):
 
     if any(len(s) == 1 for s in stabs):
         return 1
-    level = {(*_naive_first(stabs[s], n), s, j) for s in (0, 1) for j in jb}
+    level = {(*arc, s, j) for s in (0, 1) for arc in _naive_gaps(stabs[s], n) for j in jb}
     seen = set(level)
     for depth in range(1, depth_max):
         nxt = set()
@@ -252,11 +259,6 @@ def test_the_fast_searches_match_naive_arc_searches_on_coarse_grids(name):
 
 # ---------------------------------------------------------------- against the exact planner
 
-#: Bundled cases where the arc abstraction itself is weaker than the exact
-#: (set) planner: see test_arcs_are_weaker_than_sets_for_fences.
-ARC_GAP = {("trapezoid", "conveyor", "0")}
-
-
 @pytest.mark.parametrize("path", PARTS, ids=[os.path.basename(p)[:-5] for p in PARTS])
 @pytest.mark.parametrize("model", ["push", "conveyor"])
 @pytest.mark.parametrize("fr", list(FRICTIONS), ids=list(FRICTIONS))
@@ -264,42 +266,23 @@ def test_bitmap_and_exact_planners_agree_on_bundled_parts(path, model, fr):
     part = load_part_file(path).part
     exact = solve(part, FRICTIONS[fr], FeederSpec(model), n_starts=1000)
     grid = bitmap_plan(part, FRICTIONS[fr], FeederSpec(model, **NO_CAP))
-    if (os.path.basename(path)[:-5], model, fr) in ARC_GAP:
-        assert grid.length == exact.length + 1
-    else:
-        assert grid.length == exact.length
+    assert grid.length == exact.length
     brute_check(part, grid, FRICTIONS[fr], n_starts=1000)
 
 
-def test_arcs_are_weaker_than_sets_for_fences():
-    """The exact planner's 4 trapezoid fences collapse the stable set, not its arc.
+def test_fences_need_every_gap_of_the_first_stable_set():
+    """The trapezoid's 4 fences collapse the arc that opens at a gap other than the largest.
 
     After the first fence the part is at one of 4 stable orientations; the
-    second fence sends those 4 points to 3 of the 4 stable orientations, but
-    the arc of cells covering them meets all 4 funnels. No arc plan of 4
-    fences exists even on a 0.1 deg grid (the bitmap planner is sound).
+    arc that covers them leaving the largest gap open meets all 4 funnels of
+    every second fence, but the arc that opens at another gap does not. The
+    bitmap planner tries every gap (as the exact planner does) and finds 4.
     """
     part = load_part_file(os.path.join(ROOT, "configs", "parts", "trapezoid.yaml")).part
     exact = solve(part, Friction(0.0), FeederSpec("conveyor"), n_starts=1000)
     assert exact.length == 4 and exact.margin > np.radians(2.0)
-    n = 3600
-    fb = funnel_bitmap(vote_curve(part), np.pi / 2, n)
-    h = 2 * np.pi / n
-    first, second = exact.steps[0], exact.steps[1]
-    assert len(first.orientations) == 4 and len(second.orientations) == 3
-    o1 = np.pi - first.beta if first.side == "left" else first.beta
-    o2 = np.pi - second.beta if second.side == "left" else second.beta
-    pts = np.sort(np.asarray(first.orientations))           # relative to fence 1
-    gaps = np.diff(np.append(pts, pts[0] + 2 * np.pi))
-    i = int(np.argmax(gaps))
-    a = int(np.floor(((pts[(i + 1) % 4] + o1 - o2) % (2 * np.pi)) / h))
-    c = int(np.ceil((2 * np.pi - gaps[i]) / h)) + 1
-    lo, hi = fb.first[a], fb.last[(a + c - 1) % n] + n * ((a + c - 1) // n)
-    reached = {int(t) % n for t in np.floor(push_function(vote_curve(part), np.pi / 2).stable / h)
-               if any(lo <= t + n * q <= hi for q in (0, 1, 2))}
-    assert len(reached) == 4
-    assert bitmap_plan(part, Friction(0.0), FeederSpec("conveyor", **NO_CAP),
-                       resolution=np.radians(0.1)).length == 5
+    assert len(exact.steps[0].orientations) == 4
+    assert bitmap_plan(part, Friction(0.0), FeederSpec("conveyor", **NO_CAP)).length == 4
 
 
 @settings(derandomize=True, max_examples=30, deadline=None)
