@@ -252,15 +252,7 @@ def _plan_bitmap(part, vote, friction, spec, resolution, belt):
         else:
             t = ((0.5 * np.pi - th, 0.5 * np.pi - tl) if a == "left" else (0.5 * np.pi + tl, 0.5 * np.pi + th))
             steps.append(PlanStep(side=a, beta=float(b), fence_length=float(belt / np.sin(b)), tau_range=t))
-    return steps
-
-
-def _final_of(vote, period, model, steps, friction) -> float:
-    """The final orientation of concrete steps (their proof's last set, or a sampled run)."""
-    from .verify import simulate
-
-    x, _ = simulate(vote, model, steps, friction.mu_lo, np.array([0.1234567]))
-    return float(wrap(x[0], period))
+    return steps, float(wrap(bp.final, part.period))
 
 
 def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
@@ -316,7 +308,7 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
     try:
         if spec.model == "push":
             if planner == "bitmap":
-                steps = _plan_bitmap(part, vote, friction, spec, resolution, None)
+                steps, final = _plan_bitmap(part, vote, friction, spec, resolution, None)
             else:
                 maps = push_actions(vote, period, friction, spec)
                 if not maps:
@@ -332,7 +324,7 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
             spec = replace(spec, beta_range=beta_range)
             belt = spec.belt_width or DEFAULT_BELT_FACTOR * part.size
             if planner == "bitmap":
-                steps = _plan_bitmap(part, vote, friction, spec, resolution, belt)
+                steps, final = _plan_bitmap(part, vote, friction, spec, resolution, belt)
             else:
                 sides = fence_sides(vote, period, friction, beta_range)
                 fp = fence_plan({k: (v.map, v.offsets) for k, v in sides.items()}, alternate=spec.alternate,
@@ -345,10 +337,7 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
             raise NoPlanError(f"{err} (for every mu in {friction}; a narrower friction range may help)",
                               reason=err.reason) from None
         raise
-    if planner == "arcs" or not steps[-1].orientations:
-        final = (float(steps[-1].orientations[0]) if steps[-1].orientations
-                 else _final_of(vote, period, spec.model, steps, friction))
-    else:
+    if planner == "arcs":
         final = float(steps[-1].orientations[0])
     ver = verify_plan(vote, period, spec.model, steps, final, friction, n_starts=n_starts, n_mu=n_mu)
     if not ver.ok:

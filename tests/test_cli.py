@@ -7,6 +7,7 @@ answers of the worked examples (the 2 x 1 rectangle of MECHANICS.md).
 """
 
 import json
+import re
 import math
 import os
 import subprocess
@@ -627,3 +628,61 @@ def test_min_margin_flag(capsys):
                           "--json"], capsys)
     assert code == 0 and json.loads(out)["margin_deg"] >= 3
     assert_one_line_error(*run(["solve", str(RECT), "--min-margin", "-2"], capsys), "--min-margin")
+
+
+# ---------------------------------------------------------------------------
+# Planners, proofs, length limits
+# ---------------------------------------------------------------------------
+
+LBRACKET = str(ROOT / "configs" / "parts" / "l-bracket.yaml")
+
+
+def test_solve_json_says_the_plan_is_proved(capsys):
+    code, out, err = run(["solve", LBRACKET, "--json", *STARTS], capsys)
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["planner"] == "arcs"
+    assert d["verified"]["method"] == "proof" and d["verified"]["proved"] is True
+    assert d["verified"]["proof"].startswith("proved: every orientation ends at")
+
+
+@pytest.mark.parametrize("model", ["push", "conveyor"])
+def test_bitmap_planner_on_the_cli_agrees_with_the_arc_planner(capsys, model):
+    code, out, err = run(["solve", LBRACKET, "--model", model, "--json", *STARTS], capsys)
+    exact = json.loads(out)
+    code, out, err = run(["solve", LBRACKET, "--model", model, "--planner", "bitmap", "--resolution", "0.25",
+                          "--json", *STARTS], capsys)
+    assert code == 0, err
+    grid = json.loads(out)
+    assert grid["planner"] == "bitmap" and grid["length"] == exact["length"]
+    assert grid["verified"]["proved"] is True
+    code, out, err = run(["solve", LBRACKET, "--model", model, "--planner", "bitmap", *STARTS], capsys)
+    assert "planner: bitmap" in out
+
+
+@pytest.mark.parametrize("argv, words", [
+    (["--resolution", "0.5"], ["--resolution", "add --planner bitmap"]),
+    (["--planner", "bitmap", "--resolution", "0"], ["--resolution", "from 0.01 to 5", "got 0"]),
+    (["--planner", "bitmap", "--resolution", "nan"], ["--resolution", "from 0.01 to 5"]),
+    (["--planner", "grid"], ["--planner", "invalid choice"]),
+])
+def test_bad_planner_flags(capsys, argv, words):
+    assert_one_line_error(*run(["solve", LBRACKET, *argv, *STARTS], capsys), *words)
+
+
+def test_max_length_that_cuts_says_the_shortest(capsys):
+    code, out, err = run(["solve", LBRACKET, "--max-length", "2", *STARTS], capsys)
+    assert code == 1 and out == ""
+    assert err.strip() == "feederplan: no plan: no plan of at most 2 steps (the shortest has 3)"
+
+
+def test_long_plan_warns_and_points_at_a_friction(tmp_path, capsys):
+    sys.path.insert(0, str(ROOT / "tests"))
+    from polygons import star_polygon
+    pts = np.round(star_polygon(200, 1), 9).tolist()
+    part = write(tmp_path, f"outline: {{polygon: {pts}}}\nfriction: {{mu: 0.0}}\n")
+    code, out, err = run(["solve", part, *STARTS], capsys)
+    assert code == 0, err
+    assert re.search(r"warning: \d+ pushes is a long plan", out)
+    hint = [ln for ln in out.splitlines() if ln.startswith("hint:")]
+    assert len(hint) == 1 and "gives a 1-push plan" in hint[0]
