@@ -1155,6 +1155,47 @@ def _fence_geometry(plan, clearance, gap):
     return out
 
 
+def _layout_geometry(plan, start):
+    """Fences, the part's trip for one start, and the belt's extent of a conveyor layout.
+
+    Returns ``(fences, path, ghosts, (belt_lo, belt_hi))``: the fences of
+    :func:`_fence_geometry`, the path (k, 2) of the centre of mass from the
+    entry (``path[0]``) to the exit (``path[-1]``), ``(omega, com)`` of the
+    part resting near the end of each fence, and the belt's x range. Shared
+    by :func:`plot_layout` and :mod:`feederplan.layout_dxf`.
+    """
+    part = plan.part
+    size = part.size
+    W = float(plan.belt_width)
+    clearance = min(max(1.3 * size, 0.12 * W), 0.45 * W)
+    fences = _fence_geometry(plan, clearance, 2.0 * size)
+    body = part.outline - part.com
+    vote = vote_curve(part)
+
+    # the part's trip for one start: rest against each fence near its end
+    omega = float(start)
+    x0 = -1.6 * size
+    y = 0.0
+    path = [(x0, y)]
+    ghosts = []
+    for st, f in zip(plan.steps, fences):
+        off = _fence_offset(st)
+        p = push_function(vote, float(st.tau_range[0]))
+        omega = float(wrap(p(wrap(omega - off)) + off))
+        q = body @ _rot(omega).T
+        height = -float((q @ f["n"]).min())
+        s_end = max(f["length"] - float((q @ f["d"]).max()) - 0.04 * size, 0.0)
+        line0 = f["start"] + height * f["n"]                 # the com slides on this line
+        s_hit = float(np.clip((y - line0[1]) / f["d"][1], 0.0, s_end))
+        com = line0 + s_end * f["d"]
+        path += [tuple(line0 + s_hit * f["d"]), tuple(com)]
+        ghosts.append((omega, com))
+        y = float(com[1])
+    x_exit = float(max(f["end"][0] for f in fences)) + 2.2 * size
+    path.append((x_exit, y))
+    return fences, np.array(path), ghosts, (x0 - 1.8 * size, x_exit + 1.6 * size)
+
+
 def plot_layout(plan: "Plan", ax: "Axes | None" = None, *,
                 start: float = START_ORIENTATION) -> "Axes":
     """Draw a conveyor plan's belt and fences to scale.
@@ -1222,35 +1263,9 @@ def plot_layout(plan: "Plan", ax: "Axes | None" = None, *,
     size = part.size
     W = float(plan.belt_width)
     half = 0.5 * W
-    clearance = min(max(1.3 * size, 0.12 * W), 0.45 * W)
-    fences = _fence_geometry(plan, clearance, 2.0 * size)
+    fences, path, ghosts, (belt_lo, belt_hi) = _layout_geometry(plan, start)
     body = part.outline - part.com
     holes = [h - part.com for h in part.holes]
-    vote = vote_curve(part)
-
-    # the part's trip for one start: rest against each fence near its end
-    omega = float(start)
-    x0 = -1.6 * size
-    y = 0.0
-    path = [(x0, y)]
-    ghosts = []
-    for st, f in zip(plan.steps, fences):
-        off = _fence_offset(st)
-        p = push_function(vote, float(st.tau_range[0]))
-        omega = float(wrap(p(wrap(omega - off)) + off))
-        q = body @ _rot(omega).T
-        height = -float((q @ f["n"]).min())
-        s_end = max(f["length"] - float((q @ f["d"]).max()) - 0.04 * size, 0.0)
-        line0 = f["start"] + height * f["n"]                 # the com slides on this line
-        s_hit = float(np.clip((y - line0[1]) / f["d"][1], 0.0, s_end))
-        com = line0 + s_end * f["d"]
-        path += [tuple(line0 + s_hit * f["d"]), tuple(com)]
-        ghosts.append((omega, com))
-        y = float(com[1])
-    x_exit = float(max(f["end"][0] for f in fences)) + 2.2 * size
-    path.append((x_exit, y))
-    path = np.array(path)
-    belt_lo, belt_hi = x0 - 1.8 * size, x_exit + 1.6 * size
     length = belt_hi - belt_lo
 
     own = ax is None
