@@ -85,7 +85,6 @@ import json
 import math
 import os
 import sys
-import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 
@@ -801,42 +800,19 @@ def _recommend_task(part, spec, label, where, model, mu, lengths, margins, n_sta
 # running tasks: in process, on local cores, on a dask cluster
 
 
-class _Progress:
-    """A text bar on stderr, drawn once the run has taken more than ``delay`` seconds."""
+def _Progress(total, enabled=None, stream=None, delay=PROGRESS_DELAY, label="sweep"):
+    """A tqdm bar on `stream` (stderr), shown once the run has taken more than `delay` seconds.
 
-    def __init__(self, total, enabled=None, stream=None, delay=PROGRESS_DELAY, label="sweep"):
-        self.stream = sys.stderr if stream is None else stream
-        if enabled is None:
-            isatty = getattr(self.stream, "isatty", None)
-            enabled = bool(isatty and isatty())
-        self.enabled = enabled
-        self.total = max(1, total)
-        self.done = 0
-        self.t0 = time.monotonic()
-        self.delay = delay
-        self.label = label
-        self.drawn = False
-        self.last = 0.0
+    ``enabled=None`` shows it only on a terminal (tqdm's ``disable=None``); a
+    run shorter than `delay` draws nothing, not even the final newline. tqdm
+    is imported here, so that it costs nothing to commands without a sweep.
+    """
+    from tqdm import tqdm
 
-    def update(self, n=1):
-        self.done += n
-        if not self.enabled:
-            return
-        now = time.monotonic()
-        if now - self.t0 < self.delay or (now - self.last < 0.1 and self.done < self.total):
-            return
-        self.last = now
-        width = 30
-        fill = round(width * self.done / self.total)
-        self.stream.write(f"\r{self.label} [{'#' * fill}{'.' * (width - fill)}] "
-                          f"{self.done}/{self.total} {now - self.t0:5.1f} s")
-        self.stream.flush()
-        self.drawn = True
-
-    def close(self):
-        if self.drawn:
-            self.stream.write("\n")
-            self.stream.flush()
+    return tqdm(total=max(1, total), file=sys.stderr if stream is None else stream,
+                disable=None if enabled is None else not enabled, delay=delay, desc=label,
+                ascii=".#", mininterval=0.1, dynamic_ncols=False,
+                bar_format="{desc} [{bar:30}] {n_fmt}/{total_fmt} {elapsed} (eta {remaining})")
 
 
 class _Serial:
