@@ -45,7 +45,6 @@ from __future__ import annotations
 import difflib
 import math
 import numbers
-import re
 import reprlib
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
@@ -67,6 +66,7 @@ __all__ = [
     "SampledOutline",
     "segments_from_yaml",
     "parse_svg_path",
+    "svg_subpaths",
     "support_point",
     "check_closed",
     "sample_segments",
@@ -764,57 +764,188 @@ def segments_from_yaml(items, where: str) -> list[Segment]:
 # SVG
 # ---------------------------------------------------------------------------
 
-_SVG_COMMANDS = "MmLlHhVvCcSsQqTtAaZz"
-_SVG_ARGS = {"M": 2, "L": 2, "H": 1, "V": 1, "C": 6, "S": 4, "Q": 4, "T": 2, "A": 7, "Z": 0}
-_SVG_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
-_SVG_SEPARATOR = re.compile(r"\s*,?\s*")
-_SVG_SPACE = re.compile(r"\s*")
+_SVG_COMMAND_LETTERS = "MmLlHhVvCcSsQqTtAaZz"
+_SVG_SEPARATORS = " ,\t\n\r\f"
 
 
-class _SvgScanner:
-    """Reads numbers, flags and command letters from a path string."""
+def _token_at(d: str, pos: int) -> tuple[int, str]:
+    """Position and quoted text of the number or character at or after `pos`."""
+    from svgelements import num_re
 
-    def __init__(self, d: str, where: str):
-        self.d, self.where, self.pos = d, where, 0
+    while pos < len(d) and d[pos] in _SVG_SEPARATORS:
+        pos += 1
+    if pos >= len(d):
+        return pos, "the end of the path"
+    match = num_re.match(d, pos)
+    return pos, repr(match.group() if match and match.lastgroup == "FLOAT" else d[pos])
 
-    def skip(self, pattern=_SVG_SEPARATOR) -> None:
-        self.pos = pattern.match(self.d, self.pos).end()
 
-    def at_end(self) -> bool:
-        return self.pos >= len(self.d)
+class _XY(tuple):
+    """A point with ``.x`` and ``.y``, as svgelements' lexer reads the current point."""
 
-    def token(self) -> str:
-        """The number or character at the cursor, quoted, for error messages."""
-        if self.at_end():
-            return "the end of the path"
-        match = _SVG_NUMBER.match(self.d, self.pos)
-        return repr(match.group() if match else self.d[self.pos])
+    __slots__ = ()
 
-    def fail(self, expected: str):
-        raise ConfigError(
-            f"{self.where}: expected {expected} at position {self.pos}, got {self.token()}"
-        )
+    def __new__(cls, x, y):
+        return super().__new__(cls, (float(x), float(y)))
 
-    def starts_number(self) -> bool:
-        return _SVG_NUMBER.match(self.d, self.pos) is not None
+    x = property(lambda self: self[0])
+    y = property(lambda self: self[1])
 
-    def number(self, what: str) -> float:
-        self.skip()
-        match = _SVG_NUMBER.match(self.d, self.pos)
-        if match is None:
-            self.fail(f"a number ({what})")
-        value = float(match.group())
-        if not math.isfinite(value):
-            self.fail("a finite number")
-        self.pos = match.end()
-        return value
 
-    def flag(self, what: str) -> bool:
-        self.skip()
-        if self.at_end() or self.d[self.pos] not in "01":
-            self.fail(f"a flag 0 or 1 ({what})")
-        self.pos += 1
-        return self.d[self.pos - 1] == "1"
+class _PathBuilder:
+    """Receives the commands of svgelements' path lexer and builds our segments.
+
+    svgelements (``SVGLexicalParser``) tokenises the path data and calls
+    ``move``, ``line``, ``cubic``, ``arc``... with absolute coordinates
+    (relative ones already added to ``current_point``, except for H and V);
+    this object turns them into exact :class:`Line`, :class:`Arc`,
+    :class:`EllipticalArc` and Bezier segments, one list per subpath.
+    """
+
+    def __init__(self, where: str, single: bool):
+        self.where, self.single = where, single
+        self.subpaths = []          # [segments, closed, start] per subpath
+        self.current_point = None   # read by the lexer for relative coordinates
+        self.start_point = None
+        self.previous = ""          # the previous command kind, for S and T
+        self.control = None         # its last control point
+        self.lexer = None
+
+    # -- the lexer's interface ------------------------------------------------
+
+    def start(self):
+        pass
+
+    def end(self):
+        pass
+
+    def move(self, coord, relative=False):
+        self._finite(coord)
+        if self.subpaths:
+            if self.single:
+                raise ConfigError(
+                    f"{self.where}: expected a single subpath (no second 'M' or 'm'), got a second "
+                    f"subpath starting at ({coord[0]:.6g}, {coord[1]:.6g})"
+                )
+        self.subpaths.append([[], False, _XY(*coord)])
+        self.current_point = self.start_point = _XY(*coord)
+        self.previous = "M"
+
+    def line(self, coord, relative=False):
+        if isinstance(coord, str):  # svgelements' "inline close": L ... Z
+            self.closed()
+            return
+        self._add_line(coord)
+        self.previous = "L"
+
+    def horizontal(self, x, relative=False):
+        self._need_number(x, "H")
+        self._add_line((x + self.current_point.x if relative else x, self.current_point.y))
+        self.previous = "L"
+
+    def vertical(self, y, relative=False):
+        self._need_number(y, "V")
+        self._add_line((self.current_point.x, y + self.current_point.y if relative else y))
+        self.previous = "L"
+
+    def cubic(self, c1, c2, end, relative=False):
+        self._curve(CubicBezier, [c1, c2, end], "C")
+
+    def smooth_cubic(self, c2, end, relative=False):
+        self._curve(CubicBezier, [self._mirrored("C"), c2, end], "C")
+
+    def quad(self, c, end, relative=False):
+        self._curve(QuadraticBezier, [c, end], "Q")
+
+    def smooth_quad(self, end, relative=False):
+        self._curve(QuadraticBezier, [self._mirrored("Q"), end], "Q")
+
+    def arc(self, rx, ry, rotation, large, sweep, end, relative=False):
+        self._open()
+        if not (isinstance(large, bool) and isinstance(sweep, bool)):
+            raise ConfigError(
+                f"{self.where}: expected the flags of the arc ending at position {self.lexer.pos} "
+                "to be 0 or 1, got something else"
+            )
+        for value in (rx, ry, rotation):
+            self._need_number(value, "A")
+        if isinstance(end, str):
+            end = self.start_point
+        self._finite(end)
+        new = _svg_arc(tuple(self.current_point), tuple(end), rx, ry, rotation, large, sweep)
+        if new is not None:
+            self.subpaths[-1][0].append(new)
+        self.current_point = _XY(*end)
+        self.previous = "A"
+
+    def closed(self, relative=False):
+        self._open()
+        sub = self.subpaths[-1]
+        if self.current_point != self.start_point:
+            sub[0].append(Line(tuple(self.current_point), tuple(self.start_point)))
+        sub[1] = True
+        self.current_point = self.start_point
+        self.previous = "Z"
+
+    # -- helpers ---------------------------------------------------------------
+
+    def _token(self) -> str:
+        return _token_at(self.lexer.pathd, self.lexer.pos)[1]
+
+    def _open(self):
+        if not self.subpaths:
+            raise ConfigError(f"{self.where}: expected the path to start with 'M' or 'm'")
+        if self.subpaths[-1][1]:
+            if self.single:
+                raise ConfigError(
+                    f"{self.where}: expected the path to end after its closing 'Z' (one closed subpath), "
+                    f"got more drawing commands ending at position {self.lexer.pos}"
+                )
+            # a command after Z starts a new subpath at the start point (SVG 1.1, 8.3.3)
+            self.subpaths.append([[], False, self.start_point])
+
+    def _finite(self, coord):
+        if coord is None or not all(math.isfinite(v) for v in coord):
+            got = "nothing" if coord is None else f"({coord[0]!r}, {coord[1]!r})"
+            raise ConfigError(
+                f"{self.where}: expected a point of finite numbers ending at position "
+                f"{self.lexer.pos}, got {got}"
+            )
+
+    def _need_number(self, value, command):
+        if value is None or not math.isfinite(value):
+            raise ConfigError(
+                f"{self.where}: expected a finite number for '{command}' at position {self.lexer.pos}, "
+                f"got {self._token() if value is None else repr(value)}"
+            )
+
+    def _add_line(self, end):
+        self._open()
+        self._finite(end)
+        end = _XY(*end)
+        if end != self.current_point:
+            self.subpaths[-1][0].append(Line(tuple(self.current_point), tuple(end)))
+        self.current_point = end
+
+    def _mirrored(self, kind):
+        current = self.current_point
+        if self.previous == kind and self.control is not None:
+            return (2.0 * current.x - self.control[0], 2.0 * current.y - self.control[1])
+        return tuple(current)
+
+    def _curve(self, cls, points, kind):
+        self._open()
+        if any(isinstance(p, str) for p in points):
+            points = [tuple(self.start_point) if isinstance(p, str) else p for p in points]
+        for p in points:
+            self._finite(p)
+        points = [tuple(map(float, p)) for p in points]
+        current = tuple(self.current_point)
+        if any(p != current for p in points):
+            self.subpaths[-1][0].append(cls(current, *points))
+        self.control = points[-2]
+        self.current_point = _XY(*points[-1])
+        self.previous = kind
 
 
 def _angle_between(ux, uy, vx, vy) -> float:
@@ -863,20 +994,90 @@ def _svg_arc(p1, p2, rx, ry, rotation_deg, large, sweep) -> Segment | None:
     return EllipticalArc((cx, cy), rx, ry, phi, theta, theta + delta)
 
 
+def svg_subpaths(d: str, where: str, *, single: bool = False) -> list[tuple[list[Segment], bool]]:
+    """Read the subpaths of SVG path data, tokenised by svgelements.
+
+    Parameters
+    ----------
+    d : str
+        The path data (a ``d`` attribute).
+    where : str
+        Where the path is, for error messages.
+    single : bool, optional
+        Refuse a second subpath and anything after the closing Z (the
+        ``svg:`` key of a part file holds one closed outline).
+
+    Returns
+    -------
+    list of (list of Segment, bool)
+        Each subpath's segments, in the coordinates as written, and whether
+        it was closed with Z. Subpaths without drawing commands are dropped.
+
+    Raises
+    ------
+    ConfigError
+        On an empty path, a path that does not start with M, malformed data
+        (the message gives the position where the lexer stopped), flags
+        other than 0 or 1, numbers that are not finite.
+
+    Examples
+    --------
+    >>> [(len(s), closed) for s, closed in svg_subpaths("M0 0 H4 V4 H0 Z M1 1 h1 v1 h-1 z", "cam.svg")]
+    [(4, True), (4, True)]
+    """
+    from svgelements import SVGLexicalParser
+
+    if not isinstance(d, str):
+        raise ConfigError(f"{where}: expected an SVG path string, got {_describe(d)}")
+    text = d.strip()
+    if not text:
+        raise ConfigError(f"{where}: expected an SVG path, got an empty string")
+    if text[0] not in "Mm":
+        pos, token = _token_at(d, 0)
+        raise ConfigError(f"{where}: expected the path to start with 'M' or 'm' at position {pos}, got {token}")
+    builder = _PathBuilder(where, single)
+    lexer = SVGLexicalParser()
+    builder.lexer = lexer
+    try:
+        lexer.parse(builder, d)
+    except ConfigError:
+        raise
+    except (ValueError, TypeError):
+        pos, token = _token_at(d, lexer.pos)
+        if d[:lexer.pos].rstrip(_SVG_SEPARATORS)[-1:] in ("z", "Z"):  # numbers after a Z
+            expected = ("the path to end after its closing 'Z' (one closed subpath)" if single
+                        else "a command letter after the closing 'Z'")
+            raise ConfigError(f"{where}: expected {expected} at position {pos}, got {token}") from None
+        raise ConfigError(f"{where}: expected a number at position {pos}, got {token}") from None
+    pos, token = _token_at(d, lexer.pos)
+    if pos < len(d):
+        closed = bool(builder.subpaths) and builder.subpaths[-1][1]
+        if single and closed:
+            raise ConfigError(f"{where}: expected the path to end after its closing 'Z' (one closed "
+                              f"subpath) at position {pos}, got {token}")
+        raise ConfigError(f"{where}: expected an SVG path command (M, L, H, V, C, S, Q, T, A, Z or lower "
+                          f"case) or a number at position {pos}, got {token}")
+    return [(segments, closed) for segments, closed, _ in builder.subpaths if segments]
+
+
 def parse_svg_path(d: str, where: str, *, tol: float = CLOSE_TOL) -> list[Segment]:
     """Read outline segments from an SVG path ``d`` attribute.
 
-    Supports the commands M, L, H, V, C, S, Q, T, A and Z in absolute (upper
-    case) and relative (lower case) form, implicit repetition of a command,
-    and numbers such as ``1e-3`` or ``-.5.5`` (two numbers) separated by
-    commas or white space. The path must be one closed subpath: a single
-    leading M/m, ending with Z/z or with its last point equal to its first
-    (within `tol`).
+    The path data is tokenised by svgelements' lexer (see
+    :func:`svg_subpaths`): commands M, L, H, V, C, S, Q, T, A and Z in
+    absolute (upper case) and relative (lower case) form, implicit
+    repetition, numbers such as ``1e-3`` or ``-.5.5`` (two numbers). The
+    path must be one closed subpath: a single leading M/m, ending with Z/z
+    or with its last point equal to its first (within `tol`). Arcs are
+    converted here from SVG's endpoint form to centre form (SVG 1.1 F.6.5,
+    F.6.6), exactly: a semicircle's centre is the chord's midpoint to the
+    last bit.
 
     Coordinates are kept exactly as written. SVG's y axis points down, so an
     outline that looks anticlockwise in an SVG viewer is clockwise here, and
     an arc drawn with sweep-flag 1 (clockwise on screen) comes out with
-    ``end > start`` (anticlockwise in this y-up convention).
+    ``end > start`` (anticlockwise in this y-up convention). (SVG *files*,
+    read by :mod:`feederplan.cad`, are flipped to look as drawn.)
 
     Parameters
     ----------
@@ -898,13 +1099,13 @@ def parse_svg_path(d: str, where: str, *, tol: float = CLOSE_TOL) -> list[Segmen
     Raises
     ------
     ConfigError
-        On an empty path, an unknown token (named, with its position), a
-        command before M, a missing or malformed argument, a second subpath,
-        anything after the closing Z, or a path that does not close.
+        On an empty path, malformed data (with the position), a command
+        before M, a second subpath, anything after the closing Z, or a path
+        that does not close.
 
     See Also
     --------
-    segments_from_yaml, sample_segments
+    segments_from_yaml, sample_segments, svg_subpaths
 
     References
     ----------
@@ -922,91 +1123,15 @@ def parse_svg_path(d: str, where: str, *, tol: float = CLOSE_TOL) -> list[Segmen
     ...
     feederplan.errors.ConfigError: part.svg: expected a closed SVG path (ending with Z), got a path that ends at (1, 1) away from its start (0, 0)
     """
-    if not isinstance(d, str):
-        raise ConfigError(f"{where}: expected an SVG path string, got {_describe(d)}")
-    if not d.strip():
-        raise ConfigError(f"{where}: expected an SVG path, got an empty string")
-    scan = _SvgScanner(d, where)
-    segments: list[Segment] = []
-    start = current = (0.0, 0.0)
-    command = None  # the command letter in force
-    previous = ""  # the previous command, upper case
-    control = None  # last cubic or quadratic control point, for S and T
-    closed_by = None  # the Z that closed the path
-    scan.skip(_SVG_SPACE)
-    while not scan.at_end():
-        char = d[scan.pos]
-        if char in _SVG_COMMANDS:
-            if char in "Mm" and command is not None:
-                scan.fail("a single subpath (no second 'M' or 'm')")
-            if closed_by is not None:
-                scan.fail(f"the path to end after its closing {closed_by!r} (one closed subpath)")
-            if command is None and char not in "Mm":
-                scan.fail("the path to start with 'M' or 'm'")
-            command = char
-            scan.pos += 1
-        elif scan.starts_number():
-            if command is None:
-                scan.fail("the path to start with 'M' or 'm'")
-            if closed_by is not None:
-                scan.fail(f"the path to end after its closing {closed_by!r} (one closed subpath)")
-            command = {"M": "L", "m": "l"}.get(command, command)  # implicit repetition
-        else:
-            scan.fail("an SVG path command (M, L, H, V, C, S, Q, T, A, Z or lower case) or a number")
-
-        kind = command.upper()
-        rel_x, rel_y = current if command.islower() else (0.0, 0.0)
-        count = _SVG_ARGS[kind]
-        args = []
-        for j in range(count):
-            what = f"argument {j + 1} of {count} for {command!r}"
-            args.append(scan.flag(what) if kind == "A" and j in (3, 4) else scan.number(what))
-        xy = [(rel_x + x, rel_y + y) for x, y in zip(args[0::2], args[1::2])] if kind in "MLCSQT" else []
-
-        new = None
-        if kind == "M":
-            start = current = xy[0]
-        elif kind == "Z":
-            if current != start:
-                new = Line(current, start)
-            closed_by = command
-            current = start
-        elif kind in "LHV":
-            if kind == "H":
-                end = (rel_x + args[0], current[1])
-            elif kind == "V":
-                end = (current[0], rel_y + args[0])
-            else:
-                end = xy[0]
-            if end != current:
-                new = Line(current, end)
-            current = end
-        elif kind == "A":
-            end = (rel_x + args[5], rel_y + args[6])
-            new = _svg_arc(current, end, args[0], args[1], args[2], args[3], args[4])
-            current = end
-        else:  # C S Q T
-            reflect = previous in ("CS" if kind in "CS" else "QT")
-            mirrored = current
-            if reflect:  # the previous control point, reflected about the current point
-                mirrored = (2.0 * current[0] - control[0], 2.0 * current[1] - control[1])
-            points = {"C": xy, "S": [mirrored, *xy], "Q": xy, "T": [mirrored, *xy]}[kind]
-            control = points[-2]
-            if any(p != current for p in points):
-                cls = CubicBezier if kind in "CS" else QuadraticBezier
-                new = cls(current, *points)
-            current = points[-1]
-        if new is not None:
-            segments.append(new)
-        previous = kind
-        scan.skip()
-
-    if not segments:
+    subpaths = svg_subpaths(d, where, single=True)
+    if not subpaths:
         raise ConfigError(
             f"{where}: expected a closed SVG path with drawing commands after 'M', got none"
         )
-    if closed_by is None:
-        gap = math.hypot(current[0] - start[0], current[1] - start[1])
+    ((segments, closed),) = subpaths
+    if not closed:
+        start, current = segments[0].start_point, segments[-1].end_point
+        gap = math.hypot(*(current - start))
         if gap > tol * max(1.0, _extent(segments)):
             raise ConfigError(
                 f"{where}: expected a closed SVG path (ending with Z), got a path that ends at "
