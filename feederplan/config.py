@@ -9,6 +9,9 @@ Schema (every key but ``outline`` optional; unknown keys are rejected)::
       # or  path: [{line: [[x, y], [x, y]]}, {arc: {center: [x, y], radius: r,
       #             start_deg: a, end_deg: b}}, {bezier: [[x, y], ...]}, ...]
       # or  svg: "M 0 0 L 30 0 ... Z"
+      # or  dxf: bracket.dxf          (a DXF drawing, beside this file)
+      #       layer: PARTS  block: BRACKET  handle: 2A  tolerance: 0.001
+      # or  svg_file: cam.svg     (an SVG file; id: one element; tolerance:)
     holes: [[[x, y], ...], ...]
     com: [x, y]
     friction:
@@ -21,6 +24,12 @@ Schema (every key but ``outline`` optional; unknown keys are rejected)::
       belt_width: 100
       max_length: 10
       min_margin_deg: 0  # shifts closer to a funnel boundary are not used
+
+A DXF or SVG file may also be read directly (:func:`load_part_file` on a
+``.dxf`` or ``.svg`` path): the defaults of a part file apply. CAD outlines
+are read by :mod:`feederplan.cad`; their inner loops are holes, and their
+units (``$INSUNITS``, or the SVG root's width) are the part's unless
+``units:`` asks for others (the drawing is then scaled).
 
 Every error is a :class:`~feederplan.errors.ConfigError` (or
 :class:`~feederplan.errors.GeometryError`) with a one-line message that
@@ -51,7 +60,9 @@ MAX_POINTS = 200_000
 DEFAULT_MU = 0.0
 
 TOP_KEYS = ("name", "units", "outline", "holes", "com", "friction", "feeder")
-OUTLINE_KEYS = ("polygon", "path", "svg")
+OUTLINE_KEYS = ("polygon", "path", "svg", "dxf", "svg_file")
+#: Keys that go with a CAD outline.
+CAD_OPTIONS = {"dxf": ("layer", "block", "handle", "tolerance"), "svg_file": ("id", "tolerance")}
 FRICTION_KEYS = ("mu",)
 FEEDER_KEYS = ("model", "delta_deg", "beta_deg", "alternate", "belt_width", "max_length", "min_margin_deg")
 UNITS = ("mm", "cm", "m", "in", "um")
@@ -59,13 +70,18 @@ UNITS = ("mm", "cm", "m", "in", "um")
 
 @dataclass(frozen=True)
 class PartFile:
-    """A loaded part file: the part, its friction and its feeder settings."""
+    """A loaded part file: the part, its friction and its feeder settings.
+
+    ``note`` says, for an outline read from a CAD file, what was read from it
+    (entities, loops, units); it is empty otherwise.
+    """
 
     part: Part
     friction: Friction
     feeder: FeederSpec
     path: str = ""
     friction_given: bool = False
+    note: str = ""
 
 
 def _unknown(mapping, allowed, where):
@@ -123,20 +139,28 @@ def _range(v, where, *, lo=None, hi=None, unit=""):
     return a, b
 
 
-def _outline(data, where):
+def _outline(data, where, *, base_dir="", units=None, cad_where=None):
     from . import outline as ol  # noqa: PLC0415
 
     if not isinstance(data, dict):
-        raise ConfigError(f"{where}: expected a mapping with one of 'polygon', 'path', 'svg', got {data!r:.60}")
-    _unknown(data, OUTLINE_KEYS, where)
+        raise ConfigError(f"{where}: expected a mapping with one of 'polygon', 'path', 'svg', 'dxf', 'svg_file', "
+                          f"got {data!r:.60}")
+    options = sorted({k for ks in CAD_OPTIONS.values() for k in ks}, key=str)
+    _unknown(data, OUTLINE_KEYS + tuple(options), where)
     given = [k for k in OUTLINE_KEYS if k in data]
     if len(given) != 1:
-        raise ConfigError(f"{where}: expected exactly one of 'polygon', 'path', 'svg', got "
+        raise ConfigError(f"{where}: expected exactly one of 'polygon', 'path', 'svg', 'dxf', 'svg_file', got "
                           + (", ".join(repr(g) for g in given) if given else "none"))
     kind = given[0]
+    for k in options:
+        if k in data and k not in CAD_OPTIONS.get(kind, ()):
+            with_ = " or ".join(repr(c) for c, ks in CAD_OPTIONS.items() if k in ks)
+            raise ConfigError(f"{where}.{k}: expected only with {with_}, got it with {kind!r}")
     if kind == "polygon":
         pts = _points(data["polygon"], f"{where}.polygon")
-        return pts, np.zeros(len(pts), bool), f"{where}.polygon", (), None
+        return pts, np.zeros(len(pts), bool), f"{where}.polygon", (), None, None
+    if kind in CAD_OPTIONS:
+        return _cad_outline(data, kind, where, base_dir=base_dir, units=units, cad_where=cad_where)
     if kind == "path":
         segs = ol.segments_from_yaml(data["path"], f"{where}.path")
         ol.check_closed(segs, f"{where}.path")
@@ -151,7 +175,37 @@ def _outline(data, where):
     if len(sampled.points) > MAX_POINTS:
         raise ConfigError(f"{key}: expected an outline of at most {MAX_POINTS} sampled points, "
                           f"got {len(sampled.points)}")
-    return sampled.points, sampled.curved, key, tuple(segs), sampled.segment_index
+    return sampled.points, sampled.curved, key, tuple(segs), sampled.segment_index, None
+
+
+def _cad_outline(data, kind, where, *, base_dir, units, cad_where):
+    from .cad import read_cad  # noqa: PLC0415  (ezdxf and svgelements only when a CAD file is read)
+
+    name = data[kind]
+    suffix = ".dxf" if kind == "dxf" else ".svg"
+    if not isinstance(name, str) or not name.strip():
+        raise ConfigError(f"{where}.{kind}: expected a file name ending in {suffix}, got {name!r:.60}")
+    if not name.lower().endswith(suffix):
+        raise ConfigError(f"{where}.{kind}: expected a file name ending in {suffix}, got {name!r}")
+    options = {}
+    for k in CAD_OPTIONS[kind]:
+        if k not in data:
+            continue
+        v = data[k]
+        if k == "tolerance":
+            options[k] = _number(v, f"{where}.{k}", positive=True)
+        elif isinstance(v, bool) or not isinstance(v, (str, int)) or not str(v).strip():
+            raise ConfigError(f"{where}.{k}: expected a name, got {v!r:.60}")
+        else:
+            options[k] = str(v)
+    path = name if os.path.isabs(name) else os.path.join(base_dir, name)
+    key = cad_where or f"{where}.{kind}: {name}"
+    cad = read_cad(path, units=units, where=key, **options)
+    sampled = cad.outline.sampled
+    n = len(sampled.points) + sum(len(h.sampled.points) for h in cad.holes)
+    if n > MAX_POINTS:
+        raise ConfigError(f"{key}: expected an outline of at most {MAX_POINTS} sampled points, got {n}")
+    return sampled.points, sampled.curved, key, cad.outline.segments, sampled.segment_index, cad
 
 
 def _friction(data, where):
@@ -211,7 +265,8 @@ def _feeder(data, where):
     return FeederSpec(**kw)
 
 
-def part_file_from_mapping(data, where: str = "part") -> PartFile:
+def part_file_from_mapping(data, where: str = "part", *, base_dir: str | None = None,
+                           cad_where: str | None = None) -> PartFile:
     """Build a :class:`PartFile` from parsed YAML.
 
     Parameters
@@ -220,6 +275,12 @@ def part_file_from_mapping(data, where: str = "part") -> PartFile:
         The parsed document.
     where : str
         Name used at the start of every error message (the file name).
+    base_dir : str, optional
+        Directory that CAD file names (``outline: {dxf: ...}``) are relative
+        to; default the directory of `where`.
+    cad_where : str, optional
+        Prefix of the CAD reader's errors (default ``"<where>: outline.dxf:
+        <file>"``).
 
     Examples
     --------
@@ -237,7 +298,7 @@ def part_file_from_mapping(data, where: str = "part") -> PartFile:
                           f"got {type(data).__name__}")
     _unknown(data, TOP_KEYS, where)
     if "outline" not in data:
-        raise ConfigError(f"{where}: outline: expected an outline (polygon, path or svg), got nothing")
+        raise ConfigError(f"{where}: outline: expected an outline (polygon, path, svg, dxf or svg_file), got nothing")
     name = data.get("name", os.path.splitext(os.path.basename(where))[0] or "part")
     if not isinstance(name, (str, int)):
         raise ConfigError(f"{where}: name: expected a string, got {name!r:.60}")
@@ -247,8 +308,13 @@ def part_file_from_mapping(data, where: str = "part") -> PartFile:
         hint = f" (did you mean {near[0]!r}?)" if near else ""
         raise ConfigError(f"{where}: units: expected one of " + ", ".join(map(repr, UNITS))
                           + f", got {units!r}{hint}")
-    pts, curved, key, segs, seg_index = _outline(data["outline"], f"{where}: outline")
+    base = os.path.dirname(where) if base_dir is None else base_dir
+    pts, curved, key, segs, seg_index, cad = _outline(data["outline"], f"{where}: outline", base_dir=base,
+                                                      units=data.get("units"), cad_where=cad_where)
     holes = []
+    if cad is not None:
+        units = cad.units
+        holes = [h.sampled.points for h in cad.holes]
     if "holes" in data:
         hs = data["holes"]
         if not isinstance(hs, (list, tuple)):
@@ -267,7 +333,7 @@ def part_file_from_mapping(data, where: str = "part") -> PartFile:
     friction = _friction(data["friction"], f"{where}: friction") if friction_given else Friction(DEFAULT_MU)
     feeder = _feeder(data["feeder"], f"{where}: feeder") if "feeder" in data else FeederSpec()
     return PartFile(part=part, friction=friction, feeder=feeder, path=where,
-                    friction_given=friction_given)
+                    friction_given=friction_given, note=cad.note if cad is not None else "")
 
 
 def _loader():
@@ -298,7 +364,7 @@ def _loader():
 
 
 def load_part_file(path) -> PartFile:
-    """Read and validate a part file.
+    """Read and validate a part file (YAML), or a DXF or SVG drawing with a part file's defaults.
 
     Raises
     ------
@@ -315,6 +381,11 @@ def load_part_file(path) -> PartFile:
         raise ConfigError(f"{path}: no such file")
     if os.path.isdir(path):
         raise ConfigError(f"{path}: expected a part file, got a directory")
+    suffix = os.path.splitext(path)[1].lower()
+    if suffix in (".dxf", ".svg"):
+        kind = "dxf" if suffix == ".dxf" else "svg_file"
+        return part_file_from_mapping({"outline": {kind: os.path.basename(path)}}, where=path,
+                                      base_dir=os.path.dirname(path), cad_where=path)
     size = os.path.getsize(path)
     if size > MAX_FILE_BYTES:
         raise ConfigError(f"{path}: file too large to be a part ({size} bytes; expected at most {MAX_FILE_BYTES})")

@@ -188,7 +188,7 @@ def test_unknown_arc_key(tmp_path):
 
 def test_no_outline(tmp_path):
     _bad(tmp_path, "name: nothing\n", ConfigError,
-         "outline", "expected an outline (polygon, path or svg), got nothing")
+         "outline", "expected an outline (polygon, path, svg, dxf or svg_file), got nothing")
 
 
 def test_outline_not_a_mapping(tmp_path):
@@ -199,12 +199,12 @@ def test_outline_not_a_mapping(tmp_path):
 def test_two_outline_kinds(tmp_path):
     text = "outline:\n  polygon: [[0, 0], [2, 0], [2, 1]]\n  svg: 'M 0 0 H 1 V 1 Z'\n"
     _bad(tmp_path, text, ConfigError,
-         "outline", "expected exactly one of 'polygon', 'path', 'svg', got 'polygon', 'svg'")
+         "outline", "expected exactly one of 'polygon', 'path', 'svg', 'dxf', 'svg_file', got 'polygon', 'svg'")
 
 
 def test_empty_outline_mapping(tmp_path):
     _bad(tmp_path, "outline: {}\n", ConfigError,
-         "outline", "expected exactly one of 'polygon', 'path', 'svg', got none")
+         "outline", "expected exactly one of 'polygon', 'path', 'svg', 'dxf', 'svg_file', got none")
 
 
 @pytest.mark.parametrize("points", ["[[0, 0], [2, 0]]", "[[0, 0], [2, 0], [2, 0], [0, 0]]", "[]"],
