@@ -103,6 +103,7 @@ __all__ = [
     "transform_segments",
     "reverse_segment",
     "chain_loops",
+    "part_file_yaml",
 ]
 
 #: Ends closer than CHAIN_TOL * max(1, extent) meet (extent: the drawing's
@@ -1003,3 +1004,79 @@ def read_cad(path, *, units=None, where=None, **options) -> CadOutline:
     if suffix == ".svg":
         return read_svg_file(path, units=units, where=where, **options)
     raise ConfigError(f"{where or path}: expected a CAD file ending in .dxf or .svg, got {suffix or 'no suffix'!r}")
+
+
+# ---------------------------------------------------------------------------
+# feederplan import: the equivalent part file
+# ---------------------------------------------------------------------------
+
+
+def _segment_yaml(s) -> str:
+    import json
+
+    def pt(p):
+        return json.dumps([float(p[0]), float(p[1])])
+
+    if isinstance(s, Line):
+        return f"line: [{pt(s.start)}, {pt(s.end)}]"
+    if isinstance(s, Arc):
+        return (f"arc: {{center: {pt(s.center)}, radius: {float(s.radius)!r}, "
+                f"start_deg: {math.degrees(s.start)!r}, end_deg: {math.degrees(s.end)!r}}}")
+    if isinstance(s, EllipticalArc):
+        return (f"ellipse_arc: {{center: {pt(s.center)}, rx: {float(s.rx)!r}, ry: {float(s.ry)!r}, "
+                f"rotation_deg: {math.degrees(s.rotation)!r}, start_deg: {math.degrees(s.start)!r}, "
+                f"end_deg: {math.degrees(s.end)!r}}}")
+    return "bezier: [" + ", ".join(pt(p) for p in s._control) + "]"
+
+
+def part_file_yaml(part_file) -> str:
+    """The part file (YAML text) equivalent to a part read from a CAD file.
+
+    The outline is written as a ``path:`` of ``line:``, ``arc:``,
+    ``ellipse_arc:`` and ``bezier:`` segments (arcs stay arcs), the holes as
+    the polygons feederplan samples them into, the centre of mass as a
+    comment to uncomment and edit, the friction and feeder settings as
+    values to edit. Reading the text back gives the same part (to rounding
+    of the arcs' angles to degrees and back).
+
+    Parameters
+    ----------
+    part_file : PartFile
+        From :func:`feederplan.config.load_part_file` on a ``.dxf`` or
+        ``.svg`` file.
+
+    Returns
+    -------
+    str
+    """
+    import json
+
+    import yaml
+
+    pf = part_file
+    part = pf.part
+    if not part.segments:
+        raise ConfigError(f"{pf.path}: expected a part read from a DXF or SVG file, got one without segments")
+    out = [f"# Imported by 'feederplan import' from {pf.note}.",
+           "# The outline keeps the drawing's exact curves; the holes are the polygons feederplan",
+           "# samples them into. Edit the centre of mass, the friction and the feeder settings below.",
+           yaml.safe_dump({"name": part.name}, default_flow_style=False).strip(),
+           f"units: {part.units}",
+           "outline:",
+           "  path:"]
+    out += [f"    - {_segment_yaml(s)}" for s in part.segments]
+    if part.holes:
+        out.append("holes:")
+        for h in part.holes:
+            out.append("  - " + json.dumps([[float(x), float(y)] for x, y in h]))
+    c = part.com
+    out += [f"# com: {json.dumps([float(c[0]), float(c[1])])}   # the area centroid with the holes; "
+            "uncomment and edit for a part that is not uniform",
+            "friction:",
+            f"  mu: {pf.friction.to_json()!r}    # fence friction: a value, or a range [min, max]",
+            "# feeder:",
+            "#   model: push          # or conveyor",
+            "#   delta_deg: [5, 175]  # push directions (push model)",
+            "#   beta_deg: [10, 75]   # fence angles (conveyor model)",
+            ""]
+    return "\n".join(out)

@@ -89,6 +89,8 @@ def _cmd_show(args):
         ax = plotting.plot_part(pf.part)
         _save_figure(ax.figure, args.output)
     print(part_summary(pf.part, vote))
+    if pf.note:
+        print(f"read from {pf.note}")
     return 0
 
 
@@ -190,7 +192,7 @@ def _cmd_solve(args):
     from .report import plan_json, plan_table, plan_yaml, write_atomic
 
     _check_output(args.plot, PICTURE_SUFFIXES, "--plot")
-    _check_output(args.layout, PICTURE_SUFFIXES, "--layout")
+    _check_output(args.layout, PICTURE_SUFFIXES + (".dxf",), "--layout")
     _check_output(args.output, (".yaml", ".yml", ".json"), "-o")
     if args.starts < 1000:
         raise ConfigError(f"--starts: expected at least 1000 initial orientations, got {args.starts}")
@@ -213,18 +215,42 @@ def _cmd_solve(args):
                           "(add --model conveyor)")
     plan = solve(pf.part, friction, spec, n_starts=args.starts, where=f"{args.part}: feeder")
     figures = []
-    if args.plot or args.layout:
+    layout_dxf = args.layout if args.layout and args.layout.lower().endswith(".dxf") else None
+    if layout_dxf:  # ezdxf only when a drawing is asked for; built before anything is written
+        from .layout_dxf import layout_dxf_text
+        layout_text = layout_dxf_text(plan)
+    if args.plot or (args.layout and not layout_dxf):
         from . import plotting
         if args.plot:
             figures.append((plotting.plot_plan(plan), args.plot))
-        if args.layout:
+        if args.layout and not layout_dxf:
             figures.append((plotting.plot_layout(plan).figure, args.layout))
     if args.output:
         text = plan_json(plan) if args.output.endswith(".json") else plan_yaml(plan)
         write_atomic(args.output, text)
+    if layout_dxf:
+        write_atomic(layout_dxf, layout_text)
     for fig, path in figures:
         _save_figure(fig, path)
     print(plan_json(plan) if args.json else plan_table(plan))
+    return 0
+
+
+def _cmd_import(args):
+    from .cad import CAD_SUFFIXES, part_file_yaml
+    from .report import write_atomic
+
+    if os.path.splitext(args.part)[1].lower() not in CAD_SUFFIXES:
+        raise ConfigError(f"{args.part}: expected a DXF or SVG drawing (.dxf, .svg), "
+                          f"got {os.path.splitext(args.part)[1] or 'no suffix'!r}")
+    _check_output(args.output, (".yaml", ".yml"), "-o")
+    pf, _ = _load(args)
+    text = part_file_yaml(pf)
+    if args.output:
+        write_atomic(args.output, text)
+        print(f"part file of {pf.part.name} ({pf.note}) written to {args.output}")
+    else:
+        sys.stdout.write(text)
     return 0
 
 
@@ -296,7 +322,7 @@ def _parser(sweep: bool = False) -> argparse.ArgumentParser:
 
     def cmd(name, help, func):
         s = sub.add_parser(name, help=help, description=help)
-        s.add_argument("part", help="part file (YAML)")
+        s.add_argument("part", help="part file (YAML), or a DXF or SVG drawing of the part")
         s.set_defaults(func=func)
         return s
 
@@ -331,7 +357,10 @@ def _parser(sweep: bool = False) -> argparse.ArgumentParser:
     s.add_argument("--json", action="store_true", help="print the plan as JSON")
     s.add_argument("-o", "--output", help="write the plan (.yaml or .json)")
     s.add_argument("--plot", help="draw the plan trace (.png, .svg, .pdf)")
-    s.add_argument("--layout", help="draw the conveyor's fences to scale (.png, .svg, .pdf)")
+    s.add_argument("--layout", help="draw the conveyor's fences to scale (.png, .svg, .pdf; .dxf: a drawing "
+                   "for the workshop)")
+    s = cmd("import", "write the part file (YAML) of a DXF or SVG drawing, to edit", _cmd_import)
+    s.add_argument("-o", "--output", help="part file to write (.yaml); default: print it")
     s = cmd("simulate", "run a plan on a rigid body in MuJoCo (needs feederplan[sim])", _cmd_simulate)
     s.add_argument("--plan", help="plan file from 'solve -o' (default: solve the part first)")
     s.add_argument("--model", choices=("push", "conveyor"), help="action model when solving")

@@ -641,8 +641,9 @@ class SampledOutline:
 # YAML
 # ---------------------------------------------------------------------------
 
-_YAML_KINDS = ("line", "arc", "bezier")
+_YAML_KINDS = ("line", "arc", "bezier", "ellipse_arc")
 _ARC_KEYS = ("center", "radius", "start_deg", "end_deg")
+_ELLIPSE_KEYS = ("center", "rx", "ry", "rotation_deg", "start_deg", "end_deg")
 
 
 def _yaml_points(value, path: str, counts: tuple[int, ...], expected: str):
@@ -652,22 +653,21 @@ def _yaml_points(value, path: str, counts: tuple[int, ...], expected: str):
     return [_point(p, f"{path}[{k}]") for k, p in enumerate(value)]
 
 
-def _yaml_arc(value, path: str) -> Arc:
+def _yaml_arc(value, path: str, keys=_ARC_KEYS) -> Arc | EllipticalArc:
     if not isinstance(value, Mapping):
         raise ConfigError(
-            f"{path}: expected a mapping with keys {_quoted(_ARC_KEYS)}, got {_describe(value)}"
+            f"{path}: expected a mapping with keys {_quoted(keys)}, got {_describe(value)}"
         )
     for key in value:
-        if key not in _ARC_KEYS:
+        if key not in keys:
             raise ConfigError(
-                f"{path}: expected keys {_quoted(_ARC_KEYS)}, got unknown key "
-                f"{key!r}{_suggestion(key, _ARC_KEYS)}"
+                f"{path}: expected keys {_quoted(keys)}, got unknown key "
+                f"{key!r}{_suggestion(key, keys)}"
             )
-    missing = [key for key in _ARC_KEYS if key not in value]
+    missing = [key for key in keys if key not in value]
     if missing:
-        raise ConfigError(f"{path}: expected keys {_quoted(_ARC_KEYS)}, missing {_quoted(missing)}")
+        raise ConfigError(f"{path}: expected keys {_quoted(keys)}, missing {_quoted(missing)}")
     center = _point(value["center"], f"{path}.center")
-    radius = _number(value["radius"], f"{path}.radius", positive=True)
     start = _number(value["start_deg"], f"{path}.start_deg")
     end = _number(value["end_deg"], f"{path}.end_deg")
     if end == start or abs(end - start) > 360.0:
@@ -675,6 +675,12 @@ def _yaml_arc(value, path: str) -> Arc:
             f"{path}.end_deg: expected an angle different from start_deg ({start:g}) "
             f"by at most 360 degrees, got {_describe(value['end_deg'])}"
         )
+    if keys is _ELLIPSE_KEYS:
+        rx = _number(value["rx"], f"{path}.rx", positive=True)
+        ry = _number(value["ry"], f"{path}.ry", positive=True)
+        rotation = _number(value["rotation_deg"], f"{path}.rotation_deg")
+        return EllipticalArc(center, rx, ry, math.radians(rotation), math.radians(start), math.radians(end))
+    radius = _number(value["radius"], f"{path}.radius", positive=True)
     return Arc(center, radius, math.radians(start), math.radians(end))
 
 
@@ -690,9 +696,13 @@ def segments_from_yaml(items, where: str) -> list[Segment]:
             {arc: {center: [x, y], radius: r, start_deg: a, end_deg: b}}
             {bezier: [[x, y], [x, y], [x, y]]}          # quadratic
             {bezier: [[x, y], [x, y], [x, y], [x, y]]}  # cubic
+            {ellipse_arc: {center: [x, y], rx: a, ry: b, rotation_deg: r,
+                           start_deg: a, end_deg: b}}
 
         Arc angles are in degrees, anticlockwise when ``b > a``, clockwise
-        when ``b < a``, with ``0 < |b - a| <= 360``.
+        when ``b < a``, with ``0 < |b - a| <= 360``; an ellipse arc's are
+        parametric angles (see :class:`EllipticalArc`), its rotation the
+        angle of its ``rx`` axis.
     where : str
         Where the list is, for error messages (e.g. ``"part.yaml: outline"``).
 
@@ -724,7 +734,7 @@ def segments_from_yaml(items, where: str) -> list[Segment]:
     >>> segments_from_yaml([{"circle": {}}], "part.yaml: outline")
     Traceback (most recent call last):
     ...
-    feederplan.errors.ConfigError: part.yaml: outline[0]: expected one of 'line', 'arc', 'bezier', got 'circle' (did you mean 'arc'?)
+    feederplan.errors.ConfigError: part.yaml: outline[0]: expected one of 'line', 'arc', 'bezier', 'ellipse_arc', got 'circle' (did you mean 'arc'?)
     """
     if not isinstance(items, (list, tuple)):
         raise ConfigError(f"{where}: expected a list of segments, got {_describe(items)}")
@@ -739,7 +749,7 @@ def segments_from_yaml(items, where: str) -> list[Segment]:
             else:
                 got = f"keys {_quoted(item)}" if item else "an empty mapping"
             raise ConfigError(
-                f"{path}: expected a mapping with one key ('line', 'arc' or 'bezier'), got {got}"
+                f"{path}: expected a mapping with one key ('line', 'arc', 'bezier' or 'ellipse_arc'), got {got}"
             )
         ((kind, value),) = item.items()
         if kind not in _YAML_KINDS:
@@ -752,6 +762,8 @@ def segments_from_yaml(items, where: str) -> list[Segment]:
             segments.append(Line(*_yaml_points(value, path, (2,), "2 points [[x, y], [x, y]]")))
         elif kind == "arc":
             segments.append(_yaml_arc(value, path))
+        elif kind == "ellipse_arc":
+            segments.append(_yaml_arc(value, path, _ELLIPSE_KEYS))
         else:
             points = _yaml_points(
                 value, path, (3, 4), "3 points (quadratic) or 4 points (cubic) [[x, y], ...]"

@@ -375,17 +375,17 @@ GOOD_ARC = {"center": [0, 0], "radius": 1, "start_deg": 0, "end_deg": 90}
     [
         ("line", r"^part.yaml: outline: expected a list of segments, got 'line'$"),
         ([], r"^part.yaml: outline: expected a non-empty list of segments, got an empty list$"),
-        ([3], r"^part.yaml: outline\[0\]: expected a mapping with one key \('line', 'arc' or 'bezier'\), got 3$"),
+        ([3], r"^part.yaml: outline\[0\]: expected a mapping with one key \('line', 'arc', 'bezier' or 'ellipse_arc'\), got 3$"),
         (
             [{"line": [[0, 0], [1, 0]], "arc": GOOD_ARC}],
             r"^part.yaml: outline\[0\]: expected a mapping with one key .*, got keys 'line', 'arc'$",
         ),
         (
             [{"line": [[0, 0], [1, 0]]}, {"circle": GOOD_ARC}],
-            r"^part.yaml: outline\[1\]: expected one of 'line', 'arc', 'bezier', got 'circle' \(did you mean 'arc'\?\)$",
+            r"^part.yaml: outline\[1\]: expected one of 'line', 'arc', 'bezier', 'ellipse_arc', got 'circle' \(did you mean 'arc'\?\)$",
         ),
         ([{"lines": []}], r"^part.yaml: outline\[0\]: expected one of .* got 'lines' \(did you mean 'line'\?\)$"),
-        ([{"polygon": []}], r"^part.yaml: outline\[0\]: expected one of 'line', 'arc', 'bezier', got 'polygon'$"),
+        ([{"polygon": []}], r"^part.yaml: outline\[0\]: expected one of 'line', 'arc', 'bezier', 'ellipse_arc', got 'polygon'$"),
         ([{"line": [[0, 0]]}], r"^part.yaml: outline\[0\].line: expected 2 points \[\[x, y\], \[x, y\]\], got 1 points$"),
         ([{"line": "0 0 1 1"}], r"^part.yaml: outline\[0\].line: expected 2 points .*, got '0 0 1 1'$"),
         ([{"line": [[0, 0], [1, 2, 3]]}], r"^part.yaml: outline\[0\].line\[1\]: expected a point \[x, y\], got \[1, 2, 3\]$"),
