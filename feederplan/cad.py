@@ -500,7 +500,8 @@ def _arc_pieces_from_bulge(p1, p2, bulge):
     d = math.hypot(dx, dy)
     if d == 0.0:
         return None
-    off = 0.5 * d / math.tan(0.5 * theta)       # the centre lies left of the chord for theta > 0
+    # the centre lies left of the chord for theta > 0, at d/2 / tan(theta/2) = d/2 (1 - b^2) / (2 b)
+    off = 0.25 * d * (1.0 - bulge * bulge) / bulge
     cx = 0.5 * (x1 + x2) - dy / d * off
     cy = 0.5 * (y1 + y2) + dx / d * off
     a1 = math.atan2(y1 - cy, x1 - cx)
@@ -883,9 +884,11 @@ def _svg_units(svg, asked, where):
     width = str(svg.values.get("width", "") or "")
     m = _LENGTH.match(width)
     unit = m.group(2).lower() if m else ""
-    if unit in _SVG_MM:
+    if unit in _SVG_MM and svg.width:
         units = asked or (unit if unit in _MM else "mm")
-        return _SVG_MM["px"] / _MM[units], units, f"width {width.strip()}"
+        # the root's width in part units over its width in svgelements' px (its own px per mm is
+        # rounded: 3.7795296), so that the viewBox maps exactly
+        return (float(m.group(1)) * _SVG_MM[unit] / _MM[units]) / float(svg.width), units, f"width {width.strip()}"
     # no real unit: one user unit (of the viewBox, else px) is one part unit
     units = asked or "mm"
     vb = svg.viewbox

@@ -549,12 +549,13 @@ def test_bad_geometry_in_a_subprocess(tmp_path):
 
 
 def test_solve_does_not_import_scipy_or_matplotlib():
+    # nor the CAD readers (ezdxf, svgelements) or the progress bar (tqdm): a YAML polygon needs none
     code = ("import sys; from feederplan.cli import main; "
             "main(['solve', 'configs/parts/rectangle.yaml', '--starts', '1000']); "
-            "print('scipy' in sys.modules, 'matplotlib' in sys.modules)")
+            "print(*(m in sys.modules for m in ('scipy', 'matplotlib', 'ezdxf', 'svgelements', 'tqdm')))")
     r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
-    assert r.stdout.splitlines()[-1] == "False False"
+    assert r.stdout.splitlines()[-1] == "False False False False False"
 
 
 # ---------------------------------------------------------------------------
