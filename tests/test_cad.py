@@ -370,6 +370,12 @@ def test_doubled_line_is_a_loop_without_area(tmp_path):
     _error(_save(doc, tmp_path), ConfigError, "expected a closed outline, got no closed loop")
 
 
+def test_self_intersecting_loop(tmp_path):
+    doc = ezdxf.new(units=4)
+    doc.modelspace().add_lwpolyline([(0, 0), (3, 2), (3, 0), (0, 1)], close=True)
+    _error(_save(doc, tmp_path), GeometryError, r"expected simple loops, got a self-intersecting loop of LWPOLYLINE")
+
+
 def test_loop_inside_a_hole(tmp_path):
     doc = ezdxf.new(units=4)
     msp = doc.modelspace()
