@@ -458,7 +458,7 @@ def _classify(loops, where, close_tol_rel, *, pick=None, pick_hint=""):
             continue
         built.append((Loop(tuple(segs), tuple(srcs), sampled, float(poly.area)), poly))
     if not built:
-        raise ConfigError(f"{where}: expected a closed outline, got no closed loop{pick_hint}")
+        raise ConfigError(f"{where}: expected a closed outline, got no closed loop with an area")
     inside = [[j for j, (_, q) in enumerate(built) if j != i and q.contains(p)] for i, (_, p) in enumerate(built)]
     roots = [i for i, c in enumerate(inside) if not c]
     if pick is not None:
