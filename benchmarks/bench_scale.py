@@ -118,10 +118,9 @@ def main(argv=None):
                         if isinstance(length, int):
                             plan = solve(part, Friction(mu), FeederSpec(model), n_starts=1000)
                             vote = vote_curve(part)
-                            _, t_proof = _best(lambda: prove_plan(vote, part.period, model, plan.steps,
-                                                                  plan.final, Friction(mu)), 3)
-                            _, t_sample = _best(lambda: verify_plan(vote, part.period, model, plan.steps,
-                                                                    plan.final, Friction(mu), prove=False), 1)
+                            args = (vote, part.period, model, plan.steps, plan.final, Friction(mu))
+                            _, t_proof = _best(lambda a=args: prove_plan(*a), 3)
+                            _, t_sample = _best(lambda a=args: verify_plan(*a, prove=False), 1)
                         row = (f"{n:8d} {len(part.hull):4d} {model:>8} {mu:4g} {str(length):>12} "
                                f"{1e3 * t_plan:9.1f} {1e3 * t_proof:9.1f} {1e3 * t_sample:9.1f}")
                         if a.cli:

@@ -62,8 +62,8 @@ import numpy as np
 
 from .errors import NoPlanError
 
-__all__ = ["StepMap", "step_map", "lifted_outcome", "cover", "FreeStep", "FreePlan", "free_plan", "span_of", "free_gaps",
-           "MARGIN_EPS", "SPAN_TOL"]
+__all__ = ["StepMap", "step_map", "lifted_outcome", "cover", "FreeStep", "FreePlan", "free_plan", "span_of",
+           "free_gaps", "MARGIN_EPS", "SPAN_TOL"]
 
 #: The smallest margin (radians) a plan may have: an arc end closer than this
 #: to a blocked interval rests on a tie.

@@ -61,7 +61,7 @@ from typing import Optional
 
 import numpy as np
 
-from .arcs import MARGIN_EPS, SPAN_TOL, StepMap, cover
+from .arcs import MARGIN_EPS, SPAN_TOL, StepMap
 from .errors import NoPlanError
 
 __all__ = ["FenceStep", "FencePlan", "fence_plan", "OFFSET_TOL"]

@@ -7,9 +7,9 @@ answers of the worked examples (the 2 x 1 rectangle of MECHANICS.md).
 """
 
 import json
-import re
 import math
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path

@@ -645,7 +645,7 @@ def test_conveyor_plan_has_largest_margin(name, pts):
     assert m is not None
     assert m >= plan.margin - GRID_MARGIN_SLACK
     assert m <= plan.margin + 1e-9, (
-        f"{name}: a grid conveyor plan of length {n} has margin {np.degrees(m):.4f} deg "
+        f"{name}: a grid conveyor plan of length {plan.length} has margin {np.degrees(m):.4f} deg "
         f"> the plan's {np.degrees(plan.margin):.4f} deg")
 
 
