@@ -79,6 +79,9 @@ KNOT_TOL = 1e-12
 CURVE_STEP = np.radians(0.1)
 #: Stationary points of d on curves are located to this (radians).
 REFINE_TOL = 1e-12
+#: A sampled vertex beats the exact curve's support point only by more than this
+#: (relative to the part's size).
+SUPPORT_TOL = 1e-12
 #: Neighbouring extrema of a curved hull's sampled d closer in value than this
 #: many chord sagittas are sampling wiggles, not funnels.
 WIGGLE_FACTOR = 4.0
@@ -269,6 +272,15 @@ def _pieces(hull: np.ndarray):
     return start, end, bot, top
 
 
+def _before(pieces, knot: int):
+    """(bottom, top) vertex just below knot ``knot``: the last piece's pair,
+    swapped for knot 0 (the piece ends at pi, where the jaws have swapped)."""
+    bot, top = pieces[2], pieces[3]
+    if knot == 0:
+        return int(top[-1]), int(bot[-1])
+    return int(bot[knot - 1]), int(top[knot - 1])
+
+
 def _slope(w: np.ndarray, x: np.ndarray) -> np.ndarray:
     """d'(x) / |w| of the piece w . (sin x, cos x)."""
     n = np.hypot(w[:, 0], w[:, 1])
@@ -349,14 +361,18 @@ def _exact_support(part: Part, u: np.ndarray) -> np.ndarray:
     h = part.hull
     j = int(np.argmax(h @ u))
     n = len(h)
-    best = h[j]
+    curve = []
     for side in ((j - 2) % n, (j - 1) % n, j, (j + 1) % n):
         s = int(part.hull_segment[side]) if len(part.hull_segment) == n else -1
         if s >= 0 and part.hull_curved[side]:
-            q = support_point(part.segments[s], u, h[j])
-            if q @ u > best @ u:
-                best = q
-    return np.asarray(best, dtype=float)
+            curve.append(np.asarray(support_point(part.segments[s], u, h[j]), dtype=float))
+    if not curve:
+        return np.asarray(h[j], dtype=float)
+    best = max(curve, key=lambda q: float(q @ u))
+    # the sampled vertex lies on the curve: it wins only as a real corner, not by rounding
+    if h[j] @ u > best @ u + SUPPORT_TOL * part.size:
+        return np.asarray(h[j], dtype=float)
+    return best
 
 
 def _exact_slope(part: Part, x: float) -> float:
@@ -407,8 +423,8 @@ def _jaw_info(part: Part, x: float, pieces, knot: Optional[int]):
     h = part.hull
     if knot is not None:
         start, end, bot, top = pieces
-        b_before, b_after = bot[knot - 1], bot[knot]
-        t_before, t_after = top[knot - 1], top[knot]
+        b_before, t_before = _before(pieces, knot)
+        b_after, t_after = bot[knot], top[knot]
         if b_before != b_after:          # an edge flush with the bottom jaw: left end a, right end b
             bedge = np.array([h[b_after], h[b_before]])
         else:
@@ -512,10 +528,10 @@ def squeeze_function(part: Part, *, tie_tol: float = TIE_TOL) -> SqueezeFunction
         on_curve = np.ones(len(xs), bool)
         for i, k in enumerate(knot_of):
             if k >= 0:
-                b = pieces[2][k]
-                t = pieces[3][k]
-                flat_b = pieces[2][k - 1] != b and not part.hull_curved[b]
-                flat_t = pieces[3][k - 1] != t and not part.hull_curved[t]
+                b, t = pieces[2][k], pieces[3][k]
+                b0, t0 = _before(pieces, int(k))
+                flat_b = b0 != b and not part.hull_curved[b]
+                flat_t = t0 != t and not part.hull_curved[t]
                 on_curve[i] = not (flat_b or flat_t)
         if on_curve.any():
             moved = _refine(part, xs, is_min)
