@@ -134,6 +134,16 @@ def _cmd_radius(args):
     return 0
 
 
+def _cmd_diameter(args):
+    _check_output(args.output, PICTURE_SUFFIXES, "-o")
+    pf, _ = _load(args)
+    from . import plotting
+    ax = plotting.plot_diameter(pf.part)
+    _save_figure(ax.figure, args.output)
+    print(f"diameter function of {pf.part.name} written to {args.output}")
+    return 0
+
+
 def _cmd_epsd(args):
     from .critical import extended_psd
     from .vote import vote_curve
@@ -310,6 +320,8 @@ def _parser(sweep: bool = False) -> argparse.ArgumentParser:
     s.add_argument("--mu", help="friction coefficient (overrides the file)")
     s.add_argument("-o", "--output", required=True, help="picture file")
     s = cmd("radius", "draw the radius function", _cmd_radius)
+    s.add_argument("-o", "--output", required=True, help="picture file")
+    s = cmd("diameter", "draw the diameter function and the squeeze function (parallel jaws)", _cmd_diameter)
     s.add_argument("-o", "--output", required=True, help="picture file")
     s = cmd("epsd", "draw the extended PSD over friction", _cmd_epsd)
     s.add_argument("--mu-max", type=float, default=2.5, help="top of the friction axis (default 2.5)")

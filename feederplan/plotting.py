@@ -58,6 +58,7 @@ __all__ = [
     "plot_epsd",
     "plot_epsd_slices",
     "plot_radius",
+    "plot_diameter",
     "plot_plan",
     "plot_layout",
     "save_figure",
@@ -1378,3 +1379,96 @@ def save_figure(fig, path) -> Path:
         fig = fig.figure
     fig.savefig(path, dpi=SAVE_DPI, bbox_inches="tight", format=suffix.lower()[1:])
     return path
+
+
+# --------------------------------------------------------------------------
+# the diameter function (parallel-jaw grippers)
+
+
+def plot_diameter(part: "Part", ax: "Axes | None" = None, *, step: float = CURVE_STEP,
+                  annotate: int = 12) -> "Axes":
+    """Draw the diameter function d(phi) with the squeeze function's steps.
+
+    The jaws' opening d (left axis, the part's units) over 0..360 deg, its
+    local minima (stable squeeze orientations) and maxima (breakpoints,
+    dotted verticals), and on a twin right axis the squeeze function
+    s(phi) as a staircase in degrees. The picture repeats after 180 deg:
+    a squeeze cannot tell phi from phi + 180 deg.
+
+    Parameters
+    ----------
+    part : Part
+    ax : matplotlib Axes, optional
+    step : float
+        Sampling step along phi (radians); flush edges and extrema are added.
+    annotate : int
+        Write the orientation next to each minimum when there are at most
+        this many.
+
+    Returns
+    -------
+    Axes
+        d is the line with gid ``"diameter"``, the minima the markers
+        ``"minima"``, the maxima the markers ``"maxima"``; the staircase
+        (gid ``"squeeze"``) is on the twin axes with gid ``"squeeze-axes"``
+        (in ``ax.figure.axes``).
+
+    References
+    ----------
+    .. [1] K. Y. Goldberg, "Orienting polygonal parts without sensors",
+       Algorithmica 10, 1993.
+
+    Examples
+    --------
+    >>> from feederplan.part import make_part
+    >>> ax = plot_diameter(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
+    >>> minima = [ln for ln in ax.lines if ln.get_gid() == "minima"][0]
+    >>> np.round(minima.get_xdata(), 6).tolist()
+    [0.0, 90.0, 180.0, 270.0, 360.0]
+    """
+    from .squeeze import diameter_curve, squeeze_function
+
+    if ax is None:
+        ax = _new_axes((9.0, 3.8))
+    s = squeeze_function(part)
+    dc = diameter_curve(part, step=step, squeeze=s)
+    x = np.degrees(np.append(dc.phi, 2 * np.pi))
+    y = np.append(dc.d, dc.d[0])
+    ax.plot(x, y, color="black", lw=1.6, gid="diameter", label="diameter (jaw opening) $d(\\phi)$")
+    mx, my = np.degrees(dc.minima), dc.at(dc.minima)
+    seam = mx <= 1e-9
+    mx, my = np.concatenate([mx, mx[seam] + 360.0]), np.concatenate([my, my[seam]])
+    ax.plot(mx, my, ls="none", marker="v", ms=8, color=CONVERGENT_COLOR, mec="white", gid="minima",
+            clip_on=False, zorder=4, label="local minima (stable squeezes)")
+    bx, by = np.degrees(dc.maxima), dc.at(dc.maxima)
+    ax.plot(bx, by, ls="none", marker="^", ms=7, color=DIVERGENT_COLOR, mec="white", gid="maxima",
+            clip_on=False, zorder=4, label="local maxima (breakpoints)")
+    for b in bx:
+        ax.axvline(b, color=DIVERGENT_COLOR, ls=":", lw=1.0)
+    if len(dc.minima) <= annotate:
+        for xi, yi in zip(mx[:len(dc.minima)], my[:len(dc.minima)]):
+            ax.annotate(f"{xi:.1f}°", xy=(xi, yi), xytext=(0, -16), textcoords="offset points",
+                        ha="center", fontsize=8, color=CONVERGENT_COLOR)
+    _degree_ticks(ax, x=True)
+    span = float(dc.d.max() - dc.d.min())
+    pad = 0.15 * span if span > 0 else 0.1 * max(float(dc.d.max()), 1.0)
+    ax.set_ylim(float(dc.d.min()) - 1.4 * pad, float(dc.d.max()) + pad)
+    ax.set_xlabel("orientation $\\phi$ before the squeeze (deg)")
+    ax.set_ylabel(f"jaw opening d ({part.units})")
+    ax.set_title(f"Diameter function and squeeze function of {part.name}")
+    ax.grid(True, color="0.9", lw=0.6)
+    ax.set_axisbelow(True)
+    twin = ax.twinx()
+    if len(s.stable):
+        sx, sy = _stair_line(_stair_pieces(s))
+    else:                                   # constant width: the part does not turn
+        sx, sy = np.array([0.0, 360.0]), np.array([0.0, 360.0])
+    twin.plot(sx, sy, color=PLAN_COLOR, lw=1.2, alpha=0.8, gid="squeeze",
+              label="squeeze function $s(\\phi)$ (right axis)")
+    twin.set_ylim(0.0, 360.0)
+    twin.set_yticks(np.arange(0, 361, 90))
+    twin.set_ylabel("orientation after the squeeze (deg)", color=PLAN_COLOR)
+    twin.set_gid("squeeze-axes")
+    handles = ax.get_legend_handles_labels()[0] + twin.get_legend_handles_labels()[0]
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.16, 1.0), fontsize=8, borderaxespad=0)
+    return ax
