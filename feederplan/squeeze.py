@@ -36,9 +36,18 @@ for frictionless jaws, or for squeezes whose contact forces leave the
 friction cones (the part slides) at every orientation the plan meets; a
 squeeze plan for sticky jaws would need Brost's squeeze-grasp analysis.
 
-Ties follow :mod:`feederplan.funnels`: a stationary point of d within
-``TIE_TOL`` (radians) of a flush edge counts as lying on the side that
-leaves d monotone through the edge, so no zero-width funnel appears.
+**Ties.** When the vertex opposite a flush edge lies exactly above one of
+the edge's ends (the 3-4-5 triangle's right angle, the bundled L-bracket),
+d is stationary on one side of the flush orientation: it falls there only
+at second order, so the jaws' torque on the part vanishes. Goldberg's
+model lets the part turn on through it (``ties="goldberg"``: d is
+monotone through a tie). Real jaws close with a finite force against the
+table's friction, and the part stalls at the tie: MuJoCo (see
+:func:`feederplan.simulate.squeeze_once`) stops it within 0.2 deg of it
+from every start that reaches it. The default ``ties="stall"`` makes such
+an orientation stable, the outcome of the funnel on its falling side, and
+also a breakpoint (its funnel ends on it: ``lo <= phi <= hi``). A slope
+within ``TIE_TOL`` (radians of the pair's direction) of zero is a tie.
 
 References
 ----------
@@ -70,11 +79,16 @@ __all__ = [
     "squeeze_function",
     "push_grasp_function",
     "KNOT_TOL",
+    "TIES",
     "CURVE_STEP",
 ]
 
+#: How a tie is resolved (see the module docstring).
+TIES = ("stall", "goldberg")
 #: Flush-edge orientations closer than this (radians) are one knot (parallel edges).
 KNOT_TOL = 1e-12
+#: A push outcome this close (radians) to a stable squeeze orientation is on it.
+SAME_TOL = 1e-9
 #: Sampling step of :func:`diameter_curve` (radians).
 CURVE_STEP = np.radians(0.1)
 #: Stationary points of d on curves are located to this (radians).
@@ -200,7 +214,8 @@ class SqueezeFunction(PushFunction):
     Notes
     -----
     For a squeeze every funnel contains its stable orientation
-    (``lo < phi < hi``). For a push-grasp the funnel is the set of
+    (``lo < phi < hi``; ``lo <= phi <= hi`` for a stalling tie, see
+    :mod:`feederplan.squeeze`). For a push-grasp the funnel is the set of
     orientations the push-grasp takes to ``phi``, unwrapped to lie as close
     to ``phi`` as it can; the squeeze after the push may carry the part out
     of it.
@@ -287,28 +302,37 @@ def _slope(w: np.ndarray, x: np.ndarray) -> np.ndarray:
     return (w[:, 0] * np.cos(x) - w[:, 1] * np.sin(x)) / n
 
 
-def _polygon_extrema(hull: np.ndarray, tie_tol: float):
-    """Extrema of d over [0, pi) of the polygon ``hull``.
+def _polygon_extrema(hull: np.ndarray, tie_tol: float, ties: str):
+    """Extrema of d over [0, pi) of the polygon ``hull``, in cyclic order.
 
-    Returns (maxima phi, (minima phi, knot index)), pieces.
+    Returns (x, is_min, knot, pieces): a minimum lies on flush-edge knot
+    ``knot``, a maximum inside a piece (knot -1). Along the cycle, the
+    minimum at knot j comes before the maximum of piece j.
     """
     start, end, bot, top = _pieces(hull)
     w = hull[top] - hull[bot]
     s0 = _slope(w, start)
     s1 = _slope(w, end)
-    up0 = s0 > tie_tol              # a zero slope at a piece's start: decreasing
-    up1 = s1 >= -tie_tol            # ... at its end: increasing
-    up1 &= up0 | ~up1               # (-, +) only on a piece shorter than 2 tie_tol
-    up1 = np.where(~up0, False, up1)
+    if ties == "stall":
+        up0 = s0 >= -tie_tol        # a zero slope at a piece's start: increasing (the part stalls)
+        up1 = s1 > tie_tol          # ... at its end: decreasing
+    else:                           # Goldberg: d monotone through a tie
+        up0 = s0 > tie_tol
+        up1 = s1 >= -tie_tol
+        up1 = np.where(~up0, False, up1)   # (-, +) only on a piece shorter than 2 tie_tol
     has_max = up0 & ~up1
     # the stationary point of w . (sin x, cos x): x + atan2(w_y, w_x) = pi/2
     xs = 0.5 * np.pi - np.arctan2(w[:, 1], w[:, 0])
     off = np.mod(xs - start + np.pi, TWO_PI) - np.pi
     xmax = start + np.clip(off, 0.0, end - start)
-    maxima = xmax[has_max]
     # a minimum at knot j: piece j-1 ends decreasing, piece j starts increasing
-    kmin = np.nonzero(~np.roll(up1, 1) & up0)[0]
-    return maxima, kmin, (start, end, bot, top)
+    has_min = ~np.roll(up1, 1) & up0
+    m = len(start)
+    x = np.column_stack([start, xmax]).ravel()
+    is_min = np.tile([True, False], m)
+    knot = np.column_stack([np.arange(m), np.full(m, -1)]).ravel()
+    keep = np.column_stack([has_min, has_max]).ravel()
+    return x[keep], is_min[keep], knot[keep], (start, end, bot, top)
 
 
 def _sagitta(part: Part) -> float:
@@ -451,7 +475,7 @@ def _jaw_info(part: Part, x: float, pieces, knot: Optional[int]):
     return np.asarray(bc, float), np.asarray(tc, float), None, None, side
 
 
-def squeeze_function(part: Part, *, tie_tol: float = TIE_TOL) -> SqueezeFunction:
+def squeeze_function(part: Part, *, tie_tol: float = TIE_TOL, ties: str = "stall") -> SqueezeFunction:
     """The frictionless squeeze function of ``part``'s convex hull.
 
     Parameters
@@ -460,14 +484,23 @@ def squeeze_function(part: Part, *, tie_tol: float = TIE_TOL) -> SqueezeFunction
     tie_tol : float
         Stationary points of d within this (radians) of a flush edge are
         ties, see the module docstring.
+    ties : {"stall", "goldberg"}
+        A tie is a stable orientation (the part stalls there, as real jaws
+        do) or not (Goldberg's frictionless model).
 
     Returns
     -------
     SqueezeFunction
         ``action="squeeze"``, ``period=pi``, ``tau=nan``. Breakpoints are
-        the local maxima of d, stable orientations its local minima, over
-        [0, 2*pi) with s(phi + pi) = s(phi) + pi. A part of constant width
-        (a disc) gives no funnel and ``translates`` is True.
+        the local maxima of d, stable orientations its local minima (and
+        with ``ties="stall"`` its ties), over [0, 2*pi) with
+        s(phi + pi) = s(phi) + pi. A part of constant width (a disc) gives
+        no funnel and ``translates`` is True.
+
+    Raises
+    ------
+    ValueError
+        ``ties`` is not one of :data:`TIES`.
 
     Notes
     -----
@@ -510,19 +543,23 @@ def squeeze_function(part: Part, *, tie_tol: float = TIE_TOL) -> SqueezeFunction
     >>> first = s(np.radians([0.0, 90.0, 180.0, 270.0]))
     >>> np.degrees(s(first + np.radians(45))).round(2).tolist()
     [0.0, 180.0, 180.0, 0.0]
+
+    The 3-4-5 triangle's legs are ties: in Goldberg's model only the
+    hypotenuse (36.87 deg) is stable; real jaws stall on a leg reached from
+    its falling side:
+
+    >>> tri = make_part([[0, 0], [4, 0], [0, 3]])
+    >>> np.degrees(squeeze_function(tri, ties="goldberg").stable).round(2).tolist()
+    [216.87, 36.87]
+    >>> np.sort(np.degrees(squeeze_function(tri).stable)).round(2).tolist()
+    [0.0, 36.87, 90.0, 180.0, 216.87, 270.0]
     """
+    if ties not in TIES:
+        raise ValueError(f"ties: expected one of {', '.join(TIES)}, got {ties!r}")
     hull = np.asarray(part.hull, dtype=float)
-    maxima, kmin, pieces = _polygon_extrema(hull, tie_tol)
-    start = pieces[0]
-    mins = start[kmin]
-    xs = np.concatenate([maxima, mins])
-    is_min = np.concatenate([np.zeros(len(maxima), bool), np.ones(len(mins), bool)])
-    knot_of = np.concatenate([np.full(len(maxima), -1), kmin])
-    if part.curved:
-        vals = diameter_function(part, xs)
-        order = np.argsort(xs)
-        xs, vals, is_min, knot_of = xs[order], vals[order], is_min[order], knot_of[order]
-        keep = _drop_wiggles(vals, is_min, WIGGLE_FACTOR * _sagitta(part))
+    xs, is_min, knot_of, pieces = _polygon_extrema(hull, tie_tol, ties)
+    if part.curved and len(xs):
+        keep = _drop_wiggles(diameter_function(part, xs), is_min, WIGGLE_FACTOR * _sagitta(part))
         xs, is_min, knot_of = xs[keep], is_min[keep], knot_of[keep]
         # extrema on curves move to the exact stationary points; flat edges stay
         on_curve = np.ones(len(xs), bool)
@@ -537,55 +574,52 @@ def squeeze_function(part: Part, *, tie_tol: float = TIE_TOL) -> SqueezeFunction
             moved = _refine(part, xs, is_min)
             xs = np.where(on_curve, moved, xs)
             knot_of = np.where(on_curve, -1, knot_of)
-    nan = float("nan")
     if len(xs) == 0:
-        return SqueezeFunction(tau=nan, breakpoints=np.array([]), stable=np.array([]), orientations=(),
-                               sense=0, action="squeeze", period=np.pi, contacts=np.zeros((0, 2, 2)),
-                               widths=np.array([]), jaw_edges=())
+        return SqueezeFunction(tau=float("nan"), breakpoints=np.array([]), stable=np.array([]),
+                               orientations=(), sense=0, action="squeeze", period=np.pi,
+                               contacts=np.zeros((0, 2, 2)), widths=np.array([]), jaw_edges=())
     xs = wrap(xs, np.pi)
-    # one period [0, pi), then its copy at + pi with the jaws swapped
-    mx = np.sort(xs[~is_min])
-    mn_order = np.argsort(xs[is_min])
-    mn = xs[is_min][mn_order]
-    mk = knot_of[is_min][mn_order]
-    info = [_jaw_info(part, float(x), pieces, int(k) if k >= 0 else None) for x, k in zip(mn, mk)]
-    bps = np.concatenate([mx, wrap(mx + np.pi)])
-    stab = np.concatenate([mn, wrap(mn + np.pi)])
-    bc = [i[0] for i in info] + [i[1] for i in info]
-    tc = [i[1] for i in info] + [i[0] for i in info]
-    be = [i[2] for i in info] + [None if i[3] is None else i[3][::-1].copy() for i in info]
-    te = [i[3] for i in info] + [None if i[2] is None else i[2][::-1].copy() for i in info]
-    sides = [i[4] for i in info] * 2
-    bo = np.argsort(bps, kind="stable")
-    bps = bps[bo]
-    m = len(bps)
-    # the funnel of each stable orientation: the breakpoint just below it
-    fidx = np.mod(np.searchsorted(bps, stab, side="right") - 1, m)
-    if len(np.unique(fidx)) != m or len(stab) != m:   # pragma: no cover - alternation is built in
+    # the cycle in ascending order over [0, pi) (rotated, never sorted: a stalling
+    # tie puts a minimum and a maximum on the same knot, in the cycle's order)
+    drop = np.nonzero(np.diff(xs) < 0)[0]
+    r = int(drop[0]) + 1 if len(drop) else 0
+    xs, is_min, knot_of = np.roll(xs, -r), np.roll(is_min, -r), np.roll(knot_of, -r)
+    info = [_jaw_info(part, float(x), pieces, int(k) if k >= 0 else None) if mn else None
+            for x, mn, k in zip(xs, is_min, knot_of)]
+    # the second period: + pi, the jaws swapped
+    twin = [None if i is None else (i[1], i[0], None if i[3] is None else i[3][::-1].copy(),
+                                    None if i[2] is None else i[2][::-1].copy(), i[4]) for i in info]
+    full_x = np.concatenate([xs, wrap(xs + np.pi)])
+    full_min = np.concatenate([is_min, is_min])
+    full_info = info + twin
+    f = int(np.argmax(~full_min))                  # start the cycle at a maximum
+    order = np.roll(np.arange(len(full_x)), -f)
+    full_x, full_min = full_x[order], full_min[order]
+    full_info = [full_info[i] for i in order]
+    pos = np.nonzero(~full_min)[0]
+    if not np.all(full_min[(pos + 1) % len(full_x)]) or 2 * len(pos) != len(full_x):  # pragma: no cover
         raise RuntimeError("squeeze_function: extrema of d do not alternate")
-    slot = np.empty(m, int)
-    slot[fidx] = np.arange(m)
-    return _assemble(part, bps, slot, stab, bc, tc, be, te, sides)
+    bps = full_x[pos]
+    mins = [(float(full_x[(p + 1) % len(full_x)]), full_info[(p + 1) % len(full_x)]) for p in pos]
+    return _assemble(part, bps, mins)
 
 
-def _assemble(part, bps, slot, stab, bc, tc, be, te, sides) -> SqueezeFunction:
+def _assemble(part, bps, mins) -> SqueezeFunction:
+    """The SqueezeFunction of funnels (bps[i], bps[i+1]) ending at mins[i] = (phi, jaw info)."""
     m = len(bps)
     orients, contacts, edges = [], [], []
     stable = np.empty(m)
-    for i in range(m):
-        j = slot[i]
-        s = float(stab[j])
+    for i, (s, (bc, tc, be, te, side)) in enumerate(mins):
         lo = float(bps[i])
         hi = float(bps[(i + 1) % m]) + (TWO_PI if i + 1 >= m else 0.0)
         if s < lo:
             lo, hi = lo - TWO_PI, hi - TWO_PI
         stable[i] = s
-        edge = be[j] if be[j] is not None else te[j]
-        contact = np.asarray(bc[j], float) if be[j] is not None or te[j] is None else np.asarray(tc[j], float)
-        orients.append(StableOrientation(phi=s, funnel=(lo, hi), contact=contact, edge=edge,
-                                         side=int(sides[j])))
-        contacts.append(np.array([bc[j], tc[j]], dtype=float))
-        edges.append((be[j], te[j]))
+        edge = be if be is not None else te
+        contact = np.asarray(tc if be is None and te is not None else bc, float)
+        orients.append(StableOrientation(phi=s, funnel=(lo, hi), contact=contact, edge=edge, side=int(side)))
+        contacts.append(np.array([bc, tc], dtype=float))
+        edges.append((be, te))
     contacts = np.array(contacts).reshape(m, 2, 2)
     widths = diameter_function(part, stable)
     return SqueezeFunction(tau=float("nan"), breakpoints=np.asarray(bps, float), stable=stable,
@@ -679,7 +713,13 @@ def push_grasp_function(part: Part, tau: float, vote: Optional[VoteCurve] = None
                                period=TWO_PI, contacts=_contacts_at(part, p.stable),
                                widths=diameter_function(part, p.stable),
                                jaw_edges=tuple((None, None) for _ in p.stable), push=p, squeeze=s)
-    final_idx = s.funnel_index(p.stable)                 # the squeeze funnel each push outcome falls in
+    # the squeeze funnel each push outcome falls in; a push that leaves the part
+    # on a stable orientation of the squeeze (a flush edge, or a stalling tie
+    # that is also a breakpoint) leaves it there
+    final_idx = s.funnel_index(p.stable)
+    gap = np.abs(np.mod(p.stable[:, None] - s.stable[None, :] + np.pi, TWO_PI) - np.pi)
+    on = gap.min(axis=1) <= SAME_TOL
+    final_idx = np.where(on, gap.argmin(axis=1), final_idx)
     keep = final_idx != np.roll(final_idx, 1)            # a breakpoint where the outcome changes
     if not keep.any():
         keep[0] = True                                   # one outcome everywhere: keep one push breakpoint

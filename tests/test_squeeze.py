@@ -43,6 +43,8 @@ HEXAGON = make_part([[np.cos(a), np.sin(a)] for a in np.arange(6) * np.pi / 3], 
 #: Brute-force grid step (radians) and the tolerance of its answers.
 GRID = np.radians(0.005)
 BRUTE_TOL = 3 * GRID
+#: The brute force's part stalls where d falls by less than this (times its size) per radian.
+STALL = 2 * GRID
 
 
 def deg(x):
@@ -59,18 +61,28 @@ def circ(a, b, period=TWO_PI):
 
 
 class BruteSqueeze:
-    """Width on a fine grid of rotations and the downhill walk on it."""
+    """Width on a fine grid of rotations and the downhill walk on it.
 
-    def __init__(self, points, step=GRID):
+    With ``stall`` the part moves on only while the width falls by more than
+    ``STALL`` per radian (a finite jaw force against table friction): it
+    stops where d is stationary, at a tie as at a minimum. Without, it
+    walks on while d falls at all (Goldberg's model).
+    """
+
+    def __init__(self, points, step=GRID, stall=True):
         pts = np.asarray(points, dtype=float)
         self.n = int(round(TWO_PI / step))
         self.step = TWO_PI / self.n
         self.phi = np.arange(self.n) * self.step
         y = np.outer(np.sin(self.phi), pts[:, 0]) + np.outer(np.cos(self.phi), pts[:, 1])
         self.d = y.max(axis=1) - y.min(axis=1)
+        size = np.ptp(pts, axis=0).max()
+        fall = (STALL * size * self.step) if stall else 0.0
         i = np.arange(self.n)
         left, right = np.roll(self.d, 1), np.roll(self.d, -1)
-        nxt = np.where((left < self.d) & (left <= right), i - 1, np.where(right < self.d, i + 1, i))
+        go_left = (self.d - left > fall) & (left <= right)
+        go_right = (self.d - right > fall) & ~go_left
+        nxt = np.where(go_left, i - 1, np.where(go_right, i + 1, i))
         nxt = np.mod(nxt, self.n)
         for _ in range(int(np.ceil(np.log2(self.n))) + 1):   # pointer jumping to the minimum
             nxt = nxt[nxt]
@@ -158,16 +170,48 @@ def test_square_and_hexagon():
 
 
 def test_right_triangle_ties_at_the_right_angle():
-    """3-4-5: flush legs put the right angle's vertex under the opposite corner
-    (a stationary point on the knot): d is monotone through them, so only the
-    hypotenuse (altitude 2.4) is stable; the maxima are 5 (hypotenuse across)."""
-    s = squeeze_function(TRI345)
+    """3-4-5: a flush leg puts the right angle's vertex under the opposite corner
+    (a stationary point on the knot). Goldberg: d is monotone through it, so only
+    the hypotenuse (altitude 2.4) is stable; maxima 5 (hypotenuse across)."""
+    g = squeeze_function(TRI345, ties="goldberg")
     hyp = np.mod(-np.arctan2(3, -4), TWO_PI)          # 216.87 deg
-    assert np.sort(s.stable) == pytest.approx(np.sort(np.mod([hyp, hyp - np.pi], TWO_PI)), abs=1e-12)
-    assert s.widths == pytest.approx([2.4, 2.4])
-    assert np.sort(s.breakpoints) == pytest.approx(np.sort(np.mod([hyp + np.pi / 2, hyp - np.pi / 2], TWO_PI)))
-    assert diameter_function(TRI345, s.breakpoints) == pytest.approx([5.0, 5.0])
+    assert np.sort(g.stable) == pytest.approx(np.sort(np.mod([hyp, hyp - np.pi], TWO_PI)), abs=1e-12)
+    assert g.widths == pytest.approx([2.4, 2.4])
+    assert np.sort(g.breakpoints) == pytest.approx(np.sort(np.mod([hyp + np.pi / 2, hyp - np.pi / 2], TWO_PI)))
+    assert diameter_function(TRI345, g.breakpoints) == pytest.approx([5.0, 5.0])
     assert diameter_function(TRI345, [0.0, np.pi / 2]) == pytest.approx([3.0, 4.0])
+
+
+def test_right_triangle_stalls_on_its_legs():
+    """Real jaws stall where d stops falling at first order: on a leg reached
+    from its falling side. The base (0 deg) is reached from below 0: funnel
+    (-53.13, 0]; the long leg (90 deg) from above: [90, 126.87)."""
+    s = squeeze_function(TRI345)
+    a = np.degrees(np.arctan2(3, 4))                  # 36.87
+    assert deg(s.breakpoints) == pytest.approx([0, 90, 90 + a, 180, 270, 270 + a], abs=1e-9)
+    assert deg(s.stable) == pytest.approx([a, 90, 180, 180 + a, 270, 0], abs=1e-9)
+    funnels = [tuple(deg(o.funnel)) for o in s.orientations]
+    assert funnels[5] == pytest.approx((a - 90, 0.0), abs=1e-9)        # ends on its orientation
+    assert funnels[1] == pytest.approx((90.0, 90 + a), abs=1e-9)       # starts on it
+    assert s(np.radians([-20.0, 20.0, 100.0, 60.0])) == pytest.approx(np.radians([0.0, a, 90.0, a]))
+    assert squeeze_function(TRI345, ties="goldberg")(np.radians([-20.0])) == pytest.approx(np.radians([a]))
+
+
+def test_l_bracket_stalls_on_its_hull_diagonal():
+    """The L-bracket's hull edge (30, 10)-(10, 20) has the corner (0, 0) exactly
+    above its end (10, 20): a tie at 206.57 deg (and 26.57)."""
+    part = load_part_file(PARTS / "l-bracket.yaml").part
+    t = np.mod(-np.arctan2(10, -20), TWO_PI)
+    s, g = squeeze_function(part), squeeze_function(part, ties="goldberg")
+    assert np.isin(np.round(np.mod([t, t - np.pi], TWO_PI), 9), np.round(s.stable, 9)).all()
+    assert not np.isin(np.round(np.mod([t, t - np.pi], TWO_PI), 9), np.round(g.stable, 9)).any()
+    assert s(np.array([t + 0.3])) == pytest.approx([t])
+    assert g(np.array([t + 0.3])) == pytest.approx([np.pi])
+
+
+def test_ties_must_be_named():
+    with pytest.raises(ValueError, match="ties: expected one of stall, goldberg, got 'sticky'"):
+        squeeze_function(RECT, ties="sticky")
 
 
 def test_acute_triangle_every_edge_is_stable():
@@ -228,8 +272,8 @@ def test_diameter_curve_for_pictures():
 # brute force
 
 
-def check_against_brute_force(part, s, starts):
-    brute = BruteSqueeze(part.outline)
+def check_against_brute_force(part, s, starts, stall=True):
+    brute = BruteSqueeze(part.outline, stall=stall)
     far = s.margin(starts) > np.radians(0.1)
     assert far.mean() > 0.5
     got = s(starts[far])
@@ -245,22 +289,27 @@ def check_against_brute_force(part, s, starts):
                                   load_part_file(PARTS / "l-bracket.yaml").part,
                                   load_part_file(PARTS / "trapezoid.yaml").part],
                          ids=lambda p: p.name)
-def test_squeeze_matches_brute_force(part):
+@pytest.mark.parametrize("ties", ["stall", "goldberg"])
+def test_squeeze_matches_brute_force(part, ties):
     starts = np.random.default_rng(1).uniform(0, TWO_PI, 3000)
-    check_against_brute_force(part, squeeze_function(part), starts)
+    check_against_brute_force(part, squeeze_function(part, ties=ties), starts, stall=ties == "stall")
 
 
 def test_curved_squeeze_matches_brute_force():
     part = load_part_file(PARTS / "svg-cam.yaml").part
     starts = np.random.default_rng(2).uniform(0, TWO_PI, 2000)
-    check_against_brute_force(part, squeeze_function(part), starts)
+    check_against_brute_force(part, squeeze_function(part), starts, stall=False)
 
 
 @settings(max_examples=40, **SEEDED)
 @given(st.integers(0, 2**32 - 1))
 def test_squeeze_matches_brute_force_random(seed):
     part, rng = random_part(seed)
-    check_against_brute_force(part, squeeze_function(part), rng.uniform(0, TWO_PI, 2000))
+    s = squeeze_function(part)
+    check_against_brute_force(part, s, rng.uniform(0, TWO_PI, 2000))
+    # random polygons have no ties: both models agree
+    g = squeeze_function(part, ties="goldberg")
+    assert np.array_equal(s.breakpoints, g.breakpoints) and np.array_equal(s.stable, g.stable)
 
 
 # --------------------------------------------------------------------------
@@ -279,7 +328,7 @@ def test_squeeze_properties_random(seed):
     x = rng.uniform(0, TWO_PI, 500)
     x = x[s.margin(x) > 1e-9]
     assert circ(s(x + np.pi), s(x) + np.pi).max() < 1e-12
-    # every stable orientation a local minimum of d inside its funnel, every breakpoint a maximum
+    # every stable orientation a local minimum of d in its funnel, every breakpoint a maximum
     eps = 1e-6
     d0 = diameter_function(part, s.stable)
     assert np.all(diameter_function(part, s.stable - eps) > d0 - 1e-12)
@@ -287,6 +336,13 @@ def test_squeeze_properties_random(seed):
     b0 = diameter_function(part, s.breakpoints)
     assert np.all(diameter_function(part, s.breakpoints + eps) < b0 + 1e-12)
     assert np.all(diameter_function(part, s.breakpoints - eps) < b0 + 1e-12)
+    # and d falls from each end of a funnel to its stable orientation
+    for o in s.orientations:
+        lo, hi = o.funnel
+        inside = np.linspace(lo, hi, 41)[1:-1]
+        dd = diameter_function(part, inside)
+        left, right = inside < o.phi, inside > o.phi
+        assert np.all(np.diff(dd[left]) < 1e-12) and np.all(np.diff(dd[right]) > -1e-12)
     for i, o in enumerate(s.orientations):
         lo, hi = o.funnel
         assert lo < o.phi < hi and o.phi == s.stable[i]
