@@ -7,6 +7,9 @@ Run:  python benchmarks/bench_simulate.py [--starts N] [--jobs J]
   random pushes and near a threshold (where the part turns slowly).
 * One bundled plan per model simulated from N random starts: CPU seconds
   per push and wall seconds for the report.
+* The parallel-jaw rig: CPU seconds per squeeze and per push-grasp (10
+  random starts each) for the rectangle, the thin L and the rounded
+  rectangle, and the rectangle's 2-step squeeze plan from N starts.
 """
 
 from __future__ import annotations
@@ -78,6 +81,32 @@ def main(argv=None):
         pushes = sum(len(r.steps) for r in rep.runs)
         print(f"  {part.name:>18} {model:>9} {plan.length} steps: {rep.successes}/{rep.starts} oriented, "
               f"{rep.cpu_time / pushes:.2f} s CPU per push, {rep.wall_time:.1f} s wall")
+
+    squeeze_rows(args.starts, parts)
+
+
+def squeeze_rows(starts, parts):
+    """CPU per squeeze / push-grasp on the jaw rig, and a squeeze plan."""
+    from types import SimpleNamespace
+
+    parts = dict(parts)
+    parts.pop("triangle 3-4-5", None)
+    parts["thin-l"] = load_part_file(os.path.join(ROOT, "configs/parts/thin-l.yaml")).part
+    rng = np.random.default_rng(1)
+    print(f"\nparallel jaws (speed {sim.JAW_SPEED} m/s, hold at {sim.JAW_FORCE:g} N), 10 random starts:")
+    print(f"  {'part':>18} {'hull':>5} {'squeeze':>8} {'max':>7} {'push-grasp':>10} {'max':>7}")
+    for name, p in parts.items():
+        rig = sim.make_jaw_rig(p)
+        x = rng.uniform(0, 2 * np.pi, 10)
+        sq = np.array([sim.squeeze_once(p, v, rig=rig).cpu_time for v in x])
+        pg = np.array([sim.squeeze_once(p, v, rig=rig, push_first=True, mu=0.3).cpu_time for v in x])
+        print(f"  {name:>18} {len(p.hull):5d} {sq.mean():7.3f}s {sq.max():6.3f}s {pg.mean():9.3f}s {pg.max():6.3f}s")
+    rect = parts["rectangle 2x1"]
+    plan = SimpleNamespace(model="squeeze", final=0.0, friction=Friction(0.3),
+                           steps=[SimpleNamespace(alpha=a, action="squeeze") for a in (0.0, np.pi / 4)])
+    rep = sim.simulate_plan(rect, plan, starts=starts)
+    print(f"  rectangle squeeze plan (0, 45 deg): {rep.successes}/{rep.starts} oriented, "
+          f"{rep.cpu_time / (2 * starts):.3f} s CPU per squeeze, {rep.wall_time:.1f} s wall")
 
 
 if __name__ == "__main__":
