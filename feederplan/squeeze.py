@@ -42,12 +42,15 @@ d is stationary on one side of the flush orientation: it falls there only
 at second order, so the jaws' torque on the part vanishes. Goldberg's
 model lets the part turn on through it (``ties="goldberg"``: d is
 monotone through a tie). Real jaws close with a finite force against the
-table's friction, and the part stalls at the tie: MuJoCo (see
-:func:`feederplan.simulate.squeeze_once`) stops it within 0.2 deg of it
-from every start that reaches it. The default ``ties="stall"`` makes such
-an orientation stable, the outcome of the funnel on its falling side, and
-also a breakpoint (its funnel ends on it: ``lo <= phi <= hi``). A slope
-within ``TIE_TOL`` (radians of the pair's direction) of zero is a tie.
+table's friction, and the part mostly stalls at the tie: MuJoCo (see
+:func:`feederplan.simulate.squeeze_once`) stopped it within 0.25 deg of
+the tie in 12 of 12 starts on the L-bracket and 26 of 30 on the 3-4-5
+triangle's legs (the other four turned on to the hypotenuse). The default
+``ties="stall"`` makes such an orientation stable, the outcome of the
+funnel on its falling side, and also a breakpoint (its funnel ends on it:
+``lo <= phi <= hi``); :attr:`SqueezeFunction.fragile` flags it, because
+either outcome can happen and a robust plan avoids it. A slope within
+``TIE_TOL`` (radians of the pair's direction) of zero is a tie.
 
 References
 ----------
@@ -228,6 +231,13 @@ class SqueezeFunction(PushFunction):
     jaw_edges: tuple = ()
     push: Optional[PushFunction] = None
     squeeze: Optional["SqueezeFunction"] = None
+
+    @property
+    def fragile(self) -> np.ndarray:
+        """``fragile[i]``: stable[i] is a stalling tie, on an end of its own
+        funnel (see the module docstring); the part may also turn on past it."""
+        return np.array([min(abs(o.phi - o.funnel[0]), abs(o.phi - o.funnel[1])) <= SAME_TOL
+                         for o in self.orientations], dtype=bool)
 
     def jaws(self, phi) -> np.ndarray:
         """The jaw contacts (body frame) after squeezing from ``phi``.

@@ -195,6 +195,8 @@ def test_right_triangle_stalls_on_its_legs():
     assert funnels[1] == pytest.approx((90.0, 90 + a), abs=1e-9)       # starts on it
     assert s(np.radians([-20.0, 20.0, 100.0, 60.0])) == pytest.approx(np.radians([0.0, a, 90.0, a]))
     assert squeeze_function(TRI345, ties="goldberg")(np.radians([-20.0])) == pytest.approx(np.radians([a]))
+    assert s.fragile.tolist() == [False, True, True, False, True, True]
+    assert not squeeze_function(TRI345, ties="goldberg").fragile.any() and not squeeze_function(RECT).fragile.any()
 
 
 def test_l_bracket_stalls_on_its_hull_diagonal():
