@@ -452,29 +452,9 @@ def _contacts_at(part: Part, phi) -> np.ndarray:
     return np.array(out, dtype=float).reshape(-1, 2, 2)
 
 
-def _jaw_info(part: Part, x: float, pieces, knot: Optional[int]):
-    """(bottom contact, top contact, bottom edge, top edge, side) at a stable x in [0, pi)."""
+def _jaw_info(part: Part, x: float):
+    """(bottom contact, top contact, None, None, side) at a stable x on a curve."""
     h = part.hull
-    if knot is not None:
-        start, end, bot, top = pieces
-        b_before, t_before = _before(pieces, knot)
-        b_after, t_after = bot[knot], top[knot]
-        if b_before != b_after:          # an edge flush with the bottom jaw: left end a, right end b
-            bedge = np.array([h[b_after], h[b_before]])
-        else:
-            bedge = None
-        if t_before != t_after:          # on the top jaw the edge runs right to left
-            tedge = np.array([h[t_before], h[t_after]])
-        else:
-            tedge = None
-        bc = h[b_after] if bedge is None else bedge.mean(axis=0)
-        tc = h[t_after] if tedge is None else tedge.mean(axis=0)
-        if bedge is not None and part.hull_curved[b_after]:
-            bedge = None                  # a chord of a curve, not a flat edge
-        if tedge is not None and part.hull_curved[t_after]:
-            tedge = None
-        side = int(b_after if b_before != b_after else t_after)
-        return bc, tc, bedge, tedge, side
     u = np.array([np.sin(x), np.cos(x)])
     if part.segments:
         bc, tc = _exact_support(part, -u), _exact_support(part, u)
@@ -483,6 +463,36 @@ def _jaw_info(part: Part, x: float, pieces, knot: Optional[int]):
     d = np.roll(h, -1, axis=0) - h
     side = int(np.argmin(np.abs(np.mod(-np.arctan2(d[:, 1], d[:, 0]) - x + np.pi, TWO_PI) - np.pi)))
     return np.asarray(bc, float), np.asarray(tc, float), None, None, side
+
+
+def _jaw_infos(part: Part, xs, is_min, knot_of, pieces) -> list:
+    """(bottom contact, top contact, bottom edge, top edge, side) of every minimum
+    (None for maxima). At a knot an edge flush with a jaw is represented by its
+    midpoint; the bottom edge runs from its left end a to its right end b, the
+    top one (which runs right to left along the hull) likewise left to right."""
+    h = part.hull
+    bot, top = pieces[2], pieces[3]
+    k = np.where(knot_of >= 0, knot_of, 0)
+    b_after, t_after = bot[k], top[k]
+    b_before = np.where(k == 0, top[-1], bot[k - 1])
+    t_before = np.where(k == 0, bot[-1], top[k - 1])
+    has_b, has_t = b_before != b_after, t_before != t_after
+    bc = np.where(has_b[:, None], 0.5 * (h[b_after] + h[b_before]), h[b_after])
+    tc = np.where(has_t[:, None], 0.5 * (h[t_after] + h[t_before]), h[t_after])
+    flat_b = has_b & ~part.hull_curved[b_after]
+    flat_t = has_t & ~part.hull_curved[t_after]
+    side = np.where(has_b, b_after, t_after)
+    out = []
+    for i in range(len(xs)):
+        if not is_min[i]:
+            out.append(None)
+        elif knot_of[i] < 0:
+            out.append(_jaw_info(part, float(xs[i])))
+        else:
+            be = np.array([h[b_after[i]], h[b_before[i]]]) if flat_b[i] else None
+            te = np.array([h[t_before[i]], h[t_after[i]]]) if flat_t[i] else None
+            out.append((bc[i], tc[i], be, te, int(side[i])))
+    return out
 
 
 def squeeze_function(part: Part, *, tie_tol: float = TIE_TOL, ties: str = "stall") -> SqueezeFunction:
@@ -594,8 +604,7 @@ def squeeze_function(part: Part, *, tie_tol: float = TIE_TOL, ties: str = "stall
     drop = np.nonzero(np.diff(xs) < 0)[0]
     r = int(drop[0]) + 1 if len(drop) else 0
     xs, is_min, knot_of = np.roll(xs, -r), np.roll(is_min, -r), np.roll(knot_of, -r)
-    info = [_jaw_info(part, float(x), pieces, int(k) if k >= 0 else None) if mn else None
-            for x, mn, k in zip(xs, is_min, knot_of)]
+    info = _jaw_infos(part, xs, is_min, knot_of, pieces)
     # the second period: + pi, the jaws swapped
     twin = [None if i is None else (i[1], i[0], None if i[3] is None else i[3][::-1].copy(),
                                     None if i[2] is None else i[2][::-1].copy(), i[4]) for i in info]
@@ -631,7 +640,9 @@ def _assemble(part, bps, mins) -> SqueezeFunction:
         contacts.append(np.array([bc, tc], dtype=float))
         edges.append((be, te))
     contacts = np.array(contacts).reshape(m, 2, 2)
-    widths = diameter_function(part, stable)
+    # the jaws' opening: the contacts' separation across the jaws
+    gap = contacts[:, 1] - contacts[:, 0]
+    widths = gap[:, 0] * np.sin(stable) + gap[:, 1] * np.cos(stable)
     return SqueezeFunction(tau=float("nan"), breakpoints=np.asarray(bps, float), stable=stable,
                            orientations=tuple(orients), sense=0, action="squeeze", period=np.pi,
                            contacts=contacts, widths=widths, jaw_edges=tuple(edges))
