@@ -3,7 +3,8 @@
 The pipeline, one module per concept: :mod:`~feederplan.outline` (segments,
 SVG, sampling) -> :mod:`~feederplan.part` (hull, centre of mass, symmetry) ->
 :mod:`~feederplan.vote` (vote transition curve) -> :mod:`~feederplan.psd` and
-:mod:`~feederplan.funnels` (push functions) -> :mod:`~feederplan.critical`
+:mod:`~feederplan.funnels` (push functions), :mod:`~feederplan.squeeze`
+(parallel jaws: squeeze and push-grasp functions) -> :mod:`~feederplan.critical`
 (critical friction, extended PSD) -> :mod:`~feederplan.actions` and
 :mod:`~feederplan.search` -> :mod:`~feederplan.verify` -> :mod:`~feederplan.plan`
 -> :mod:`~feederplan.report`. Pictures live in :mod:`feederplan.plotting`,
@@ -30,16 +31,18 @@ from .part import Part, make_part
 from .plan import Plan, PlanStep, plan_from_dict, solve
 from .psd import PushStabilityDiagram, push_stability_diagram
 from .radius import radius_function
+from .squeeze import DiameterFunction, SqueezeFunction, diameter_function, push_grasp_function, squeeze_function
 from .verify import Verification, verify_plan
 from .vote import VoteCurve, vote_curve
 
 __version__ = "0.1.0"
 
 __all__ = [
-    "ConfigError", "ExtendedPSD", "FeederSpec", "FeederplanError", "Friction", "FrictionInterval",
+    "ConfigError", "DiameterFunction", "ExtendedPSD", "FeederSpec", "FeederplanError", "Friction", "FrictionInterval",
     "GeometryError", "NoPlanError", "Part", "PartFile", "Plan", "PlanStep", "PushFunction",
-    "PushStabilityDiagram", "StableOrientation", "Verification", "VoteCurve", "critical_mu",
-    "effective_direction", "extended_psd", "friction_intervals", "load_part_file", "make_part",
-    "plan_from_dict", "push_function", "push_stability_diagram", "radius_function", "solve",
+    "PushStabilityDiagram", "SqueezeFunction", "StableOrientation", "Verification", "VoteCurve", "critical_mu",
+    "diameter_function", "effective_direction", "extended_psd", "friction_intervals", "load_part_file", "make_part",
+    "plan_from_dict", "push_function", "push_grasp_function", "push_stability_diagram", "radius_function",
+    "solve", "squeeze_function",
     "verify_plan", "vote_curve",
 ]
