@@ -235,7 +235,13 @@ class SqueezeFunction(PushFunction):
     @property
     def fragile(self) -> np.ndarray:
         """``fragile[i]``: stable[i] is a stalling tie, on an end of its own
-        funnel (see the module docstring); the part may also turn on past it."""
+        squeeze funnel (see the module docstring); the part may also turn on
+        past it. For a push-grasp, whether the squeeze's outcome is one."""
+        if self.squeeze is not None:
+            if len(self.stable) == 0 or len(self.squeeze.stable) == 0:
+                return np.zeros(len(self.stable), dtype=bool)
+            gap = np.abs(np.mod(self.stable[:, None] - self.squeeze.stable[None, :] + np.pi, TWO_PI) - np.pi)
+            return self.squeeze.fragile[gap.argmin(axis=1)] & (gap.min(axis=1) <= SAME_TOL)
         return np.array([min(abs(o.phi - o.funnel[0]), abs(o.phi - o.funnel[1])) <= SAME_TOL
                          for o in self.orientations], dtype=bool)
 

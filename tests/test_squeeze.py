@@ -209,6 +209,13 @@ def test_l_bracket_stalls_on_its_hull_diagonal():
     assert not np.isin(np.round(np.mod([t, t - np.pi], TWO_PI), 9), np.round(g.stable, 9)).any()
     assert s(np.array([t + 0.3])) == pytest.approx([t])
     assert g(np.array([t + 0.3])) == pytest.approx([np.pi])
+    # a push that lays the diagonal on the pushing jaw leaves the part on the tie
+    pg = push_grasp_function(part, np.pi / 2)
+    on_tie = np.abs(np.mod(pg.push.stable - t + np.pi, TWO_PI) - np.pi) < 1e-9
+    assert on_tie.any()
+    assert pg(pg.push.stable[on_tie]) == pytest.approx([t] * int(on_tie.sum()))
+    assert pg.fragile[np.abs(np.mod(pg.stable - t + np.pi, TWO_PI) - np.pi) < 1e-9].all()
+    assert pg.fragile.sum() == 1
 
 
 def test_ties_must_be_named():
