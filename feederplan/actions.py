@@ -45,7 +45,7 @@ from .friction import Friction
 from .funnels import PushFunction, effective_direction, push_function
 from .vote import VoteCurve, wrap
 
-__all__ = ["ORIENT_TOL", "TauSet", "tau_set", "blocked_regions", "unique_orientations",
+__all__ = ["ORIENT_TOL", "TauSet", "tau_set", "blocked_regions", "unique_orientations", "JawAction", "jaw_period", "jaw_actions",
            "PushAction", "push_actions", "FenceSide", "fence_sides", "CURVED_TAU_STEP"]
 
 #: Orientations closer than this (radians) are one orientation.
@@ -278,4 +278,63 @@ def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: 
         ts = tau_set(vote, t0, t1)
         out[side] = FenceSide(side, tau_map(vote, period, ts, label=side), (float(O[0]), float(O[1])),
                               ts.lo, ts.hi)
+    return out
+
+
+@dataclass(frozen=True)
+class JawAction:
+    """A parallel-jaw step: a squeeze, or a push-grasp whose jaw pushes in direction delta.
+
+    ``delta``, ``tau_lo`` and ``tau_hi`` are None for a squeeze (frictionless
+    jaws: the outcome does not depend on mu).
+    """
+
+    action: str
+    delta: float | None = None
+    tau_lo: float | None = None
+    tau_hi: float | None = None
+    direction_margin: float = np.inf
+
+
+def jaw_period(part) -> float:
+    """The period of a squeeze's outcomes: the part's symmetry together with pi, 2*pi/lcm(k, 2).
+
+    A squeeze cannot tell phi from phi + pi (its outcome repeats every half
+    turn), so a squeeze plan orients the part modulo this.
+
+    Examples
+    --------
+    >>> from feederplan.part import make_part
+    >>> round(float(np.degrees(jaw_period(make_part([[0, 0], [4, 0], [0, 3]])))), 6)
+    180.0
+    """
+    k = part.symmetry
+    return 2.0 * np.pi / (k * 2 // np.gcd(k, 2))
+
+
+def jaw_actions(part, vote: VoteCurve, friction: Friction, spec: FeederSpec, model: str) -> list:
+    """The step maps of a parallel-jaw model: the squeeze, or one push-grasp per push direction.
+
+    A push-grasp's push is a push by one jaw (true centre of mass, jaw
+    friction ``friction``), chosen as :func:`push_actions` chooses free
+    pushes: friction-proof directions, one per topology cell of tau.
+    """
+    from .squeeze import push_grasp_function, squeeze_function
+
+    sq = squeeze_function(part)
+    if model == "squeeze":
+        m = step_map([sq], jaw_period(part), label=JawAction("squeeze"))
+        return [m] if m is not None else []
+    out = []
+    for m in push_actions(vote, part.period, friction, spec):
+        a = m.label
+        if a.tau_lo != a.tau_hi:
+            continue                 # a push-grasp needs one push function (a friction-proof push)
+        f = push_grasp_function(part, a.tau_lo, vote, squeeze=sq)
+        if f.rolls or len(f.stable) == 0:
+            continue
+        mm = step_map([f], part.period, label=JawAction("push-grasp", a.delta, a.tau_lo, a.tau_hi,
+                                                        a.direction_margin))
+        if mm is not None:
+            out.append(mm)
     return out

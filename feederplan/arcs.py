@@ -280,15 +280,26 @@ def _distinct(v, period: float, tol: float = 1e-9) -> np.ndarray:
 
 
 def lifted_outcome(fn, x) -> np.ndarray:
-    """Stable orientation of the funnel of ``fn`` holding each x, lifted next to x."""
+    """Outcome of ``fn`` from each x, lifted next to x (the part's real turn).
+
+    The funnel of x holds its outcome unwrapped (``orientations[j].funnel``,
+    as push functions and squeeze functions give it); without orientations
+    the outcome is taken inside its funnel.
+    """
     b = np.asarray(fn.breakpoints, float)
     s = np.asarray(fn.stable, float)
     m = len(b)
     two_pi = 2.0 * np.pi
-    s_l = np.where(s < b, s + two_pi, s)
+    x = np.asarray(x, float)
     xw = np.mod(x, two_pi)
-    j = np.searchsorted(b, xw, side="right") - 1
-    j = np.mod(j, m)
+    j = np.mod(np.searchsorted(b, xw, side="right") - 1, m)
+    orients = getattr(fn, "orientations", ())
+    if len(orients) == m:
+        lo = np.array([o.funnel[0] for o in orients])
+        phi = np.array([o.phi for o in orients])
+        k = np.floor((xw - lo[j]) / two_pi)       # the lap that puts x in its unwrapped funnel
+        return phi[j] + two_pi * k - xw + x
+    s_l = np.where(s < b, s + two_pi, s)
     xw = np.where(xw < b[j], xw + two_pi, xw)
     return s_l[j] - xw + x
 

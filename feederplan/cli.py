@@ -15,6 +15,7 @@ import sys
 import numpy as np
 
 from .errors import ConfigError, FeederplanError, NoPlanError
+from .feeder import MODELS
 
 __all__ = ["main"]
 
@@ -377,7 +378,7 @@ def _parser(sweep: bool = False) -> argparse.ArgumentParser:
     s.add_argument("--json", action="store_true")
     s = cmd("solve", "shortest verified orienting plan", _cmd_solve)
     s.add_argument("--mu", help="friction: a value or a range MIN:MAX (overrides the file)")
-    s.add_argument("--model", choices=("push", "conveyor"), help="action model (overrides the file)")
+    s.add_argument("--model", choices=MODELS, help="action model (overrides the file)")
     s.add_argument("--max-length", type=int, help="longest plan wanted (default: no limit, the shortest is found)")
     s.add_argument("--planner", choices=("arcs", "bitmap"), default="arcs",
                    help="exact arc planner (default), or the seed paper's bitmap planner as a cross-check")
@@ -395,7 +396,7 @@ def _parser(sweep: bool = False) -> argparse.ArgumentParser:
     s.add_argument("-o", "--output", help="part file to write (.yaml); default: print it")
     s = cmd("simulate", "run a plan on a rigid body in MuJoCo (needs feederplan[sim])", _cmd_simulate)
     s.add_argument("--plan", help="plan file from 'solve -o' (default: solve the part first)")
-    s.add_argument("--model", choices=("push", "conveyor"), help="action model when solving")
+    s.add_argument("--model", choices=MODELS, help="action model when solving")
     s.add_argument("--mu", help="fence friction: a value or a range MIN:MAX (overrides the file)")
     s.add_argument("--starts", type=int, default=20, help="random initial orientations (default 20)")
     s.add_argument("--seed", type=int, default=0, help="seed of the initial orientations")

@@ -238,7 +238,8 @@ def _feeder(data, where):
         if m not in MODELS:
             near = difflib.get_close_matches(str(m), MODELS, n=1)
             hint = f" (did you mean {near[0]!r}?)" if near else ""
-            raise ConfigError(f"{where}.model: expected one of 'push', 'conveyor', got {m!r}{hint}")
+            raise ConfigError(f"{where}.model: expected one of {', '.join(repr(v) for v in MODELS)}, "
+                              f"got {m!r}{hint}")
         kw["model"] = m
     if "delta_deg" in data:
         a, b = _range(data["delta_deg"], f"{where}.delta_deg", lo=0, hi=180, unit=" deg")

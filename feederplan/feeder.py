@@ -1,6 +1,6 @@
 """Feeder settings: which actions a plan may use (the part file's ``feeder:``).
 
-Two action models (MECHANICS.md, "Plans"):
+Four action models (MECHANICS.md, "Plans"; docs/parallel-jaws.md):
 
 * ``push`` — free pushes: each step turns the part by alpha relative to the
   fence and pushes in a direction delta within ``delta_range``.
@@ -8,6 +8,10 @@ Two action models (MECHANICS.md, "Plans"):
   (left/right) at an angle beta to the belt's motion within ``beta_range``;
   a fence at beta >= pi/2 - theta jams the part, so beta_max must be below
   pi/2 - theta_hi.
+* ``squeeze`` — a parallel-jaw gripper: each step turns the gripper by alpha
+  and closes its (frictionless) jaws on the part.
+* ``push-grasp`` — the same, but one jaw first pushes the part (in a
+  direction within ``delta_range``, as a fence would) and then both close.
 """
 
 from __future__ import annotations
@@ -19,9 +23,11 @@ import numpy as np
 from .errors import ConfigError
 from .friction import Friction
 
-__all__ = ["FeederSpec", "MODELS", "DEFAULT_DELTA_DEG", "DEFAULT_BETA_DEG", "JAM_MARGIN", "MAX_LENGTH_LIMIT"]
+__all__ = ["FeederSpec", "MODELS", "JAW_MODELS", "DEFAULT_DELTA_DEG", "DEFAULT_BETA_DEG", "JAM_MARGIN", "MAX_LENGTH_LIMIT"]
 
-MODELS = ("push", "conveyor")
+MODELS = ("push", "conveyor", "squeeze", "push-grasp")
+#: The parallel-jaw models: step k turns the gripper by alpha_k, then squeezes (or push-grasps).
+JAW_MODELS = ("squeeze", "push-grasp")
 DEFAULT_DELTA_DEG = (5.0, 175.0)
 DEFAULT_BETA_DEG = (10.0, 75.0)
 #: The default beta range stays this far (radians) below the jamming angle.
@@ -36,7 +42,7 @@ class FeederSpec:
 
     Attributes
     ----------
-    model : {"push", "conveyor"}
+    model : {"push", "conveyor", "squeeze", "push-grasp"}
     delta_range : (float, float)
         Allowed push directions (radians), push model.
     beta_range : (float, float) or None
@@ -74,7 +80,8 @@ class FeederSpec:
             import difflib
             near = difflib.get_close_matches(str(self.model), MODELS, n=1)
             hint = f" (did you mean {near[0]!r}?)" if near else ""
-            raise ConfigError(f"feeder.model: expected one of 'push', 'conveyor', got {self.model!r}{hint}")
+            raise ConfigError(f"feeder.model: expected one of {', '.join(repr(m) for m in MODELS)}, "
+                              f"got {self.model!r}{hint}")
 
     def with_model(self, model: str) -> "FeederSpec":
         from dataclasses import replace

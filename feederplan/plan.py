@@ -28,10 +28,10 @@ from typing import Optional
 
 import numpy as np
 
-from .actions import fence_sides, push_actions
+from .actions import fence_sides, jaw_actions, push_actions
 from .arcs import free_plan
 from .errors import ConfigError, NoPlanError
-from .feeder import FeederSpec
+from .feeder import JAW_MODELS, MODELS, FeederSpec
 from .fences import fence_plan
 from .friction import Friction
 from .funnels import effective_direction, push_function
@@ -75,6 +75,9 @@ class PlanStep:
     direction_margin : float
         Free push: how far tau may move before a stable orientation appears
         or vanishes (inf when none can).
+    action : {"squeeze", "push-grasp"} or None
+        Parallel jaws: what the gripper does after turning by alpha (a
+        push-grasp's jaw pushes in direction delta first).
     """
 
     alpha: Optional[float] = None
@@ -86,10 +89,16 @@ class PlanStep:
     orientations: tuple = ()
     margin: float = np.inf
     direction_margin: float = np.inf
+    action: Optional[str] = None
 
     def to_dict(self) -> dict:
         d = {}
-        if self.delta is not None:
+        if self.action is not None:
+            d["alpha_deg"] = _deg(self.alpha)
+            d["action"] = self.action
+            if self.delta is not None:
+                d["delta_deg"] = _deg(self.delta)
+        elif self.delta is not None:
             d["alpha_deg"] = _deg(self.alpha)
             d["delta_deg"] = _deg(self.delta)
         else:
@@ -134,6 +143,9 @@ class Plan:
     notes : tuple of str
         What the planner changed or noticed (for instance fence angles cut
         below the jamming angle).
+    final_jaws : ndarray (2, 2) or None
+        Parallel jaws: the (bottom, top) jaw contacts at the final
+        orientation, in the part file's coordinates.
     """
 
     part: Part
@@ -149,6 +161,7 @@ class Plan:
     belt_width: Optional[float] = None
     planner: str = "arcs"
     notes: tuple = ()
+    final_jaws: Optional[np.ndarray] = None
 
     @property
     def length(self) -> int:
@@ -157,6 +170,29 @@ class Plan:
     @property
     def symmetry(self) -> int:
         return self.part.symmetry
+
+    @property
+    def period(self) -> float:
+        """The period (radians) of the final orientation: the part's symmetry,
+        and for a plan that ends with a squeeze also the half turn the jaws
+        cannot tell apart."""
+        if self.model in ("squeeze", "push-grasp") and self.steps[-1].action == "squeeze":
+            from .actions import jaw_period
+            return jaw_period(self.part)
+        return self.part.period
+
+    @property
+    def jaw_ambiguity(self) -> tuple:
+        """Final orientations (radians) the plan cannot tell apart beyond the part's symmetry.
+
+        A squeeze leaves phi and phi + 180 deg equally possible; where the
+        part's symmetry does not identify them, only its centre of mass (a
+        push) could. Empty for other plans.
+        """
+        if self.period >= self.part.period - 1e-12:
+            return ()
+        n = int(round(self.part.period / self.period))
+        return tuple(float(wrap(self.final + i * self.period, self.part.period)) for i in range(n))
 
     @property
     def final_world(self) -> Optional[float]:
@@ -175,6 +211,11 @@ class Plan:
             final["edge"] = [[float(v) for v in p] for p in self.final_edge]
         if self.model == "conveyor":
             final["world_orientation_deg"] = _deg(self.final_world)
+        final["modulo_deg"] = _deg(self.period)
+        if self.final_jaws is not None:
+            final["jaw_contacts"] = [[float(v) for v in p] for p in self.final_jaws]
+        if self.jaw_ambiguity:
+            final["either_deg"] = [_deg(v) for v in self.jaw_ambiguity]
         out = {
             "part": self.part.name,
             "units": self.part.units,
@@ -225,6 +266,34 @@ def _steps_push(fp) -> list:
                               orientations=tuple(float(v) for v in st.orientations),
                               margin=st.margin if k else np.inf, direction_margin=a.direction_margin))
     return steps
+
+
+def _steps_jaws(fp) -> list:
+    steps = []
+    for k, st in enumerate(fp.steps):
+        a = st.label
+        tr = (a.tau_lo, a.tau_hi) if a.tau_lo is not None else (np.nan, np.nan)
+        steps.append(PlanStep(alpha=float(st.alpha), delta=a.delta, action=a.action, tau_range=tr,
+                              orientations=tuple(float(v) for v in st.orientations),
+                              margin=st.margin if k else np.inf, direction_margin=a.direction_margin))
+    return steps
+
+
+def _final_jaws(part, vote, period, final, step):
+    """(edge, contact, jaw contacts) of a parallel-jaw plan's final orientation."""
+    from .squeeze import push_grasp_function, squeeze_function
+
+    f = (squeeze_function(part) if step.action == "squeeze"
+         else push_grasp_function(part, step.tau_range[0], vote))
+    d = np.abs(wrap(f.stable - final + 0.5 * period, period) - 0.5 * period)
+    exact = np.abs(wrap(f.stable - final + np.pi) - np.pi)
+    cand = np.nonzero(d < 1e-6)[0]
+    if len(cand) == 0:
+        raise NoPlanError("internal: the final orientation is not a stable orientation of the jaws",
+                          reason="internal")
+    i = int(cand[np.argmin(exact[cand])])
+    o = f.orientations[i]
+    return o.edge, o.contact, np.asarray(f.contacts[i])
 
 
 def _steps_conveyor(fp, sides, belt) -> list:
@@ -330,8 +399,18 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
                 fp = fence_plan({k: (v.map, v.offsets) for k, v in sides.items()}, alternate=spec.alternate,
                                 min_margin=spec.min_margin, max_length=spec.max_length)
                 steps = _steps_conveyor(fp, sides, belt)
+        elif spec.model in JAW_MODELS:
+            if planner == "bitmap":
+                raise ConfigError(f"planner: the bitmap planner plans pushes and fences, got model {spec.model!r}")
+            maps = jaw_actions(part, vote, friction, spec, spec.model)
+            if not maps:
+                raise NoPlanError("no plan exists: every admissible push-grasp rolls the part", reason="rolls")
+            period = maps[0].period
+            fp = free_plan(maps, min_margin=spec.min_margin, max_length=spec.max_length)
+            steps = _steps_jaws(fp)
         else:
-            raise ConfigError(f"{where}.model: expected one of 'push', 'conveyor', got {spec.model!r}")
+            raise ConfigError(f"{where}.model: expected one of {', '.join(repr(m) for m in MODELS)}, "
+                              f"got {spec.model!r}")
     except NoPlanError as err:
         if friction.is_range and err.reason == "stuck":
             raise NoPlanError(f"{err} (for every mu in {friction}; a narrower friction range may help)",
@@ -339,7 +418,7 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
         raise
     if planner == "arcs":
         final = float(steps[-1].orientations[0])
-    ver = verify_plan(vote, period, spec.model, steps, final, friction, n_starts=n_starts, n_mu=n_mu)
+    ver = verify_plan(vote, period, spec.model, steps, final, friction, n_starts=n_starts, n_mu=n_mu, part=part)
     if not ver.ok:
         what = (ver.proof.detail if ver.proof is not None and not ver.proof.ok
                 else f"{ver.success_fraction:.4%} of {ver.trials} trials succeeded")
@@ -348,8 +427,12 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
                           f"verification ({what}){hint}; not printed", reason="unverified")
     if planner == "bitmap" and ver.proof is not None:
         steps = [replace_orientations(st, X) for st, X in zip(steps, ver.proof.sets)]
-    edge, contact = _final_contact(vote, period, final, *steps[-1].tau_range)
-    if spec.model == "push":
+    jaws = None
+    if spec.model in JAW_MODELS:
+        edge, contact, jaws = _final_jaws(part, vote, period, final, steps[-1])
+    else:
+        edge, contact = _final_contact(vote, period, final, *steps[-1].tau_range)
+    if spec.model in ("push",) + JAW_MODELS:
         margin = min((st.margin for st in steps[1:]), default=np.inf)
     else:
         margin = min((st.margin for st in steps), default=np.inf)
@@ -358,7 +441,7 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
     dm = min((st.direction_margin for st in steps), default=np.inf)
     return Plan(part=part, model=spec.model, friction=friction, steps=tuple(steps), final=final,
                 final_edge=edge, final_contact=contact, margin=float(margin), direction_margin=dm,
-                verification=ver, belt_width=belt, planner=planner, notes=tuple(notes))
+                verification=ver, belt_width=belt, planner=planner, notes=tuple(notes), final_jaws=jaws)
 
 
 def shortest_length(part: Part, friction: Friction, spec: Optional[FeederSpec] = None) -> Optional[int]:
@@ -373,8 +456,9 @@ def shortest_length(part: Part, friction: Friction, spec: Optional[FeederSpec] =
     spec = FeederSpec() if spec is None else spec
     vote = vote_curve(part)
     try:
-        if spec.model == "push":
-            maps = push_actions(vote, part.period, friction, spec)
+        if spec.model in ("push",) + JAW_MODELS:
+            maps = (push_actions(vote, part.period, friction, spec) if spec.model == "push"
+                    else jaw_actions(part, vote, friction, spec, spec.model))
             return free_plan(maps, min_margin=spec.min_margin, lengths_only=True).length if maps else None
         beta_range, _ = spec.usable_beta_range(friction)
         sides = fence_sides(vote, part.period, friction, beta_range)
@@ -479,8 +563,9 @@ def plan_from_dict(part: Part, data, *, where: str = "plan", n_starts: int = N_S
             raise ConfigError(f"{where}: {key}: expected a value (as written by 'feederplan solve -o'), "
                               "got nothing")
     model = data["model"]
-    if model not in ("push", "conveyor"):
-        raise ConfigError(f"{where}: model: expected 'push' or 'conveyor', got {model!r:.40}")
+    if model not in MODELS:
+        raise ConfigError(f"{where}: model: expected one of {', '.join(repr(m) for m in MODELS)}, "
+                          f"got {model!r:.40}")
     mu = data["mu"]
     friction = (Friction(num(mu[0], "mu[0]"), num(mu[1], "mu[1]"))
                 if isinstance(mu, (list, tuple)) and len(mu) == 2 else Friction(num(mu, "mu")))
@@ -500,7 +585,23 @@ def plan_from_dict(part: Part, data, *, where: str = "plan", n_starts: int = N_S
         if not isinstance(s, dict):
             raise ConfigError(f"{where}: {key}: expected a mapping, got {s!r:.40}")
         orients = tuple(float(np.radians(num(o, f"{key}.orientations_deg"))) for o in s.get("orientations_deg", []))
-        if model == "push":
+        if model in JAW_MODELS:
+            if "alpha_deg" not in s:
+                raise ConfigError(f"{where}: {key}.alpha_deg: expected a number, got nothing")
+            action = s.get("action")
+            if action not in JAW_MODELS or (model == "squeeze" and action != "squeeze"):
+                allowed = "'squeeze'" if model == "squeeze" else "'squeeze' or 'push-grasp'"
+                raise ConfigError(f"{where}: {key}.action: expected {allowed}, got {action!r:.40}")
+            alpha = float(np.radians(num(s["alpha_deg"], f"{key}.alpha_deg")))
+            delta, t = None, (np.nan, np.nan)
+            if action == "push-grasp":
+                delta = float(np.radians(num(s.get("delta_deg", 90.0), f"{key}.delta_deg")))
+                if not 0 < delta < np.pi:
+                    raise ConfigError(f"{where}: {key}.delta_deg: expected a direction strictly between 0 "
+                                      f"and 180, got {np.degrees(delta):g}")
+                t = tuple(sorted(float(effective_direction(delta, th)) for th in (theta_lo, theta_hi)))
+            steps.append(PlanStep(alpha=alpha, delta=delta, action=action, tau_range=t, orientations=orients))
+        elif model == "push":
             for k in ("alpha_deg", "delta_deg"):
                 if k not in s:
                     raise ConfigError(f"{where}: {key}.{k}: expected a number, got nothing")
@@ -527,12 +628,21 @@ def plan_from_dict(part: Part, data, *, where: str = "plan", n_starts: int = N_S
             steps.append(PlanStep(side=side, beta=float(beta), fence_length=float(belt / np.sin(beta)),
                                   tau_range=t, orientations=orients))
     vote = vote_curve(part)
-    ver = verify_plan(vote, part.period, model, steps, final, friction, n_starts=n_starts, n_mu=n_mu)
+    period = part.period
+    if model in JAW_MODELS and steps[-1].action == "squeeze":
+        from .actions import jaw_period
+        period = jaw_period(part)
+        final = float(wrap(final, period))
+    ver = verify_plan(vote, period, model, steps, final, friction, n_starts=n_starts, n_mu=n_mu, part=part)
+    jaws = None
     try:
-        edge, contact = _final_contact(vote, part.period, final, *steps[-1].tau_range)
+        if model in JAW_MODELS:
+            edge, contact, jaws = _final_jaws(part, vote, period, final, steps[-1])
+        else:
+            edge, contact = _final_contact(vote, period, final, *steps[-1].tau_range)
     except NoPlanError:
         edge, contact = None, np.full(2, np.nan)
     return Plan(part=part, model=model, friction=friction, steps=tuple(steps), final=final,
                 final_edge=edge, final_contact=contact, margin=float(ver.min_margin),
                 direction_margin=np.inf, verification=ver,
-                belt_width=belt if model == "conveyor" else None)
+                belt_width=belt if model == "conveyor" else None, final_jaws=jaws)

@@ -117,6 +117,11 @@ def critical_table(d: dict) -> str:
     return "\n".join(lines)
 
 
+#: What one step of each model is called (singular, plural).
+NOUNS = {"push": ("push", "pushes"), "conveyor": ("fence", "fences"), "squeeze": ("squeeze", "squeezes"),
+         "push-grasp": ("push-grasp", "push-grasps")}
+
+
 def plan_table(plan: Plan, hint=None) -> str:
     """A readable table of a plan with its proof and verification figures.
 
@@ -125,10 +130,19 @@ def plan_table(plan: Plan, hint=None) -> str:
     """
     part = plan.part
     ver = plan.verification
-    noun = {"push": ("push", "pushes"), "conveyor": ("fence", "fences")}[plan.model][plan.length != 1]
+    noun = NOUNS[plan.model][plan.length != 1]
     head = f"plan for {part.name}: {plan.length} {noun}, mu = {plan.friction}, symmetry {part.symmetry}-fold"
     lines = [head]
-    if plan.model == "push":
+    if plan.model in ("squeeze", "push-grasp"):
+        lines.append(f"{'step':>4} {'alpha':>9} {'action':>10} {'delta':>8} {'margin':>8}  orientations after (deg)")
+        for i, s in enumerate(plan.steps, 1):
+            m = "-" if not np.isfinite(s.margin) else _d(s.margin, 2)
+            d = "-" if s.delta is None else _d(s.delta, 2)
+            lines.append(f"{i:4d} {_d(s.alpha, 2):>9} {s.action:>10} {d:>8} {m:>8}  "
+                         + ", ".join(_d(o, 2) for o in s.orientations))
+        lines.append("alpha: rotation of the gripper relative to the part before the step; a push-grasp's jaw "
+                     "pushes in direction delta, then both jaws close (frictionless jaws)")
+    elif plan.model == "push":
         lines.append(f"{'step':>4} {'alpha':>9} {'delta':>8} {'tau':>15} {'margin':>8}  orientations after (deg)")
         for i, s in enumerate(plan.steps, 1):
             tau = (f"{_d(s.tau_range[0], 2)}" if s.tau_range[0] == s.tau_range[1]
@@ -148,8 +162,15 @@ def plan_table(plan: Plan, hint=None) -> str:
                      f"{part.units} wide")
     edge = ("edge " + " - ".join(_pt(q) for q in plan.final_edge)) if plan.final_edge is not None \
         else "curve at " + _pt(plan.final_contact)
-    lines.append(f"final: orientation {_d(plan.final, 3)} deg (modulo {360 / part.symmetry:g}), "
+    lines.append(f"final: orientation {_d(plan.final, 3)} deg (modulo {np.degrees(plan.period):g}), "
                  f"resting on {edge}")
+    if plan.final_jaws is not None:
+        lines.append("       jaws touch " + " and ".join(_pt(q) for q in plan.final_jaws))
+    if plan.jaw_ambiguity:
+        lines.append("note: a squeeze cannot tell these apart: the part is at "
+                     + " or ".join(f"{_d(v, 3)}" for v in plan.jaw_ambiguity)
+                     + f" deg (modulo {360 / part.symmetry:g}); only its centre of mass tells them apart "
+                     "(end with a push-grasp, --model push-grasp, to know which)")
     if plan.model == "conveyor":
         lines.append(f"       world orientation after the last fence {_d(plan.final_world, 3)} deg")
     mtxt = "- (one step from any orientation)" if not np.isfinite(plan.margin) else f"{_d(plan.margin, 3)} deg"
@@ -173,7 +194,7 @@ def plan_table(plan: Plan, hint=None) -> str:
                      "funnel boundary (in a rigid-body simulator such plans failed on half their starts); "
                      "--min-margin 2 asks for a safer, possibly longer plan")
     if hint is not None:
-        unit = {"push": "push", "conveyor": "fence"}[plan.model]
+        unit = NOUNS[plan.model][0]
         lines.append(f"hint: a fence friction of mu = {hint.mu:.3g} (anywhere in ({hint.interval[0]:.4g}, "
                      f"{hint.interval[1]:.4g}), between critical values) gives a {hint.length}-{unit} plan; "
                      "'feederplan sweep' compares fence surfaces")

@@ -120,17 +120,35 @@ class Proof:
     detail: str
 
 
-def simulate(vote: VoteCurve, model: str, steps, mu: float, start: np.ndarray):
+def _jaw_function(part, vote: VoteCurve, step, tau: float):
+    from .squeeze import push_grasp_function, squeeze_function
+
+    if part is None:
+        raise ValueError("a parallel-jaw plan is verified with its part (part=...)")
+    if step.action == "squeeze":
+        return squeeze_function(part)
+    return push_grasp_function(part, tau, vote)
+
+
+def simulate(vote: VoteCurve, model: str, steps, mu: float, start: np.ndarray, *, part=None):
     """Apply concrete plan steps at friction ``mu`` to orientations ``start``.
 
-    Returns the orientations relative to the last fence and the smallest
-    breakpoint distance seen before steps 2..n (NaN where the part rolled
-    or jammed).
+    Returns the orientations relative to the last fence (or the jaws) and the
+    smallest breakpoint distance seen before steps 2..n (NaN where the part
+    rolled or jammed). Parallel-jaw steps need the ``part``.
     """
     theta = float(np.arctan(mu))
     x = np.array(start, dtype=float)
     margin = np.inf
     for k, st in enumerate(steps):
+        if model in ("squeeze", "push-grasp"):
+            tau = float(effective_direction(st.delta, theta)) if st.action == "push-grasp" else np.nan
+            f = _jaw_function(part, vote, st, tau)
+            phi = wrap(x + (st.alpha if k else 0.0))
+            if k:
+                margin = min(margin, float(np.min(f.margin(phi))))
+            x = f(phi)
+            continue
         if model == "push":
             tau = float(effective_direction(st.delta, theta))
             phi = wrap(x + (st.alpha if k else 0.0))
@@ -152,7 +170,7 @@ def simulate(vote: VoteCurve, model: str, steps, mu: float, start: np.ndarray):
 
 def verify_plan(vote: VoteCurve, period: float, model: str, steps, final: float,
                 friction: Friction, *, n_starts: int = N_STARTS, n_mu: int = N_MU,
-                seed: int = 0, prove: bool = True) -> Verification:
+                seed: int = 0, prove: bool = True, part=None) -> Verification:
     """Prove a plan (polygon hulls) and re-simulate it, counting the starts that end in ``final``.
 
     Parameters
@@ -182,11 +200,12 @@ def verify_plan(vote: VoteCurve, period: float, model: str, steps, final: float,
     ok = 0
     margin = np.inf
     for mu in mus:
-        x, m = simulate(vote, model, steps, float(mu), start)
+        x, m = simulate(vote, model, steps, float(mu), start, part=part)
         margin = min(margin, m)
         d = np.abs(wrap(x - final + 0.5 * period, period) - 0.5 * period)
         ok += int(np.count_nonzero(d <= FINAL_TOL))
-    proof = prove_plan(vote, period, model, steps, final, friction) if prove and vote.exact else None
+    proof = (prove_plan(vote, period, model, steps, final, friction, part=part)
+             if prove and vote.exact else None)
     return Verification(n_starts=n_starts, mu=tuple(float(m) for m in mus), successes=ok,
                         min_margin=margin, proof=proof)
 
@@ -237,7 +256,7 @@ def _outcomes(vote: VoteCurve, period: float, reps, blocked, x: np.ndarray) -> n
 
 
 def prove_plan(vote: VoteCurve, period: float, model: str, steps, final: float,
-               friction: Friction) -> Proof:
+               friction: Friction, *, part=None) -> Proof:
     """Compose a plan's exact step functions over the whole circle (polygon hulls).
 
     Parameters
@@ -246,13 +265,16 @@ def prove_plan(vote: VoteCurve, period: float, model: str, steps, final: float,
         Must be exact (``vote.exact``): a polygon hull.
     period : float
         Symmetry period 2*pi/k (radians).
-    model : {"push", "conveyor"}
+    model : {"push", "conveyor", "squeeze", "push-grasp"}
     steps : sequence
         Concrete steps: ``alpha``, ``delta`` (push) or ``side``, ``beta``
-        (conveyor), radians.
+        (conveyor), or ``alpha``, ``action`` and ``delta`` (parallel jaws),
+        radians.
     final : float
         The plan's final orientation (radians, relative to the last fence).
     friction : Friction
+    part : Part, optional
+        Needed for parallel-jaw plans (the squeeze function is the hull's).
 
     Returns
     -------
@@ -278,6 +300,22 @@ def prove_plan(vote: VoteCurve, period: float, model: str, steps, final: float,
     X = None
     prev_off = 0.0
     for k, st in enumerate(steps):
+        if model in ("squeeze", "push-grasp"):
+            t = (float(effective_direction(st.delta, friction.theta_lo)) if st.action == "push-grasp"
+                 else np.nan)
+            if st.action == "push-grasp" and t != float(effective_direction(st.delta, friction.theta_hi)):
+                return Proof(False, tuple(sets), f"not proved: push-grasp {k + 1} depends on friction")
+            f = _jaw_function(part, vote, st, t)
+            if len(f.stable) == 0:
+                return Proof(False, tuple(sets), f"not proved: step {k + 1} has no stable orientation")
+            bp = np.asarray(f.breakpoints)
+            if k == 0:
+                from .actions import unique_orientations
+                X = unique_orientations(np.asarray(f.stable), period, tol=PROOF_TOL)
+            else:
+                X = _outcomes(vote, period, [f], (bp, bp), X + st.alpha)
+            sets.append(X)
+            continue
         t0, t1, jam = _step_taus(model, st, friction)
         if jam:
             return Proof(False, tuple(sets), f"not proved: fence {k + 1} at beta = "
@@ -305,7 +343,7 @@ def prove_plan(vote: VoteCurve, period: float, model: str, steps, final: float,
     if len(X) == 1 and d[0] <= FINAL_TOL:
         return Proof(True, tuple(sets), f"proved: every orientation ends at {np.degrees(final):.6g} deg "
                      f"(modulo {np.degrees(period):g}) for every mu in {friction}, by exact composition "
-                     f"of the {len(steps)} step functions")
+                     f"of the {len(steps)} step function{'s' if len(steps) != 1 else ''}")
     shown = ", ".join(f"{np.degrees(v):.6g}" for v in X[:6]) + (", ..." if len(X) > 6 else "")
     return Proof(False, tuple(sets), f"not proved: after step {len(steps)} the part may be in "
                  f"{len(X)} orientation{'s' if len(X) != 1 else ''} ({shown} deg)")

@@ -466,7 +466,7 @@ def test_name_not_a_string(tmp_path):
 
 def test_feeder_unknown_model(tmp_path):
     _bad(tmp_path, SQUARE + "feeder: {model: convayor}\n", ConfigError, "feeder.model",
-         "expected one of 'push', 'conveyor', got 'convayor' (did you mean 'conveyor'?)")
+         "expected one of 'push', 'conveyor', 'squeeze', 'push-grasp', got 'convayor' (did you mean 'conveyor'?)")
 
 
 def test_feeder_not_a_mapping(tmp_path):
