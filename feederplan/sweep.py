@@ -141,7 +141,7 @@ ROW_KEYS = ("part", "mu", "push_length", "push_margin_deg", "push_reason",
             "stable_normal", "stable_right_line", "stable_left_line", "rolls",
             "critical_interval", "at_critical")
 
-_MODEL_CHOICES = {"push": ("push",), "conveyor": ("conveyor",), "both": MODELS}
+_MODEL_CHOICES = {**{m: (m,) for m in MODELS}, "both": ("push", "conveyor"), "all": MODELS}
 
 
 def _deg(x) -> float | None:
@@ -324,7 +324,7 @@ class SweepRow:
     def to_dict(self) -> dict:
         """The JSON row (degrees; null for a missing plan or an infinite margin)."""
         d = {"part": self.part, "mu": float(self.mu)}
-        for m in MODELS:
+        for m in (m for m in MODELS if m in self.results):
             r = self.results.get(m)
             d[f"{m}_length"] = None if r is None else r.length
             d[f"{m}_margin_deg"] = None if r is None or r.length is None else _deg(r.margin)
@@ -780,8 +780,8 @@ def recommend(part: Part, spec: FeederSpec, model: str, mu, lengths, margins=Non
                               required_margin=min_margin, asked_margin=asked)
     i, j, plan = max(cands, key=lambda c: _score(c[2], mu[c[0]], mu[c[1]]))
     vote = _vote(part)
-    ver = tuple((float(m), verify_plan(vote, part.period, plan.model, plan.steps, plan.final,
-                                       Friction(float(m)), n_starts=n_starts))
+    ver = tuple((float(m), verify_plan(vote, plan.period, plan.model, plan.steps, plan.final,
+                                       Friction(float(m)), n_starts=n_starts, part=part))
                 for m in mu[i:j + 1])
     inside = tuple(float(c) for c in crit if mu[i] <= c <= mu[j])
     n_range = sum(1 for (a, b) in cache if a != b)
@@ -958,12 +958,14 @@ def _models(model) -> tuple:
             import difflib
             near = difflib.get_close_matches(model, list(_MODEL_CHOICES), n=1)
             hint = f" (did you mean {near[0]!r}?)" if near else ""
-            raise ConfigError(f"--model: expected one of 'push', 'conveyor', 'both', got {model!r}{hint}")
+            names = ", ".join(repr(m) for m in _MODEL_CHOICES)
+            raise ConfigError(f"--model: expected one of {names}, got {model!r}{hint}")
         return _MODEL_CHOICES[model]
     ms = tuple(model)
     bad = [m for m in ms if m not in MODELS]
     if bad or not ms:
-        raise ConfigError(f"--model: expected models among 'push', 'conveyor', got {list(ms)!r}")
+        raise ConfigError(f"--model: expected models among {', '.join(repr(m) for m in MODELS)}, "
+                          f"got {list(ms)!r}")
     return tuple(m for m in MODELS if m in ms)
 
 
@@ -973,7 +975,7 @@ def _check_int(v, flag, lo):
     return int(v)
 
 
-def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=MODELS, jobs: int = 1,
+def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), jobs: int = 1,
           n_starts: int = DEFAULT_STARTS, min_margin: float = MIN_MARGIN, dask: str | None = None,
           progress: bool | None = None, recommend_plans: bool = True,
           grid_text: str | None = None) -> SweepResult:
@@ -1112,8 +1114,8 @@ def recommendation_text(rec: Recommendation) -> str:
     if rec.plan is None:
         return f"{rec.part} {rec.model}: no recommendation ({rec.reason})"
     lo, hi = rec.interval
-    unit = ("push" if rec.length == 1 else "pushes") if rec.model == "push" else \
-        ("fence" if rec.length == 1 else "fences")
+    from .report import NOUNS
+    unit = NOUNS[rec.model][rec.length != 1]
 
     def deg(x):
         return "-" if not np.isfinite(x) else f"{np.degrees(x):.2f} deg"
@@ -1173,7 +1175,8 @@ def add_arguments(parser) -> None:
     parser.add_argument("parts", nargs="+", metavar="part", help="part files (YAML); several make a catalogue")
     parser.add_argument("--mu", default=DEFAULT_MU_GRID,
                         help=f"friction grid LO:HI:STEP (default {DEFAULT_MU_GRID})")
-    parser.add_argument("--model", default="both", help="push, conveyor or both (default both)")
+    parser.add_argument("--model", default="both",
+                        help="push, conveyor, squeeze, push-grasp, both (push and conveyor, the default) or all")
     parser.add_argument("--jobs", "-j", type=int, default=1, help="worker processes (default 1)")
     parser.add_argument("--starts", type=int, default=DEFAULT_STARTS,
                         help=f"initial orientations verified per friction value (default {DEFAULT_STARTS})")

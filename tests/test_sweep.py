@@ -299,7 +299,7 @@ def test_progress_bar_only_when_asked_or_on_a_terminal():
     (["--mu=-1:1:0.1"], r"^--mu: expected friction >= 0"),
     (["--mu", "0:1000:0.0001"], r"^--mu: expected at most 10000 friction values"),
     (["--jobs", "0"], r"^--jobs: expected a whole number >= 1, got 0$"),
-    (["--model", "pushh"], r"^--model: expected one of 'push', 'conveyor', 'both', got 'pushh'"),
+    (["--model", "pushh"], r"^--model: expected one of 'push', 'conveyor', 'squeeze', 'push-grasp', 'both', 'all', got 'pushh'"),
     (["--starts", "10"], r"^--starts: expected a whole number >= 1000, got 10$"),
     (["--plot", "x.jpg"], r"^--plot x.jpg: expected a file ending in \.png"),
     (["--csv", "/no/such/dir/x.csv"], r"^--csv /no/such/dir/x.csv: the directory"),
