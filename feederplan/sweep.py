@@ -92,7 +92,7 @@ import numpy as np
 
 from .critical import critical_mu
 from .errors import ConfigError, NoPlanError
-from .feeder import DEFAULT_BETA_DEG, JAM_MARGIN, MODELS, FeederSpec
+from .feeder import MODELS, FeederSpec
 from .friction import Friction
 from .funnels import push_function
 from .part import Part
@@ -324,7 +324,7 @@ class SweepRow:
     def to_dict(self) -> dict:
         """The JSON row (degrees; null for a missing plan or an infinite margin)."""
         d = {"part": self.part, "mu": float(self.mu)}
-        for m in (m for m in MODELS if m in self.results):
+        for m in (m for m in MODELS if m in ("push", "conveyor") or m in self.results):
             r = self.results.get(m)
             d[f"{m}_length"] = None if r is None else r.length
             d[f"{m}_margin_deg"] = None if r is None or r.length is None else _deg(r.margin)
@@ -527,28 +527,16 @@ class SweepResult:
 
 
 def _spec_at(spec: FeederSpec, model: str, mu_hi: float):
-    """(spec, note, reason): the spec for friction up to mu_hi, fences cut below jamming."""
+    """(spec, note, reason): the spec for friction up to mu_hi, fences cut below jamming
+    (:meth:`FeederSpec.usable_beta_range`, as ``solve`` does)."""
     spec = spec.with_model(model)
     if model != "conveyor":
         return spec, None, None
-    theta = math.atan(mu_hi)
-    jam = 0.5 * math.pi - theta
-    top = jam - JAM_MARGIN
-    if spec.beta_range is None:
-        if top <= math.radians(DEFAULT_BETA_DEG[0]):
-            return None, None, (f"every fence jams the part at mu = {mu_hi:g}: the default fence angles start "
-                                f"at {DEFAULT_BETA_DEG[0]:g} deg, the part slides only below "
-                                f"{math.degrees(jam):.1f} deg")
-        return spec, None, None
-    lo, hi = spec.beta_range
-    if hi < jam:
-        return spec, None, None
-    if top <= lo:
-        return None, None, (f"every fence angle of beta_deg [{math.degrees(lo):g}, {math.degrees(hi):g}] jams "
-                            f"the part at mu = {mu_hi:g} (it slides only below {math.degrees(jam):.1f} deg)")
-    note = (f"beta_deg cut to [{math.degrees(lo):g}, {math.degrees(top):.2f}]: steeper fences jam the part "
-            f"at mu = {mu_hi:g}")
-    return replace(spec, beta_range=(lo, top)), note, None
+    try:
+        beta_range, note = spec.usable_beta_range(Friction(mu_hi), where="feeder")
+    except ConfigError as err:
+        return None, None, f"{err}".replace("feeder.beta_deg: ", "", 1)
+    return replace(spec, beta_range=beta_range), note, None
 
 
 def _solve(part, spec, model, friction, n_starts, max_length=None, n_mu=N_MU, where="feeder"):

@@ -180,3 +180,18 @@ def test_unknown_plan_model():
     plan.model = "grasp"
     with pytest.raises(FeederplanError, match="plan.model: expected 'push', 'conveyor', 'squeeze' or 'push-grasp'"):
         sim.run_plan(RECT, plan, 0.3, 0.2)
+
+
+@pytest.mark.parametrize("name", ["l-bracket", "trapezoid"])
+def test_bundled_squeeze_plan_from_solve_orients_the_part(name):
+    """A bundled part's squeeze plan from ``solve``: 20 starts with FEEDERPLAN_SIM_FULL=1, >= 90 %."""
+    from feederplan.feeder import FeederSpec
+    from feederplan.plan import solve
+
+    pf = load_part_file(PARTS / f"{name}.yaml")
+    plan = solve(pf.part, pf.friction, FeederSpec("squeeze"), n_starts=2000)
+    assert plan.verification.proved
+    starts = 20 if FULL else 5
+    rep = sim.simulate_plan(pf.part, plan, starts=starts, jobs=2 if FULL else 1)
+    assert len(rep.runs) == starts
+    assert rep.success_fraction >= 0.9, [r.to_dict() for r in rep.runs if not r.matched]
