@@ -803,7 +803,7 @@ def _fence_offset(step):
 def _step_shifts(plan):
     """alpha_k (radians) of every step: the part's rotation relative to fence
     k before step k (0 for the first step, which takes any orientation)."""
-    if plan.model == "push":
+    if plan.model != "conveyor":
         return [0.0] + [float(st.alpha) for st in plan.steps[1:]]
     off = [_fence_offset(st) for st in plan.steps]
     return [0.0] + [float(off[k - 1] - off[k]) for k in range(1, len(off))]
@@ -885,7 +885,13 @@ def _fmt_deg(x, signed=False):
 
 def _step_title(plan, k, step, alpha):
     """Two-line panel title: the action, then tau and the margin."""
-    if plan.model == "push":
+    if plan.model in ("squeeze", "push-grasp"):
+        head = f"{step.action} {k}" + (f": α = {_fmt_deg(alpha)}" if k > 1 else "")
+        if step.action == "squeeze":
+            margin = (f"margin {_fmt_deg(step.margin)}" if np.isfinite(step.margin) else "any start orientation")
+            return f"{head}\nfrictionless jaws, {margin}"
+        head += f", δ = {_fmt_deg(step.delta)}"
+    elif plan.model == "push":
         head = f"push {k}: " + (f"α = {_fmt_deg(alpha)}, " if k > 1 else "")
         head += f"δ = {_fmt_deg(step.delta)}"
     else:
@@ -904,12 +910,17 @@ def _draw_step_panel(ax, plan, vote, k, step, alpha, before):
     """One panel of :func:`plot_plan`; ``before`` (radians) is None for step 1."""
     from matplotlib.patches import Rectangle
 
-    lo, hi = step.tau_range
-    taus = [lo] if np.isclose(lo, hi, atol=STAIR_TOL) else [lo, hi]
     ax.plot([0, 360], [0, 360], color="0.75", ls="--", lw=0.8, zorder=1, gid="identity")
     outs = []
-    for j, tau in enumerate(taus):
-        p = push_function(vote, float(tau))
+    if getattr(step, "action", None) is not None:     # parallel jaws: the squeeze or push-grasp function
+        from .squeeze import push_grasp_function, squeeze_function
+        fns = [squeeze_function(plan.part) if step.action == "squeeze"
+               else push_grasp_function(plan.part, step.tau_range[0], vote)]
+    else:
+        lo, hi = step.tau_range
+        taus = [lo] if np.isclose(lo, hi, atol=STAIR_TOL) else [lo, hi]
+        fns = [push_function(vote, float(tau)) for tau in taus]
+    for j, p in enumerate(fns):
         pieces = _stair_pieces(p)
         color, suffix = (("black", "") if j == 0 else (TAU_HI_COLOR, " (tau hi)"))
         if len(pieces):
@@ -1018,10 +1029,13 @@ def _draw_final_panel(ax, plan):
     ax.set_xlabel(f"x ({part.units})", fontsize=8, labelpad=1)
     ax.set_ylabel(f"y ({part.units})", fontsize=8, labelpad=1)
     title = f"final: $\\phi$ = {_fmt_deg(plan.final)}"
-    if part.symmetry > 1:
-        title += f" (mod {360 / part.symmetry:g}°)"
+    period = getattr(plan, "period", part.period)
+    if period < 2 * np.pi - 1e-9:
+        title += f" (mod {np.degrees(period):g}°)"
     if plan.model == "conveyor":
         title += f"\nworld orientation ω = {_fmt_deg(plan.final_world)}"
+    elif plan.model in ("squeeze", "push-grasp"):
+        title += "\nbetween the jaws"
     else:
         title += "\non the last fence"
     ax.set_title(title, fontsize=8.5)
@@ -1119,9 +1133,8 @@ def plot_plan(plan: "Plan", fig: "Figure | None" = None) -> "Figure":
     ]
     fig.legend(handles=handles, loc="outside lower center", ncol=min(len(handles), 4),
                fontsize=8, frameon=False)
-    what = "push" if plan.model == "push" else "fence"
-    title = (f"Plan for {part.name}: {n} {what}{'es' if what == 'push' and n != 1 else ''}"
-             f"{'s' if what == 'fence' and n != 1 else ''}, $\\mu$ = {plan.friction}")
+    from .report import NOUNS
+    title = f"Plan for {part.name}: {n} {NOUNS[plan.model][n != 1]}, $\\mu$ = {plan.friction}"
     if np.isfinite(plan.margin):
         title += f", margin {_fmt_deg(plan.margin)}"
     ver = plan.verification
