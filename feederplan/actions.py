@@ -45,8 +45,8 @@ from .friction import Friction
 from .funnels import PushFunction, effective_direction, push_function
 from .vote import VoteCurve, wrap
 
-__all__ = ["ORIENT_TOL", "TauSet", "tau_set", "blocked_regions", "unique_orientations", "JawAction", "jaw_period", "jaw_actions",
-           "PushAction", "push_actions", "FenceSide", "fence_sides", "CURVED_TAU_STEP"]
+__all__ = ["ORIENT_TOL", "TauSet", "tau_set", "blocked_regions", "unique_orientations", "JawAction",
+           "jaw_period", "jaw_actions", "PushAction", "push_actions", "FenceSide", "fence_sides", "CURVED_TAU_STEP"]
 
 #: Orientations closer than this (radians) are one orientation.
 ORIENT_TOL = 1e-7

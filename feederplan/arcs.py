@@ -62,7 +62,8 @@ import numpy as np
 
 from .errors import NoPlanError
 
-__all__ = ["StepMap", "step_map", "lifted_outcome", "cover", "FreeStep", "FreePlan", "free_plan", "span_of",
+__all__ = ["StepMap", "step_map", "lifted_outcome", "cover", "FreeStep", "FreePlan", "free_plan", "widest_margin",
+           "span_of",
            "free_gaps", "MARGIN_EPS", "SPAN_TOL"]
 
 #: The smallest margin (radians) a plan may have: an arc end closer than this
@@ -445,6 +446,31 @@ def _chain(front: _Front, margin: float, target: float, limit: Optional[int]):
         if nxt <= A[-1] + SPAN_TOL:
             return None, A          # the chain has stopped growing: it never grows again
         A.append(nxt)
+
+
+def widest_margin(maps: Sequence[StepMap], length: int) -> float:
+    """The largest margin (radians) of a free plan of at most ``length`` steps (0 if there is none).
+
+    Any plan whose steps are these actions with constrained shifts (conveyor
+    fences) is also a free plan, so this bounds its margin from above.
+    """
+    maps = [m for m in maps if m is not None]
+    if not maps or length <= 1:
+        return 0.0 if not maps else 0.5 * maps[0].period
+    front = _Front(maps)
+    L1 = min(m.first_span for m in maps)
+    good, bad = 0.0, 0.5 * maps[0].period
+    if _chain(front, MARGIN_EPS, L1, length - 1)[0] is None:
+        return 0.0
+    for _ in range(MARGIN_BISECTIONS):
+        mid = 0.5 * (good + bad)
+        if _chain(front, mid, L1, length - 1)[0] is not None:
+            good = mid
+        else:
+            bad = mid
+        if bad - good <= 1e-12:
+            break
+    return bad
 
 
 def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None, *,

@@ -61,7 +61,7 @@ from typing import Optional
 
 import numpy as np
 
-from .arcs import MARGIN_EPS, SPAN_TOL, StepMap
+from .arcs import MARGIN_EPS, SPAN_TOL, StepMap, widest_margin
 from .errors import NoPlanError
 
 __all__ = ["FenceStep", "FencePlan", "fence_plan", "OFFSET_TOL"]
@@ -313,6 +313,7 @@ def _search(sides: dict, alternate: bool, margin: float, limit: Optional[int]):
             return None, explored, depth
         nxt = []
         goal = None
+        last = limit is not None and depth + 1 >= limit
         for piece in frontier:
             explored += 1
             name, a, b = piece.key
@@ -322,6 +323,8 @@ def _search(sides: dict, alternate: bool, margin: float, limit: Optional[int]):
                     continue
                 for na, nb, I, cell, G in _transitions(src, a, b, piece.interval, dst, margin):
                     key = (dname, na, nb)
+                    if last and na != nb:
+                        continue          # the depth limit: only a goal can still count
                     if na == nb:
                         child = _Piece(key, G, piece, I, cell, depth + 1)
                         if goal is None or (G[1] - G[0]) > (goal.interval[1] - goal.interval[0]):
@@ -456,7 +459,8 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
     path = chain(goal)
     offsets, alphas, margins = _path_offsets(path, S)
     good = max(floor, min(margins[1:], default=floor))
-    bad = 0.5 * next(iter(S.values())).P
+    # a fence design is a free plan with constrained shifts: the free plans' best margin bounds it
+    bad = min(0.5 * next(iter(S.values())).P, widest_margin([s.map for s in S.values()], n) + MARGIN_TOL)
     for _ in range(MARGIN_BISECTIONS if n > 1 else 0):
         if bad - good <= MARGIN_TOL:
             break

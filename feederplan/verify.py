@@ -229,7 +229,6 @@ def _outcomes(vote: VoteCurve, period: float, reps, blocked, x: np.ndarray) -> n
     lo, hi = free_gaps(blocked[0], blocked[1], period, min_width=0.0)
     xs = np.mod(x, period)
     out = []
-    stable = np.concatenate([np.asarray(p.stable) for p in reps])
     lo3 = np.concatenate([lo - period, lo, lo + period])
     hi3 = np.concatenate([hi - period, hi, hi + period])
     for v in xs.tolist():
@@ -237,22 +236,19 @@ def _outcomes(vote: VoteCurve, period: float, reps, blocked, x: np.ndarray) -> n
         if v < hi3[c]:                       # a free cell: the same outcome for every tau of a cell
             out.extend(float(lifted_outcome(p, np.array([v]))[0]) for p in reps)
             continue
-        # between cells c and c + 1: anything between their outcomes
+        # between cells c and c + 1: for each push function, any of its stable orientations
+        # between its outcomes there (monotonicity)
         eps_a = min(1e-9, 0.5 * (hi3[c] - lo3[c]))
         eps_b = min(1e-9, 0.5 * (hi3[c + 1] - lo3[c + 1]))
-        a = min(float(lifted_outcome(p, np.array([hi3[c] - eps_a]))[0]) for p in reps)
-        b = max(float(lifted_outcome(p, np.array([lo3[c + 1] + eps_b]))[0]) for p in reps)
-        for k in range(int(np.floor(a / TWO_PI)) - 1, int(np.ceil(b / TWO_PI)) + 2):
-            cand = stable + k * TWO_PI
-            out.extend(cand[(cand >= a - PROOF_TOL) & (cand <= b + PROOF_TOL)].tolist())
-    v = np.sort(wrap(np.array(out), period))
-    if len(v) == 0:
-        return v
-    keep = np.concatenate([[True], np.diff(v) > PROOF_TOL])
-    v = v[keep]
-    if len(v) > 1 and v[-1] > period - PROOF_TOL + v[0]:
-        v = v[:-1]
-    return v
+        for p in reps:
+            a = float(lifted_outcome(p, np.array([hi3[c] - eps_a]))[0])
+            b = float(lifted_outcome(p, np.array([lo3[c + 1] + eps_b]))[0])
+            st = np.asarray(p.stable)
+            for k in range(int(np.floor(a / TWO_PI)) - 1, int(np.ceil(b / TWO_PI)) + 2):
+                cand = st + k * TWO_PI
+                out.extend(cand[(cand >= a - PROOF_TOL) & (cand <= b + PROOF_TOL)].tolist())
+    from .actions import unique_orientations
+    return unique_orientations(np.array(out), period, tol=PROOF_TOL)
 
 
 def prove_plan(vote: VoteCurve, period: float, model: str, steps, final: float,
