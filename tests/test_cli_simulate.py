@@ -42,7 +42,7 @@ def test_missing_plan_file(tmp_path, capsys):
     ("[1, 2]", ("expected a plan mapping",)),
     ("model: push\nmu: 0.3\nfinal: {orientation_deg: 0}\n", ("steps",)),
     ("model: pusher\nmu: 0.3\nsteps: [{alpha_deg: 0, delta_deg: 90}]\nfinal: {orientation_deg: 0}\n",
-     ("model", "expected 'push' or 'conveyor'")),
+     ("model", "expected one of 'push', 'conveyor', 'squeeze', 'push-grasp'", "got 'pusher'")),
     ("model: push\nmu: 0.3\nsteps: [{alpha_deg: 0, delta_deg: 190}]\nfinal: {orientation_deg: 0}\n",
      ("steps[0].delta_deg", "between 0 and 180")),
     ("model: conveyor\nmu: 0.3\nsteps: [{side: up, beta_deg: 30}]\nfinal: {orientation_deg: 0}\n",
