@@ -40,6 +40,15 @@ of its gaps (a degree-one monotone map takes exactly one gap round the
 circle), so this keeps the search exact. Offset pieces thinner than
 ``OFFSET_TOL`` are not kept (no fence can be set that precisely).
 
+Over a friction range a fence's outcome is the union over one push function
+per topology cell of tau, and the next arc is the smallest one holding it
+(every arc that opens at a gap of that union is tried). The search stays
+sound (every design is proved), but it is no longer exhaustive: different
+friction values may collapse the orientations through different gaps, which
+no single arc follows. So over a range its "no design" is reported as not
+found rather than as a proof, and a design may be longer than a search over
+sets would find. For one friction value the search is exact.
+
 Among the shortest designs, the one with the largest smallest margin is
 found by bisection on the margin (the length never shrinks as the margin
 grows); the concrete fence angles along the chosen path are then set by a

@@ -412,6 +412,13 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
             raise ConfigError(f"{where}.model: expected one of {', '.join(repr(m) for m in MODELS)}, "
                               f"got {spec.model!r}")
     except NoPlanError as err:
+        if friction.is_range and err.reason == "stuck" and spec.model == "conveyor":
+            # the union over the range may hold orientations no single mu reaches: arcs are
+            # sound there but not exhaustive (see feederplan.fences), so this is no proof
+            raise NoPlanError(f"no fence design found for every mu in {friction}: "
+                              f"{str(err).removeprefix('no plan exists: ')}; over a friction range "
+                              "the arc search is not exhaustive, so this is not a proof (a narrower range, "
+                              "or one friction value, may help)", reason="not found") from None
         if friction.is_range and err.reason == "stuck":
             raise NoPlanError(f"{err} (for every mu in {friction}; a narrower friction range may help)",
                               reason=err.reason) from None

@@ -202,7 +202,8 @@ def test_random_polygons_arc_length_equals_oracle(kind, n, seed):
                     assert plan.verification.proved, plan.verification.proof.detail
                 except NoPlanError as err:
                     length = None
-                    assert err.reason in ("stuck", "rolls"), str(err)
+                    ok = ("stuck", "rolls", "not found") if friction.is_range else ("stuck", "rolls")
+                    assert err.reason in ok, str(err)
             if model == "conveyor" and friction.is_range:
                 continue    # see test_conveyor_ranges_are_sound
             want = oracle_length(part, friction, spec, max_length=(length or 12), max_states=ORACLE_STATES)
@@ -214,13 +215,15 @@ def test_random_polygons_arc_length_equals_oracle(kind, n, seed):
 @given(kind=st.sampled_from(["convex", "star"]), n=st.integers(5, 12), seed=st.integers(0, 2**31 - 1))
 def test_conveyor_ranges_are_sound(kind, n, seed):
     # over a friction range a fence's outcome is the union over the range; the arc
-    # search is sound (every design is proved) and never longer than the oracle's
-    # when both find one
+    # search is sound (every design is proved) and says when it is not a proof; on
+    # these small parts it is not longer than the oracle's
     part = make_part(_polygon(kind, n, seed))
     friction = Friction(0.2, 0.4)
     try:
         plan = solve(part, friction, FeederSpec("conveyor"), n_starts=500)
-    except NoPlanError:
+    except NoPlanError as err:
+        # never a false proof: over a range the fence search says it is not exhaustive
+        assert err.reason in ("not found", "rolls") and ("not a proof" in str(err) or err.reason == "rolls")
         return
     assert plan.verification.proved
     want = oracle_length(part, friction, FeederSpec("conveyor"), max_length=plan.length, max_states=ORACLE_STATES)
