@@ -53,7 +53,7 @@ ORIENT_TOL = 1e-7
 #: A tau this close (radians) to an extremum of psi is taken on both sides of it.
 CRITICAL_TAU_TOL = 1e-7
 #: Grid step (radians) of the extra push directions tried on curved parts.
-CURVED_TAU_STEP = np.radians(1.0)
+CURVED_TAU_STEP = np.radians(2.0)
 
 
 def unique_orientations(x, period: float, tol: float = ORIENT_TOL) -> np.ndarray:

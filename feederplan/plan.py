@@ -34,7 +34,7 @@ from .errors import ConfigError, NoPlanError
 from .feeder import JAW_MODELS, MODELS, FeederSpec
 from .fences import fence_plan
 from .friction import Friction
-from .funnels import effective_direction, push_function
+from .funnels import effective_direction
 from .part import Part
 from .verify import N_MU, N_STARTS, Verification, verify_plan
 from .vote import vote_curve, wrap
@@ -245,9 +245,10 @@ class Plan:
 def _final_contact(vote, period, final, tau_lo, tau_hi):
     """The resting edge (or contact) of orientation ``final``; for a symmetric
     part the copy at ``final`` itself is preferred over its symmetric twins."""
+    from .actions import _cached_push_function
     best = None
     for tau in (tau_lo, tau_hi, 0.5 * (tau_lo + tau_hi)):
-        p = push_function(vote, tau)
+        p = _cached_push_function(vote, float(tau))
         for so in p.orientations:
             d = abs(wrap(so.phi - final + 0.5 * period, period) - 0.5 * period)
             exact = abs(wrap(so.phi - final + np.pi) - np.pi)

@@ -29,7 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .friction import Friction
-from .funnels import effective_direction, push_function
+from .funnels import effective_direction
 from .vote import TWO_PI, VoteCurve, wrap
 
 #: Orientations closer than this (radians) are one in the proof.
@@ -120,6 +120,12 @@ class Proof:
     detail: str
 
 
+def _push(vote: VoteCurve, tau: float):
+    """The push function of tau (shared with the planner's cache: the same function, computed once)."""
+    from .actions import _cached_push_function
+    return _cached_push_function(vote, float(tau))
+
+
 def _jaw_function(part, vote: VoteCurve, step, tau: float):
     from .squeeze import push_grasp_function, squeeze_function
 
@@ -158,7 +164,7 @@ def simulate(vote: VoteCurve, model: str, steps, mu: float, start: np.ndarray, *
             off = np.pi - st.beta if st.side == "left" else st.beta
             tau = 0.5 * np.pi - theta if st.side == "left" else 0.5 * np.pi + theta
             phi = wrap(x - off)
-        p = push_function(vote, tau)
+        p = _push(vote, tau)
         if k:
             margin = min(margin, float(np.min(p.margin(phi))))
         y = p(phi)
