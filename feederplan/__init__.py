@@ -5,8 +5,9 @@ SVG, sampling) -> :mod:`~feederplan.part` (hull, centre of mass, symmetry) ->
 :mod:`~feederplan.vote` (vote transition curve) -> :mod:`~feederplan.psd` and
 :mod:`~feederplan.funnels` (push functions), :mod:`~feederplan.squeeze`
 (parallel jaws: squeeze and push-grasp functions) -> :mod:`~feederplan.critical`
-(critical friction, extended PSD) -> :mod:`~feederplan.actions` and
-:mod:`~feederplan.search` -> :mod:`~feederplan.verify` -> :mod:`~feederplan.plan`
+(critical friction, extended PSD) -> :mod:`~feederplan.actions` (step maps)
+-> :mod:`~feederplan.arcs` and :mod:`~feederplan.fences` (the exact planners
+over arcs) -> :mod:`~feederplan.verify` (proof, re-simulation) -> :mod:`~feederplan.plan`
 -> :mod:`~feederplan.report`. Pictures live in :mod:`feederplan.plotting`,
 friction studies in :mod:`feederplan.sweep`, the MuJoCo check in
 :mod:`feederplan.simulate` (optional extra); none of them is imported here.

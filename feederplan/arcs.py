@@ -172,14 +172,6 @@ class StepMap:
         return len(self.lo)
 
     @property
-    def out_lo(self) -> np.ndarray:
-        return self.outcomes.min(axis=1)
-
-    @property
-    def out_hi(self) -> np.ndarray:
-        return self.outcomes.max(axis=1)
-
-    @property
     def first_span(self) -> float:
         """Span of the outcomes of the action applied to every orientation."""
         return span_of(self.values, self.period)[1]
