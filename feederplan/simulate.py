@@ -234,6 +234,35 @@ def _fmt(values) -> str:
     return " ".join(f"{float(v):.9g}" for v in np.ravel(values))
 
 
+def _part_xml(part: Part, scale: float, support: str, table_mu: float) -> dict:
+    """The pieces of MJCF both rigs share: the hull mesh, the part's body and its table contacts.
+
+    Returns a dict with ``hull`` (body-frame hull, metres), ``mesh`` (the
+    asset), ``body`` (the free part with its inertia, hull mesh and support
+    spheres) and ``pairs`` (sphere-table contact pairs).
+    """
+    hull = (part.hull - part.com) * scale
+    z0, z1 = SUPPORT_RADIUS, SUPPORT_RADIUS + THICKNESS
+    verts = np.vstack([np.column_stack([hull, np.full(len(hull), z0)]),
+                       np.column_stack([hull, np.full(len(hull), z1)])])
+    sup = _support_points(hull, support)
+    inertia = _slab_inertia(part, scale, PART_MASS, THICKNESS)
+    solref, solimp = _fmt(SOLREF), _fmt(SOLIMP)
+    spheres = "\n".join(
+        f'      <geom name="s{i}" type="sphere" size="{SUPPORT_RADIUS}" pos="{_fmt(p)} {SUPPORT_RADIUS}"'
+        ' contype="0" conaffinity="0" mass="0"/>' for i, p in enumerate(sup))
+    pairs = "\n".join(
+        f'    <pair geom1="table" geom2="s{i}" condim="3" friction="{table_mu} {table_mu} 0 0 0"'
+        f' solref="{solref}" solimp="{solimp}"/>' for i in range(len(sup)))
+    body = f"""    <body name="part" pos="0 0.2 0">
+      <freejoint name="part"/>
+      <inertial pos="0 0 {0.5 * (z0 + z1)}" mass="{PART_MASS}" fullinertia="{_fmt(inertia)}"/>
+      <geom name="hull" type="mesh" mesh="hull" contype="0" conaffinity="0" mass="0"/>
+{spheres}
+    </body>"""
+    return {"hull": hull, "mesh": f'<mesh name="hull" vertex="{_fmt(verts)}"/>', "body": body, "pairs": pairs}
+
+
 class Rig:
     """A compiled MuJoCo model of one part, a table and a fence.
 
@@ -259,29 +288,18 @@ class Rig:
         self.support = support
         self.scale = PART_SIZE / part.size
         self.max_push = float(max_push)
-        hull = (part.hull - part.com) * self.scale
-        self.hull = hull
-        z0, z1 = SUPPORT_RADIUS, SUPPORT_RADIUS + THICKNESS
-        verts = np.vstack([np.column_stack([hull, np.full(len(hull), z0)]),
-                           np.column_stack([hull, np.full(len(hull), z1)])])
-        sup = _support_points(hull, support)
-        inertia = _slab_inertia(part, self.scale, PART_MASS, THICKNESS)
+        px = _part_xml(part, self.scale, support, table_mu)
+        self.hull = px["hull"]
         half = self.max_push + 2.0 * PART_SIZE
         self.fence_half_length = half
         solref, solimp = _fmt(SOLREF), _fmt(SOLIMP)
-        spheres = "\n".join(
-            f'      <geom name="s{i}" type="sphere" size="{SUPPORT_RADIUS}" pos="{_fmt(p)} {SUPPORT_RADIUS}"'
-            ' contype="0" conaffinity="0" mass="0"/>' for i, p in enumerate(sup))
-        pairs = "\n".join(
-            f'    <pair geom1="table" geom2="s{i}" condim="3" friction="{table_mu} {table_mu} 0 0 0"'
-            f' solref="{solref}" solimp="{solimp}"/>' for i in range(len(sup)))
         xml = f"""
 <mujoco model="feederplan-push">
   <compiler angle="radian" inertiafromgeom="false"/>
   <option timestep="{TIMESTEP}" cone="elliptic" noslip_iterations="{NOSLIP_ITERATIONS}"
           gravity="0 0 -9.81"/>
   <asset>
-    <mesh name="hull" vertex="{_fmt(verts)}"/>
+    {px["mesh"]}
   </asset>
   <worldbody>
     <geom name="table" type="plane" size="{half + 1} {half + 1} 0.01" contype="0" conaffinity="0"/>
@@ -291,17 +309,12 @@ class Rig:
       <geom name="fence" type="box" size="{half} 0.02 0.01" pos="0 -0.02 0.01"
             contype="0" conaffinity="0" mass="0"/>
     </body>
-    <body name="part" pos="0 0.2 0">
-      <freejoint name="part"/>
-      <inertial pos="0 0 {0.5 * (z0 + z1)}" mass="{PART_MASS}" fullinertia="{_fmt(inertia)}"/>
-      <geom name="hull" type="mesh" mesh="hull" contype="0" conaffinity="0" mass="0"/>
-{spheres}
-    </body>
+{px["body"]}
   </worldbody>
   <contact>
     <pair name="fence" geom1="fence" geom2="hull" condim="3" friction="1 1 0 0 0"
           solref="{solref}" solimp="{solimp}"/>
-{pairs}
+{px["pairs"]}
   </contact>
 </mujoco>
 """
@@ -649,22 +662,11 @@ class JawRig:
         mujoco = require_mujoco()
         self.part = part
         self.scale = PART_SIZE / part.size
-        hull = (part.hull - part.com) * self.scale
-        self.hull = hull
-        z0, z1 = SUPPORT_RADIUS, SUPPORT_RADIUS + THICKNESS
-        verts = np.vstack([np.column_stack([hull, np.full(len(hull), z0)]),
-                           np.column_stack([hull, np.full(len(hull), z1)])])
-        sup = _support_points(hull, support)
-        inertia = _slab_inertia(part, self.scale, PART_MASS, THICKNESS)
+        px = _part_xml(part, self.scale, support, table_mu)
+        self.hull = px["hull"]
         half = MAX_JAW_PUSH + 2.0 * PART_SIZE
         self.jaw_half_length = half
-        solref, solimp, jaw_ref = _fmt(SOLREF), _fmt(SOLIMP), _fmt(JAW_SOLREF)
-        spheres = "\n".join(
-            f'      <geom name="s{i}" type="sphere" size="{SUPPORT_RADIUS}" pos="{_fmt(p)} {SUPPORT_RADIUS}"'
-            ' contype="0" conaffinity="0" mass="0"/>' for i, p in enumerate(sup))
-        pairs = "\n".join(
-            f'    <pair geom1="table" geom2="s{i}" condim="3" friction="{table_mu} {table_mu} 0 0 0"'
-            f' solref="{solref}" solimp="{solimp}"/>' for i in range(len(sup)))
+        solimp, jaw_ref = _fmt(SOLIMP), _fmt(JAW_SOLREF)
         jaw = f'<inertial pos="0 0 0.01" mass="{JAW_MASS}" diaginertia="1 1 1"/>'
         xml = f"""
 <mujoco model="feederplan-jaws">
@@ -672,7 +674,7 @@ class JawRig:
   <option timestep="{TIMESTEP}" cone="elliptic" noslip_iterations="{NOSLIP_ITERATIONS}"
           gravity="0 0 -9.81"/>
   <asset>
-    <mesh name="hull" vertex="{_fmt(verts)}"/>
+    {px["mesh"]}
   </asset>
   <worldbody>
     <geom name="table" type="plane" size="{half + 2} {half + 2} 0.01" contype="0" conaffinity="0"/>
@@ -688,19 +690,14 @@ class JawRig:
       <geom name="jaw1" type="box" size="{half} 0.02 0.01" pos="0 0.02 0.01"
             contype="0" conaffinity="0" mass="0"/>
     </body>
-    <body name="part" pos="0 0.2 0">
-      <freejoint name="part"/>
-      <inertial pos="0 0 {0.5 * (z0 + z1)}" mass="{PART_MASS}" fullinertia="{_fmt(inertia)}"/>
-      <geom name="hull" type="mesh" mesh="hull" contype="0" conaffinity="0" mass="0"/>
-{spheres}
-    </body>
+{px["body"]}
   </worldbody>
   <contact>
     <pair name="jaw0" geom1="jaw0" geom2="hull" condim="3" friction="1 1 0 0 0"
           solref="{jaw_ref}" solimp="{solimp}"/>
     <pair name="jaw1" geom1="jaw1" geom2="hull" condim="3" friction="1 1 0 0 0"
           solref="{jaw_ref}" solimp="{solimp}"/>
-{pairs}
+{px["pairs"]}
   </contact>
 </mujoco>
 """
