@@ -682,3 +682,13 @@ def test_min_margin_holds_for_conveyor_fences_too():
     assert ok.all()
     d = np.abs((finals - safe.final + np.pi) % (2 * np.pi) - np.pi)
     assert np.all(d < FINAL_TOL)
+
+
+@pytest.mark.parametrize("name", ["bracket.dxf", "cam.svg"])
+@pytest.mark.parametrize("model", ["push", "conveyor", "squeeze", "push-grasp"])
+def test_bundled_cad_parts_get_verified_plans(name, model):
+    pf = load_part_file(ROOT / "configs" / "parts" / name)
+    plan = solve(pf.part, Friction(0.3), FeederSpec(model), n_starts=N_STARTS)
+    assert plan.verification.ok and plan.verification.success_fraction == 1.0
+    # arcs stay arcs: both CAD parts have curved hulls, so they are re-simulated, not proved
+    assert plan.verification.method == ("sampled" if pf.part.curved else "proof")
