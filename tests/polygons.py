@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["random_star_polygon", "star_polygon", "convex_polygon"]
+__all__ = ["random_star_polygon", "star_polygon", "convex_polygon", "random_convex_part", "random_star_part"]
 
 
 def random_star_polygon(n: int, seed: int, *, spread: float = 0.6, jitter: float = 0.3) -> np.ndarray:
@@ -49,3 +49,26 @@ def convex_polygon(n: int, seed: int) -> np.ndarray:
     ang = np.cumsum(gaps / gaps.sum() * 2 * np.pi) + rng.uniform(0, 2 * np.pi)
     b = rng.uniform(0.3, 1.0)
     return np.column_stack([np.cos(ang), b * np.sin(ang)])
+
+
+def random_convex_part(rng, n):
+    """A Part: the convex hull of n random points in the unit square (at least a triangle)."""
+    from shapely.geometry import MultiPoint
+
+    from feederplan.part import make_part
+
+    while True:
+        pts = rng.uniform(0.0, 1.0, size=(n, 2))
+        hull = MultiPoint([tuple(p) for p in pts]).convex_hull
+        if hull.geom_type == "Polygon" and hull.area > 0.05:
+            return make_part(np.asarray(hull.exterior.coords)[:-1])
+
+
+def random_star_part(rng, n):
+    """A Part: a star-shaped random polygon (usually concave), random radii at sorted angles."""
+    from feederplan.part import make_part
+
+    gaps = rng.uniform(0.3, 1.0, size=n)
+    ang = np.cumsum(gaps) / gaps.sum() * 2 * np.pi
+    r = rng.uniform(0.3, 1.0, size=n)
+    return make_part(np.column_stack([r * np.cos(ang), r * np.sin(ang)]))

@@ -14,8 +14,8 @@ import pytest
 from bruteforce import DEFAULT_STEP, effective_tau, rest_orientation, simulate_plan
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
+from polygons import random_convex_part, random_star_part
 from scipy.optimize import minimize_scalar
-from shapely.geometry import MultiPoint
 
 from feederplan.config import load_part_file
 from feederplan.critical import critical_mu, friction_intervals
@@ -118,21 +118,7 @@ def exterior_angles(hull):
     return np.mod(e - np.roll(e, 1), TWO_PI)
 
 
-def random_convex(rng, n):
-    """Convex hull of n random points in the unit square (at least a triangle)."""
-    while True:
-        pts = rng.uniform(0.0, 1.0, size=(n, 2))
-        hull = MultiPoint([tuple(p) for p in pts]).convex_hull
-        if hull.geom_type == "Polygon" and hull.area > 0.05:
-            return make_part(np.asarray(hull.exterior.coords)[:-1])
-
-
-def random_star(rng, n):
-    """A star-shaped random polygon (usually concave): random radii at sorted angles."""
-    gaps = rng.uniform(0.3, 1.0, size=n)
-    ang = np.cumsum(gaps) / gaps.sum() * TWO_PI
-    r = rng.uniform(0.3, 1.0, size=n)
-    return make_part(np.column_stack([r * np.cos(ang), r * np.sin(ang)]))
+random_convex, random_star = random_convex_part, random_star_part
 
 
 def random_polygon(seed):

@@ -13,11 +13,11 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from shapely.geometry import MultiPoint
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 from bruteforce import rest_orientation  # noqa: E402
+from polygons import random_convex_part, random_star_part  # noqa: E402
 
 from feederplan.config import load_part_file, part_file_from_mapping  # noqa: E402
 from feederplan.funnels import PushFunction, push_function  # noqa: E402
@@ -93,19 +93,7 @@ class BruteSqueeze:
         return self.phi[self.sink[k]]
 
 
-def random_convex(rng, n):
-    while True:
-        pts = rng.uniform(0.0, 1.0, size=(n, 2))
-        hull = MultiPoint([tuple(p) for p in pts]).convex_hull
-        if hull.geom_type == "Polygon" and hull.area > 0.05:
-            return make_part(np.asarray(hull.exterior.coords)[:-1])
-
-
-def random_star(rng, n):
-    gaps = rng.uniform(0.3, 1.0, size=n)
-    ang = np.cumsum(gaps) / gaps.sum() * TWO_PI
-    r = rng.uniform(0.3, 1.0, size=n)
-    return make_part(np.column_stack([r * np.cos(ang), r * np.sin(ang)]))
+random_convex, random_star = random_convex_part, random_star_part
 
 
 def random_part(seed):
