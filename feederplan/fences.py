@@ -473,7 +473,8 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
     for _ in range(MARGIN_BISECTIONS if n > 1 else 0):
         if bad - good <= MARGIN_TOL:
             break
-        mid = 0.5 * (good + bad)
+        # margins are often far below the bound: halve the ratio first, then the gap
+        mid = float(np.sqrt(good * bad)) if bad > 2.0 * good else 0.5 * (good + bad)
         g, e, _ = _search(S, alternate, mid, n)
         explored += e
         if g is not None and g.depth == n:
