@@ -127,24 +127,23 @@ def _cmd_vote(args):
     return 0
 
 
-def _cmd_radius(args):
+def _part_picture(args, plot_name: str, what: str):
+    """Draw one picture of the part (``plotting.<plot_name>(part)``) to -o."""
     _check_output(args.output, PICTURE_SUFFIXES, "-o")
     pf, _ = _load(args)
     from . import plotting
-    ax = plotting.plot_radius(pf.part)
+    ax = getattr(plotting, plot_name)(pf.part)
     _save_figure(ax.figure, args.output)
-    print(f"radius function of {pf.part.name} written to {args.output}")
+    print(f"{what} of {pf.part.name} written to {args.output}")
     return 0
+
+
+def _cmd_radius(args):
+    return _part_picture(args, "plot_radius", "radius function")
 
 
 def _cmd_diameter(args):
-    _check_output(args.output, PICTURE_SUFFIXES, "-o")
-    pf, _ = _load(args)
-    from . import plotting
-    ax = plotting.plot_diameter(pf.part)
-    _save_figure(ax.figure, args.output)
-    print(f"diameter function of {pf.part.name} written to {args.output}")
-    return 0
+    return _part_picture(args, "plot_diameter", "diameter function")
 
 
 def _cmd_epsd(args):
