@@ -25,11 +25,11 @@ sys.path.insert(0, os.path.join(ROOT, "tests"))
 
 from polygons import random_star_polygon  # noqa: E402
 
-from feederplan.bitmaps import RESOLUTION, bitmap_plan  # noqa: E402
 from feederplan.errors import NoPlanError  # noqa: E402
-from feederplan.feeder import FeederSpec  # noqa: E402
-from feederplan.friction import Friction  # noqa: E402
-from feederplan.part import make_part  # noqa: E402
+from feederplan.geometry.part import make_part  # noqa: E402
+from feederplan.mechanics.friction import Friction  # noqa: E402
+from feederplan.planning.bitmaps import RESOLUTION, bitmap_plan  # noqa: E402
+from feederplan.planning.feeder import FeederSpec  # noqa: E402
 
 FRICTIONS = {"0": Friction(0.0), "0.3": Friction(0.3), "[0.2,0.4]": Friction(0.2, 0.4)}
 

@@ -35,16 +35,16 @@ sys.path.insert(0, os.path.join(ROOT, "tests"))
 
 from polygons import star_polygon  # noqa: E402
 
-from feederplan.actions import fence_sides, push_actions  # noqa: E402
-from feederplan.arcs import free_plan  # noqa: E402
 from feederplan.errors import NoPlanError  # noqa: E402
-from feederplan.feeder import FeederSpec  # noqa: E402
-from feederplan.fences import fence_plan  # noqa: E402
-from feederplan.friction import Friction  # noqa: E402
-from feederplan.part import make_part  # noqa: E402
-from feederplan.plan import solve  # noqa: E402
-from feederplan.verify import prove_plan, verify_plan  # noqa: E402
-from feederplan.vote import vote_curve  # noqa: E402
+from feederplan.geometry.part import make_part  # noqa: E402
+from feederplan.mechanics.friction import Friction  # noqa: E402
+from feederplan.mechanics.vote import vote_curve  # noqa: E402
+from feederplan.planning.actions import fence_sides, push_actions  # noqa: E402
+from feederplan.planning.arcs import free_plan  # noqa: E402
+from feederplan.planning.feeder import FeederSpec  # noqa: E402
+from feederplan.planning.fences import fence_plan  # noqa: E402
+from feederplan.planning.plan import solve  # noqa: E402
+from feederplan.planning.verify import prove_plan, verify_plan  # noqa: E402
 
 
 def _best(f, repeat):
@@ -85,7 +85,7 @@ def cli_time(part_file, model, mu, repeat=3):
     t_start = np.inf
     for _ in range(repeat):
         t = time.perf_counter()
-        subprocess.run([sys.executable, "-c", "import feederplan.cli"], check=True)
+        subprocess.run([sys.executable, "-c", "import feederplan.cli.main"], check=True)
         t_start = min(t_start, time.perf_counter() - t)
     return best, t_start
 

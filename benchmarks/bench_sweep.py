@@ -25,7 +25,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
 
-from feederplan.sweep import parse_mu_grid, recommendation_text, sweep
+from feederplan.studies.sweep import parse_mu_grid, recommendation_text, sweep
 
 
 def main(argv=None):

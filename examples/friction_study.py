@@ -10,7 +10,7 @@ friction interval one single design covers (the surface tolerance to buy).
 import os
 import sys
 
-from feederplan import sweep
+from feederplan.studies import sweep
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 

@@ -46,7 +46,7 @@ def main(argv=None):
               f"of {plan.verification.trials} trials")
 
     if args.out:
-        from feederplan import plotting
+        from feederplan.drawing import plotting
 
         os.makedirs(args.out, exist_ok=True)
         psd = fp.push_stability_diagram(vote, friction.mu_lo)

@@ -1,16 +1,16 @@
 """feederplan: sensorless part-orienting plans from push-stability diagrams.
 
-The pipeline, one module per concept: :mod:`~feederplan.outline` (segments,
-SVG, sampling) -> :mod:`~feederplan.part` (hull, centre of mass, symmetry) ->
-:mod:`~feederplan.vote` (vote transition curve) -> :mod:`~feederplan.psd` and
-:mod:`~feederplan.funnels` (push functions), :mod:`~feederplan.squeeze`
-(parallel jaws: squeeze and push-grasp functions) -> :mod:`~feederplan.critical`
-(critical friction, extended PSD) -> :mod:`~feederplan.actions` (step maps)
--> :mod:`~feederplan.arcs` and :mod:`~feederplan.fences` (the exact planners
-over arcs) -> :mod:`~feederplan.verify` (proof, re-simulation) -> :mod:`~feederplan.plan`
--> :mod:`~feederplan.report`. Pictures live in :mod:`feederplan.plotting`,
-friction studies in :mod:`feederplan.sweep`, the MuJoCo check in
-:mod:`feederplan.simulate` (optional extra); none of them is imported here.
+The pipeline, one module per concept: :mod:`~feederplan.geometry.outline` (segments,
+SVG, sampling) -> :mod:`~feederplan.geometry.part` (hull, centre of mass, symmetry) ->
+:mod:`~feederplan.mechanics.vote` (vote transition curve) -> :mod:`~feederplan.mechanics.psd` and
+:mod:`~feederplan.mechanics.funnels` (push functions), :mod:`~feederplan.mechanics.squeeze`
+(parallel jaws: squeeze and push-grasp functions) -> :mod:`~feederplan.mechanics.critical`
+(critical friction, extended PSD) -> :mod:`~feederplan.planning.actions` (step maps)
+-> :mod:`~feederplan.planning.arcs` and :mod:`~feederplan.planning.fences` (the exact planners
+over arcs) -> :mod:`~feederplan.planning.verify` (proof, re-simulation) -> :mod:`~feederplan.planning.plan`
+-> :mod:`~feederplan.readwrite.report`. Pictures live in :mod:`feederplan.drawing.plotting`,
+friction studies in :mod:`feederplan.studies.sweep`, the MuJoCo check in
+:mod:`feederplan.sim.simulate` (optional extra); none of them is imported here.
 
 Examples
 --------
@@ -22,19 +22,25 @@ Examples
 1
 """
 
-from .config import PartFile, load_part_file
-from .critical import ExtendedPSD, FrictionInterval, critical_mu, extended_psd, friction_intervals
 from .errors import ConfigError, FeederplanError, GeometryError, NoPlanError
-from .feeder import FeederSpec
-from .friction import Friction
-from .funnels import PushFunction, StableOrientation, effective_direction, push_function
-from .part import Part, make_part
-from .plan import Plan, PlanStep, plan_from_dict, solve
-from .psd import PushStabilityDiagram, push_stability_diagram
-from .radius import radius_function
-from .squeeze import DiameterFunction, SqueezeFunction, diameter_function, push_grasp_function, squeeze_function
-from .verify import Verification, verify_plan
-from .vote import VoteCurve, vote_curve
+from .geometry.part import Part, make_part
+from .geometry.radius import radius_function
+from .mechanics.critical import ExtendedPSD, FrictionInterval, critical_mu, extended_psd, friction_intervals
+from .mechanics.friction import Friction
+from .mechanics.funnels import PushFunction, StableOrientation, effective_direction, push_function
+from .mechanics.psd import PushStabilityDiagram, push_stability_diagram
+from .mechanics.squeeze import (
+    DiameterFunction,
+    SqueezeFunction,
+    diameter_function,
+    push_grasp_function,
+    squeeze_function,
+)
+from .mechanics.vote import VoteCurve, vote_curve
+from .planning.feeder import FeederSpec
+from .planning.plan import Plan, PlanStep, plan_from_dict, solve
+from .planning.verify import Verification, verify_plan
+from .readwrite.config import PartFile, load_part_file
 
 __version__ = "0.1.0"
 

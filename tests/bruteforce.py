@@ -1,8 +1,8 @@
 """An independent brute-force simulator of quasi-static fence pushes.
 
 It integrates Mason's voting rule in small rotation steps and shares no code
-with :mod:`feederplan.vote`, :mod:`feederplan.funnels` or
-:mod:`feederplan.psd`: the functions take plain arrays and degrees/radians
+with :mod:`feederplan.mechanics.vote`, :mod:`feederplan.mechanics.funnels` or
+:mod:`feederplan.mechanics.psd`: the functions take plain arrays and degrees/radians
 exactly as documented, so the tests can hold the library against it.
 
 Physics (MECHANICS.md, restated from scratch)

@@ -5,7 +5,7 @@ orientations (after the first push, a finite set of stable orientations),
 with the action outcomes constant between events, so only the middles of
 event-free cells are tried. It is exponential in the number of stable
 orientations and is used only on small parts, to check that the arc
-planners (feederplan.arcs, feederplan.fences) find the same lengths. Unlike
+planners (feederplan.planning.arcs, feederplan.planning.fences) find the same lengths. Unlike
 0.1 it keeps every non-dominated node of a key (no per-key cap), so its
 conveyor search is exhaustive over the event cells.
 """
@@ -18,13 +18,20 @@ from typing import Any, Optional
 
 import numpy as np
 
-from feederplan.actions import ORIENT_TOL, TauSet, _cached_push_function, _cells, blocked_regions, unique_orientations
-from feederplan.arcs import free_gaps
 from feederplan.errors import ConfigError, NoPlanError
-from feederplan.feeder import FeederSpec
-from feederplan.friction import Friction
-from feederplan.funnels import PushFunction, effective_direction
-from feederplan.vote import VoteCurve, wrap
+from feederplan.mechanics.friction import Friction
+from feederplan.mechanics.funnels import PushFunction, effective_direction
+from feederplan.mechanics.vote import VoteCurve, wrap
+from feederplan.planning.actions import (
+    ORIENT_TOL,
+    TauSet,
+    _cached_push_function,
+    _cells,
+    blocked_regions,
+    unique_orientations,
+)
+from feederplan.planning.arcs import free_gaps
+from feederplan.planning.feeder import FeederSpec
 
 CRITICAL_TAU_TOL = 1e-7
 CURVED_TAU_STEP = np.radians(2.0)
@@ -499,7 +506,7 @@ def shortest_plan(model, max_length: int, *, max_states: int = MAX_STATES,
 def oracle_length(part, friction: Friction, spec: FeederSpec, *, max_length: int = 12,
                   max_states: int = 20_000) -> Optional[int]:
     """The set-based planner's shortest length (None: no plan within the limits)."""
-    from feederplan.vote import vote_curve
+    from feederplan.mechanics.vote import vote_curve
 
     vote = vote_curve(part)
     if spec.model == "conveyor":

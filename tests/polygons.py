@@ -55,7 +55,7 @@ def random_convex_part(rng, n):
     """A Part: the convex hull of n random points in the unit square (at least a triangle)."""
     from shapely.geometry import MultiPoint
 
-    from feederplan.part import make_part
+    from feederplan.geometry.part import make_part
 
     while True:
         pts = rng.uniform(0.0, 1.0, size=(n, 2))
@@ -66,7 +66,7 @@ def random_convex_part(rng, n):
 
 def random_star_part(rng, n):
     """A Part: a star-shaped random polygon (usually concave), random radii at sorted angles."""
-    from feederplan.part import make_part
+    from feederplan.geometry.part import make_part
 
     gaps = rng.uniform(0.3, 1.0, size=n)
     ang = np.cumsum(gaps) / gaps.sum() * 2 * np.pi

@@ -1,5 +1,5 @@
-"""Tests for the arc planners (feederplan.arcs, feederplan.fences) and the proof
-(feederplan.verify.prove_plan): worked examples, "no plan" as a proof, the
+"""Tests for the arc planners (feederplan.planning.arcs, feederplan.planning.fences) and the proof
+(feederplan.planning.verify.prove_plan): worked examples, "no plan" as a proof, the
 length cap, and seeded random polygons against the set-based oracle
 (tests/oracle.py, feederplan 0.1's planner) with every plan proved."""
 
@@ -15,17 +15,17 @@ from hypothesis import strategies as st  # noqa: E402
 from oracle import oracle_length  # noqa: E402
 from polygons import convex_polygon, star_polygon  # noqa: E402
 
-from feederplan.actions import fence_sides, push_actions  # noqa: E402
-from feederplan.arcs import cover, free_plan, span_of, step_map  # noqa: E402
 from feederplan.errors import NoPlanError  # noqa: E402
-from feederplan.feeder import FeederSpec  # noqa: E402
-from feederplan.fences import fence_plan  # noqa: E402
-from feederplan.friction import Friction  # noqa: E402
-from feederplan.funnels import push_function  # noqa: E402
-from feederplan.part import make_part  # noqa: E402
-from feederplan.plan import shortest_length, solve  # noqa: E402
-from feederplan.verify import prove_plan  # noqa: E402
-from feederplan.vote import vote_curve  # noqa: E402
+from feederplan.geometry.part import make_part  # noqa: E402
+from feederplan.mechanics.friction import Friction  # noqa: E402
+from feederplan.mechanics.funnels import push_function  # noqa: E402
+from feederplan.mechanics.vote import vote_curve  # noqa: E402
+from feederplan.planning.actions import fence_sides, push_actions  # noqa: E402
+from feederplan.planning.arcs import cover, free_plan, span_of, step_map  # noqa: E402
+from feederplan.planning.feeder import FeederSpec  # noqa: E402
+from feederplan.planning.fences import fence_plan  # noqa: E402
+from feederplan.planning.plan import shortest_length, solve  # noqa: E402
+from feederplan.planning.verify import prove_plan  # noqa: E402
 
 RECT = [[0, 0], [2, 0], [2, 1], [0, 1]]
 TRIANGLE = [[0, 0], [4, 0], [0, 3]]
@@ -127,7 +127,7 @@ def test_proof_rejects_a_broken_plan():
 
 
 def test_proof_refuses_curved_outlines():
-    from feederplan.outline import Arc, sample_segments
+    from feederplan.geometry.outline import Arc, sample_segments
     s = sample_segments([Arc((0, 0), 1, 0, 2 * np.pi)])
     disc = make_part(s.points, outline_curved=s.curved)
     with pytest.raises(ValueError, match="polygon hull"):

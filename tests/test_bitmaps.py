@@ -3,7 +3,7 @@
 Checks, in order: the sound cell map against the push function; worked
 examples; naive breadth-first searches over every arc of cells (no dominance,
 no world frame, no backward chain) on coarse grids; every bundled part
-against :func:`feederplan.plan.solve`; every plan re-run by the independent
+against :func:`feederplan.planning.plan.solve`; every plan re-run by the independent
 integrator in ``tests/bruteforce.py``; seeded random polygons.
 """
 
@@ -17,15 +17,15 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from polygons import random_star_polygon
 
-from feederplan.bitmaps import RESOLUTION, BitmapPlan, bitmap_plan, funnel_bitmap
-from feederplan.config import load_part_file
 from feederplan.errors import NoPlanError
-from feederplan.feeder import FeederSpec
-from feederplan.friction import Friction
-from feederplan.funnels import push_function
-from feederplan.part import make_part
-from feederplan.plan import solve
-from feederplan.vote import vote_curve
+from feederplan.geometry.part import make_part
+from feederplan.mechanics.friction import Friction
+from feederplan.mechanics.funnels import push_function
+from feederplan.mechanics.vote import vote_curve
+from feederplan.planning.bitmaps import RESOLUTION, BitmapPlan, bitmap_plan, funnel_bitmap
+from feederplan.planning.feeder import FeederSpec
+from feederplan.planning.plan import solve
+from feederplan.readwrite.config import load_part_file
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PARTS = sorted(glob.glob(os.path.join(ROOT, "configs", "parts", "*.yaml")))

@@ -1,4 +1,4 @@
-"""Tests for feederplan.cad (DXF and SVG files) and feederplan.layout_dxf.
+"""Tests for feederplan.readwrite.cad (DXF and SVG files) and feederplan.readwrite.layout_dxf.
 
 Worked examples with known answers first (the bundled bracket and cam,
 shapes whose areas and centroids are known in closed form), then brute
@@ -19,7 +19,10 @@ import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from feederplan.cad import (
+from feederplan.cli.main import main
+from feederplan.errors import ConfigError, FeederplanError, GeometryError
+from feederplan.geometry.outline import Arc, CubicBezier, EllipticalArc, Line, QuadraticBezier
+from feederplan.readwrite.cad import (
     CHAIN_TOL,
     _Piece,
     chain_loops,
@@ -28,10 +31,7 @@ from feederplan.cad import (
     reverse_segment,
     transform_segments,
 )
-from feederplan.cli import main
-from feederplan.config import load_part_file
-from feederplan.errors import ConfigError, FeederplanError, GeometryError
-from feederplan.outline import Arc, CubicBezier, EllipticalArc, Line, QuadraticBezier
+from feederplan.readwrite.config import load_part_file
 
 ROOT = Path(__file__).resolve().parents[1]
 PARTS = ROOT / "configs" / "parts"

@@ -1,4 +1,4 @@
-"""Tests for feederplan.cli, called as ``main([...])``.
+"""Tests for feederplan.cli.main, called as ``main([...])``.
 
 Bad input: exit code 2, exactly one line ``feederplan: error: ...`` on
 stderr naming the file (or the flag), no traceback, nothing written.
@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 import yaml
 
-from feederplan.cli import main
+from feederplan.cli.main import main
 
 ROOT = Path(__file__).resolve().parents[1]
 PARTS = ROOT / "configs" / "parts"
@@ -438,7 +438,7 @@ def test_stable_curved_contact(tmp_path, capsys):
 @pytest.mark.parametrize("name", ["rounded-rectangle", "svg-cam"])
 @pytest.mark.parametrize("delta", ["30", "90", "150"])
 def test_stable_curved_bundled_parts_edge_or_contact(capsys, name, delta):
-    from feederplan.config import load_part_file
+    from feederplan.readwrite.config import load_part_file
 
     path = PARTS / f"{name}.yaml"
     hull = load_part_file(path).part.hull
@@ -568,7 +568,7 @@ def test_bad_geometry_in_a_subprocess(tmp_path):
 
 def test_solve_does_not_import_scipy_or_matplotlib():
     # nor the CAD readers (ezdxf, svgelements) or the progress bar (tqdm): a YAML polygon needs none
-    code = ("import sys; from feederplan.cli import main; "
+    code = ("import sys; from feederplan.cli.main import main; "
             "main(['solve', 'configs/parts/rectangle.yaml', '--starts', '1000']); "
             "print(*(m in sys.modules for m in ('scipy', 'matplotlib', 'ezdxf', 'svgelements', 'tqdm')))")
     r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=60)
@@ -577,7 +577,7 @@ def test_solve_does_not_import_scipy_or_matplotlib():
 
 
 # ---------------------------------------------------------------------------
-# Pictures (need matplotlib and feederplan.plotting)
+# Pictures (need matplotlib and feederplan.drawing.plotting)
 # ---------------------------------------------------------------------------
 
 

@@ -6,7 +6,7 @@ import sys
 import pytest
 import yaml
 
-from feederplan.cli import main
+from feederplan.cli.main import main
 
 RECT = "configs/parts/rectangle.yaml"
 TRI = "configs/parts/right-triangle.yaml"

@@ -1,4 +1,4 @@
-"""Tests for feederplan.config: loading part files, one clear error per bad input.
+"""Tests for feederplan.readwrite.config: loading part files, one clear error per bad input.
 
 Every bad file must give one :class:`~feederplan.errors.FeederplanError`
 (a ``ConfigError`` or ``GeometryError``, both ``ValueError``) whose one-line
@@ -13,11 +13,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from feederplan.config import MAX_FILE_BYTES, PartFile, load_part_file
 from feederplan.errors import ConfigError, FeederplanError, GeometryError
-from feederplan.feeder import FeederSpec
-from feederplan.friction import Friction
-from feederplan.part import Part
+from feederplan.geometry.part import Part
+from feederplan.mechanics.friction import Friction
+from feederplan.planning.feeder import FeederSpec
+from feederplan.readwrite.config import MAX_FILE_BYTES, PartFile, load_part_file
 
 ROOT = Path(__file__).resolve().parents[1]
 PARTS = ROOT / "configs" / "parts"
@@ -487,7 +487,7 @@ def test_beta_above_the_jamming_angle_is_cut(tmp_path):
 
 
 def test_beta_entirely_above_the_jamming_angle_is_refused(tmp_path):
-    from feederplan.plan import solve
+    from feederplan.planning.plan import solve
 
     path = _write(tmp_path, SQUARE + "friction: {mu: 0.3}\nfeeder: {model: conveyor, beta_deg: [72, 80]}\n")
     pf = load_part_file(path)

@@ -13,11 +13,11 @@ pytest.importorskip("matplotlib")
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
-from feederplan import plotting  # noqa: E402
-from feederplan.cli import main  # noqa: E402
-from feederplan.config import load_part_file  # noqa: E402
-from feederplan.part import make_part  # noqa: E402
-from feederplan.squeeze import diameter_function, squeeze_function  # noqa: E402
+from feederplan.cli.main import main  # noqa: E402
+from feederplan.drawing import plotting  # noqa: E402
+from feederplan.geometry.part import make_part  # noqa: E402
+from feederplan.mechanics.squeeze import diameter_function, squeeze_function  # noqa: E402
+from feederplan.readwrite.config import load_part_file  # noqa: E402
 
 PARTS = Path(__file__).resolve().parent.parent / "configs" / "parts"
 RECT = make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="rectangle", units="cm")

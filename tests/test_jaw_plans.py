@@ -21,17 +21,17 @@ from hypothesis import HealthCheck, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 from polygons import convex_polygon, star_polygon  # noqa: E402
 
-from feederplan.actions import jaw_period  # noqa: E402
-from feederplan.cli import main  # noqa: E402
-from feederplan.config import load_part_file  # noqa: E402
+from feederplan.cli.main import main  # noqa: E402
 from feederplan.errors import ConfigError  # noqa: E402
-from feederplan.feeder import FeederSpec  # noqa: E402
-from feederplan.friction import Friction  # noqa: E402
-from feederplan.part import make_part  # noqa: E402
-from feederplan.plan import plan_from_dict, solve  # noqa: E402
-from feederplan.squeeze import squeeze_function  # noqa: E402
-from feederplan.verify import prove_plan  # noqa: E402
-from feederplan.vote import vote_curve  # noqa: E402
+from feederplan.geometry.part import make_part  # noqa: E402
+from feederplan.mechanics.friction import Friction  # noqa: E402
+from feederplan.mechanics.squeeze import squeeze_function  # noqa: E402
+from feederplan.mechanics.vote import vote_curve  # noqa: E402
+from feederplan.planning.actions import jaw_period  # noqa: E402
+from feederplan.planning.feeder import FeederSpec  # noqa: E402
+from feederplan.planning.plan import plan_from_dict, solve  # noqa: E402
+from feederplan.planning.verify import prove_plan  # noqa: E402
+from feederplan.readwrite.config import load_part_file  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PARTS = ROOT / "configs" / "parts"

@@ -17,18 +17,18 @@ from hypothesis import strategies as st
 from polygons import random_convex_part, random_star_part
 from scipy.optimize import minimize_scalar
 
-from feederplan.config import load_part_file
-from feederplan.critical import critical_mu, friction_intervals
-from feederplan.feeder import FeederSpec
-from feederplan.friction import Friction
-from feederplan.funnels import effective_direction, push_function
-from feederplan.outline import Arc, Line, sample_segments
-from feederplan.part import make_part
-from feederplan.plan import solve
-from feederplan.psd import push_stability_diagram
-from feederplan.radius import radius_function
-from feederplan.verify import simulate as library_simulate
-from feederplan.vote import vote_curve
+from feederplan.geometry.outline import Arc, Line, sample_segments
+from feederplan.geometry.part import make_part
+from feederplan.geometry.radius import radius_function
+from feederplan.mechanics.critical import critical_mu, friction_intervals
+from feederplan.mechanics.friction import Friction
+from feederplan.mechanics.funnels import effective_direction, push_function
+from feederplan.mechanics.psd import push_stability_diagram
+from feederplan.mechanics.vote import vote_curve
+from feederplan.planning.feeder import FeederSpec
+from feederplan.planning.plan import solve
+from feederplan.planning.verify import simulate as library_simulate
+from feederplan.readwrite.config import load_part_file
 
 TWO_PI = 2.0 * np.pi
 PARTS_DIR = Path(__file__).resolve().parents[1] / "configs" / "parts"

@@ -1,6 +1,6 @@
 """Tests for the set-based test oracle (tests/oracle.py: breadth-first search on
-hand-built models), the gaps of interval unions (feederplan.arcs.free_gaps,
-through the oracle's free_cells) and feederplan.actions.unique_orientations."""
+hand-built models), the gaps of interval unions (feederplan.planning.arcs.free_gaps,
+through the oracle's free_cells) and feederplan.planning.actions.unique_orientations."""
 
 import os
 import sys
@@ -15,8 +15,8 @@ sys.path.insert(0, os.path.dirname(__file__))
 
 from oracle import SearchNode, free_cells, shortest_plan  # noqa: E402
 
-from feederplan.actions import ORIENT_TOL, unique_orientations  # noqa: E402
 from feederplan.errors import FeederplanError, NoPlanError  # noqa: E402
+from feederplan.planning.actions import ORIENT_TOL, unique_orientations  # noqa: E402
 
 # ---------------------------------------------------------------------------
 # A toy model: states are names, each with a set of "orientations"; the

@@ -1,4 +1,4 @@
-"""Tests for feederplan.outline: segments, YAML and SVG parsing, sampling."""
+"""Tests for feederplan.geometry.outline: segments, YAML and SVG parsing, sampling."""
 
 import dataclasses
 import math
@@ -9,7 +9,7 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from feederplan.errors import ConfigError, GeometryError
-from feederplan.outline import (
+from feederplan.geometry.outline import (
     MAX_TURN,
     Arc,
     CubicBezier,

@@ -1,4 +1,4 @@
-"""Tests for feederplan.plan: exact plans on worked examples, every bundled part
+"""Tests for feederplan.planning.plan: exact plans on worked examples, every bundled part
 verified by an independent brute-force integrator (tests/bruteforce.py),
 invariance properties, optimality against an exhaustive grid search, and the
 error cases."""
@@ -19,15 +19,15 @@ from hypothesis import given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 from shapely.geometry import Polygon  # noqa: E402
 
-from feederplan.config import load_part_file  # noqa: E402
 from feederplan.errors import ConfigError, FeederplanError, NoPlanError  # noqa: E402
-from feederplan.feeder import FeederSpec  # noqa: E402
-from feederplan.friction import Friction  # noqa: E402
-from feederplan.funnels import push_function  # noqa: E402
-from feederplan.outline import Arc, sample_segments  # noqa: E402
-from feederplan.part import make_part  # noqa: E402
-from feederplan.plan import solve  # noqa: E402
-from feederplan.vote import vote_curve  # noqa: E402
+from feederplan.geometry.outline import Arc, sample_segments  # noqa: E402
+from feederplan.geometry.part import make_part  # noqa: E402
+from feederplan.mechanics.friction import Friction  # noqa: E402
+from feederplan.mechanics.funnels import push_function  # noqa: E402
+from feederplan.mechanics.vote import vote_curve  # noqa: E402
+from feederplan.planning.feeder import FeederSpec  # noqa: E402
+from feederplan.planning.plan import solve  # noqa: E402
+from feederplan.readwrite.config import load_part_file  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PART_FILES = sorted(glob.glob(str(ROOT / "configs" / "parts" / "*.yaml")))

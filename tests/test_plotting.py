@@ -1,4 +1,4 @@
-"""Tests for feederplan.plotting: artist data, not pixels."""
+"""Tests for feederplan.drawing.plotting: artist data, not pixels."""
 
 import os
 import subprocess
@@ -14,14 +14,14 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 import feederplan  # noqa: E402
-from feederplan import plotting  # noqa: E402
-from feederplan.critical import extended_psd  # noqa: E402
+from feederplan.drawing import plotting  # noqa: E402
 from feederplan.errors import ConfigError, FeederplanError  # noqa: E402
-from feederplan.funnels import push_function  # noqa: E402
-from feederplan.part import make_part  # noqa: E402
-from feederplan.psd import push_stability_diagram  # noqa: E402
-from feederplan.radius import radius_function  # noqa: E402
-from feederplan.vote import vote_curve, wrap  # noqa: E402
+from feederplan.geometry.part import make_part  # noqa: E402
+from feederplan.geometry.radius import radius_function  # noqa: E402
+from feederplan.mechanics.critical import extended_psd  # noqa: E402
+from feederplan.mechanics.funnels import push_function  # noqa: E402
+from feederplan.mechanics.psd import push_stability_diagram  # noqa: E402
+from feederplan.mechanics.vote import vote_curve, wrap  # noqa: E402
 
 RECT = [[0, 0], [2, 0], [2, 1], [0, 1]]
 ELL = [[0, 0], [10, 0], [10, 1], [1, 1], [1, 10], [0, 10]]
@@ -69,7 +69,7 @@ def seg_points(collection):
 def test_import_does_not_import_matplotlib():
     root = str(Path(feederplan.__file__).resolve().parents[1])
     env = dict(os.environ, PYTHONPATH=root + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    code = "import sys, feederplan.plotting; print('matplotlib' in sys.modules)"
+    code = "import sys, feederplan.drawing.plotting; print('matplotlib' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env=env, check=True)
     assert out.stdout.strip() == "False"
@@ -80,10 +80,10 @@ def test_drawing_needs_no_pyplot(tmp_path):
     env = dict(os.environ, PYTHONPATH=root + os.pathsep + os.environ.get("PYTHONPATH", ""))
     code = (
         "import sys, numpy as np\n"
-        "from feederplan.part import make_part\n"
-        "from feederplan.vote import vote_curve\n"
-        "from feederplan.psd import push_stability_diagram\n"
-        "from feederplan import plotting as P\n"
+        "from feederplan.geometry.part import make_part\n"
+        "from feederplan.mechanics.vote import vote_curve\n"
+        "from feederplan.mechanics.psd import push_stability_diagram\n"
+        "from feederplan.drawing import plotting as P\n"
         f"p = make_part({RECT!r}); v = vote_curve(p)\n"
         "ax = P.plot_psd(push_stability_diagram(v, 0.3, resolution=np.radians(4)), v)\n"
         f"P.save_figure(ax.figure, {str(tmp_path / 'x.png')!r})\n"
@@ -321,25 +321,25 @@ def test_plot_radius(rect, ell):
 
 @pytest.fixture(scope="module")
 def rect_push_plan(rect):
-    from feederplan.friction import Friction
-    from feederplan.plan import solve
+    from feederplan.mechanics.friction import Friction
+    from feederplan.planning.plan import solve
     return solve(rect, Friction(0.0), n_starts=1000)
 
 
 @pytest.fixture(scope="module")
 def rect_conveyor_plan(rect):
-    from feederplan.feeder import FeederSpec
-    from feederplan.friction import Friction
-    from feederplan.plan import solve
+    from feederplan.mechanics.friction import Friction
+    from feederplan.planning.feeder import FeederSpec
+    from feederplan.planning.plan import solve
     return solve(rect, Friction(0.3), FeederSpec("conveyor"), n_starts=1000)
 
 
 @pytest.fixture(scope="module")
 def bracket_conveyor_plan():
-    from feederplan.config import load_part_file
-    from feederplan.feeder import FeederSpec
-    from feederplan.friction import Friction
-    from feederplan.plan import solve
+    from feederplan.mechanics.friction import Friction
+    from feederplan.planning.feeder import FeederSpec
+    from feederplan.planning.plan import solve
+    from feederplan.readwrite.config import load_part_file
     path = Path(feederplan.__file__).resolve().parents[1] / "configs" / "parts" / "l-bracket.yaml"
     return solve(load_part_file(path).part, Friction(0.2, 0.4), FeederSpec("conveyor"),
                  n_starts=1000)

@@ -1,4 +1,4 @@
-"""Tests for feederplan.simulate: the MuJoCo push rig against the quasi-static rules.
+"""Tests for feederplan.sim.simulate: the MuJoCo push rig against the quasi-static rules.
 
 As SIMULATION.md advises, the rig is tested with sweeps across known
 thresholds (MECHANICS.md's 2 x 1 rectangle), not only with random samples.
@@ -19,16 +19,16 @@ import pytest
 
 mujoco = pytest.importorskip("mujoco")
 
-from feederplan import simulate as sim  # noqa: E402
-from feederplan.config import load_part_file  # noqa: E402
 from feederplan.errors import FeederplanError  # noqa: E402
-from feederplan.feeder import FeederSpec  # noqa: E402
-from feederplan.friction import Friction  # noqa: E402
-from feederplan.funnels import effective_direction, push_function  # noqa: E402
-from feederplan.part import make_part  # noqa: E402
-from feederplan.plan import solve  # noqa: E402
-from feederplan.verify import simulate as rules  # noqa: E402
-from feederplan.vote import vote_curve  # noqa: E402
+from feederplan.geometry.part import make_part  # noqa: E402
+from feederplan.mechanics.friction import Friction  # noqa: E402
+from feederplan.mechanics.funnels import effective_direction, push_function  # noqa: E402
+from feederplan.mechanics.vote import vote_curve  # noqa: E402
+from feederplan.planning.feeder import FeederSpec  # noqa: E402
+from feederplan.planning.plan import solve  # noqa: E402
+from feederplan.planning.verify import simulate as rules  # noqa: E402
+from feederplan.readwrite.config import load_part_file  # noqa: E402
+from feederplan.sim import simulate as sim  # noqa: E402
 
 RECT = make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="rectangle", units="cm")
 TRI = make_part([[0, 0], [4, 0], [0, 3]], name="triangle-3-4-5", units="cm")

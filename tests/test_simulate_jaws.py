@@ -1,4 +1,4 @@
-"""MuJoCo parallel-jaw rig: squeezes and push-grasps against feederplan.squeeze.
+"""MuJoCo parallel-jaw rig: squeezes and push-grasps against feederplan.mechanics.squeeze.
 
 As SIMULATION.md advises, the rig is tested across a known threshold (the
 2 x 1 rectangle's squeeze breakpoint at atan 2 = 63.43 deg), not only on
@@ -16,12 +16,12 @@ import pytest
 
 mujoco = pytest.importorskip("mujoco")
 
-from feederplan import simulate as sim  # noqa: E402
-from feederplan.config import load_part_file  # noqa: E402
 from feederplan.errors import FeederplanError  # noqa: E402
-from feederplan.friction import Friction  # noqa: E402
-from feederplan.part import make_part  # noqa: E402
-from feederplan.squeeze import push_grasp_function, squeeze_function  # noqa: E402
+from feederplan.geometry.part import make_part  # noqa: E402
+from feederplan.mechanics.friction import Friction  # noqa: E402
+from feederplan.mechanics.squeeze import push_grasp_function, squeeze_function  # noqa: E402
+from feederplan.readwrite.config import load_part_file  # noqa: E402
+from feederplan.sim import simulate as sim  # noqa: E402
 
 RECT = make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="rectangle", units="cm")
 PARTS = Path(__file__).resolve().parent.parent / "configs" / "parts"
@@ -66,7 +66,7 @@ def test_squeeze_matches_the_squeeze_function(phi0):
 def test_squeeze_stalls_at_a_tie():
     """The L-bracket from 230 deg: d falls towards 206.57 deg, where its hull's
     diagonal is flush and d stops falling at first order; the part stalls
-    there (feederplan.squeeze, ties='stall'), not at 180 deg (Goldberg)."""
+    there (feederplan.mechanics.squeeze, ties='stall'), not at 180 deg (Goldberg)."""
     part = load_part_file(PARTS / "l-bracket.yaml").part
     tie = math.degrees(math.atan2(10, 20)) + 180.0
     s, g = squeeze_function(part), squeeze_function(part, ties="goldberg")
@@ -185,8 +185,8 @@ def test_unknown_plan_model():
 @pytest.mark.parametrize("name", ["l-bracket", "trapezoid"])
 def test_bundled_squeeze_plan_from_solve_orients_the_part(name):
     """A bundled part's squeeze plan from ``solve``: 20 starts with FEEDERPLAN_SIM_FULL=1, >= 90 %."""
-    from feederplan.feeder import FeederSpec
-    from feederplan.plan import solve
+    from feederplan.planning.feeder import FeederSpec
+    from feederplan.planning.plan import solve
 
     pf = load_part_file(PARTS / f"{name}.yaml")
     plan = solve(pf.part, pf.friction, FeederSpec("squeeze"), n_starts=2000)

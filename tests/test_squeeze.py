@@ -1,4 +1,4 @@
-"""Tests for feederplan.squeeze: diameter, squeeze and push-grasp functions.
+"""Tests for feederplan.mechanics.squeeze: diameter, squeeze and push-grasp functions.
 
 Worked examples with answers by hand first, then a brute force that shares
 no code with the fast path (it rotates the outline's points in tiny steps
@@ -19,10 +19,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from bruteforce import rest_orientation  # noqa: E402
 from polygons import random_convex_part, random_star_part  # noqa: E402
 
-from feederplan.config import load_part_file, part_file_from_mapping  # noqa: E402
-from feederplan.funnels import PushFunction, push_function  # noqa: E402
-from feederplan.part import make_part  # noqa: E402
-from feederplan.squeeze import (  # noqa: E402
+from feederplan.geometry.part import make_part  # noqa: E402
+from feederplan.mechanics.funnels import PushFunction, push_function  # noqa: E402
+from feederplan.mechanics.squeeze import (  # noqa: E402
     DiameterFunction,
     SqueezeFunction,
     diameter_curve,
@@ -30,7 +29,8 @@ from feederplan.squeeze import (  # noqa: E402
     push_grasp_function,
     squeeze_function,
 )
-from feederplan.vote import vote_curve  # noqa: E402
+from feederplan.mechanics.vote import vote_curve  # noqa: E402
+from feederplan.readwrite.config import load_part_file, part_file_from_mapping  # noqa: E402
 
 TWO_PI = 2 * np.pi
 PARTS = Path(__file__).resolve().parent.parent / "configs" / "parts"

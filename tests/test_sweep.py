@@ -1,4 +1,4 @@
-"""Tests for feederplan.sweep and feederplan.htmlreport (``feederplan sweep``).
+"""Tests for feederplan.studies.sweep and feederplan.drawing.htmlreport (``feederplan sweep``).
 
 The worked example is the 2 x 1 rectangle of MECHANICS.md: critical friction
 mu = 0.5 and 2; free pushes need 2 steps below mu = 0.5 and 1 above it.
@@ -16,9 +16,9 @@ from pathlib import Path
 
 import pytest
 
-from feederplan import htmlreport
-from feederplan import sweep as sw
+from feederplan.drawing import htmlreport
 from feederplan.errors import ConfigError
+from feederplan.studies import sweep as sw
 
 ROOT = Path(__file__).resolve().parents[1]
 PARTS = ROOT / "configs" / "parts"
@@ -100,8 +100,8 @@ def test_recommendation_is_reverified_at_every_grid_mu_of_its_interval(rect):
 
 
 def test_recommendation_prefers_short_then_wide():
-    from feederplan.feeder import FeederSpec
-    from feederplan.part import make_part
+    from feederplan.geometry.part import make_part
+    from feederplan.planning.feeder import FeederSpec
 
     rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="r")
     mu = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
@@ -159,7 +159,7 @@ def test_fences_that_would_jam_are_cut():
 
 
 def test_no_plan_row_from_the_jamming_rule():
-    from feederplan.config import part_file_from_mapping
+    from feederplan.readwrite.config import part_file_from_mapping
 
     pf = part_file_from_mapping({"outline": {"polygon": [[0, 0], [2, 0], [2, 1], [0, 1]]},
                                  "feeder": {"model": "conveyor", "beta_deg": [40, 60]}}, where="r.yaml")

@@ -1,0 +1,569 @@
+"""Arcs of orientations and the exact shortest plan for free actions.
+
+A push function (or any action's step function) is a monotone step function
+of the circle. Seen by a planner, one action is a :class:`StepMap`: the
+circle of orientations (period P, the part's symmetry period) split into
+*free cells* (open intervals) separated by *blocked* intervals, where the
+outcome may change (the funnel breakpoints, or, over a friction range, the
+orientations swept by them). Every orientation of a free cell ends in the
+same small set of stable orientations; the map is monotone, so the smallest
+and largest outcomes of the cells, lifted to the real line, never decrease
+from one cell to the next.
+
+Arcs, not sets
+--------------
+The orientations a plan must still collapse form an **arc**. A closed arc
+J = [x, x + L] whose ends lie in the free cells i and j (i <= j, lifted) is
+mapped, by each representative step function r, into the arc from its
+outcome at cell i to its outcome at cell j, and it contains the images of
+its two ends; so the image lies in the smallest arc holding those R arcs,
+of span ``S(i, j)`` (:func:`cover`), whatever lies in between. The widest
+arc that lands in cells i..j has width ``W(i, j) = hi[j] - lo[i]``. A finite
+set of orientations can therefore be collapsed exactly when its smallest
+covering arc can, and only its span matters when the action may be rotated
+freely (alpha is free): the rest is translation.
+
+Goldberg's chain
+----------------
+Let ``A_k`` be the widest span that k actions can collapse to one
+orientation while every action keeps its arc at least ``m`` inside its free
+cells: ``A_0 = 0`` and ``A_k = max {W(i, j) - 2 m : S(i, j) <= A_{k-1}}``
+over every action's runs of cells. A span L can be collapsed in k steps iff
+``L <= A_k``: a run that accepts L with margin m and whose image has span
+``S <= A_{k-1}`` is exactly a first step of such a plan, and the image of an
+arc of span L is never narrower than S, so no other choice does better. The
+first action takes every orientation to its stable set, of span L1 (the
+circle less its largest gap); the shortest plan has ``1 + min {k : A_k >=
+L1}`` steps, minimised over first actions. ``A_k`` never decreases, and it
+can only take the finitely many values ``W - 2m``; once it stops growing it
+never grows again, and a span it has not reached then cannot be collapsed by
+any number of steps: "no plan" is a proof, not a search limit.
+
+The largest smallest margin among the shortest plans is found by bisection
+on m (the length for margin m never decreases in m), and the plan is built
+forward: at each step the run with the widest cells among those whose image
+the remaining steps can collapse, the arc centred in it.
+
+References
+----------
+.. [1] K. Y. Goldberg, "Orienting polygonal parts without sensors",
+   Algorithmica 10, 1993.
+.. [2] R.-P. Berretty, K. Goldberg, M. H. Overmars, A. F. van der Stappen,
+   "Computing fence designs for orienting parts", Comput. Geom. 10, 1998.
+"""
+
+from __future__ import annotations
+
+from bisect import bisect_right
+from dataclasses import dataclass
+from typing import Any, Optional, Sequence
+
+import numpy as np
+
+from ..errors import NoPlanError
+
+__all__ = ["StepMap", "step_map", "lifted_outcome", "cover", "FreeStep", "FreePlan", "free_plan", "widest_margin",
+           "span_of",
+           "free_gaps", "MARGIN_EPS", "SPAN_TOL"]
+
+#: The smallest margin (radians) a plan may have: an arc end closer than this
+#: to a blocked interval rests on a tie.
+MARGIN_EPS = 1e-9
+#: Spans closer than this (radians) are equal.
+SPAN_TOL = 1e-11
+#: Bisection steps for the largest margin (P / 2**50 is far below any tolerance).
+MARGIN_BISECTIONS = 50
+
+
+def free_gaps(lo, hi, period: float, *, min_width: float = 2 * MARGIN_EPS):
+    """Gaps of the union of closed intervals [lo_i, hi_i] on a circle of ``period``.
+
+    Returns two arrays (start, end), start ascending in [0, period), end >
+    start (end may exceed period). Gaps no wider than ``min_width`` (which
+    cannot hold an arc end with the smallest margin) are dropped.
+
+    Examples
+    --------
+    >>> s, e = free_gaps(np.array([1.0, 5.0]), np.array([2.0, 5.0]), 6.0)
+    >>> s.tolist(), e.tolist()
+    ([2.0, 5.0], [5.0, 7.0])
+    >>> free_gaps(np.array([0.0]), np.array([7.0]), 6.0)[0].tolist()
+    []
+    """
+    lo = np.asarray(lo, float).ravel()
+    hi = np.asarray(hi, float).ravel()
+    if len(lo) == 0:
+        return np.array([0.0]), np.array([float(period)])
+    w = np.minimum(hi - lo, period)
+    s = np.mod(lo, period)
+    order = np.argsort(s)
+    s, e = s[order].tolist(), (s[order] + w[order]).tolist()
+    ms, me = [s[0]], [e[0]]
+    for a, b in zip(s[1:], e[1:]):
+        if a <= me[-1]:
+            me[-1] = max(me[-1], b)
+        else:
+            ms.append(a)
+            me.append(b)
+    # blocks that reach round the seam swallow the first ones
+    while len(ms) > 1 and me[-1] >= ms[0] + period:
+        me[-1] = max(me[-1], me[0] + period)
+        ms.pop(0)
+        me.pop(0)
+    if me[-1] - ms[0] >= period:
+        return np.array([]), np.array([])
+    g0 = np.array(me)
+    g1 = np.append(ms[1:], ms[0] + period)
+    keep = g1 - g0 > min_width
+    g0, g1 = g0[keep], g1[keep]
+    g0m = np.mod(g0, period)
+    g1 = g1 + (g0m - g0)
+    order = np.argsort(g0m)
+    return g0m[order], g1[order]
+
+
+def span_of(x, period: float) -> tuple:
+    """(start, span) of the smallest closed arc holding the orientations ``x``.
+
+    Examples
+    --------
+    >>> s, L = span_of([0.1, 6.0, 0.3], 2 * np.pi)
+    >>> round(s, 3), round(L, 3)
+    (6.0, 0.583)
+    """
+    v = np.sort(np.mod(np.asarray(x, float), period))
+    if len(v) <= 1:
+        return (float(v[0]) if len(v) else 0.0), 0.0
+    gaps = np.diff(np.append(v, v[0] + period))
+    g = int(np.argmax(gaps))
+    start = float(v[(g + 1) % len(v)])
+    return start, float(period - gaps[g])
+
+
+@dataclass(frozen=True, eq=False)
+class StepMap:
+    """One action as a set-valued monotone step function on a circle.
+
+    Attributes
+    ----------
+    period : float
+        Circumference of the circle (radians).
+    lo, hi : ndarray, shape (K,)
+        The free cells (open intervals), ``lo`` ascending in [0, period),
+        ``lo[i] < hi[i] <= lo[i + 1]`` (lifted).
+    outcomes : ndarray, shape (K, R)
+        Lifted outcomes of every cell, one column per representative step
+        function (R >= 1); non-decreasing down each column.
+    values : ndarray
+        Every outcome modulo ``period``, sorted and distinct.
+    label : object
+        What the action is (its parameters), for the caller.
+    """
+
+    period: float
+    lo: np.ndarray
+    hi: np.ndarray
+    outcomes: np.ndarray
+    values: np.ndarray
+    label: Any = None
+
+    @property
+    def n_cells(self) -> int:
+        return len(self.lo)
+
+    @property
+    def first_span(self) -> float:
+        """Span of the outcomes of the action applied to every orientation."""
+        return span_of(self.values, self.period)[1]
+
+    def lifted(self, t) -> np.ndarray:
+        """Outcomes (one column per representative) of the lifted cells t."""
+        t = np.asarray(t)
+        K = self.n_cells
+        return self.outcomes[np.mod(t, K)] + (self.period * np.floor_divide(t, K))[..., None]
+
+    def runs(self):
+        """Width W and image span S of every run of cells i..j (flattened).
+
+        The image of an arc whose ends lie in cells i and j is, for each
+        representative r, the arc from its outcome at cell i to its outcome
+        at cell j; S is the span of the smallest arc holding all of them
+        (:func:`cover`). Returns (W, S, i, j) with j lifted (i <= j < i + K);
+        runs whose image may go all the way round are left out.
+        """
+        K = self.n_cells
+        P = self.period
+        i = np.repeat(np.arange(K), K)
+        j = i + np.tile(np.arange(K), K)
+        hi2 = np.concatenate([self.hi, self.hi + P])
+        W = hi2[j] - self.lo[i]
+        _, S = cover(self.lifted(i), self.lifted(j), P)
+        ok = S < P - SPAN_TOL
+        return W[ok], S[ok], i[ok], j[ok]
+
+    def image(self, x) -> np.ndarray:
+        """Every possible outcome (modulo the period) of the orientations ``x``.
+
+        A point in a free cell gives that cell's outcomes; a point in a
+        blocked interval may end, for each representative, anywhere between
+        its outcomes at the cells before and after (monotonicity), so every
+        outcome in those arcs is included.
+        """
+        P = self.period
+        K = self.n_cells
+        xs = np.mod(np.asarray(x, float).ravel(), P)
+        lo2 = np.concatenate([self.lo - P, self.lo, self.lo + P])
+        hi2 = np.concatenate([self.hi - P, self.hi, self.hi + P])
+        c = np.searchsorted(lo2, xs, side="right") - 1
+        inside = xs < hi2[c]
+        ci = np.mod(c, K)
+        out = [self.outcomes[ci[inside]].ravel()]
+        v = self.values
+        for t in (c[~inside] - K).tolist():     # lifted index of the cell before the point
+            before, after = self.lifted(t), self.lifted(t + 1)
+            for a, b in zip(before.tolist(), after.tolist()):
+                lifts = np.concatenate([v + P * r for r in range(int(np.floor(a / P)) - 1,
+                                                                int(np.ceil(b / P)) + 2)])
+                out.append(lifts[(lifts >= a - SPAN_TOL) & (lifts <= b + SPAN_TOL)])
+        allv = np.mod(np.concatenate(out), P)
+        return _distinct(allv, P)
+
+
+def cover(a, b, period: float):
+    """(start, span) of the smallest arc holding the arcs [a_r, b_r] (last axis).
+
+    Each row holds R arcs from ``a`` to ``b`` (lifted, b >= a); the result
+    is the complement of the largest gap their union leaves on the circle
+    (span >= period when they cover it).
+
+    Examples
+    --------
+    >>> s, L = cover(np.array([[0.0, 5.5]]), np.array([[1.0, 6.5]]), 2 * np.pi)
+    >>> round(float(s[0]), 3), round(float(L[0]), 3)      # from 5.5 round through 0 to 1
+    (5.5, 1.783)
+    """
+    a = np.atleast_2d(np.asarray(a, float))
+    b = np.atleast_2d(np.asarray(b, float))
+    if a.shape[-1] == 1:
+        return a[..., 0], (b - a)[..., 0]
+    s = np.mod(a, period)
+    e = s + (b - a)
+    order = np.argsort(s, axis=-1)
+    s = np.take_along_axis(s, order, -1)
+    e = np.take_along_axis(e, order, -1)
+    reach = np.maximum.accumulate(e, axis=-1)
+    inner = s[..., 1:] - reach[..., :-1]
+    wrap_gap = s[..., 0] + period - reach[..., -1]
+    gaps = np.concatenate([inner, wrap_gap[..., None]], axis=-1)
+    g = np.argmax(gaps, axis=-1)
+    G = np.take_along_axis(gaps, g[..., None], -1)[..., 0]
+    nxt = np.where(g == gaps.shape[-1] - 1, 0, g + 1)
+    start = np.take_along_axis(s, nxt[..., None], -1)[..., 0]
+    return start, np.where(G > 0, period - G, np.inf)
+
+
+def _distinct(v, period: float, tol: float = 1e-9) -> np.ndarray:
+    v = np.sort(np.mod(np.asarray(v, float), period))
+    v = np.where(v >= period - tol, 0.0, v)
+    v = np.sort(v)
+    if len(v) == 0:
+        return v
+    keep = np.concatenate([[True], np.diff(v) > tol])
+    return v[keep]
+
+
+def lifted_outcome(fn, x) -> np.ndarray:
+    """Outcome of ``fn`` from each x, lifted next to x (the part's real turn).
+
+    The funnel of x holds its outcome unwrapped (``orientations[j].funnel``,
+    as push functions and squeeze functions give it); without orientations
+    the outcome is taken inside its funnel.
+    """
+    b = np.asarray(fn.breakpoints, float)
+    s = np.asarray(fn.stable, float)
+    m = len(b)
+    two_pi = 2.0 * np.pi
+    x = np.asarray(x, float)
+    xw = np.mod(x, two_pi)
+    j = np.mod(np.searchsorted(b, xw, side="right") - 1, m)
+    orients = getattr(fn, "orientations", ())
+    if len(orients) == m:
+        lo = np.array([o.funnel[0] for o in orients])
+        phi = np.array([o.phi for o in orients])
+        k = np.floor((xw - lo[j]) / two_pi)       # the lap that puts x in its unwrapped funnel
+        return phi[j] + two_pi * k - xw + x
+    s_l = np.where(s < b, s + two_pi, s)
+    xw = np.where(xw < b[j], xw + two_pi, xw)
+    return s_l[j] - xw + x
+
+
+def step_map(functions: Sequence, period: float, blocked=None, *, label=None) -> Optional[StepMap]:
+    """The :class:`StepMap` of an action whose outcome is the union over ``functions``.
+
+    Parameters
+    ----------
+    functions : sequence
+        Monotone step functions of the circle with ``breakpoints`` (ascending
+        in [0, 2*pi)) and ``stable`` (the outcome of the funnel from
+        breakpoint i to i + 1), such as :class:`feederplan.mechanics.funnels.PushFunction`;
+        periodic with ``period``.
+    period : float
+        The circle's period (radians), 2*pi/k for a part of k-fold symmetry.
+    blocked : (ndarray, ndarray), optional
+        Closed intervals (lo, hi) where the outcome can change across the
+        functions (for a friction range, the orientations the breakpoints
+        sweep); default: the breakpoints of every function.
+    label : object
+        Stored on the result.
+
+    Returns
+    -------
+    StepMap or None
+        None when a function has no stable orientation (the part rolls or
+        never turns), or no orientation is outside the blocked intervals.
+
+    Examples
+    --------
+    The normal push of a 2 x 1 rectangle, modulo its half-turn symmetry:
+
+    >>> from feederplan.geometry.part import make_part
+    >>> from feederplan.mechanics.vote import vote_curve
+    >>> from feederplan.mechanics.funnels import push_function
+    >>> p = push_function(vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]])), np.pi / 2)
+    >>> m = step_map([p], np.pi)
+    >>> np.degrees(m.lo).round(2).tolist(), np.degrees(m.hi).round(2).tolist()
+    ([63.43, 116.57], [116.57, 243.43])
+    >>> np.degrees(m.outcomes[:, 0]).round(2).tolist()
+    [90.0, 180.0]
+    """
+    functions = list(functions)
+    if not functions or any(len(f.stable) == 0 for f in functions):
+        return None
+    if blocked is None:
+        b = np.concatenate([np.asarray(f.breakpoints, float) for f in functions])
+        blocked = (b, b)
+    lo, hi = free_gaps(blocked[0], blocked[1], period)
+    if len(lo) == 0:
+        return None
+    mid = 0.5 * (lo + hi)
+    outs = np.column_stack([lifted_outcome(f, mid) for f in functions])
+    values = _distinct(np.concatenate([np.asarray(f.stable, float) for f in functions]), period)
+    return StepMap(period=float(period), lo=lo, hi=hi, outcomes=outs, values=values, label=label)
+
+
+@dataclass(frozen=True)
+class FreeStep:
+    """One step of a free plan (radians).
+
+    Attributes
+    ----------
+    alpha : float
+        Rotation of the part relative to the action's frame before the step.
+    label : object
+        The action (the :attr:`StepMap.label`).
+    margin : float
+        Distance from the arc's ends to the blocked intervals (inf for the first step).
+    orientations : ndarray
+        The orientations the part may be in after the step (modulo the period).
+    """
+
+    alpha: float
+    label: Any
+    margin: float
+    orientations: np.ndarray
+
+
+@dataclass(frozen=True)
+class FreePlan:
+    """A shortest free plan and the widest-arc chain that proves its length.
+
+    Attributes
+    ----------
+    steps : tuple of FreeStep
+    margin : float
+        Smallest step margin (radians; inf for one step).
+    chain : tuple of float
+        ``A_1, A_2, ...``: the widest spans 1, 2, ... steps collapse with the
+        plan's margin (radians).
+    """
+
+    steps: tuple
+    margin: float
+    chain: tuple
+
+    @property
+    def length(self) -> int:
+        return len(self.steps)
+
+
+class _Front:
+    """The runs of every action as a Pareto front: widest W for an image span <= S."""
+
+    def __init__(self, maps):
+        Ws, Ss, who = [], [], []
+        for k, m in enumerate(maps):
+            W, S, i, j = m.runs()
+            Ws.append(W)
+            Ss.append(S)
+            who.append(np.column_stack([np.full(len(W), k), i, j]))
+        W = np.concatenate(Ws) if Ws else np.zeros(0)
+        S = np.concatenate(Ss) if Ss else np.zeros(0)
+        who = np.concatenate(who) if who else np.zeros((0, 3), int)
+        order = np.lexsort((-W, S))
+        W, S, who = W[order], S[order], who[order]
+        best = np.maximum.accumulate(W) if len(W) else W
+        keep = np.concatenate([[True], best[1:] > best[:-1]]) if len(W) else np.zeros(0, bool)
+        self.S = S[keep].tolist()
+        self.W = W[keep].tolist()
+        self.who = [tuple(int(v) for v in r) for r in who[keep]]
+
+    def widest(self, s_max: float):
+        """(W, (map, i, j)) of the widest run whose image span is at most s_max, or None."""
+        k = bisect_right(self.S, s_max + SPAN_TOL) - 1
+        if k < 0:
+            return None
+        return self.W[k], self.who[k]
+
+
+def _chain(front: _Front, margin: float, target: float, limit: Optional[int]):
+    """A_1.. until A_k >= target (returns k), a fixed point or ``limit`` steps."""
+    A = [0.0]
+    while True:
+        if target <= A[-1] + SPAN_TOL:
+            return len(A) - 1, A
+        if limit is not None and len(A) - 1 >= limit:
+            return None, A
+        w = front.widest(A[-1])
+        nxt = -np.inf if w is None else w[0] - 2.0 * margin
+        if nxt <= A[-1] + SPAN_TOL:
+            return None, A          # the chain has stopped growing: it never grows again
+        A.append(nxt)
+
+
+def widest_margin(maps: Sequence[StepMap], length: int) -> float:
+    """The largest margin (radians) of a free plan of at most ``length`` steps (0 if there is none).
+
+    Any plan whose steps are these actions with constrained shifts (conveyor
+    fences) is also a free plan, so this bounds its margin from above.
+    """
+    maps = [m for m in maps if m is not None]
+    if not maps or length <= 1:
+        return 0.0 if not maps else 0.5 * maps[0].period
+    front = _Front(maps)
+    L1 = min(m.first_span for m in maps)
+    good, bad = 0.0, 0.5 * maps[0].period
+    if _chain(front, MARGIN_EPS, L1, length - 1)[0] is None:
+        return 0.0
+    for _ in range(MARGIN_BISECTIONS):
+        mid = 0.5 * (good + bad)
+        if _chain(front, mid, L1, length - 1)[0] is not None:
+            good = mid
+        else:
+            bad = mid
+        if bad - good <= 1e-12:
+            break
+    return bad
+
+
+def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None, *,
+              min_margin: float = 0.0, max_length: Optional[int] = None,
+              lengths_only: bool = False) -> FreePlan:
+    """The shortest plan of freely rotated actions, with the largest smallest margin.
+
+    Parameters
+    ----------
+    maps : sequence of StepMap
+        The actions a step after the first may take (all of one period).
+    first : sequence of StepMap, optional
+        The actions the first step may take (default ``maps``). Earlier
+        actions are preferred where several give the same length and margin.
+    min_margin : float
+        Smallest margin (radians) every step after the first must keep.
+    max_length : int, optional
+        Longest plan wanted; None for no limit (the optimum decides).
+    lengths_only : bool
+        Skip the margin search (the steps are then not built: ``steps`` holds
+        only placeholders of the right length).
+
+    Returns
+    -------
+    FreePlan
+
+    Raises
+    ------
+    NoPlanError
+        ``reason="stuck"`` when no plan exists (a proof: the chain of widest
+        arcs stopped growing before it held the first action's outcomes),
+        ``reason="length"`` when the shortest plan is longer than
+        ``max_length`` (the message gives its length).
+
+    Examples
+    --------
+    The 2 x 1 rectangle under normal pushes: two pushes orient it up to its
+    half-turn symmetry.
+
+    >>> from feederplan.geometry.part import make_part
+    >>> from feederplan.mechanics.vote import vote_curve
+    >>> from feederplan.mechanics.funnels import push_function
+    >>> p = push_function(vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]])), np.pi / 2)
+    >>> plan = free_plan([step_map([p], np.pi)])
+    >>> plan.length, round(float(np.degrees(plan.margin)), 3)
+    (2, 18.435)
+    """
+    maps = [m for m in maps if m is not None]
+    first = maps if first is None else [m for m in first if m is not None]
+    if not first:
+        raise NoPlanError("no admissible action has a stable orientation", reason="rolls")
+    period = first[0].period
+    front = _Front(maps)
+    spans = [m.first_span for m in first]
+    L1 = min(spans)
+    floor = max(float(min_margin), MARGIN_EPS)
+
+    def length_at(m, limit):
+        k, A = _chain(front, m, L1, limit)
+        return (None if k is None else k + 1), A
+
+    n, A = length_at(floor, None)
+    if n is None:
+        widest = A[-1]
+        safe = (f" while keeping {np.degrees(min_margin):g} deg from every funnel boundary"
+                if min_margin > 0 else "")
+        raise NoPlanError(
+            f"no plan exists: the widest arc of orientations any sequence of steps can collapse{safe} "
+            f"spans {np.degrees(max(widest, 0.0)):.3f} deg, but the first step leaves the part in an arc "
+            f"of {np.degrees(L1):.3f} deg (of a {np.degrees(period):g} deg period)", reason="stuck")
+    if max_length is not None and n > max_length:
+        steps = "step" if max_length == 1 else "steps"
+        raise NoPlanError(f"no plan of at most {max_length} {steps} (the shortest has {n})", reason="length")
+    if lengths_only:
+        return FreePlan(steps=(None,) * n, margin=np.nan, chain=tuple(A[1:]))
+    # the largest margin that keeps the length
+    good, bad = floor, 0.5 * period
+    if n > 1:
+        for _ in range(MARGIN_BISECTIONS):
+            mid = 0.5 * (good + bad)
+            if length_at(mid, n - 1)[0] == n:
+                good = mid
+            else:
+                bad = mid
+            if bad - good <= 1e-12:
+                break
+    m = good
+    _, A = length_at(m, n - 1)
+    # build forward: the first action that fits, in the caller's order of preference
+    f1 = next(k for k, s in enumerate(spans) if s <= A[n - 1] + SPAN_TOL)
+    X = first[f1].values
+    steps = [FreeStep(0.0, first[f1].label, np.inf, X)]
+    for t in range(1, n):
+        x0, L = span_of(X, period)
+        W, (k, i, j) = front.widest(A[n - 1 - t])
+        sm = maps[k]
+        margin = 0.5 * (W - L)
+        alpha = float(np.mod(sm.lo[i] + margin - x0, period))
+        X = sm.image(X + alpha)
+        steps.append(FreeStep(alpha, sm.label, float(margin), X))
+    if len(X) != 1:
+        raise NoPlanError("internal: the arc plan does not end in one orientation", reason="internal")
+    margin = min((s.margin for s in steps[1:]), default=np.inf)
+    return FreePlan(steps=tuple(steps), margin=float(margin), chain=tuple(A[1:]))

@@ -1,0 +1,351 @@
+"""Verification of a plan: an exact proof for polygons, and a re-simulation.
+
+Two checks, neither of which uses the planner's arcs or event cells.
+
+* **Proof** (polygon hulls, :func:`prove_plan`): the plan's concrete actions
+  are composed exactly. The first action takes every orientation (but the
+  finitely many balanced exactly on a divergent orientation) to one of its
+  stable orientations; for a friction range these are the stable
+  orientations of one push function per topology cell of tau, since for a
+  polygon they change only there. Each later action maps that finite set
+  exactly: an orientation outside the orientations the breakpoints sweep
+  over the friction range has the same outcome for every mu of a topology
+  cell, and one inside may end at any outcome between those of its two
+  neighbouring free cells (monotonicity), all of which are taken. The plan
+  is proved when one orientation is left, modulo the symmetry period: every
+  orientation, not a sample, for every friction value of the range.
+* **Re-simulation** (:func:`verify_plan`): N initial orientations, and for
+  every friction value sampled across the range the plan's actions applied
+  one by one, evaluating the push function of the effective direction that
+  push really has at that friction. It is the only check for curved
+  outlines, whose stable orientations move with tau, and the second one for
+  polygons.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..mechanics.friction import Friction
+from ..mechanics.funnels import effective_direction
+from ..mechanics.vote import TWO_PI, VoteCurve, wrap
+
+#: Orientations closer than this (radians) are one in the proof.
+PROOF_TOL = 1e-7
+
+__all__ = ["Verification", "Proof", "verify_plan", "prove_plan", "N_STARTS", "N_MU", "FINAL_TOL"]
+
+N_STARTS = 10_000
+N_MU = 21
+#: Final orientations within this (radians) of the plan's count as success.
+FINAL_TOL = 1e-6
+
+
+@dataclass(frozen=True)
+class Verification:
+    """The record of a plan's re-simulation.
+
+    Attributes
+    ----------
+    n_starts : int
+        Initial orientations simulated at each friction value.
+    mu : tuple of float
+        Friction values simulated.
+    successes : int
+        (start, mu) pairs that ended in the plan's final orientation.
+    min_margin : float
+        Smallest distance (radians) seen between an orientation and a funnel
+        breakpoint before each push after the first.
+    proof : Proof or None
+        The exact proof, for polygon hulls (None for curved outlines).
+    """
+
+    n_starts: int
+    mu: tuple
+    successes: int
+    min_margin: float
+    proof: "Proof | None" = None
+
+    @property
+    def method(self) -> str:
+        """"proof" when the plan was proved exactly (and re-simulated), else "sampled"."""
+        return "proof" if self.proof is not None and self.proof.ok else "sampled"
+
+    @property
+    def proved(self) -> bool:
+        return self.proof is not None and self.proof.ok
+
+    @property
+    def trials(self) -> int:
+        return self.n_starts * len(self.mu)
+
+    @property
+    def success_fraction(self) -> float:
+        return self.successes / self.trials if self.trials else 0.0
+
+    @property
+    def ok(self) -> bool:
+        sampled = self.successes == self.trials and self.trials > 0
+        return sampled and (self.proof is None or self.proof.ok)
+
+    def to_dict(self) -> dict:
+        d = {"method": self.method, "proved": self.proved}
+        if self.proof is not None:
+            d["proof"] = self.proof.detail
+        d.update({"starts": self.n_starts, "mu": [float(m) for m in self.mu],
+                  "trials": self.trials, "success_fraction": self.success_fraction,
+                  "min_margin_deg": (float(np.degrees(self.min_margin))
+                                     if np.isfinite(self.min_margin) else None)})
+        return d
+
+
+@dataclass(frozen=True)
+class Proof:
+    """The record of an exact composition of a plan's step functions.
+
+    Attributes
+    ----------
+    ok : bool
+        True when every orientation ends in the plan's final one.
+    sets : tuple of ndarray
+        The orientations possible after each step (radians, modulo the period).
+    detail : str
+        One line: what was shown, or where it failed.
+    """
+
+    ok: bool
+    sets: tuple
+    detail: str
+
+
+def _push(vote: VoteCurve, tau: float):
+    """The push function of tau (shared with the planner's cache: the same function, computed once)."""
+    from .actions import _cached_push_function
+    return _cached_push_function(vote, float(tau))
+
+
+def _jaw_function(part, vote: VoteCurve, step, tau: float):
+    from ..mechanics.squeeze import push_grasp_function, squeeze_function
+
+    if part is None:
+        raise ValueError("a parallel-jaw plan is verified with its part (part=...)")
+    if step.action == "squeeze":
+        return squeeze_function(part)
+    return push_grasp_function(part, tau, vote)
+
+
+def simulate(vote: VoteCurve, model: str, steps, mu: float, start: np.ndarray, *, part=None):
+    """Apply concrete plan steps at friction ``mu`` to orientations ``start``.
+
+    Returns the orientations relative to the last fence (or the jaws) and the
+    smallest breakpoint distance seen before steps 2..n (NaN where the part
+    rolled or jammed). Parallel-jaw steps need the ``part``.
+    """
+    theta = float(np.arctan(mu))
+    x = np.array(start, dtype=float)
+    margin = np.inf
+    for k, st in enumerate(steps):
+        if model in ("squeeze", "push-grasp"):
+            tau = float(effective_direction(st.delta, theta)) if st.action == "push-grasp" else np.nan
+            f = _jaw_function(part, vote, st, tau)
+            phi = wrap(x + (st.alpha if k else 0.0))
+            if k:
+                margin = min(margin, float(np.min(f.margin(phi))))
+            x = f(phi)
+            continue
+        if model == "push":
+            tau = float(effective_direction(st.delta, theta))
+            phi = wrap(x + (st.alpha if k else 0.0))
+        else:
+            if st.beta >= 0.5 * np.pi - theta:      # the fence jams the part
+                return np.full_like(x, np.nan), margin
+            off = np.pi - st.beta if st.side == "left" else st.beta
+            tau = 0.5 * np.pi - theta if st.side == "left" else 0.5 * np.pi + theta
+            phi = wrap(x - off)
+        p = _push(vote, tau)
+        if k:
+            margin = min(margin, float(np.min(p.margin(phi))))
+        y = p(phi)
+        x = y if model == "push" else y + off
+    if model == "conveyor":
+        x = wrap(x - off)
+    return x, margin
+
+
+def verify_plan(vote: VoteCurve, period: float, model: str, steps, final: float,
+                friction: Friction, *, n_starts: int = N_STARTS, n_mu: int = N_MU,
+                seed: int = 0, prove: bool = True, part=None) -> Verification:
+    """Prove a plan (polygon hulls) and re-simulate it, counting the starts that end in ``final``.
+
+    Parameters
+    ----------
+    vote : VoteCurve
+    period : float
+        Symmetry period 2*pi/k (radians).
+    model : {"push", "conveyor"}
+    steps : sequence
+        Concrete steps: ``alpha``, ``delta`` (push) or ``side``, ``beta``
+        (conveyor), radians.
+    final : float
+        The plan's final orientation (radians, relative to the last fence).
+    friction : Friction
+    n_starts, n_mu : int
+        Initial orientations (stratified over the circle) and friction
+        values (evenly across a range).
+    seed : int
+        Seed of the stratified sample.
+    prove : bool
+        Also compose the exact step functions (:func:`prove_plan`) when the
+        hull is a polygon.
+    """
+    rng = np.random.default_rng(seed)
+    start = (np.arange(n_starts) + rng.uniform(size=n_starts)) * (TWO_PI / n_starts)
+    mus = friction.samples(n_mu)
+    ok = 0
+    margin = np.inf
+    for mu in mus:
+        x, m = simulate(vote, model, steps, float(mu), start, part=part)
+        margin = min(margin, m)
+        d = np.abs(wrap(x - final + 0.5 * period, period) - 0.5 * period)
+        ok += int(np.count_nonzero(d <= FINAL_TOL))
+    proof = (prove_plan(vote, period, model, steps, final, friction, part=part)
+             if prove and vote.exact else None)
+    return Verification(n_starts=n_starts, mu=tuple(float(m) for m in mus), successes=ok,
+                        min_margin=margin, proof=proof)
+
+
+def _step_taus(model: str, step, friction: Friction):
+    """(tau_lo, tau_hi, shift-independent jam flag) of one concrete step."""
+    tl, th = friction.theta_lo, friction.theta_hi
+    if model == "push":
+        t = sorted(float(effective_direction(step.delta, v)) for v in (tl, th))
+        return t[0], t[1], False
+    jam = step.beta >= 0.5 * np.pi - th
+    if step.side == "left":
+        return 0.5 * np.pi - th, 0.5 * np.pi - tl, jam
+    return 0.5 * np.pi + tl, 0.5 * np.pi + th, jam
+
+
+def _outcomes(vote: VoteCurve, period: float, reps, blocked, x: np.ndarray) -> np.ndarray:
+    """Every outcome (modulo period) of the orientations x under the union of ``reps``."""
+    from .arcs import free_gaps, lifted_outcome
+
+    lo, hi = free_gaps(blocked[0], blocked[1], period, min_width=0.0)
+    xs = np.mod(x, period)
+    out = []
+    lo3 = np.concatenate([lo - period, lo, lo + period])
+    hi3 = np.concatenate([hi - period, hi, hi + period])
+    for v in xs.tolist():
+        c = int(np.searchsorted(lo3, v, side="right")) - 1
+        if v < hi3[c]:                       # a free cell: the same outcome for every tau of a cell
+            out.extend(float(lifted_outcome(p, np.array([v]))[0]) for p in reps)
+            continue
+        # between cells c and c + 1: for each push function, any of its stable orientations
+        # between its outcomes there (monotonicity)
+        eps_a = min(1e-9, 0.5 * (hi3[c] - lo3[c]))
+        eps_b = min(1e-9, 0.5 * (hi3[c + 1] - lo3[c + 1]))
+        for p in reps:
+            a = float(lifted_outcome(p, np.array([hi3[c] - eps_a]))[0])
+            b = float(lifted_outcome(p, np.array([lo3[c + 1] + eps_b]))[0])
+            st = np.asarray(p.stable)
+            for k in range(int(np.floor(a / TWO_PI)) - 1, int(np.ceil(b / TWO_PI)) + 2):
+                cand = st + k * TWO_PI
+                out.extend(cand[(cand >= a - PROOF_TOL) & (cand <= b + PROOF_TOL)].tolist())
+    from .actions import unique_orientations
+    return unique_orientations(np.array(out), period, tol=PROOF_TOL)
+
+
+def prove_plan(vote: VoteCurve, period: float, model: str, steps, final: float,
+               friction: Friction, *, part=None) -> Proof:
+    """Compose a plan's exact step functions over the whole circle (polygon hulls).
+
+    Parameters
+    ----------
+    vote : VoteCurve
+        Must be exact (``vote.exact``): a polygon hull.
+    period : float
+        Symmetry period 2*pi/k (radians).
+    model : {"push", "conveyor", "squeeze", "push-grasp"}
+    steps : sequence
+        Concrete steps: ``alpha``, ``delta`` (push) or ``side``, ``beta``
+        (conveyor), or ``alpha``, ``action`` and ``delta`` (parallel jaws),
+        radians.
+    final : float
+        The plan's final orientation (radians, relative to the last fence).
+    friction : Friction
+    part : Part, optional
+        Needed for parallel-jaw plans (the squeeze function is the hull's).
+
+    Returns
+    -------
+    Proof
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace as S
+    >>> from feederplan.geometry.part import make_part
+    >>> from feederplan.mechanics.vote import vote_curve
+    >>> vc = vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
+    >>> plan = [S(alpha=0.0, delta=np.pi / 2), S(alpha=np.pi / 4, delta=np.pi / 2)]
+    >>> prove_plan(vc, np.pi, "push", plan, 0.0, Friction(0.0)).ok
+    True
+    >>> prove_plan(vc, np.pi, "push", plan[:1], 0.0, Friction(0.0)).detail
+    'not proved: after step 1 the part may be in 2 orientations (0, 90 deg)'
+    """
+    from .actions import blocked_regions, tau_set
+
+    if not vote.exact:
+        raise ValueError("prove_plan: the proof needs a polygon hull (vote.exact)")
+    sets = []
+    X = None
+    prev_off = 0.0
+    for k, st in enumerate(steps):
+        if model in ("squeeze", "push-grasp"):
+            t = (float(effective_direction(st.delta, friction.theta_lo)) if st.action == "push-grasp"
+                 else np.nan)
+            if st.action == "push-grasp" and t != float(effective_direction(st.delta, friction.theta_hi)):
+                return Proof(False, tuple(sets), f"not proved: push-grasp {k + 1} depends on friction")
+            f = _jaw_function(part, vote, st, t)
+            if len(f.stable) == 0:
+                return Proof(False, tuple(sets), f"not proved: step {k + 1} has no stable orientation")
+            bp = np.asarray(f.breakpoints)
+            if k == 0:
+                from .actions import unique_orientations
+                X = unique_orientations(np.asarray(f.stable), period, tol=PROOF_TOL)
+            else:
+                X = _outcomes(vote, period, [f], (bp, bp), X + st.alpha)
+            sets.append(X)
+            continue
+        t0, t1, jam = _step_taus(model, st, friction)
+        if jam:
+            return Proof(False, tuple(sets), f"not proved: fence {k + 1} at beta = "
+                         f"{np.degrees(st.beta):.2f} deg jams the part at mu = {friction.mu_hi:g}")
+        ts = tau_set(vote, t0, t1)
+        if ts.rolls:
+            return Proof(False, tuple(sets), f"not proved: step {k + 1} has no stable orientation "
+                         "for some friction value (the part rolls)")
+        bl = blocked_regions(vote, ts.lo, ts.hi)
+        b = np.concatenate([np.asarray(p.breakpoints) for p in ts.reps])
+        blocked = (np.concatenate([bl[0], b]), np.concatenate([bl[1], b]))
+        if model == "push":
+            shift = st.alpha if k else 0.0
+        else:
+            off = np.pi - st.beta if st.side == "left" else st.beta
+            shift, prev_off = prev_off - off, off
+        if k == 0:     # from every orientation: the stable orientations of every tau
+            from .actions import unique_orientations
+            X = unique_orientations(np.concatenate([np.asarray(p.stable) for p in ts.reps]), period,
+                                    tol=PROOF_TOL)
+        else:
+            X = _outcomes(vote, period, ts.reps, blocked, X + shift)
+        sets.append(X)
+    d = np.abs(wrap(X - final + 0.5 * period, period) - 0.5 * period)
+    if len(X) == 1 and d[0] <= FINAL_TOL:
+        return Proof(True, tuple(sets), f"proved: every orientation ends at {np.degrees(final):.6g} deg "
+                     f"(modulo {np.degrees(period):g}) for every mu in {friction}, by exact composition "
+                     f"of the {len(steps)} step function{'s' if len(steps) != 1 else ''}")
+    shown = ", ".join(f"{np.degrees(v):.6g}" for v in X[:6]) + (", ..." if len(X) > 6 else "")
+    return Proof(False, tuple(sets), f"not proved: after step {len(steps)} the part may be in "
+                 f"{len(X)} orientation{'s' if len(X) != 1 else ''} ({shown} deg)")

@@ -1,0 +1,417 @@
+"""Reading part files (YAML) into a :class:`~feederplan.geometry.part.Part` and its settings.
+
+Schema (every key but ``outline`` optional; unknown keys are rejected)::
+
+    name: l-bracket
+    units: mm
+    outline:
+      polygon: [[0, 0], [30, 0], [30, 10], [10, 10], [10, 20], [0, 20]]
+      # or  path: [{line: [[x, y], [x, y]]}, {arc: {center: [x, y], radius: r,
+      #             start_deg: a, end_deg: b}}, {bezier: [[x, y], ...]}, ...]
+      # or  svg: "M 0 0 L 30 0 ... Z"
+      # or  dxf: bracket.dxf          (a DXF drawing, beside this file)
+      #       layer: PARTS  block: BRACKET  handle: 2A  tolerance: 0.001
+      # or  svg_file: cam.svg     (an SVG file; id: one element; tolerance:)
+    holes: [[[x, y], ...], ...]
+    com: [x, y]
+    friction:
+      mu: 0.3            # or [0.2, 0.4]
+    feeder:
+      model: push        # or conveyor
+      delta_deg: [5, 175]
+      beta_deg: [10, 75]
+      alternate: true
+      belt_width: 100
+      max_length: 20     # optional: the longest plan wanted (default: no limit)
+      min_margin_deg: 0  # shifts closer to a funnel boundary are not used
+
+A DXF or SVG file may also be read directly (:func:`load_part_file` on a
+``.dxf`` or ``.svg`` path): the defaults of a part file apply. CAD outlines
+are read by :mod:`feederplan.readwrite.cad`; their inner loops are holes, and their
+units (``$INSUNITS``, or the SVG root's width) are the part's unless
+``units:`` asks for others (the drawing is then scaled).
+
+Every error is a :class:`~feederplan.errors.ConfigError` (or
+:class:`~feederplan.errors.GeometryError`) with a one-line message that
+starts with the file name and the key path.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ConfigError, FeederplanError, GeometryError
+from ..geometry.part import Part, make_part
+from ..mechanics.friction import Friction
+from ..planning.feeder import MAX_LENGTH_LIMIT, MODELS, FeederSpec
+
+__all__ = ["PartFile", "load_part_file", "part_file_from_mapping", "MAX_FILE_BYTES",
+           "MAX_POINTS", "DEFAULT_MU"]
+
+#: Larger files are not parts.
+MAX_FILE_BYTES = 1 << 20
+#: Most outline points a part may have after sampling its curves.
+MAX_POINTS = 200_000
+DEFAULT_MU = 0.0
+
+TOP_KEYS = ("name", "units", "outline", "holes", "com", "friction", "feeder")
+OUTLINE_KEYS = ("polygon", "path", "svg", "dxf", "svg_file")
+#: Keys that go with a CAD outline.
+CAD_OPTIONS = {"dxf": ("layer", "block", "handle", "tolerance"), "svg_file": ("id", "tolerance")}
+FRICTION_KEYS = ("mu",)
+FEEDER_KEYS = ("model", "delta_deg", "beta_deg", "alternate", "belt_width", "max_length", "min_margin_deg")
+UNITS = ("mm", "cm", "m", "in", "um")
+
+
+@dataclass(frozen=True)
+class PartFile:
+    """A loaded part file: the part, its friction and its feeder settings.
+
+    ``note`` says, for an outline read from a CAD file, what was read from it
+    (entities, loops, units); it is empty otherwise.
+    """
+
+    part: Part
+    friction: Friction
+    feeder: FeederSpec
+    path: str = ""
+    friction_given: bool = False
+    note: str = ""
+
+
+def _unknown(mapping, allowed, where):
+    for key in mapping:
+        if key not in allowed:
+            near = difflib.get_close_matches(str(key), allowed, n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise ConfigError(f"{where}: unknown key {key!r}{hint}; expected one of "
+                              + ", ".join(repr(a) for a in allowed))
+
+
+def _number(v, where, *, positive=False, nonneg=False):
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ConfigError(f"{where}: expected a number, got {v!r}")
+    try:
+        f = float(v)
+    except OverflowError:
+        raise ConfigError(f"{where}: expected a finite number, got an integer too large ({str(v)[:20]}...)") from None
+    if not math.isfinite(f):
+        raise ConfigError(f"{where}: expected a finite number, got {v!r}")
+    if positive and f <= 0:
+        raise ConfigError(f"{where}: expected a number > 0, got {v!r}")
+    if nonneg and f < 0:
+        raise ConfigError(f"{where}: expected a number >= 0, got {v!r}")
+    return f
+
+
+def _points(v, where, *, min_points=3):
+    if not isinstance(v, (list, tuple)):
+        raise ConfigError(f"{where}: expected a list of [x, y] points, got {type(v).__name__} {v!r:.60}")
+    if len(v) > MAX_POINTS:
+        raise ConfigError(f"{where}: expected at most {MAX_POINTS} points, got {len(v)}")
+    out = np.empty((len(v), 2))
+    for i, p in enumerate(v):
+        if not isinstance(p, (list, tuple)) or len(p) != 2:
+            raise ConfigError(f"{where}[{i}]: expected a point [x, y], got {p!r:.60}")
+        out[i, 0] = _number(p[0], f"{where}[{i}][0]")
+        out[i, 1] = _number(p[1], f"{where}[{i}][1]")
+    if len(out) and np.allclose(out[0], out[-1]) and len(out) > 1:
+        out = out[:-1]
+    distinct = len(np.unique(out, axis=0)) if len(out) else 0
+    if distinct < min_points:
+        raise GeometryError(f"{where}: expected at least {min_points} distinct points, got {distinct}")
+    return out
+
+
+def _range(v, where, *, lo=None, hi=None, unit=""):
+    if not isinstance(v, (list, tuple)) or len(v) != 2:
+        raise ConfigError(f"{where}: expected a range [min, max], got {v!r}")
+    a, b = _number(v[0], f"{where}[0]"), _number(v[1], f"{where}[1]")
+    if a > b:
+        raise ConfigError(f"{where}: expected a range [min, max] with min <= max, got [{a:g}, {b:g}]")
+    if (lo is not None and a <= lo) or (hi is not None and b >= hi):
+        raise ConfigError(f"{where}: expected values strictly between {lo:g} and {hi:g}{unit}, got [{a:g}, {b:g}]")
+    return a, b
+
+
+def _outline(data, where, *, base_dir="", units=None, cad_where=None):
+    from ..geometry import outline as ol  # noqa: PLC0415
+
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where}: expected a mapping with one of 'polygon', 'path', 'svg', 'dxf', 'svg_file', "
+                          f"got {data!r:.60}")
+    options = sorted({k for ks in CAD_OPTIONS.values() for k in ks}, key=str)
+    _unknown(data, OUTLINE_KEYS + tuple(options), where)
+    given = [k for k in OUTLINE_KEYS if k in data]
+    if len(given) != 1:
+        raise ConfigError(f"{where}: expected exactly one of 'polygon', 'path', 'svg', 'dxf', 'svg_file', got "
+                          + (", ".join(repr(g) for g in given) if given else "none"))
+    kind = given[0]
+    for k in options:
+        if k in data and k not in CAD_OPTIONS.get(kind, ()):
+            with_ = " or ".join(repr(c) for c, ks in CAD_OPTIONS.items() if k in ks)
+            raise ConfigError(f"{where}.{k}: expected only with {with_}, got it with {kind!r}")
+    if kind == "polygon":
+        pts = _points(data["polygon"], f"{where}.polygon")
+        return pts, np.zeros(len(pts), bool), f"{where}.polygon", (), None, None
+    if kind in CAD_OPTIONS:
+        return _cad_outline(data, kind, where, base_dir=base_dir, units=units, cad_where=cad_where)
+    if kind == "path":
+        segs = ol.segments_from_yaml(data["path"], f"{where}.path")
+        ol.check_closed(segs, f"{where}.path")
+        key = f"{where}.path"
+    else:
+        d = data["svg"]
+        if not isinstance(d, str):
+            raise ConfigError(f"{where}.svg: expected an SVG path string, got {d!r:.60}")
+        segs = ol.parse_svg_path(d, f"{where}.svg")
+        key = f"{where}.svg"
+    sampled = ol.sample_segments(segs, where=key)
+    if len(sampled.points) > MAX_POINTS:
+        raise ConfigError(f"{key}: expected an outline of at most {MAX_POINTS} sampled points, "
+                          f"got {len(sampled.points)}")
+    return sampled.points, sampled.curved, key, tuple(segs), sampled.segment_index, None
+
+
+def _cad_outline(data, kind, where, *, base_dir, units, cad_where):
+    from .cad import read_cad  # noqa: PLC0415  (ezdxf and svgelements only when a CAD file is read)
+
+    name = data[kind]
+    suffix = ".dxf" if kind == "dxf" else ".svg"
+    if not isinstance(name, str) or not name.strip():
+        raise ConfigError(f"{where}.{kind}: expected a file name ending in {suffix}, got {name!r:.60}")
+    if not name.lower().endswith(suffix):
+        raise ConfigError(f"{where}.{kind}: expected a file name ending in {suffix}, got {name!r}")
+    options = {}
+    for k in CAD_OPTIONS[kind]:
+        if k not in data:
+            continue
+        v = data[k]
+        if k == "tolerance":
+            options[k] = _number(v, f"{where}.{k}", positive=True)
+        elif isinstance(v, bool) or not isinstance(v, (str, int)) or not str(v).strip():
+            raise ConfigError(f"{where}.{k}: expected a name, got {v!r:.60}")
+        else:
+            options[k] = str(v)
+    path = name if os.path.isabs(name) else os.path.join(base_dir, name)
+    key = cad_where or f"{where}.{kind}: {name}"
+    cad = read_cad(path, units=units, where=key, **options)
+    sampled = cad.outline.sampled
+    n = len(sampled.points) + sum(len(h.sampled.points) for h in cad.holes)
+    if n > MAX_POINTS:
+        raise ConfigError(f"{key}: expected an outline of at most {MAX_POINTS} sampled points, got {n}")
+    return sampled.points, sampled.curved, key, cad.outline.segments, sampled.segment_index, cad
+
+
+def _friction(data, where):
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where}: expected a mapping with key 'mu', got {data!r:.60}")
+    _unknown(data, FRICTION_KEYS, where)
+    if "mu" not in data:
+        raise ConfigError(f"{where}.mu: expected a number >= 0 or a range [min, max], got nothing")
+    mu = data["mu"]
+    if isinstance(mu, (list, tuple)):
+        a, b = _range(mu, f"{where}.mu")
+        if a < 0:
+            raise ConfigError(f"{where}.mu: expected friction >= 0, got [{a:g}, {b:g}]")
+        return Friction(a, b)
+    if isinstance(mu, bool) or not isinstance(mu, (int, float)):
+        raise ConfigError(f"{where}.mu: expected a number >= 0 or a range [min, max], got {mu!r:.40}")
+    v = _number(mu, f"{where}.mu")
+    if v < 0:
+        raise ConfigError(f"{where}.mu: expected a number >= 0, got {mu!r}")
+    return Friction(v)
+
+
+def _feeder(data, where):
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where}: expected a mapping, got {data!r:.60}")
+    _unknown(data, FEEDER_KEYS, where)
+    kw = {}
+    if "model" in data:
+        m = data["model"]
+        if m not in MODELS:
+            near = difflib.get_close_matches(str(m), MODELS, n=1)
+            hint = f" (did you mean {near[0]!r}?)" if near else ""
+            raise ConfigError(f"{where}.model: expected one of {', '.join(repr(v) for v in MODELS)}, "
+                              f"got {m!r}{hint}")
+        kw["model"] = m
+    if "delta_deg" in data:
+        a, b = _range(data["delta_deg"], f"{where}.delta_deg", lo=0, hi=180, unit=" deg")
+        kw["delta_range"] = (math.radians(a), math.radians(b))
+    if "beta_deg" in data:
+        a, b = _range(data["beta_deg"], f"{where}.beta_deg", lo=0, hi=90, unit=" deg")
+        kw["beta_range"] = (math.radians(a), math.radians(b))
+    if "alternate" in data:
+        if not isinstance(data["alternate"], bool):
+            raise ConfigError(f"{where}.alternate: expected true or false, got {data['alternate']!r}")
+        kw["alternate"] = data["alternate"]
+    if "belt_width" in data:
+        kw["belt_width"] = _number(data["belt_width"], f"{where}.belt_width", positive=True)
+    if "max_length" in data:
+        n = data["max_length"]
+        if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_LENGTH_LIMIT:
+            raise ConfigError(f"{where}.max_length: expected a whole number from 1 to {MAX_LENGTH_LIMIT}, "
+                              f"got {n!r}")
+        kw["max_length"] = n
+    if "min_margin_deg" in data:
+        m = _number(data["min_margin_deg"], f"{where}.min_margin_deg", nonneg=True)
+        if m >= 45:
+            raise ConfigError(f"{where}.min_margin_deg: expected degrees from 0 to 45, got {m:g}")
+        kw["min_margin"] = math.radians(m)
+    return FeederSpec(**kw)
+
+
+def part_file_from_mapping(data, where: str = "part", *, base_dir: str | None = None,
+                           cad_where: str | None = None) -> PartFile:
+    """Build a :class:`PartFile` from parsed YAML.
+
+    Parameters
+    ----------
+    data : dict
+        The parsed document.
+    where : str
+        Name used at the start of every error message (the file name).
+    base_dir : str, optional
+        Directory that CAD file names (``outline: {dxf: ...}``) are relative
+        to; default the directory of `where`.
+    cad_where : str, optional
+        Prefix of the CAD reader's errors (default ``"<where>: outline.dxf:
+        <file>"``).
+
+    Examples
+    --------
+    >>> pf = part_file_from_mapping({"outline": {"polygon": [[0, 0], [2, 0], [2, 1], [0, 1]]},
+    ...                              "friction": {"mu": 0.3}})
+    >>> pf.part.com.tolist(), pf.friction.mu_lo
+    ([1.0, 0.5], 0.3)
+    >>> part_file_from_mapping({"outline": {"polygon": [[0, 0], [1, 0], [0, 1]]}, "frction": {}})
+    Traceback (most recent call last):
+    ...
+    feederplan.errors.ConfigError: part: unknown key 'frction' (did you mean 'friction'?); expected one of 'name', 'units', 'outline', 'holes', 'com', 'friction', 'feeder'
+    """
+    if not isinstance(data, dict):
+        raise ConfigError(f"{where}: expected a YAML mapping with at least the key 'outline', "
+                          f"got {type(data).__name__}")
+    _unknown(data, TOP_KEYS, where)
+    if "outline" not in data:
+        raise ConfigError(f"{where}: outline: expected an outline (polygon, path, svg, dxf or svg_file), got nothing")
+    name = data.get("name", os.path.splitext(os.path.basename(where))[0] or "part")
+    if not isinstance(name, (str, int)):
+        raise ConfigError(f"{where}: name: expected a string, got {name!r:.60}")
+    units = data.get("units", "mm")
+    if units not in UNITS:
+        near = difflib.get_close_matches(str(units).lower(), UNITS, n=1)
+        hint = f" (did you mean {near[0]!r}?)" if near else ""
+        raise ConfigError(f"{where}: units: expected one of " + ", ".join(map(repr, UNITS))
+                          + f", got {units!r}{hint}")
+    base = os.path.dirname(where) if base_dir is None else base_dir
+    pts, curved, key, segs, seg_index, cad = _outline(data["outline"], f"{where}: outline", base_dir=base,
+                                                      units=data.get("units"), cad_where=cad_where)
+    holes = []
+    if cad is not None:
+        units = cad.units
+        holes = [h.sampled.points for h in cad.holes]
+    if "holes" in data:
+        hs = data["holes"]
+        if not isinstance(hs, (list, tuple)):
+            raise ConfigError(f"{where}: holes: expected a list of polygons, got {hs!r:.60}")
+        for i, h in enumerate(hs):
+            holes.append(_points(h, f"{where}: holes[{i}]"))
+    com = None
+    if "com" in data:
+        c = data["com"]
+        if not isinstance(c, (list, tuple)) or len(c) != 2:
+            raise ConfigError(f"{where}: com: expected a point [x, y], got {c!r:.60}")
+        com = [_number(c[0], f"{where}: com[0]"), _number(c[1], f"{where}: com[1]")]
+    part = make_part(pts, outline_curved=curved, holes=holes, com=com, name=str(name),
+                     units=units, where=key, source=where, segments=segs, outline_segment=seg_index)
+    friction_given = "friction" in data
+    friction = _friction(data["friction"], f"{where}: friction") if friction_given else Friction(DEFAULT_MU)
+    feeder = _feeder(data["feeder"], f"{where}: feeder") if "feeder" in data else FeederSpec()
+    return PartFile(part=part, friction=friction, feeder=feeder, path=where,
+                    friction_given=friction_given, note=cad.note if cad is not None else "")
+
+
+def _loader():
+    """A safe YAML loader that reads 1e-3 as a number and refuses duplicate keys."""
+    import re
+
+    import yaml
+
+    class Loader(yaml.SafeLoader):
+        pass
+
+    float_re = re.compile(r"""^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$""")
+    Loader.add_implicit_resolver("tag:yaml.org,2002:float", float_re, list("-+0123456789."))
+
+    def mapping(loader, node, deep=False):
+        seen = set()
+        for key_node, _ in node.value:
+            key = loader.construct_object(key_node, deep=deep)
+            if key in seen:
+                mark = key_node.start_mark
+                raise yaml.constructor.ConstructorError(
+                    None, None, f"duplicate key {key!r} (each key may appear once)", mark)
+            seen.add(key)
+        return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+    Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
+    return Loader
+
+
+def load_part_file(path) -> PartFile:
+    """Read and validate a part file (YAML), or a DXF or SVG drawing with a part file's defaults.
+
+    Raises
+    ------
+    ConfigError
+        Missing or unreadable file, a file too large to be a part, YAML
+        syntax errors, unknown keys, bad values.
+    GeometryError
+        An outline that is not a valid part.
+    """
+    import yaml
+
+    path = os.fspath(path)
+    if not os.path.exists(path):
+        raise ConfigError(f"{path}: no such file")
+    if os.path.isdir(path):
+        raise ConfigError(f"{path}: expected a part file, got a directory")
+    suffix = os.path.splitext(path)[1].lower()
+    if suffix in (".dxf", ".svg"):
+        kind = "dxf" if suffix == ".dxf" else "svg_file"
+        return part_file_from_mapping({"outline": {kind: os.path.basename(path)}}, where=path,
+                                      base_dir=os.path.dirname(path), cad_where=path)
+    size = os.path.getsize(path)
+    if size > MAX_FILE_BYTES:
+        raise ConfigError(f"{path}: file too large to be a part ({size} bytes; expected at most {MAX_FILE_BYTES})")
+    try:
+        with open(path, "rb") as fh:
+            raw = fh.read()
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError:
+        raise ConfigError(f"{path}: expected a UTF-8 YAML text file, got binary data") from None
+    except OSError as err:
+        raise ConfigError(f"{path}: cannot read file ({err.strerror})") from None
+    try:
+        data = yaml.load(text, Loader=_loader())
+    except yaml.MarkedYAMLError as err:
+        mark = err.problem_mark
+        loc = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
+        raise ConfigError(f"{path}: {loc}YAML syntax error: {err.problem}") from None
+    except yaml.YAMLError as err:
+        raise ConfigError(f"{path}: YAML syntax error: {str(err).splitlines()[0]}") from None
+    if data is None:
+        raise ConfigError(f"{path}: expected a part description, got an empty file")
+    try:
+        return part_file_from_mapping(data, where=path)
+    except FeederplanError:
+        raise
+    except (TypeError, ValueError) as err:  # pragma: no cover - a last guard
+        raise ConfigError(f"{path}: {err}") from None

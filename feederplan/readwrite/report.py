@@ -1,0 +1,243 @@
+"""Text, JSON and YAML reports of parts, push functions and plans (degrees)."""
+
+from __future__ import annotations
+
+import json
+import os
+import tempfile
+
+import numpy as np
+
+from ..errors import ConfigError
+from ..geometry.part import Part
+from ..mechanics.critical import critical_mu, friction_intervals
+from ..mechanics.funnels import PushFunction
+from ..mechanics.vote import VoteCurve, vote_curve
+from ..planning.plan import LONG_PLAN, SMALL_MARGIN, Plan
+
+#: Plans with a smaller margin (radians) get a warning.
+
+__all__ = ["part_summary", "stable_dict", "stable_table", "critical_dict", "critical_table",
+           "plan_table", "plan_json", "plan_yaml", "write_atomic"]
+
+
+def _d(x, nd=3):
+    return f"{np.degrees(x):.{nd}f}"
+
+
+def _pt(p):
+    return f"({p[0]:.4g}, {p[1]:.4g})"
+
+
+def part_summary(part: Part, vote: VoteCurve) -> str:
+    """A few lines describing the part as the fence sees it."""
+    lines = [
+        f"part {part.name}: area {part.area:.6g} {part.units}^2, "
+        f"{len(part.outline)} outline points, {len(part.hull)} hull vertices"
+        + (" (curved)" if part.curved else ""),
+        f"centre of mass {_pt(part.com)}" + (" (given)" if part.com_given else " (area centroid)")
+        + f"; hull centroid {_pt(part.hull_centroid)}",
+        f"symmetry: {part.symmetry}-fold (orientations modulo {360 / part.symmetry:g} deg)",
+    ]
+    if part.outline_symmetry < part.symmetry:
+        lines.append(f"warning: the outline itself is only {part.outline_symmetry}-fold symmetric: "
+                     f"the fence cannot tell apart orientations {360 / part.symmetry:g} deg apart")
+    mus = critical_mu(vote)
+    lines.append("critical mu: " + (", ".join(f"{m:.6g}" for m in mus) if len(mus) else "none"))
+    return "\n".join(lines)
+
+
+def stable_dict(part: Part, p: PushFunction, mu: float, delta: float) -> dict:
+    """The ``stable --json`` object."""
+    out = {"part": part.name, "mu": float(mu), "delta_deg": float(np.degrees(delta)),
+           "tau_deg": float(np.degrees(p.tau)), "rolls": bool(p.rolls),
+           "translates": bool(p.translates), "stable": []}
+    if p.rolls:
+        out["rolls_sense"] = "anticlockwise" if p.sense > 0 else "clockwise"
+    for s in sorted(p.orientations, key=lambda o: o.phi):
+        item = {"orientation_deg": float(np.degrees(s.phi)),
+                "funnel_deg": [float(np.degrees(s.funnel[0])), float(np.degrees(s.funnel[1]))],
+                "funnel_width_deg": float(np.degrees(s.width))}
+        if s.edge is not None:
+            item["edge"] = [[float(v) for v in q] for q in s.edge]
+        else:
+            item["contact"] = [float(v) for v in s.contact]
+        out["stable"].append(item)
+    return out
+
+
+def stable_table(d: dict) -> str:
+    lines = [f"push delta = {d['delta_deg']:g} deg at mu = {d['mu']:g}: tau = {d['tau_deg']:.3f} deg"]
+    if d["rolls"]:
+        lines.append(f"no stable orientation: the part rolls {d['rolls_sense']} along the fence "
+                     "for as long as it is pushed (not an orienting action)")
+        return "\n".join(lines)
+    if d["translates"]:
+        lines.append("no stable orientation: the part translates without turning in every orientation")
+        return "\n".join(lines)
+    lines.append(f"{'orientation':>12} {'funnel from':>12} {'to':>9} {'width':>8}  resting on")
+    for s in d["stable"]:
+        where = ("edge " + " - ".join(_pt(q) for q in s["edge"])) if "edge" in s \
+            else "curve at " + _pt(s["contact"])
+        lines.append(f"{s['orientation_deg']:12.3f} {s['funnel_deg'][0]:12.3f} {s['funnel_deg'][1]:9.3f} "
+                     f"{s['funnel_width_deg']:8.3f}  {where}")
+    return "\n".join(lines)
+
+
+def critical_dict(part: Part, vote: VoteCurve) -> dict:
+    """The ``critical --json`` object."""
+    mus = critical_mu(vote)
+    ivs = []
+    for iv in friction_intervals(vote):
+        ivs.append({
+            "mu_lo": iv.mu_lo, "mu_hi": None if not np.isfinite(iv.mu_hi) else iv.mu_hi,
+            "mu_sample": iv.mu,
+            "right_cone_line_deg": [float(np.degrees(v)) for v in iv.right_line],
+            "left_cone_line_deg": [float(np.degrees(v)) for v in iv.left_line],
+            "normal_push_deg": [float(np.degrees(v)) for v in iv.normal],
+            "inside_cone_deg": [float(np.degrees(v)) for v in iv.inside],
+            "rolls": list(iv.rolls)})
+    return {"part": part.name, "critical_mu": [float(m) for m in mus],
+            "critical_theta_deg": [float(np.degrees(np.arctan(m))) for m in mus],
+            "intervals": ivs}
+
+
+def critical_table(d: dict) -> str:
+    lines = ["critical mu: " + (", ".join(f"{m:.6g}" for m in d["critical_mu"]) or "none")]
+    lines.append("stable orientations (deg) between them, for pushes on the cone lines "
+                 "(delta <= 90 - theta: right; >= 90 + theta: left) and inside the cone:")
+    for iv in d["intervals"]:
+        hi = "inf" if iv["mu_hi"] is None else f"{iv['mu_hi']:.6g}"
+        lines.append(f"  mu in ({iv['mu_lo']:.6g}, {hi}):")
+        for key, label in (("right_cone_line_deg", "right line"), ("left_cone_line_deg", "left line"),
+                           ("inside_cone_deg", "inside")):
+            v = iv[key]
+            txt = ", ".join(f"{x:.2f}" for x in v) if v else "none: the part rolls"
+            lines.append(f"    {label:>10}: {txt}")
+    return "\n".join(lines)
+
+
+#: What one step of each model is called (singular, plural).
+NOUNS = {"push": ("push", "pushes"), "conveyor": ("fence", "fences"), "squeeze": ("squeeze", "squeezes"),
+         "push-grasp": ("push-grasp", "push-grasps")}
+
+
+def plan_table(plan: Plan, hint=None) -> str:
+    """A readable table of a plan with its proof and verification figures.
+
+    ``hint`` (a :class:`feederplan.planning.plan.FrictionHint`) is printed with the
+    warnings for a long plan or a small margin.
+    """
+    part = plan.part
+    ver = plan.verification
+    noun = NOUNS[plan.model][plan.length != 1]
+    head = f"plan for {part.name}: {plan.length} {noun}, mu = {plan.friction}, symmetry {part.symmetry}-fold"
+    lines = [head]
+    if plan.model in ("squeeze", "push-grasp"):
+        lines.append(f"{'step':>4} {'alpha':>9} {'action':>10} {'delta':>8} {'margin':>8}  orientations after (deg)")
+        for i, s in enumerate(plan.steps, 1):
+            m = "-" if not np.isfinite(s.margin) else _d(s.margin, 2)
+            d = "-" if s.delta is None else _d(s.delta, 2)
+            lines.append(f"{i:4d} {_d(s.alpha, 2):>9} {s.action:>10} {d:>8} {m:>8}  "
+                         + ", ".join(_d(o, 2) for o in s.orientations))
+        lines.append("alpha: rotation of the gripper relative to the part before the step; a push-grasp's jaw "
+                     "pushes in direction delta, then both jaws close (frictionless jaws)")
+    elif plan.model == "push":
+        lines.append(f"{'step':>4} {'alpha':>9} {'delta':>8} {'tau':>15} {'margin':>8}  orientations after (deg)")
+        for i, s in enumerate(plan.steps, 1):
+            tau = (f"{_d(s.tau_range[0], 2)}" if s.tau_range[0] == s.tau_range[1]
+                   else f"{_d(s.tau_range[0], 1)}..{_d(s.tau_range[1], 1)}")
+            m = "-" if not np.isfinite(s.margin) else _d(s.margin, 2)
+            lines.append(f"{i:4d} {_d(s.alpha, 2):>9} {_d(s.delta, 2):>8} {tau:>15} {m:>8}  "
+                         + ", ".join(_d(o, 2) for o in s.orientations))
+        lines.append("alpha: rotation of the part relative to the fence before the push; "
+                     "delta: push direction (deg; see the README, Conventions)")
+    else:
+        lines.append(f"{'step':>4} {'side':>5} {'beta':>8} {'length':>9} {'margin':>8}  orientations after (deg)")
+        for i, s in enumerate(plan.steps, 1):
+            m = "-" if not np.isfinite(s.margin) else _d(s.margin, 2)
+            lines.append(f"{i:4d} {s.side:>5} {_d(s.beta, 2):>8} {s.fence_length:9.4g} {m:>8}  "
+                         + ", ".join(_d(o, 2) for o in s.orientations))
+        lines.append(f"beta: fence angle to the belt's motion; length across a belt {plan.belt_width:g} "
+                     f"{part.units} wide")
+    edge = ("edge " + " - ".join(_pt(q) for q in plan.final_edge)) if plan.final_edge is not None \
+        else "curve at " + _pt(plan.final_contact)
+    lines.append(f"final: orientation {_d(plan.final, 3)} deg (modulo {np.degrees(plan.period):g}), "
+                 f"resting on {edge}")
+    if plan.final_jaws is not None:
+        lines.append("       jaws touch " + " and ".join(_pt(q) for q in plan.final_jaws))
+    if plan.jaw_ambiguity:
+        lines.append("note: a squeeze cannot tell these apart: the part is at "
+                     + " or ".join(f"{_d(v, 3)}" for v in plan.jaw_ambiguity)
+                     + f" deg (modulo {360 / part.symmetry:g}); only its centre of mass tells them apart "
+                     "(end with a push-grasp, --model push-grasp, to know which)")
+    if plan.model == "conveyor":
+        lines.append(f"       world orientation after the last fence {_d(plan.final_world, 3)} deg")
+    mtxt = "- (one step from any orientation)" if not np.isfinite(plan.margin) else f"{_d(plan.margin, 3)} deg"
+    lines.append(f"margin: {mtxt}" + (
+        f"; push directions may be off by {_d(plan.direction_margin, 3)} deg"
+        if plan.model == "push" and np.isfinite(plan.direction_margin) else ""))
+    if ver.proof is not None:
+        lines.append(ver.proof.detail)
+    lines.append(f"verified: {ver.successes}/{ver.trials} trials ({ver.n_starts} starts x "
+                 f"{len(ver.mu)} friction value{'s' if len(ver.mu) != 1 else ''}) ended in the final "
+                 f"orientation ({ver.success_fraction:.2%})"
+                 + ("" if ver.proof is not None else "; a curved outline is re-simulated, not proved"))
+    if plan.planner != "arcs":
+        lines.append(f"planner: {plan.planner} (the seed paper's shifted funnel bitmaps)")
+    for note in plan.notes:
+        lines.append(f"note: {note}")
+    if plan.length >= LONG_PLAN:
+        lines.append(f"warning: {plan.length} {noun} is a long plan (it is the shortest at this friction)")
+    if np.isfinite(plan.margin) and plan.margin < SMALL_MARGIN:
+        lines.append(f"warning: a margin below {np.degrees(SMALL_MARGIN):g} deg leaves the plan balanced near a "
+                     "funnel boundary (in a rigid-body simulator such plans failed on half their starts); "
+                     "--min-margin 2 asks for a safer, possibly longer plan")
+    if hint is not None:
+        unit = NOUNS[plan.model][0]
+        lines.append(f"hint: a fence friction of mu = {hint.mu:.3g} (anywhere in ({hint.interval[0]:.4g}, "
+                     f"{hint.interval[1]:.4g}), between critical values) gives a {hint.length}-{unit} plan; "
+                     "'feederplan sweep' compares fence surfaces")
+    crit = critical_mu(vote_curve(part))
+    if len(crit):
+        lo, hi = plan.friction.mu_lo, plan.friction.mu_hi
+        near = crit[np.argmin(np.minimum(np.abs(crit - lo), np.abs(crit - hi)))]
+        lines.append(f"nearest critical friction: mu = {near:.6g} (the push-stability diagram changes there)")
+    if part.outline_symmetry < part.symmetry:
+        lines.append(f"warning: the outline is only {part.outline_symmetry}-fold symmetric; the fence "
+                     f"leaves it in one of {part.symmetry // part.outline_symmetry} orientations")
+    return "\n".join(lines)
+
+
+def plan_json(plan: Plan) -> str:
+    return json.dumps(plan.to_dict(), indent=2)
+
+
+def plan_yaml(plan: Plan) -> str:
+    import yaml
+    return yaml.safe_dump(plan.to_dict(), sort_keys=False)
+
+
+def write_atomic(path: str, data: bytes | str) -> None:
+    """Write a file completely or not at all."""
+    path = os.fspath(path)
+    d = os.path.dirname(os.path.abspath(path))
+    try:
+        fd, tmp = tempfile.mkstemp(dir=d, prefix=".feederplan-", suffix=os.path.splitext(path)[1])
+    except OSError as err:
+        raise ConfigError(f"{path}: cannot write the file ({err.strerror})") from None
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fh.write(data.encode() if isinstance(data, str) else data)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
+        os.replace(tmp, path)
+    except OSError as err:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise ConfigError(f"{path}: cannot write the file ({err.strerror})") from None
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
