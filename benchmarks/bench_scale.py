@@ -39,11 +39,12 @@ from feederplan.errors import NoPlanError  # noqa: E402
 from feederplan.geometry.part import make_part  # noqa: E402
 from feederplan.mechanics.friction import Friction  # noqa: E402
 from feederplan.mechanics.vote import vote_curve  # noqa: E402
-from feederplan.planning.actions import fence_sides, push_actions  # noqa: E402
 from feederplan.planning.arcs import free_plan  # noqa: E402
+from feederplan.planning.conveyor import fence_sides
 from feederplan.planning.feeder import FeederSpec  # noqa: E402
 from feederplan.planning.fences import fence_plan  # noqa: E402
-from feederplan.planning.plan import solve  # noqa: E402
+from feederplan.planning.push import push_actions  # noqa: E402
+from feederplan.planning.solve import solve  # noqa: E402
 from feederplan.planning.verify import prove_plan, verify_plan  # noqa: E402
 
 

@@ -38,9 +38,11 @@ from .mechanics.squeeze import (
 )
 from .mechanics.vote import VoteCurve, vote_curve
 from .planning.feeder import FeederSpec
-from .planning.plan import Plan, PlanStep, plan_from_dict, solve
+from .planning.plan import Plan, PlanStep
+from .planning.solve import solve
 from .planning.verify import Verification, verify_plan
 from .readwrite.config import PartFile, load_part_file
+from .readwrite.plan_file import plan_from_dict
 
 __version__ = "0.1.0"
 

@@ -20,11 +20,12 @@ from feederplan.geometry.part import make_part  # noqa: E402
 from feederplan.mechanics.friction import Friction  # noqa: E402
 from feederplan.mechanics.funnels import push_function  # noqa: E402
 from feederplan.mechanics.vote import vote_curve  # noqa: E402
-from feederplan.planning.actions import fence_sides, push_actions  # noqa: E402
 from feederplan.planning.arcs import cover, free_plan, span_of, step_map  # noqa: E402
+from feederplan.planning.conveyor import fence_sides
 from feederplan.planning.feeder import FeederSpec  # noqa: E402
 from feederplan.planning.fences import fence_plan  # noqa: E402
-from feederplan.planning.plan import shortest_length, solve  # noqa: E402
+from feederplan.planning.push import push_actions  # noqa: E402
+from feederplan.planning.solve import shortest_length, solve  # noqa: E402
 from feederplan.planning.verify import prove_plan  # noqa: E402
 
 RECT = [[0, 0], [2, 0], [2, 1], [0, 1]]

@@ -27,11 +27,12 @@ from feederplan.geometry.part import make_part  # noqa: E402
 from feederplan.mechanics.friction import Friction  # noqa: E402
 from feederplan.mechanics.squeeze import squeeze_function  # noqa: E402
 from feederplan.mechanics.vote import vote_curve  # noqa: E402
-from feederplan.planning.actions import jaw_period  # noqa: E402
 from feederplan.planning.feeder import FeederSpec  # noqa: E402
-from feederplan.planning.plan import plan_from_dict, solve  # noqa: E402
+from feederplan.planning.jaws import jaw_period  # noqa: E402
+from feederplan.planning.solve import solve
 from feederplan.planning.verify import prove_plan  # noqa: E402
 from feederplan.readwrite.config import load_part_file  # noqa: E402
+from feederplan.readwrite.plan_file import plan_from_dict  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 PARTS = ROOT / "configs" / "parts"

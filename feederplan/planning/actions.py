@@ -1,29 +1,19 @@
-"""Action models: what one step of a plan can do, as step maps on the circle.
+"""Actions over a friction range: the push functions one step may follow, as step maps.
 
 An action is a push function, possibly uncertain: over a friction range a
 push's effective direction tau runs over an interval, and its outcome is the
-union over that interval (MECHANICS.md, "Friction ranges"). For polygons the
+union over that interval (docs/mechanics.md, "Friction ranges"). For polygons the
 stable orientations change only where tau crosses an extremum of psi (a
 topology change of the PSD), so one push function per topology cell (and
-the interval's ends) gives the whole union; the orientations where the
-outcome may change are the ones the funnel breakpoints sweep
-(:func:`blocked_regions`). Each action becomes a
-:class:`~feederplan.planning.arcs.StepMap` for the arc planners.
+the interval's ends) gives the whole union (:func:`tau_set`); the
+orientations where the outcome may change are the ones the funnel
+breakpoints sweep (:func:`blocked_regions`). :func:`tau_map` makes each
+action a :class:`~feederplan.planning.arcs.StepMap` for the arc planners.
 
-Two models (MECHANICS.md, "Plans"):
-
-* free pushes (:func:`push_actions`): alpha is free, delta within the
-  feeder's range. A push whose delta lies inside the smallest friction cone
-  of the range is friction-proof (tau = delta for every mu); one push per
-  topology cell of tau is enough for polygons, because within a cell the
-  breakpoints all move with slope 1 and the funnel widths do not change. For
-  curved outlines widths do change, so a grid of taus is added. When no
-  allowed delta is friction-proof, the end of the range nearest the cone is
-  used: its tau interval lies inside every other's, so its outcomes are a
-  subset of theirs.
-* conveyor fences (:func:`fence_sides`): a fence's push function depends on
-  its side only (tau = 90 -+ theta while the part slides); the fence angle
-  sets the offset between consecutive fences.
+The models build their actions on this: free pushes in
+:mod:`feederplan.planning.push`, conveyor fences in
+:mod:`feederplan.planning.conveyor`, squeezes and push-grasps in
+:mod:`feederplan.planning.jaws`.
 
 References
 ----------
@@ -39,14 +29,12 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..mechanics.friction import Friction
-from ..mechanics.funnels import PushFunction, effective_direction, push_function
+from ..mechanics.funnels import PushFunction, push_function
 from ..mechanics.vote import VoteCurve, wrap
 from .arcs import StepMap, step_map
-from .feeder import FeederSpec
 
-__all__ = ["ORIENT_TOL", "TauSet", "tau_set", "blocked_regions", "unique_orientations", "JawAction",
-           "jaw_period", "jaw_actions", "PushAction", "push_actions", "FenceSide", "fence_sides", "CURVED_TAU_STEP"]
+__all__ = ["ORIENT_TOL", "CURVED_TAU_STEP", "TauSet", "tau_set", "blocked_regions", "tau_map",
+           "unique_orientations"]
 
 #: Orientations closer than this (radians) are one orientation.
 ORIENT_TOL = 1e-7
@@ -190,151 +178,3 @@ def tau_map(vote: VoteCurve, period: float, ts: TauSet, label=None) -> StepMap |
         b = np.concatenate([np.asarray(p.breakpoints) for p in ts.reps])
         blocked = (np.concatenate([blocked[0], b]), np.concatenate([blocked[1], b]))
     return step_map(ts.reps, period, blocked, label=label)
-
-
-@dataclass(frozen=True)
-class PushAction:
-    """A free push in direction delta (radians), with its tau interval.
-
-    ``direction_margin`` is how far tau may move before a stable orientation
-    appears or vanishes (inf when none can; 0 for a push outside the cone).
-    """
-
-    delta: float
-    tau_lo: float
-    tau_hi: float
-    direction_margin: float = np.inf
-
-
-def push_actions(vote: VoteCurve, period: float, friction: Friction, spec: FeederSpec) -> list:
-    """The step maps of the free pushes worth trying, largest direction margin first.
-
-    Examples
-    --------
-    >>> from feederplan.geometry.part import make_part
-    >>> from feederplan.mechanics.vote import vote_curve
-    >>> vc = vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
-    >>> [round(float(np.degrees(m.label.delta)), 2) for m in push_actions(vc, np.pi, Friction(0.6), FeederSpec())]
-    [90.0, 61.24, 118.76]
-    """
-    dlo, dhi = spec.delta_range
-    tl, th = friction.theta_lo, friction.theta_hi
-    ext = _extrema(vote)
-    out = []
-    fp_lo, fp_hi = max(dlo, 0.5 * np.pi - tl), min(dhi, 0.5 * np.pi + tl)
-    if fp_lo <= fp_hi:
-        taus = _cells(fp_lo, fp_hi, ext, include_ends=False)
-        if vote.exact is False and fp_hi > fp_lo:
-            n = int(np.ceil((fp_hi - fp_lo) / CURVED_TAU_STEP))
-            taus = sorted(set(taus) | set(np.linspace(fp_lo, fp_hi, n + 1)[1:-1]))
-        for t in taus:
-            dm = float(np.min(np.abs(ext - t))) if len(ext) else np.inf
-            ts = tau_set(vote, t, t)
-            out.append((dm, PushAction(float(t), ts.lo, ts.hi, dm), ts))
-    else:
-        d = dhi if dhi < 0.5 * np.pi - tl else dlo
-        t_a = float(effective_direction(d, tl))
-        t_b = float(effective_direction(d, th))
-        ts = tau_set(vote, min(t_a, t_b), max(t_a, t_b))
-        dm = 0.0 if len(ext) else np.inf
-        out.append((dm, PushAction(float(d), ts.lo, ts.hi, dm), ts))
-    out.sort(key=lambda r: -r[0])
-    maps = [tau_map(vote, period, ts, label=a) for _, a, ts in out]
-    return [m for m in maps if m is not None]
-
-
-@dataclass(frozen=True)
-class FenceSide:
-    """A conveyor side: its step map and the fence offsets it allows (radians).
-
-    The offset of a fence is o = pi - beta on the left and o = beta on the
-    right; the part's orientation relative to the fence is phi = omega - o.
-    """
-
-    side: str
-    map: StepMap | None
-    offsets: tuple
-    tau_lo: float
-    tau_hi: float
-
-
-def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: tuple) -> dict:
-    """The left and right fences' step maps and offset intervals.
-
-    Examples
-    --------
-    >>> from feederplan.geometry.part import make_part
-    >>> from feederplan.mechanics.vote import vote_curve
-    >>> vc = vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
-    >>> s = fence_sides(vc, np.pi, Friction(0.0), (np.radians(10), np.radians(75)))
-    >>> np.degrees(s["left"].offsets).round(6).tolist(), np.degrees(s["right"].offsets).round(6).tolist()
-    ([105.0, 170.0], [10.0, 75.0])
-    """
-    blo, bhi = beta_range
-    tl, th = friction.theta_lo, friction.theta_hi
-    out = {}
-    for side, (t0, t1), O in (("left", (0.5 * np.pi - th, 0.5 * np.pi - tl), (np.pi - bhi, np.pi - blo)),
-                              ("right", (0.5 * np.pi + tl, 0.5 * np.pi + th), (blo, bhi))):
-        ts = tau_set(vote, t0, t1)
-        out[side] = FenceSide(side, tau_map(vote, period, ts, label=side), (float(O[0]), float(O[1])),
-                              ts.lo, ts.hi)
-    return out
-
-
-@dataclass(frozen=True)
-class JawAction:
-    """A parallel-jaw step: a squeeze, or a push-grasp whose jaw pushes in direction delta.
-
-    ``delta``, ``tau_lo`` and ``tau_hi`` are None for a squeeze (frictionless
-    jaws: the outcome does not depend on mu).
-    """
-
-    action: str
-    delta: float | None = None
-    tau_lo: float | None = None
-    tau_hi: float | None = None
-    direction_margin: float = np.inf
-
-
-def jaw_period(part) -> float:
-    """The period of a squeeze's outcomes: the part's symmetry together with pi, 2*pi/lcm(k, 2).
-
-    A squeeze cannot tell phi from phi + pi (its outcome repeats every half
-    turn), so a squeeze plan orients the part modulo this.
-
-    Examples
-    --------
-    >>> from feederplan.geometry.part import make_part
-    >>> round(float(np.degrees(jaw_period(make_part([[0, 0], [4, 0], [0, 3]])))), 6)
-    180.0
-    """
-    k = part.symmetry
-    return 2.0 * np.pi / (k * 2 // np.gcd(k, 2))
-
-
-def jaw_actions(part, vote: VoteCurve, friction: Friction, spec: FeederSpec, model: str) -> list:
-    """The step maps of a parallel-jaw model: the squeeze, or one push-grasp per push direction.
-
-    A push-grasp's push is a push by one jaw (true centre of mass, jaw
-    friction ``friction``), chosen as :func:`push_actions` chooses free
-    pushes: friction-proof directions, one per topology cell of tau.
-    """
-    from ..mechanics.squeeze import push_grasp_function, squeeze_function
-
-    sq = squeeze_function(part)
-    if model == "squeeze":
-        m = step_map([sq], jaw_period(part), label=JawAction("squeeze"))
-        return [m] if m is not None else []
-    out = []
-    for m in push_actions(vote, part.period, friction, spec):
-        a = m.label
-        if a.tau_lo != a.tau_hi:
-            continue                 # a push-grasp needs one push function (a friction-proof push)
-        f = push_grasp_function(part, a.tau_lo, vote, squeeze=sq)
-        if f.rolls or len(f.stable) == 0:
-            continue
-        mm = step_map([f], part.period, label=JawAction("push-grasp", a.delta, a.tau_lo, a.tau_hi,
-                                                        a.direction_margin))
-        if mm is not None:
-            out.append(mm)
-    return out

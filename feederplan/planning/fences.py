@@ -428,7 +428,7 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
     --------
     >>> from feederplan.geometry.part import make_part
     >>> from feederplan.mechanics.vote import vote_curve
-    >>> from feederplan.planning.actions import fence_sides
+    >>> from feederplan.planning.conveyor import fence_sides
     >>> from feederplan.mechanics.friction import Friction
     >>> vc = vote_curve(make_part([[0, 0], [3, 0], [0, 4]]))
     >>> fs = fence_sides(vc, 2 * np.pi, Friction(0.3), (np.radians(10), np.radians(70)))
