@@ -26,16 +26,11 @@ from .errors import ConfigError, FeederplanError, GeometryError, NoPlanError
 from .geometry.part import Part, make_part
 from .geometry.radius import radius_function
 from .mechanics.critical import ExtendedPSD, FrictionInterval, critical_mu, extended_psd, friction_intervals
+from .mechanics.diameter import DiameterFunction, diameter_function
 from .mechanics.friction import Friction
 from .mechanics.funnels import PushFunction, StableOrientation, effective_direction, push_function
 from .mechanics.psd import PushStabilityDiagram, push_stability_diagram
-from .mechanics.squeeze import (
-    DiameterFunction,
-    SqueezeFunction,
-    diameter_function,
-    push_grasp_function,
-    squeeze_function,
-)
+from .mechanics.squeeze import SqueezeFunction, push_grasp_function, squeeze_function
 from .mechanics.vote import VoteCurve, vote_curve
 from .planning.feeder import FeederSpec
 from .planning.plan import Plan, PlanStep

@@ -20,12 +20,11 @@ from bruteforce import rest_orientation  # noqa: E402
 from polygons import random_convex_part, random_star_part  # noqa: E402
 
 from feederplan.geometry.part import make_part  # noqa: E402
+from feederplan.mechanics.diameter import DiameterFunction, diameter_function  # noqa: E402
 from feederplan.mechanics.funnels import PushFunction, push_function  # noqa: E402
 from feederplan.mechanics.squeeze import (  # noqa: E402
-    DiameterFunction,
     SqueezeFunction,
     diameter_curve,
-    diameter_function,
     push_grasp_function,
     squeeze_function,
 )
