@@ -25,10 +25,12 @@ from feederplan.cli.main import main  # noqa: E402
 from feederplan.errors import ConfigError  # noqa: E402
 from feederplan.geometry.part import make_part  # noqa: E402
 from feederplan.mechanics.friction import Friction  # noqa: E402
-from feederplan.mechanics.squeeze import squeeze_function  # noqa: E402
+from feederplan.mechanics.squeeze import (
+    jaw_period,  # noqa: E402
+    squeeze_function,  # noqa: E402
+)
 from feederplan.mechanics.vote import vote_curve  # noqa: E402
 from feederplan.planning.feeder import FeederSpec  # noqa: E402
-from feederplan.planning.jaws import jaw_period  # noqa: E402
 from feederplan.planning.solve import solve
 from feederplan.planning.verify import prove_plan  # noqa: E402
 from feederplan.readwrite.config import load_part_file  # noqa: E402

@@ -73,7 +73,8 @@ from .diameter import (
 from .funnels import TIE_TOL, PushFunction, StableOrientation, push_function
 from .vote import TWO_PI, VoteCurve, vote_curve, wrap
 
-__all__ = ["SqueezeFunction", "diameter_curve", "squeeze_function", "push_grasp_function", "TIES", "CURVE_STEP"]
+__all__ = ["SqueezeFunction", "jaw_period", "diameter_curve", "squeeze_function", "push_grasp_function",
+           "TIES", "CURVE_STEP"]
 
 #: How a tie is resolved (see the module docstring).
 TIES = ("stall", "goldberg")
@@ -165,6 +166,22 @@ class SqueezeFunction(PushFunction):
         if len(self.stable) == 0:
             return np.full(x.shape + (2, 2), np.nan)
         return self.contacts[self.funnel_index(x)]
+
+
+def jaw_period(part) -> float:
+    """The period of a squeeze's outcomes: the part's symmetry together with pi, 2*pi/lcm(k, 2).
+
+    A squeeze cannot tell phi from phi + pi (its outcome repeats every half
+    turn), so a squeeze plan orients the part modulo this.
+
+    Examples
+    --------
+    >>> from feederplan.geometry.part import make_part
+    >>> round(float(np.degrees(jaw_period(make_part([[0, 0], [4, 0], [0, 3]])))), 6)
+    180.0
+    """
+    k = part.symmetry
+    return 2.0 * np.pi / (k * 2 // np.gcd(k, 2))
 
 
 # --------------------------------------------------------------------------

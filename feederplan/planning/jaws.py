@@ -5,8 +5,8 @@ gripper, both plan with Goldberg's chain (:func:`feederplan.planning.arcs.free_p
 and they differ only in the step function mechanics provides
 (:func:`~feederplan.mechanics.squeeze.squeeze_function` or
 :func:`~feederplan.mechanics.squeeze.push_grasp_function`). A squeeze cannot
-tell phi from phi + pi, so a squeeze plan orients the part modulo
-:func:`jaw_period` (see docs/parallel-jaws.md).
+tell phi from phi + pi, so a squeeze plan orients the part modulo its
+period (:func:`~feederplan.mechanics.squeeze.jaw_period`; see docs/parallel-jaws.md).
 
 References
 ----------
@@ -23,6 +23,7 @@ import numpy as np
 
 from ..errors import NoPlanError
 from ..mechanics.friction import Friction
+from ..mechanics.squeeze import jaw_period
 from ..mechanics.vote import VoteCurve, wrap
 from .arcs import step_map
 from .feeder import FeederSpec
@@ -45,22 +46,6 @@ class JawAction:
     tau_lo: float | None = None
     tau_hi: float | None = None
     direction_margin: float = np.inf
-
-
-def jaw_period(part) -> float:
-    """The period of a squeeze's outcomes: the part's symmetry together with pi, 2*pi/lcm(k, 2).
-
-    A squeeze cannot tell phi from phi + pi (its outcome repeats every half
-    turn), so a squeeze plan orients the part modulo this.
-
-    Examples
-    --------
-    >>> from feederplan.geometry.part import make_part
-    >>> round(float(np.degrees(jaw_period(make_part([[0, 0], [4, 0], [0, 3]])))), 6)
-    180.0
-    """
-    k = part.symmetry
-    return 2.0 * np.pi / (k * 2 // np.gcd(k, 2))
 
 
 def jaw_actions(part, vote: VoteCurve, friction: Friction, spec: FeederSpec, model: str) -> list:

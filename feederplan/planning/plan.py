@@ -162,7 +162,7 @@ class Plan:
         and for a plan that ends with a squeeze also the half turn the jaws
         cannot tell apart."""
         if self.model in ("squeeze", "push-grasp") and self.steps[-1].action == "squeeze":
-            from .jaws import jaw_period
+            from ..mechanics.squeeze import jaw_period
             return jaw_period(self.part)
         return self.part.period
 

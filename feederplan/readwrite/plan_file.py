@@ -130,7 +130,7 @@ def plan_from_dict(part: Part, data, *, where: str = "plan", n_starts: int = N_S
     vote = vote_curve(part)
     period = part.period
     if model in JAW_MODELS and steps[-1].action == "squeeze":
-        from ..planning.jaws import jaw_period
+        from ..mechanics.squeeze import jaw_period
         period = jaw_period(part)
         final = float(wrap(final, period))
     ver = verify_plan(vote, period, model, steps, final, friction, n_starts=n_starts, n_mu=n_mu, part=part)
