@@ -28,7 +28,7 @@ from feederplan.mechanics.friction import Friction  # noqa: E402
 from feederplan.mechanics.psd import push_stability_diagram  # noqa: E402
 from feederplan.mechanics.vote import vote_curve  # noqa: E402
 from feederplan.planning.feeder import FeederSpec  # noqa: E402
-from feederplan.planning.solve import solve  # noqa: E402
+from feederplan.planning.solver import solve  # noqa: E402
 from feederplan.readwrite.config import load_part_file  # noqa: E402
 
 

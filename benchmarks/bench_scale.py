@@ -44,7 +44,7 @@ from feederplan.planning.conveyor import fence_sides
 from feederplan.planning.feeder import FeederSpec  # noqa: E402
 from feederplan.planning.fences import fence_plan  # noqa: E402
 from feederplan.planning.push import push_actions  # noqa: E402
-from feederplan.planning.solve import solve  # noqa: E402
+from feederplan.planning.solver import solve  # noqa: E402
 from feederplan.planning.verify import prove_plan, verify_plan  # noqa: E402
 
 

@@ -34,7 +34,7 @@ from .mechanics.squeeze import SqueezeFunction, push_grasp_function, squeeze_fun
 from .mechanics.vote import VoteCurve, vote_curve
 from .planning.feeder import FeederSpec
 from .planning.plan import Plan, PlanStep
-from .planning.solve import solve
+from .planning.solver import solve
 from .planning.verify import Verification, verify_plan
 from .readwrite.config import PartFile, load_part_file
 from .readwrite.plan_file import plan_from_dict

@@ -25,7 +25,7 @@ from feederplan.planning.conveyor import fence_sides
 from feederplan.planning.feeder import FeederSpec  # noqa: E402
 from feederplan.planning.fences import fence_plan  # noqa: E402
 from feederplan.planning.push import push_actions  # noqa: E402
-from feederplan.planning.solve import shortest_length, solve  # noqa: E402
+from feederplan.planning.solver import shortest_length, solve  # noqa: E402
 from feederplan.planning.verify import prove_plan  # noqa: E402
 
 RECT = [[0, 0], [2, 0], [2, 1], [0, 1]]

@@ -24,7 +24,7 @@ from feederplan.mechanics.funnels import push_function
 from feederplan.mechanics.vote import vote_curve
 from feederplan.planning.bitmaps import RESOLUTION, BitmapPlan, bitmap_plan, funnel_bitmap
 from feederplan.planning.feeder import FeederSpec
-from feederplan.planning.solve import solve
+from feederplan.planning.solver import solve
 from feederplan.readwrite.config import load_part_file
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))

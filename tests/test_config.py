@@ -487,7 +487,7 @@ def test_beta_above_the_jamming_angle_is_cut(tmp_path):
 
 
 def test_beta_entirely_above_the_jamming_angle_is_refused(tmp_path):
-    from feederplan.planning.solve import solve
+    from feederplan.planning.solver import solve
 
     path = _write(tmp_path, SQUARE + "friction: {mu: 0.3}\nfeeder: {model: conveyor, beta_deg: [72, 80]}\n")
     pf = load_part_file(path)

@@ -31,7 +31,7 @@ from feederplan.mechanics.squeeze import (
 )
 from feederplan.mechanics.vote import vote_curve  # noqa: E402
 from feederplan.planning.feeder import FeederSpec  # noqa: E402
-from feederplan.planning.solve import solve
+from feederplan.planning.solver import solve
 from feederplan.planning.verify import prove_plan  # noqa: E402
 from feederplan.readwrite.config import load_part_file  # noqa: E402
 from feederplan.readwrite.plan_file import plan_from_dict  # noqa: E402

@@ -26,7 +26,7 @@ from feederplan.mechanics.funnels import effective_direction, push_function
 from feederplan.mechanics.psd import push_stability_diagram
 from feederplan.mechanics.vote import vote_curve
 from feederplan.planning.feeder import FeederSpec
-from feederplan.planning.solve import solve
+from feederplan.planning.solver import solve
 from feederplan.planning.verify import simulate as library_simulate
 from feederplan.readwrite.config import load_part_file
 

@@ -198,7 +198,7 @@ def _cmd_stable(args):
 
 
 def _cmd_solve(args):
-    from ..planning.solve import solve
+    from ..planning.solver import solve
     from ..readwrite.report import plan_json, plan_table, plan_yaml, write_atomic
 
     _check_output(args.plot, PICTURE_SUFFIXES, "--plot")
@@ -238,7 +238,7 @@ def _cmd_solve(args):
     hint = None
     if not args.json:
         from ..planning.plan import LONG_PLAN, SMALL_MARGIN
-        from ..planning.solve import shorter_friction
+        from ..planning.solver import shorter_friction
         if plan.length >= LONG_PLAN or plan.margin < SMALL_MARGIN:
             hint = shorter_friction(plan)
     figures = []

@@ -3,7 +3,7 @@
 A :class:`Plan` holds its part, model, friction, steps (:class:`PlanStep`,
 radians inside, degrees only in :meth:`Plan.to_dict`), the final
 orientation and contact, the margins and the verification that proved it.
-It is computed in :mod:`feederplan.planning.solve` and read back from a plan
+It is computed in :mod:`feederplan.planning.solver` and read back from a plan
 file by :func:`feederplan.readwrite.plan_file.plan_from_dict`.
 
 Examples

@@ -76,7 +76,7 @@ def layout_document(plan, *, start=None):
     Examples
     --------
     >>> from feederplan.geometry.part import make_part
-    >>> from feederplan.planning.solve import solve
+    >>> from feederplan.planning.solver import solve
     >>> from feederplan.mechanics.friction import Friction
     >>> from feederplan.planning.feeder import FeederSpec
     >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])

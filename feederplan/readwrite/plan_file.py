@@ -19,7 +19,7 @@ from ..mechanics.vote import vote_curve, wrap
 from ..planning.feeder import JAW_MODELS, MODELS
 from ..planning.jaws import _final_jaws
 from ..planning.plan import DEFAULT_BELT_FACTOR, Plan, PlanStep
-from ..planning.solve import _final_contact
+from ..planning.solver import _final_contact
 from ..planning.verify import N_MU, N_STARTS, verify_plan
 
 __all__ = ["plan_from_dict"]
