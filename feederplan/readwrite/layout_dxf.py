@@ -1,6 +1,6 @@
 """Conveyor fence layouts as DXF drawings for the workshop (written with ezdxf).
 
-The drawing is the picture of :func:`feederplan.drawing.plotting.plot_layout` as
+The drawing is the picture of :func:`feederplan.drawing.layout.plot_layout` as
 geometry, in the part's real units (``$INSUNITS`` from the part file's
 ``units``), from the same layout geometry (fence positions and lengths,
 the part's trip): the belt runs in +x, a left fence hangs from the +y edge,
@@ -62,7 +62,7 @@ def layout_document(plan, *, start=None):
         A conveyor plan from :func:`feederplan.planning.plan.solve`.
     start : float, optional
         World orientation (radians) of the part drawn at the entry (default
-        the picture's, :data:`feederplan.drawing.plotting.START_ORIENTATION`).
+        the picture's, :data:`feederplan.planning.layout.START_ORIENTATION`).
 
     Returns
     -------
@@ -86,7 +86,7 @@ def layout_document(plan, *, start=None):
     """
     import ezdxf
 
-    from ..drawing.plotting import START_ORIENTATION, _layout_geometry, _rot
+    from ..planning.layout import START_ORIENTATION, _layout_geometry, _rot
 
     if plan.model != "conveyor":
         raise FeederplanError("layout_document: a fence layout is drawn for conveyor plans, "

@@ -1,0 +1,116 @@
+"""Geometry of a conveyor fence layout: where the fences stand and where the part goes.
+
+The belt (width ``plan.belt_width``, the part's units) runs in +x with its
+centre line on y = 0; a left fence is mounted on the +y edge, a right fence
+on the -y edge, and slopes into the belt at its angle beta to the motion,
+reaching to a clearance from the far edge (so the part can leave its end).
+Fences follow one another along x with a gap of two part sizes. For one
+start orientation, the part's trip rests it against each fence near its
+end, as the plan's push functions say.
+
+This is computation only (no drawing): it is shared by the picture
+:func:`feederplan.drawing.layout.plot_layout` and the workshop drawing
+:mod:`feederplan.readwrite.layout_dxf`. Lengths are in the part's units,
+angles in radians.
+
+Examples
+--------
+>>> from feederplan.geometry.part import make_part
+>>> from feederplan.planning.plan import solve
+>>> from feederplan.mechanics.friction import Friction
+>>> from feederplan.planning.feeder import FeederSpec
+>>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
+>>> plan = solve(rect, Friction(0.0), FeederSpec("conveyor"), n_starts=500)
+>>> fences, path, ghosts, belt = _layout_geometry(plan, START_ORIENTATION)
+>>> [st.side for st in plan.steps], [float(f["start"][1]) for f in fences]
+(['right', 'left'], [-4.0, 4.0])
+>>> [round(float(f["length"]), 3) for f in fences], path.shape
+([14.111, 14.111], (6, 2))
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..mechanics.funnels import push_function
+from ..mechanics.vote import vote_curve, wrap
+
+__all__ = ["START_ORIENTATION"]
+
+#: World orientation (radians) of the part drawn at the start of a conveyor
+#: layout: any orientation reaches the exit in the same one.
+START_ORIENTATION = np.radians(37.0)
+
+
+def _rot(angle):
+    """The 2 x 2 anticlockwise rotation by ``angle`` (radians)."""
+    c, s = np.cos(angle), np.sin(angle)
+    return np.array([[c, -s], [s, c]])
+
+
+def _fence_offset(step):
+    """World angle (radians) of a conveyor fence's frame: pi - beta (left), beta (right)."""
+    return np.pi - step.beta if step.side == "left" else step.beta
+
+
+def _fence_geometry(plan, clearance, gap):
+    """Start, end, direction, upstream normal and drawn length of every fence."""
+    W = float(plan.belt_width)
+    half = 0.5 * W
+    across = W - clearance
+    x = 0.0
+    out = []
+    for st in plan.steps:
+        b = float(st.beta)
+        sgn = 1.0 if st.side == "left" else -1.0
+        length = min(float(st.fence_length), across / np.sin(b))
+        start = np.array([x, sgn * half])
+        d = np.array([np.cos(b), -sgn * np.sin(b)])          # along the fence, downstream
+        normal = np.array([-np.sin(b), -sgn * np.cos(b)])    # the side the part is on
+        end = start + length * d
+        out.append(dict(start=start, end=end, d=d, n=normal, length=length, sgn=sgn))
+        x = float(end[0]) + gap
+    return out
+
+
+def _layout_geometry(plan, start):
+    """Fences, the part's trip for one start, and the belt's extent of a conveyor layout.
+
+    Returns ``(fences, path, ghosts, (belt_lo, belt_hi))``: the fences of
+    :func:`_fence_geometry`, the path (k, 2) of the centre of mass from the
+    entry (``path[0]``) to the exit (``path[-1]``), ``(omega, com)`` of the
+    part resting near the end of each fence, and the belt's x range. Shared
+    by :func:`feederplan.drawing.layout.plot_layout` and
+    :mod:`feederplan.readwrite.layout_dxf`. ``start`` and omega are world
+    orientations (radians); lengths and points are in the part's units.
+    """
+    part = plan.part
+    size = part.size
+    W = float(plan.belt_width)
+    clearance = min(max(1.3 * size, 0.12 * W), 0.45 * W)
+    fences = _fence_geometry(plan, clearance, 2.0 * size)
+    body = part.outline - part.com
+    vote = vote_curve(part)
+
+    # the part's trip for one start: rest against each fence near its end
+    omega = float(start)
+    x0 = -1.6 * size
+    y = 0.0
+    path = [(x0, y)]
+    ghosts = []
+    for st, f in zip(plan.steps, fences):
+        off = _fence_offset(st)
+        p = push_function(vote, float(st.tau_range[0]))
+        omega = float(wrap(p(wrap(omega - off)) + off))
+        q = body @ _rot(omega).T
+        height = -float((q @ f["n"]).min())
+        s_end = max(f["length"] - float((q @ f["d"]).max()) - 0.04 * size, 0.0)
+        line0 = f["start"] + height * f["n"]                 # the com slides on this line
+        s_hit = float(np.clip((y - line0[1]) / f["d"][1], 0.0, s_end))
+        com = line0 + s_end * f["d"]
+        path += [tuple(line0 + s_hit * f["d"]), tuple(com)]
+        ghosts.append((omega, com))
+        y = float(com[1])
+    x_exit = float(max(f["end"][0] for f in fences)) + 2.2 * size
+    path.append((x_exit, y))
+    return fences, np.array(path), ghosts, (x0 - 1.8 * size, x_exit + 1.6 * size)
