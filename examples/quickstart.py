@@ -46,18 +46,18 @@ def main(argv=None):
               f"of {plan.verification.trials} trials")
 
     if args.out:
-        from feederplan.drawing import plotting
+        from feederplan import drawing
 
         os.makedirs(args.out, exist_ok=True)
         psd = fp.push_stability_diagram(vote, friction.mu_lo)
         figures = {
-            "part.png": plotting.plot_part(part).figure,
-            "psd.png": plotting.plot_psd(psd, vote).figure,
-            "plan.png": plotting.plot_plan(plans["push"]),
-            "fences.png": plotting.plot_layout(plans["conveyor"]).figure,
+            "part.png": drawing.plot_part(part).figure,
+            "psd.png": drawing.plot_psd(psd, vote).figure,
+            "plan.png": drawing.plot_plan(plans["push"]),
+            "fences.png": drawing.plot_layout(plans["conveyor"]).figure,
         }
         for name, fig in figures.items():
-            plotting.save_figure(fig, os.path.join(args.out, name))
+            drawing.save_figure(fig, os.path.join(args.out, name))
         print("pictures written to", args.out)
 
 

@@ -8,7 +8,7 @@ SVG, sampling) -> :mod:`~feederplan.geometry.part` (hull, centre of mass, symmet
 (critical friction, extended PSD) -> :mod:`~feederplan.planning.actions` (step maps)
 -> :mod:`~feederplan.planning.arcs` and :mod:`~feederplan.planning.fences` (the exact planners
 over arcs) -> :mod:`~feederplan.planning.verify` (proof, re-simulation) -> :mod:`~feederplan.planning.plan`
--> :mod:`~feederplan.readwrite.report`. Pictures live in :mod:`feederplan.drawing.plotting`,
+-> :mod:`~feederplan.readwrite.report`. Pictures live in :mod:`feederplan.drawing`,
 friction studies in :mod:`feederplan.studies.sweep`, the MuJoCo check in
 :mod:`feederplan.sim.simulate` (optional extra); none of them is imported here.
 

@@ -577,7 +577,7 @@ def test_solve_does_not_import_scipy_or_matplotlib():
 
 
 # ---------------------------------------------------------------------------
-# Pictures (need matplotlib and feederplan.drawing.plotting)
+# Pictures (need matplotlib and feederplan.drawing)
 # ---------------------------------------------------------------------------
 
 

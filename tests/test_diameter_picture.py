@@ -1,4 +1,4 @@
-"""The diameter-function picture (plotting.plot_diameter) and `feederplan diameter`.
+"""The diameter-function picture (drawing.plot_diameter) and `feederplan diameter`.
 
 Artist data, not pixels.
 """
@@ -13,8 +13,8 @@ pytest.importorskip("matplotlib")
 from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
+from feederplan import drawing  # noqa: E402
 from feederplan.cli.main import main  # noqa: E402
-from feederplan.drawing import plotting  # noqa: E402
 from feederplan.geometry.part import make_part  # noqa: E402
 from feederplan.mechanics.squeeze import diameter_function, squeeze_function  # noqa: E402
 from feederplan.readwrite.config import load_part_file  # noqa: E402
@@ -28,7 +28,7 @@ def by_gid(artists, gid):
 
 
 def test_plot_diameter_of_the_rectangle():
-    ax = plotting.plot_diameter(RECT)
+    ax = drawing.plot_diameter(RECT)
     (line,) = by_gid(ax.lines, "diameter")
     x, y = np.asarray(line.get_xdata()), np.asarray(line.get_ydata())
     assert x[0] == 0.0 and x[-1] == 360.0
@@ -56,7 +56,7 @@ def test_plot_diameter_on_given_axes_of_a_curved_part():
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
     part = load_part_file(PARTS / "svg-cam.yaml").part
-    assert plotting.plot_diameter(part, ax) is ax
+    assert drawing.plot_diameter(part, ax) is ax
     (line,) = by_gid(ax.lines, "diameter")
     x, y = np.asarray(line.get_xdata()), np.asarray(line.get_ydata())
     np.testing.assert_allclose(y, diameter_function(part, np.radians(x)), atol=1e-9)

@@ -1,4 +1,4 @@
-"""Tests for feederplan.drawing.plotting: artist data, not pixels."""
+"""Tests for feederplan.drawing (the picture modules): artist data, not pixels."""
 
 import os
 import subprocess
@@ -14,7 +14,8 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 import feederplan  # noqa: E402
-from feederplan.drawing import plotting  # noqa: E402
+from feederplan import drawing  # noqa: E402
+from feederplan.drawing.plan import _plan_grid  # noqa: E402
 from feederplan.errors import ConfigError, FeederplanError  # noqa: E402
 from feederplan.geometry.part import make_part  # noqa: E402
 from feederplan.geometry.radius import radius_function  # noqa: E402
@@ -22,6 +23,7 @@ from feederplan.mechanics.critical import extended_psd  # noqa: E402
 from feederplan.mechanics.funnels import push_function  # noqa: E402
 from feederplan.mechanics.psd import push_stability_diagram  # noqa: E402
 from feederplan.mechanics.vote import vote_curve, wrap  # noqa: E402
+from feederplan.planning.layout import START_ORIENTATION  # noqa: E402
 
 RECT = [[0, 0], [2, 0], [2, 1], [0, 1]]
 ELL = [[0, 0], [10, 0], [10, 1], [1, 1], [1, 10], [0, 10]]
@@ -69,7 +71,7 @@ def seg_points(collection):
 def test_import_does_not_import_matplotlib():
     root = str(Path(feederplan.__file__).resolve().parents[1])
     env = dict(os.environ, PYTHONPATH=root + os.pathsep + os.environ.get("PYTHONPATH", ""))
-    code = "import sys, feederplan.drawing.plotting; print('matplotlib' in sys.modules)"
+    code = "import sys, feederplan.drawing; print('matplotlib' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env=env, check=True)
     assert out.stdout.strip() == "False"
@@ -83,7 +85,7 @@ def test_drawing_needs_no_pyplot(tmp_path):
         "from feederplan.geometry.part import make_part\n"
         "from feederplan.mechanics.vote import vote_curve\n"
         "from feederplan.mechanics.psd import push_stability_diagram\n"
-        "from feederplan.drawing import plotting as P\n"
+        "from feederplan import drawing as P\n"
         f"p = make_part({RECT!r}); v = vote_curve(p)\n"
         "ax = P.plot_psd(push_stability_diagram(v, 0.3, resolution=np.radians(4)), v)\n"
         f"P.save_figure(ax.figure, {str(tmp_path / 'x.png')!r})\n"
@@ -98,7 +100,7 @@ def test_drawing_needs_no_pyplot(tmp_path):
 
 
 def test_plot_part_hull_com_and_edges(rect):
-    ax = plotting.plot_part(rect)
+    ax = drawing.plot_part(rect)
     (hull,) = by_gid(ax.lines, "hull")
     xy = np.asarray(hull.get_xydata())
     assert xy.shape == (len(rect.hull) + 1, 2)
@@ -120,7 +122,7 @@ def test_plot_part_hull_com_and_edges(rect):
 
 
 def test_plot_part_concave_with_hole(ell):
-    ax = plotting.plot_part(ell)
+    ax = drawing.plot_part(ell)
     (hc,) = by_gid(ax.lines, "hull centroid")
     np.testing.assert_allclose(hc.get_xydata(), [ell.hull_centroid])
     (com,) = by_gid(ax.lines, "com")
@@ -135,7 +137,7 @@ def test_plot_part_concave_with_hole(ell):
 
 def test_plot_part_labels_only_flat_edges(dee):
     assert dee.hull_curved.sum() > 0
-    ax = plotting.plot_part(dee)
+    ax = drawing.plot_part(dee)
     labels = by_gid(ax.texts, "edge")
     assert len(labels) == int(np.sum(~dee.hull_curved)) == 1
     (flat,) = np.nonzero(~dee.hull_curved)[0]
@@ -144,7 +146,7 @@ def test_plot_part_labels_only_flat_edges(dee):
 
 def test_plot_part_draws_on_given_axes(rect):
     ax = new_ax()
-    assert plotting.plot_part(rect, ax=ax) is ax
+    assert drawing.plot_part(rect, ax=ax) is ax
 
 
 # ----------------------------------------------------------------- vote curve
@@ -152,7 +154,7 @@ def test_plot_part_draws_on_given_axes(rect):
 
 def test_plot_vote_curve_data_and_breaks(rect):
     vote = vote_curve(rect)
-    ax = plotting.plot_vote_curve(vote, 0.5)
+    ax = drawing.plot_vote_curve(vote, 0.5)
     (line,) = by_gid(ax.lines, "psi")
     x, y = np.asarray(line.get_xdata()), np.asarray(line.get_ydata())
     ok = ~np.isnan(y)
@@ -168,7 +170,7 @@ def test_plot_vote_curve_data_and_breaks(rect):
 def test_plot_vote_curve_cone_lines(rect):
     mu = 0.3
     th = np.degrees(np.arctan(mu))
-    ax = plotting.plot_vote_curve(vote_curve(rect), mu)
+    ax = drawing.plot_vote_curve(vote_curve(rect), mu)
     (left,) = by_gid(ax.lines, "cone left")
     (right,) = by_gid(ax.lines, "cone right")
     (normal,) = by_gid(ax.lines, "normal")
@@ -186,7 +188,7 @@ def test_plot_vote_curve_cone_lines(rect):
 
 def test_plot_psd_image_and_cone(rect):
     psd = push_stability_diagram(vote_curve(rect), 0.5, resolution=LOW_RES)
-    ax = plotting.plot_psd(psd)
+    ax = drawing.plot_psd(psd)
     (im,) = ax.images
     assert im.get_gid() == "psd"
     arr = np.asarray(im.get_array())
@@ -211,7 +213,7 @@ def test_plot_psd_boundaries_normal_push(rect):
     divergent where psi = 90 on the pivots."""
     vote = vote_curve(rect)
     psd = push_stability_diagram(vote, 0.0, resolution=LOW_RES)
-    ax = plotting.plot_psd(psd, vote, delta_step=np.radians(5))
+    ax = drawing.plot_psd(psd, vote, delta_step=np.radians(5))
     (conv,) = by_gid(ax.collections, "convergent")
     (div,) = by_gid(ax.collections, "divergent")
     pc, pd = seg_points(conv), seg_points(div)
@@ -231,7 +233,7 @@ def test_plot_psd_boundaries_follow_push_functions(rect):
     vote = vote_curve(rect)
     mu = 1.0
     psd = push_stability_diagram(vote, mu, resolution=LOW_RES)
-    ax = plotting.plot_psd(psd, vote, delta_step=np.radians(2))
+    ax = drawing.plot_psd(psd, vote, delta_step=np.radians(2))
     pts = seg_points(by_gid(ax.collections, "convergent")[0])
     lonely = by_gid(ax.lines, "convergent points")
     if lonely:
@@ -255,7 +257,7 @@ def rect_epsd(rect):
 
 
 def test_plot_epsd_crossings(rect_epsd):
-    ax = plotting.plot_epsd(rect_epsd)
+    ax = drawing.plot_epsd(rect_epsd)
     assert hasattr(ax, "get_zlim")
     for name, crossings, sign in (("right", rect_epsd.right, -1), ("left", rect_epsd.left, 1)):
         (line,) = by_gid(ax.lines, f"{name} crossings")
@@ -275,12 +277,12 @@ def test_plot_epsd_crossings(rect_epsd):
 
 def test_plot_epsd_rejects_2d_axes(rect_epsd):
     with pytest.raises(FeederplanError, match="expected a 3-D Axes"):
-        plotting.plot_epsd(rect_epsd, ax=new_ax())
+        drawing.plot_epsd(rect_epsd, ax=new_ax())
 
 
 def test_plot_epsd_slices(rect, rect_epsd):
     vote = vote_curve(rect)
-    fig = plotting.plot_epsd_slices(rect_epsd, vote, [0.3, 0.5, 1.0])
+    fig = drawing.plot_epsd_slices(rect_epsd, vote, [0.3, 0.5, 1.0])
     assert isinstance(fig, Figure)
     assert len(fig.axes) == 3
     titles = [a.get_title() for a in fig.axes]
@@ -291,14 +293,14 @@ def test_plot_epsd_slices(rect, rect_epsd):
 
 def test_plot_epsd_slices_needs_a_mu(rect, rect_epsd):
     with pytest.raises(FeederplanError, match="at least one friction value"):
-        plotting.plot_epsd_slices(rect_epsd, vote_curve(rect), [])
+        drawing.plot_epsd_slices(rect_epsd, vote_curve(rect), [])
 
 
 # --------------------------------------------------------------------- radius
 
 
 def test_plot_radius(rect, ell):
-    ax = plotting.plot_radius(rect)
+    ax = drawing.plot_radius(rect)
     (line,) = by_gid(ax.lines, "radius")
     x, y = np.asarray(line.get_xdata()), np.asarray(line.get_ydata())
     np.testing.assert_allclose(y, radius_function(rect, np.radians(x)), atol=1e-12)
@@ -308,7 +310,7 @@ def test_plot_radius(rect, ell):
     np.testing.assert_allclose(mins.get_ydata(), [0.5, 1.0, 0.5, 1.0, 0.5])
     assert ax.get_ylabel().endswith("(cm)")
 
-    ax = plotting.plot_radius(ell)
+    ax = drawing.plot_radius(ell)
     (mins,) = by_gid(ax.lines, "minima")
     p = push_function(vote_curve(ell), np.pi / 2)   # mu = 0, normal push
     want = np.sort(np.degrees(p.stable))
@@ -369,7 +371,7 @@ def stair_levels_and_risers(line):
 
 
 def test_plot_plan_one_panel_per_step_and_final(rect_push_plan):
-    fig = plotting.plot_plan(rect_push_plan)
+    fig = drawing.plot_plan(rect_push_plan)
     assert isinstance(fig, Figure)
     n = len(rect_push_plan.steps)
     assert n == 2
@@ -380,7 +382,7 @@ def test_plot_plan_one_panel_per_step_and_final(rect_push_plan):
 def test_plot_plan_step_curve_is_the_push_function(rect, rect_push_plan):
     """mu = 0: the staircase of panel 1 steps at the rectangle's four stable
     orientations and rises at the funnel breakpoints."""
-    ax = plotting.plot_plan(rect_push_plan).axes[0]
+    ax = drawing.plot_plan(rect_push_plan).axes[0]
     step = rect_push_plan.steps[0]
     assert step.tau_range[0] == pytest.approx(np.pi / 2)
     p = push_function(vote_curve(rect), step.tau_range[0])
@@ -413,7 +415,7 @@ def test_plot_plan_step_curve_is_the_push_function(rect, rect_push_plan):
 
 
 def test_plot_plan_orientations_before_and_after(rect, rect_push_plan):
-    fig = plotting.plot_plan(rect_push_plan)
+    fig = drawing.plot_plan(rect_push_plan)
     s1, s2 = rect_push_plan.steps
     ax = fig.axes[1]
     (before,) = by_gid(ax.lines, "before")
@@ -440,7 +442,7 @@ def test_plot_plan_orientations_before_and_after(rect, rect_push_plan):
 
 def test_plot_plan_conveyor_shifts_and_final(rect, rect_conveyor_plan):
     plan = rect_conveyor_plan
-    fig = plotting.plot_plan(plan)
+    fig = drawing.plot_plan(plan)
     steps = plan.steps
     assert len(fig.axes) == len(steps) + 1
     for k in range(1, len(steps)):
@@ -462,7 +464,7 @@ def test_plot_plan_conveyor_shifts_and_final(rect, rect_conveyor_plan):
 
 def test_plot_plan_friction_range_draws_both_ends(bracket_conveyor_plan):
     plan = bracket_conveyor_plan
-    fig = plotting.plot_plan(plan)
+    fig = drawing.plot_plan(plan)
     vote = vote_curve(plan.part)
     for ax, step in zip(fig.axes, plan.steps):
         lo, hi = step.tau_range
@@ -479,7 +481,7 @@ def test_plot_plan_friction_range_draws_both_ends(bracket_conveyor_plan):
 
 def test_plot_plan_final_panel(rect_push_plan, bracket_conveyor_plan):
     for plan in (rect_push_plan, bracket_conveyor_plan):
-        ax = plotting.plot_plan(plan).axes[-1]
+        ax = drawing.plot_plan(plan).axes[-1]
         (patch,) = by_gid(ax.patches, "final part")
         c, s = np.cos(plan.final), np.sin(plan.final)
         rot = plan.part.outline @ np.array([[c, -s], [s, c]]).T
@@ -496,14 +498,14 @@ def test_plot_plan_final_panel(rect_push_plan, bracket_conveyor_plan):
 def test_plot_plan_into_given_figure(rect_push_plan):
     fig = Figure()
     FigureCanvasAgg(fig)
-    assert plotting.plot_plan(rect_push_plan, fig=fig) is fig
+    assert drawing.plot_plan(rect_push_plan, fig=fig) is fig
     assert len(fig.axes) == len(rect_push_plan.steps) + 1
 
 
 @pytest.mark.parametrize("n, shape", [(2, (1, 2)), (3, (1, 3)), (4, (2, 2)), (5, (2, 3)),
                                       (9, (3, 3))])
 def test_plan_grid(n, shape):
-    rows, cols = plotting._plan_grid(n)
+    rows, cols = _plan_grid(n)
     assert (rows, cols) == shape and rows * cols >= n
 
 
@@ -512,7 +514,7 @@ def test_plan_grid(n, shape):
 
 def test_plot_layout_fences_and_belt(rect_conveyor_plan, bracket_conveyor_plan):
     for plan in (rect_conveyor_plan, bracket_conveyor_plan):
-        ax = plotting.plot_layout(plan)
+        ax = drawing.plot_layout(plan)
         fences = by_gid(ax.lines, "fence")
         assert len(fences) == len(plan.steps)
         half = 0.5 * plan.belt_width
@@ -540,7 +542,7 @@ def test_plot_layout_fences_and_belt(rect_conveyor_plan, bracket_conveyor_plan):
 def test_plot_layout_parts(bracket_conveyor_plan):
     plan = bracket_conveyor_plan
     part = plan.part
-    ax = plotting.plot_layout(plan)
+    ax = drawing.plot_layout(plan)
     (start,) = by_gid(ax.patches, "start part")
     (exit_,) = by_gid(ax.patches, "exit part")
     ghosts = by_gid(ax.patches, "part at fence")
@@ -557,7 +559,7 @@ def test_plot_layout_parts(bracket_conveyor_plan):
         return float(wrap(ang))
 
     assert orientation_of(exit_) == pytest.approx(plan.final_world, abs=1e-9)
-    assert orientation_of(start) == pytest.approx(plotting.START_ORIENTATION, abs=1e-9)
+    assert orientation_of(start) == pytest.approx(START_ORIENTATION, abs=1e-9)
     assert orientation_of(ghosts[-1]) == pytest.approx(plan.final_world, abs=1e-6)
     # each ghost rests against its fence, on the side the belt drives it to
     for ghost, fence in zip(ghosts, by_gid(ax.lines, "fence")):
@@ -579,39 +581,39 @@ def test_plot_layout_parts(bracket_conveyor_plan):
 
 def test_plot_layout_draws_on_given_axes(rect_conveyor_plan):
     ax = new_ax()
-    assert plotting.plot_layout(rect_conveyor_plan, ax=ax) is ax
+    assert drawing.plot_layout(rect_conveyor_plan, ax=ax) is ax
     assert ax.get_legend() is not None
 
 
 def test_plot_layout_rejects_push_plans(rect_push_plan):
     msg = "plot_layout: a fence layout is drawn for conveyor plans, got a 'push' plan"
     with pytest.raises(FeederplanError) as err:
-        plotting.plot_layout(rect_push_plan)
+        drawing.plot_layout(rect_push_plan)
     assert str(err.value) == msg
     with pytest.raises(ValueError, match="drawn for conveyor plans"):
-        plotting.plot_layout(rect_push_plan, ax=new_ax())
+        drawing.plot_layout(rect_push_plan, ax=new_ax())
 
 
 # ----------------------------------------------------------------------- save
 
 
 def test_save_figure_png_svg_pdf(rect, tmp_path):
-    ax = plotting.plot_part(rect)
-    png = plotting.save_figure(ax.figure, tmp_path / "part.png")
+    ax = drawing.plot_part(rect)
+    png = drawing.save_figure(ax.figure, tmp_path / "part.png")
     assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
-    svg = plotting.save_figure(ax.figure, str(tmp_path / "part.svg"))
+    svg = drawing.save_figure(ax.figure, str(tmp_path / "part.svg"))
     assert "<svg" in svg.read_text()
-    pdf = plotting.save_figure(ax, tmp_path / "part.PDF")  # an Axes: its figure
+    pdf = drawing.save_figure(ax, tmp_path / "part.PDF")  # an Axes: its figure
     assert pdf.read_bytes()[:4] == b"%PDF"
 
 
 def test_save_figure_rejects_other_suffixes(rect, tmp_path):
-    ax = plotting.plot_part(rect)
+    ax = drawing.plot_part(rect)
     path = tmp_path / "part.jpg"
     msg = f"{path}: expected an output file ending in .png, .svg or .pdf, got '.jpg'"
     with pytest.raises(ConfigError) as err:
-        plotting.save_figure(ax.figure, path)
+        drawing.save_figure(ax.figure, path)
     assert str(err.value) == msg
     assert not path.exists()
     with pytest.raises(ValueError, match="got ''"):
-        plotting.save_figure(ax.figure, tmp_path / "part")
+        drawing.save_figure(ax.figure, tmp_path / "part")

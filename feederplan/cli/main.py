@@ -86,8 +86,8 @@ def _cmd_show(args):
     pf, _ = _load(args)
     vote = vote_curve(pf.part)
     if args.output:
-        from ..drawing import plotting
-        ax = plotting.plot_part(pf.part)
+        from .. import drawing
+        ax = drawing.plot_part(pf.part)
         _save_figure(ax.figure, args.output)
     print(part_summary(pf.part, vote))
     if pf.note:
@@ -107,8 +107,8 @@ def _cmd_psd(args):
         raise ConfigError(f"--mu: a PSD is drawn for one friction value, got the range {friction}")
     vote = vote_curve(pf.part)
     psd = push_stability_diagram(vote, friction.mu_lo, resolution=np.radians(args.resolution))
-    from ..drawing import plotting
-    ax = plotting.plot_psd(psd, vote)
+    from .. import drawing
+    ax = drawing.plot_psd(psd, vote)
     _save_figure(ax.figure, args.output)
     print(f"PSD of {pf.part.name} at mu = {friction.mu_lo:g}: {psd.shape[0]} x {psd.shape[1]} pixels "
           f"({args.resolution:g} deg) written to {args.output}")
@@ -120,19 +120,19 @@ def _cmd_vote(args):
 
     _check_output(args.output, PICTURE_SUFFIXES, "-o")
     pf, friction = _load(args)
-    from ..drawing import plotting
-    ax = plotting.plot_vote_curve(vote_curve(pf.part), friction.mu_hi)
+    from .. import drawing
+    ax = drawing.plot_vote_curve(vote_curve(pf.part), friction.mu_hi)
     _save_figure(ax.figure, args.output)
     print(f"vote transition curve of {pf.part.name} written to {args.output}")
     return 0
 
 
 def _part_picture(args, plot_name: str, what: str):
-    """Draw one picture of the part (``plotting.<plot_name>(part)``) to -o."""
+    """Draw one picture of the part (``drawing.<plot_name>(part)``) to -o."""
     _check_output(args.output, PICTURE_SUFFIXES, "-o")
     pf, _ = _load(args)
-    from ..drawing import plotting
-    ax = getattr(plotting, plot_name)(pf.part)
+    from .. import drawing
+    ax = getattr(drawing, plot_name)(pf.part)
     _save_figure(ax.figure, args.output)
     print(f"{what} of {pf.part.name} written to {args.output}")
     return 0
@@ -156,12 +156,12 @@ def _cmd_epsd(args):
     pf, _ = _load(args)
     vote = vote_curve(pf.part)
     e = extended_psd(vote, args.mu_max)
-    from ..drawing import plotting
+    from .. import drawing
     if args.slices:
         mus = np.linspace(0, args.mu_max, 6)
-        fig = plotting.plot_epsd_slices(e, vote, mus)
+        fig = drawing.plot_epsd_slices(e, vote, mus)
     else:
-        fig = plotting.plot_epsd(e).figure
+        fig = drawing.plot_epsd(e).figure
     _save_figure(fig, args.output)
     crit = ", ".join(f"{m:.6g}" for m in e.critical_mu) or "none"
     print(f"extended PSD of {pf.part.name} for mu in [0, {args.mu_max:g}] (critical mu: {crit}) "
@@ -246,11 +246,11 @@ def _cmd_solve(args):
         from ..readwrite.layout_dxf import layout_dxf_text
         layout_text = layout_dxf_text(plan)
     if args.plot or (args.layout and not layout_dxf):
-        from ..drawing import plotting
+        from .. import drawing
         if args.plot:
-            figures.append((plotting.plot_plan(plan), args.plot))
+            figures.append((drawing.plot_plan(plan), args.plot))
         if args.layout and not layout_dxf:
-            figures.append((plotting.plot_layout(plan).figure, args.layout))
+            figures.append((drawing.plot_layout(plan).figure, args.layout))
     if args.output:
         text = plan_json(plan) if args.output.endswith(".json") else plan_yaml(plan)
         write_atomic(args.output, text)

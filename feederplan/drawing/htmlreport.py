@@ -76,7 +76,7 @@ def _new_figure(figsize):
 
 def figure_bytes(fig, fmt: str = "png", dpi: int | None = None) -> bytes:
     """A figure (or an Axes' figure) rendered to bytes: png, svg or pdf."""
-    from .plotting import SAVE_DPI
+    from .save import SAVE_DPI
 
     if not hasattr(fig, "savefig"):
         fig = fig.figure
@@ -221,7 +221,7 @@ def plot_epsd_interval(ps: PartSweep, mu_max: float, models, ax=None, *, n_mu: i
     """
     from ..mechanics.critical import extended_psd
     from ..mechanics.vote import vote_curve
-    from .plotting import plot_epsd
+    from .psd import plot_epsd
 
     vote = vote_curve(ps.part)
     e = extended_psd(vote, max(float(mu_max), 1e-3), n_mu=n_mu)
@@ -338,11 +338,11 @@ def _psd_mu(rec, mu) -> float:
 
 def render_part_page(res: SweepResult, ps: PartSweep, *, index_name: str | None = "index.html") -> str:
     """One part's HTML page (self-contained: images are data URIs)."""
+    from .. import drawing
     from ..mechanics.psd import push_stability_diagram
     from ..mechanics.vote import vote_curve
     from ..readwrite.report import plan_table
     from ..studies.sweep import recommendation_text
-    from . import plotting
 
     vote = vote_curve(ps.part)
     mu = np.asarray(res.mu, dtype=float)
@@ -362,7 +362,7 @@ def render_part_page(res: SweepResult, ps: PartSweep, *, index_name: str | None 
                f"<tr><th class=l>verification</th><td class=l>{res.n_starts} initial orientations "
                "per friction value</td></tr></table>")
     out.append("<h2>Part</h2>")
-    out.append(_figure(plotting.plot_part(ps.part), f"{ps.label} outline",
+    out.append(_figure(drawing.plot_part(ps.part), f"{ps.label} outline",
                        "Outline, convex hull (dashed) and centre of mass; numbers label the hull edges."))
     out.append("<h2>Recommendation</h2>")
     out.append("<p>The widest friction interval over which one plan (the same push sequence or "
@@ -388,7 +388,7 @@ def render_part_page(res: SweepResult, ps: PartSweep, *, index_name: str | None 
             continue
         done.add(at)
         psd = push_stability_diagram(vote, at, resolution=PSD_RESOLUTION)
-        ax = plotting.plot_psd(psd, vote, delta_step=math.radians(1.0))
+        ax = drawing.plot_psd(psd, vote, delta_step=math.radians(1.0))
         out.append(f"<h2>PSD at μ = {at:g}</h2>")
         out.append(_figure(ax, f"PSD at mu = {at:g}",
                            f"Push-stability diagram at μ = {at:g}, in the recommended interval "
@@ -414,7 +414,7 @@ def render_part_page(res: SweepResult, ps: PartSweep, *, index_name: str | None 
                    f"({len(rec.reverification)} values)</summary><table><tr><th>μ</th><th>successes</th>"
                    f"<th>result</th></tr>{rows}</table></details>")
         if rec.plan.model == "conveyor":
-            out.append(_figure(plotting.plot_layout(rec.plan), f"{m} fence layout",
+            out.append(_figure(drawing.plot_layout(rec.plan), f"{m} fence layout",
                                "The conveyor's fences to scale."))
     out.append("<h2>Every grid value</h2>")
     head = "<tr><th>μ</th>" + "".join(f"<th>{m}</th><th>margin (°)</th>" for m in res.models) + \
@@ -445,12 +445,12 @@ def render_part_page(res: SweepResult, ps: PartSweep, *, index_name: str | None 
 
 def render_index(res: SweepResult, pages: dict) -> str:
     """The catalogue's index page: one row per part, linking its page."""
-    from . import plotting
+    from .. import drawing
 
     esc = html.escape
     rows = []
     for ps in res.parts:
-        ax = plotting.plot_part(ps.part, ax=_new_figure((2.6, 2.0)).add_subplot())
+        ax = drawing.plot_part(ps.part, ax=_new_figure((2.6, 2.0)).add_subplot())
         if ax.get_legend() is not None:
             ax.get_legend().remove()
         ax.set_title("")
