@@ -323,24 +323,24 @@ def test_plot_radius(rect, ell):
 
 @pytest.fixture(scope="module")
 def rect_push_plan(rect):
+    from feederplan import solve
     from feederplan.mechanics.friction import Friction
-    from feederplan.planning.plan import solve
     return solve(rect, Friction(0.0), n_starts=1000)
 
 
 @pytest.fixture(scope="module")
 def rect_conveyor_plan(rect):
+    from feederplan import solve
     from feederplan.mechanics.friction import Friction
     from feederplan.planning.feeder import FeederSpec
-    from feederplan.planning.plan import solve
     return solve(rect, Friction(0.3), FeederSpec("conveyor"), n_starts=1000)
 
 
 @pytest.fixture(scope="module")
 def bracket_conveyor_plan():
+    from feederplan import solve
     from feederplan.mechanics.friction import Friction
     from feederplan.planning.feeder import FeederSpec
-    from feederplan.planning.plan import solve
     from feederplan.readwrite.config import load_part_file
     path = Path(feederplan.__file__).resolve().parents[1] / "configs" / "parts" / "l-bracket.yaml"
     return solve(load_part_file(path).part, Friction(0.2, 0.4), FeederSpec("conveyor"),

@@ -52,7 +52,7 @@ def plot_layout(plan: "Plan", ax: "Axes | None" = None, *,
     Parameters
     ----------
     plan : Plan
-        A conveyor plan from :func:`feederplan.planning.plan.solve`.
+        A conveyor plan from :func:`feederplan.solve`.
     ax : matplotlib Axes, optional
     start : float
         World orientation (radians) of the part drawn at the start.
@@ -79,7 +79,7 @@ def plot_layout(plan: "Plan", ax: "Axes | None" = None, *,
     Examples
     --------
     >>> from feederplan.geometry.part import make_part
-    >>> from feederplan.planning.plan import solve
+    >>> from feederplan import solve
     >>> from feederplan.mechanics.friction import Friction
     >>> from feederplan.planning.feeder import FeederSpec
     >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])

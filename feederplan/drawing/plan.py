@@ -318,7 +318,7 @@ def plot_plan(plan: "Plan", fig: "Figure | None" = None) -> "Figure":
     Parameters
     ----------
     plan : Plan
-        From :func:`feederplan.planning.plan.solve`.
+        From :func:`feederplan.solve`.
     fig : matplotlib Figure, optional
         An empty figure to draw into; a new one when None.
 
@@ -343,7 +343,7 @@ def plot_plan(plan: "Plan", fig: "Figure | None" = None) -> "Figure":
     Examples
     --------
     >>> from feederplan.geometry.part import make_part
-    >>> from feederplan.planning.plan import solve
+    >>> from feederplan import solve
     >>> from feederplan.mechanics.friction import Friction
     >>> plan = solve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]), Friction(0.0), n_starts=500)
     >>> [a.get_gid() for a in plot_plan(plan).axes]

@@ -16,7 +16,7 @@ angles in radians.
 Examples
 --------
 >>> from feederplan.geometry.part import make_part
->>> from feederplan.planning.plan import solve
+>>> from feederplan import solve
 >>> from feederplan.mechanics.friction import Friction
 >>> from feederplan.planning.feeder import FeederSpec
 >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
