@@ -1,0 +1,71 @@
+"""What the commands share: the --mu parser, output checks, loading the part, saving figures."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from ..errors import ConfigError
+
+__all__ = ["PICTURE_SUFFIXES", "add_part_command"]
+
+PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
+
+
+def _mu(text: str):
+    """Parse --mu: '0.3', '0.2:0.4' or '0.2,0.4'."""
+    from ..mechanics.friction import Friction
+
+    parts = text.replace(",", ":").split(":")
+    try:
+        vals = [float(p) for p in parts]
+    except ValueError:
+        raise ConfigError(f"--mu: expected a number or a range MIN:MAX, got {text!r}") from None
+    if len(vals) not in (1, 2) or not all(np.isfinite(vals)):
+        raise ConfigError(f"--mu: expected a finite number or a range MIN:MAX, got {text!r}")
+    if any(v < 0 for v in vals):
+        raise ConfigError(f"--mu: expected friction >= 0, got {text!r}")
+    if len(vals) == 2 and vals[0] > vals[1]:
+        raise ConfigError(f"--mu: expected a range MIN:MAX with MIN <= MAX, got {text!r}")
+    return Friction(*vals)
+
+
+def _check_output(path, suffixes, flag):
+    if path is None:
+        return
+    ext = os.path.splitext(path)[1].lower()
+    if ext not in suffixes:
+        raise ConfigError(f"{flag} {path}: expected a file ending in {', '.join(suffixes)}, got {ext or 'no suffix'!r}")
+    if os.path.isdir(path):
+        raise ConfigError(f"{flag} {path}: expected a file name, got a directory")
+    d = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(d):
+        what = "is not a directory" if os.path.exists(d) else "does not exist"
+        raise ConfigError(f"{flag} {path}: {d} {what}")
+
+
+def _save_figure(fig, path):
+    import io
+
+    from ..readwrite.report import write_atomic
+
+    buf = io.BytesIO()
+    fig.savefig(buf, format=os.path.splitext(path)[1][1:].lower(), dpi=150, bbox_inches="tight")
+    write_atomic(path, buf.getvalue())
+
+
+def _load(args):
+    from ..readwrite.config import load_part_file
+
+    pf = load_part_file(args.part)
+    friction = _mu(args.mu) if getattr(args, "mu", None) is not None else pf.friction
+    return pf, friction
+
+
+def add_part_command(sub, name: str, help: str, func):
+    """Add the subcommand ``name`` that reads one part file (or CAD drawing) and runs ``func``."""
+    s = sub.add_parser(name, help=help, description=help)
+    s.add_argument("part", help="part file (YAML), or a DXF or SVG drawing of the part")
+    s.set_defaults(func=func)
+    return s

@@ -1,0 +1,35 @@
+"""``feederplan import``: the part file (YAML) of a DXF or SVG drawing, to edit."""
+
+from __future__ import annotations
+
+import os
+import sys
+
+from ..errors import ConfigError
+from .common import _check_output, _load, add_part_command
+
+__all__ = ["register"]
+
+
+def _cmd_import(args):
+    from ..readwrite.cad import CAD_SUFFIXES, part_file_yaml
+    from ..readwrite.report import write_atomic
+
+    if os.path.splitext(args.part)[1].lower() not in CAD_SUFFIXES:
+        raise ConfigError(f"{args.part}: expected a DXF or SVG drawing (.dxf, .svg), "
+                          f"got {os.path.splitext(args.part)[1] or 'no suffix'!r}")
+    _check_output(args.output, (".yaml", ".yml"), "-o")
+    pf, _ = _load(args)
+    text = part_file_yaml(pf)
+    if args.output:
+        write_atomic(args.output, text)
+        print(f"part file of {pf.part.name} ({pf.note}) written to {args.output}")
+    else:
+        sys.stdout.write(text)
+    return 0
+
+
+def register(sub) -> None:
+    """Add ``import`` to the subparsers ``sub``."""
+    s = add_part_command(sub, "import", "write the part file (YAML) of a DXF or SVG drawing, to edit", _cmd_import)
+    s.add_argument("-o", "--output", help="part file to write (.yaml); default: print it")

@@ -1,0 +1,128 @@
+"""``feederplan show | psd | vote | radius | diameter | epsd``: pictures of one part.
+
+The six picture commands share one module: each reads the part, calls one
+function of :mod:`feederplan.mechanics` and one of :mod:`feederplan.drawing`,
+and writes the figure with -o.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import ConfigError
+from .common import PICTURE_SUFFIXES, _check_output, _load, _save_figure, add_part_command
+
+__all__ = ["register"]
+
+
+def _cmd_show(args):
+    from ..mechanics.vote import vote_curve
+    from ..readwrite.report import part_summary
+
+    _check_output(args.output, PICTURE_SUFFIXES, "-o")
+    pf, _ = _load(args)
+    vote = vote_curve(pf.part)
+    if args.output:
+        from .. import drawing
+        ax = drawing.plot_part(pf.part)
+        _save_figure(ax.figure, args.output)
+    print(part_summary(pf.part, vote))
+    if pf.note:
+        print(f"read from {pf.note}")
+    return 0
+
+
+def _cmd_psd(args):
+    from ..mechanics.psd import push_stability_diagram
+    from ..mechanics.vote import vote_curve
+
+    _check_output(args.output, PICTURE_SUFFIXES, "-o")
+    if not 0.01 <= args.resolution <= 10:
+        raise ConfigError(f"--resolution: expected degrees from 0.01 to 10, got {args.resolution:g}")
+    pf, friction = _load(args)
+    if friction.is_range:
+        raise ConfigError(f"--mu: a PSD is drawn for one friction value, got the range {friction}")
+    vote = vote_curve(pf.part)
+    psd = push_stability_diagram(vote, friction.mu_lo, resolution=np.radians(args.resolution))
+    from .. import drawing
+    ax = drawing.plot_psd(psd, vote)
+    _save_figure(ax.figure, args.output)
+    print(f"PSD of {pf.part.name} at mu = {friction.mu_lo:g}: {psd.shape[0]} x {psd.shape[1]} pixels "
+          f"({args.resolution:g} deg) written to {args.output}")
+    return 0
+
+
+def _cmd_vote(args):
+    from ..mechanics.vote import vote_curve
+
+    _check_output(args.output, PICTURE_SUFFIXES, "-o")
+    pf, friction = _load(args)
+    from .. import drawing
+    ax = drawing.plot_vote_curve(vote_curve(pf.part), friction.mu_hi)
+    _save_figure(ax.figure, args.output)
+    print(f"vote transition curve of {pf.part.name} written to {args.output}")
+    return 0
+
+
+def _part_picture(args, plot_name: str, what: str):
+    """Draw one picture of the part (``drawing.<plot_name>(part)``) to -o."""
+    _check_output(args.output, PICTURE_SUFFIXES, "-o")
+    pf, _ = _load(args)
+    from .. import drawing
+    ax = getattr(drawing, plot_name)(pf.part)
+    _save_figure(ax.figure, args.output)
+    print(f"{what} of {pf.part.name} written to {args.output}")
+    return 0
+
+
+def _cmd_radius(args):
+    return _part_picture(args, "plot_radius", "radius function")
+
+
+def _cmd_diameter(args):
+    return _part_picture(args, "plot_diameter", "diameter function")
+
+
+def _cmd_epsd(args):
+    from ..mechanics.critical import extended_psd
+    from ..mechanics.vote import vote_curve
+
+    _check_output(args.output, PICTURE_SUFFIXES, "-o")
+    if not (np.isfinite(args.mu_max) and args.mu_max > 0):
+        raise ConfigError(f"--mu-max: expected a number > 0, got {args.mu_max:g}")
+    pf, _ = _load(args)
+    vote = vote_curve(pf.part)
+    e = extended_psd(vote, args.mu_max)
+    from .. import drawing
+    if args.slices:
+        mus = np.linspace(0, args.mu_max, 6)
+        fig = drawing.plot_epsd_slices(e, vote, mus)
+    else:
+        fig = drawing.plot_epsd(e).figure
+    _save_figure(fig, args.output)
+    crit = ", ".join(f"{m:.6g}" for m in e.critical_mu) or "none"
+    print(f"extended PSD of {pf.part.name} for mu in [0, {args.mu_max:g}] (critical mu: {crit}) "
+          f"written to {args.output}")
+    return 0
+
+
+def register(sub) -> None:
+    """Add the picture commands to the subparsers ``sub``."""
+    s = add_part_command(sub, "show", "describe a part; draw it with -o", _cmd_show)
+    s.add_argument("-o", "--output", help="picture file (.png, .svg, .pdf)")
+    s = add_part_command(sub, "psd", "draw the push-stability diagram", _cmd_psd)
+    s.add_argument("--mu", help="friction coefficient (overrides the file)")
+    s.add_argument("--resolution", type=float, default=0.5, help="pixel size in degrees (default 0.5)")
+    s.add_argument("-o", "--output", required=True, help="picture file (.png, .svg, .pdf)")
+    s = add_part_command(sub, "vote", "draw the vote transition curve with the friction-cone lines", _cmd_vote)
+    s.add_argument("--mu", help="friction coefficient (overrides the file)")
+    s.add_argument("-o", "--output", required=True, help="picture file")
+    s = add_part_command(sub, "radius", "draw the radius function", _cmd_radius)
+    s.add_argument("-o", "--output", required=True, help="picture file")
+    s = add_part_command(sub, "diameter", "draw the diameter function and the squeeze function (parallel jaws)",
+                         _cmd_diameter)
+    s.add_argument("-o", "--output", required=True, help="picture file")
+    s = add_part_command(sub, "epsd", "draw the extended PSD over friction", _cmd_epsd)
+    s.add_argument("--mu-max", type=float, default=2.5, help="top of the friction axis (default 2.5)")
+    s.add_argument("--slices", action="store_true", help="a stack of PSD slices instead of the 3-D view")
+    s.add_argument("-o", "--output", required=True, help="picture file")

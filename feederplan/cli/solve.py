@@ -1,0 +1,97 @@
+"""``feederplan solve``: the shortest proved plan, printed, and written as a plan file or pictures."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..errors import ConfigError
+from ..planning.feeder import MODELS
+from .common import PICTURE_SUFFIXES, _check_output, _load, _save_figure, add_part_command
+
+__all__ = ["register"]
+
+
+def _cmd_solve(args):
+    from ..planning.solver import solve
+    from ..readwrite.report import plan_json, plan_table, plan_yaml, write_atomic
+
+    _check_output(args.plot, PICTURE_SUFFIXES, "--plot")
+    _check_output(args.layout, PICTURE_SUFFIXES + (".dxf",), "--layout")
+    _check_output(args.output, (".yaml", ".yml", ".json"), "-o")
+    if args.starts < 1000:
+        raise ConfigError(f"--starts: expected at least 1000 initial orientations, got {args.starts}")
+    pf, friction = _load(args)
+    spec = pf.feeder
+    if args.model:
+        spec = spec.with_model(args.model)
+    if args.max_length is not None:
+        from ..planning.feeder import MAX_LENGTH_LIMIT
+        if not 1 <= args.max_length <= MAX_LENGTH_LIMIT:
+            raise ConfigError(f"--max-length: expected a whole number from 1 to {MAX_LENGTH_LIMIT}, "
+                              f"got {args.max_length}")
+        from dataclasses import replace
+        spec = replace(spec, max_length=args.max_length)
+    resolution = None
+    if args.resolution is not None:
+        if args.planner != "bitmap":
+            raise ConfigError("--resolution: the grid is the bitmap planner's (add --planner bitmap), "
+                              f"got --planner {args.planner}")
+        if not (np.isfinite(args.resolution) and 0.01 <= args.resolution <= 5):
+            raise ConfigError(f"--resolution: expected degrees from 0.01 to 5, got {args.resolution:g}")
+        resolution = np.radians(args.resolution)
+    if args.min_margin is not None:
+        if not (np.isfinite(args.min_margin) and 0 <= args.min_margin < 45):
+            raise ConfigError(f"--min-margin: expected degrees from 0 to 45, got {args.min_margin:g}")
+        from dataclasses import replace
+        spec = replace(spec, min_margin=np.radians(args.min_margin))
+    if args.layout and spec.model != "conveyor":
+        raise ConfigError("--layout: a fence layout is drawn for conveyor plans, got model 'push' "
+                          "(add --model conveyor)")
+    plan = solve(pf.part, friction, spec, n_starts=args.starts, where=f"{args.part}: feeder",
+                 planner=args.planner, resolution=resolution)
+    hint = None
+    if not args.json:
+        from ..planning.plan import LONG_PLAN, SMALL_MARGIN
+        from ..planning.solver import shorter_friction
+        if plan.length >= LONG_PLAN or plan.margin < SMALL_MARGIN:
+            hint = shorter_friction(plan)
+    figures = []
+    layout_dxf = args.layout if args.layout and args.layout.lower().endswith(".dxf") else None
+    if layout_dxf:  # ezdxf only when a drawing is asked for; built before anything is written
+        from ..readwrite.layout_dxf import layout_dxf_text
+        layout_text = layout_dxf_text(plan)
+    if args.plot or (args.layout and not layout_dxf):
+        from .. import drawing
+        if args.plot:
+            figures.append((drawing.plot_plan(plan), args.plot))
+        if args.layout and not layout_dxf:
+            figures.append((drawing.plot_layout(plan).figure, args.layout))
+    if args.output:
+        text = plan_json(plan) if args.output.endswith(".json") else plan_yaml(plan)
+        write_atomic(args.output, text)
+    if layout_dxf:
+        write_atomic(layout_dxf, layout_text)
+    for fig, path in figures:
+        _save_figure(fig, path)
+    print(plan_json(plan) if args.json else plan_table(plan, hint=hint))
+    return 0
+
+
+def register(sub) -> None:
+    """Add ``solve`` to the subparsers ``sub``."""
+    s = add_part_command(sub, "solve", "shortest verified orienting plan", _cmd_solve)
+    s.add_argument("--mu", help="friction: a value or a range MIN:MAX (overrides the file)")
+    s.add_argument("--model", choices=MODELS, help="action model (overrides the file)")
+    s.add_argument("--max-length", type=int, help="longest plan wanted (default: no limit, the shortest is found)")
+    s.add_argument("--planner", choices=("arcs", "bitmap"), default="arcs",
+                   help="exact arc planner (default), or the seed paper's bitmap planner as a cross-check")
+    s.add_argument("--resolution", type=float, metavar="DEG",
+                   help="grid cell of the bitmap planner in degrees (default 0.5)")
+    s.add_argument("--min-margin", type=float, metavar="DEG",
+                   help="keep every step at least DEG from a funnel boundary (may lengthen the plan)")
+    s.add_argument("--starts", type=int, default=10_000, help="initial orientations verified (default 10000)")
+    s.add_argument("--json", action="store_true", help="print the plan as JSON")
+    s.add_argument("-o", "--output", help="write the plan (.yaml or .json)")
+    s.add_argument("--plot", help="draw the plan trace (.png, .svg, .pdf)")
+    s.add_argument("--layout", help="draw the conveyor's fences to scale (.png, .svg, .pdf; .dxf: a drawing "
+                   "for the workshop)")
