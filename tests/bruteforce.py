@@ -5,8 +5,8 @@ with :mod:`feederplan.mechanics.vote`, :mod:`feederplan.mechanics.funnels` or
 :mod:`feederplan.mechanics.psd`: the functions take plain arrays and degrees/radians
 exactly as documented, so the tests can hold the library against it.
 
-Physics (MECHANICS.md, restated from scratch)
----------------------------------------------
+Physics (docs/mechanics.md, restated from scratch)
+--------------------------------------------------
 At orientation phi the hull vertices are rotated anticlockwise by phi (body
 frame -> fence frame); the contact p is the lowest rotated vertex and psi is
 the direction of c - p, anticlockwise from the fence, in (0, pi). With the

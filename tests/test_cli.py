@@ -3,7 +3,7 @@
 Bad input: exit code 2, exactly one line ``feederplan: error: ...`` on
 stderr naming the file (or the flag), no traceback, nothing written.
 Good input: the JSON/YAML reports carry the documented keys and the exact
-answers of the worked examples (the 2 x 1 rectangle of MECHANICS.md).
+answers of the worked examples (the 2 x 1 rectangle of docs/mechanics.md).
 """
 
 import json
@@ -469,7 +469,7 @@ def test_solve_json_push(capsys):
         assert key in d
     assert d["model"] == "push"
     assert d["symmetry"] == 2
-    assert d["length"] == len(d["steps"]) == 2  # MECHANICS.md: two pushes at mu = 0.3
+    assert d["length"] == len(d["steps"]) == 2  # docs/mechanics.md: two pushes at mu = 0.3
     assert d["verified"]["success_fraction"] == 1.0
     assert d["verified"]["starts"] == 1000
     assert d["margin_deg"] > 0

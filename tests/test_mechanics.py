@@ -1,6 +1,6 @@
 """Tests of the mechanics core: vote curve, push functions, PSD, critical friction.
 
-Exact expected answers come from MECHANICS.md and the seed paper's worked
+Exact expected answers come from docs/mechanics.md and the seed paper's worked
 example (the 2 x 1 rectangle, section 3.2.1); everything else is held
 against independent evaluations written here or in :mod:`bruteforce`
 (a step-by-step integration of the voting rule sharing no code with
@@ -552,7 +552,7 @@ def test_rounded_rectangle_vote_curve_matches_brute_force(rounded):
 
 @pytest.mark.parametrize("phi_deg", [20, 45, 70, 110, 160, 200, 250, 300, 340])
 def test_rounded_rectangle_slope_on_arcs(rounded, phi_deg):
-    """On an arc, d psi / d phi = 1 - (rho / r) sin^2 psi (MECHANICS.md)."""
+    """On an arc, d psi / d phi = 1 - (rho / r) sin^2 psi (docs/mechanics.md)."""
     vote = vote_curve(rounded)
     phi, h = rad(phi_deg), np.radians(1.0)
     slope = float(vote(phi + h) - vote(phi - h)) / (2 * h)

@@ -1,5 +1,5 @@
 # The seed paper's block: a 2 x 1 rectangle, centre of mass at its centre.
-# Critical friction mu = 0.5 and mu = 2 (MECHANICS.md, worked example).
+# Critical friction mu = 0.5 and mu = 2 (docs/mechanics.md, worked example).
 name: rectangle-2x1
 units: cm
 outline:

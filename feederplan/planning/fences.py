@@ -4,7 +4,7 @@ Conveyor fences differ from free pushes in one way: the shift between two
 fences is not free. With o = pi - beta for a left fence and o = beta for a
 right one, the part's orientation relative to fence k is its orientation
 relative to fence k - 1 shifted by ``alpha_k = o_{k-1} - o_k``, and each
-offset o_k is shared by two consecutive shifts (MECHANICS.md, "Conveyor
+offset o_k is shared by two consecutive shifts (docs/mechanics.md, "Conveyor
 fences"). So the state after a fence is
 
 * an **arc** of orientations relative to that fence, given by its two end
