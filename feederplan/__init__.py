@@ -10,7 +10,7 @@ SVG, sampling) -> :mod:`~feederplan.geometry.part` (hull, centre of mass, symmet
 over arcs) -> :mod:`~feederplan.planning.verify` (proof, re-simulation) -> :mod:`~feederplan.planning.plan`
 -> :mod:`~feederplan.readwrite.report`. Pictures live in :mod:`feederplan.drawing`,
 friction studies in :mod:`feederplan.studies.sweep`, the MuJoCo check in
-:mod:`feederplan.sim.simulate` (optional extra); none of them is imported here.
+:mod:`feederplan.sim` (optional extra); none of them is imported here.
 
 Examples
 --------

@@ -19,6 +19,7 @@ import pytest
 
 mujoco = pytest.importorskip("mujoco")
 
+from feederplan import sim  # noqa: E402
 from feederplan.errors import FeederplanError  # noqa: E402
 from feederplan.geometry.part import make_part  # noqa: E402
 from feederplan.mechanics.friction import Friction  # noqa: E402
@@ -28,7 +29,6 @@ from feederplan.planning.feeder import FeederSpec  # noqa: E402
 from feederplan.planning.plan import solve  # noqa: E402
 from feederplan.planning.verify import simulate as rules  # noqa: E402
 from feederplan.readwrite.config import load_part_file  # noqa: E402
-from feederplan.sim import simulate as sim  # noqa: E402
 
 RECT = make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="rectangle", units="cm")
 TRI = make_part([[0, 0], [4, 0], [0, 3]], name="triangle-3-4-5", units="cm")

@@ -16,12 +16,12 @@ import pytest
 
 mujoco = pytest.importorskip("mujoco")
 
+from feederplan import sim  # noqa: E402
 from feederplan.errors import FeederplanError  # noqa: E402
 from feederplan.geometry.part import make_part  # noqa: E402
 from feederplan.mechanics.friction import Friction  # noqa: E402
 from feederplan.mechanics.squeeze import push_grasp_function, squeeze_function  # noqa: E402
 from feederplan.readwrite.config import load_part_file  # noqa: E402
-from feederplan.sim import simulate as sim  # noqa: E402
 
 RECT = make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="rectangle", units="cm")
 PARTS = Path(__file__).resolve().parent.parent / "configs" / "parts"

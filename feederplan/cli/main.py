@@ -37,7 +37,7 @@ def _cmd_simulate(args):
         raise ConfigError(f"--starts: expected a whole number >= 1, got {args.starts}")
     if args.jobs < 1:
         raise ConfigError(f"--jobs: expected a whole number >= 1, got {args.jobs}")
-    from ..sim import simulate as sim
+    from .. import sim
 
     sim.require_mujoco()
     pf, friction = _load(args)

@@ -30,7 +30,7 @@ at second order, so the jaws' torque on the part vanishes. Goldberg's
 model lets the part turn on through it (``ties="goldberg"``: d is
 monotone through a tie). Real jaws close with a finite force against the
 table's friction, and the part mostly stalls at the tie: MuJoCo (see
-:func:`feederplan.sim.simulate.squeeze_once`) stopped it within 0.25 deg of
+:func:`feederplan.sim.jaws.squeeze_once`) stopped it within 0.25 deg of
 the tie in 12 of 12 starts on the L-bracket and 26 of 30 on the 3-4-5
 triangle's legs (the other four turned on to the hypotenuse). The default
 ``ties="stall"`` makes such an orientation stable, the outcome of the
