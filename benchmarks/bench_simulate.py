@@ -28,8 +28,8 @@ sys.path.insert(0, ROOT)
 from feederplan import sim  # noqa: E402
 from feederplan.geometry.part import make_part  # noqa: E402
 from feederplan.mechanics.friction import Friction  # noqa: E402
+from feederplan.planning import solve  # noqa: E402
 from feederplan.planning.feeder import FeederSpec  # noqa: E402
-from feederplan.planning.plan import solve  # noqa: E402
 from feederplan.readwrite.config import load_part_file  # noqa: E402
 
 

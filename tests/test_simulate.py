@@ -25,8 +25,8 @@ from feederplan.geometry.part import make_part  # noqa: E402
 from feederplan.mechanics.friction import Friction  # noqa: E402
 from feederplan.mechanics.funnels import effective_direction, push_function  # noqa: E402
 from feederplan.mechanics.vote import vote_curve  # noqa: E402
+from feederplan.planning import solve  # noqa: E402
 from feederplan.planning.feeder import FeederSpec  # noqa: E402
-from feederplan.planning.plan import solve  # noqa: E402
 from feederplan.planning.verify import simulate as rules  # noqa: E402
 from feederplan.readwrite.config import load_part_file  # noqa: E402
 

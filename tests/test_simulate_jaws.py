@@ -185,8 +185,8 @@ def test_unknown_plan_model():
 @pytest.mark.parametrize("name", ["l-bracket", "trapezoid"])
 def test_bundled_squeeze_plan_from_solve_orients_the_part(name):
     """A bundled part's squeeze plan from ``solve``: 20 starts with FEEDERPLAN_SIM_FULL=1, >= 90 %."""
+    from feederplan.planning import solve
     from feederplan.planning.feeder import FeederSpec
-    from feederplan.planning.plan import solve
 
     pf = load_part_file(PARTS / f"{name}.yaml")
     plan = solve(pf.part, pf.friction, FeederSpec("squeeze"), n_starts=2000)

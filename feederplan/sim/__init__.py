@@ -32,7 +32,7 @@ Examples
 >>> sim.PART_SIZE, round(math.degrees(sim.MATCH_TOL), 6)    # part size (m), match tolerance (deg)
 (0.1, 3.0)
 >>> from feederplan.geometry.part import make_part
->>> from feederplan.planning.plan import solve
+>>> from feederplan.planning import solve
 >>> from feederplan.mechanics.friction import Friction
 >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
 >>> plan = solve(rect, Friction(0.3), n_starts=1000)

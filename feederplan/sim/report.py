@@ -9,7 +9,7 @@ simulator's settings, ready for JSON.
 Examples
 --------
 >>> from feederplan.geometry.part import make_part
->>> from feederplan.planning.plan import solve
+>>> from feederplan.planning import solve
 >>> from feederplan.mechanics.friction import Friction
 >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
 >>> plan = solve(rect, Friction(0.3), n_starts=1000)

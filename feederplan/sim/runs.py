@@ -10,7 +10,7 @@ The result is a :class:`PlanRun` of :class:`StepRun` s.
 Examples
 --------
 >>> from feederplan.geometry.part import make_part
->>> from feederplan.planning.plan import solve
+>>> from feederplan.planning import solve
 >>> from feederplan.mechanics.friction import Friction
 >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
 >>> plan = solve(rect, Friction(0.3), n_starts=1000)
@@ -186,7 +186,7 @@ def run_plan(part: Part, plan, mu: float, phi0: float, *, tol: float = MATCH_TOL
     ----------
     part : Part
     plan : Plan
-        A plan from :func:`feederplan.planning.plan.solve` (``plan.model`` "push",
+        A plan from :func:`feederplan.planning.solver.solve` (``plan.model`` "push",
         "conveyor", "squeeze" or "push-grasp"; the last two are run by
         :func:`~feederplan.sim.jaws.squeeze_once`, see :func:`jaw_plan_period`).
     mu : float
