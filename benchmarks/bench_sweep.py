@@ -25,7 +25,8 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
 
-from feederplan.studies.sweep import parse_mu_grid, recommendation_text, sweep
+from feederplan.readwrite.sweep_report import recommendation_text
+from feederplan.studies import parse_mu_grid, sweep
 
 
 def main(argv=None):

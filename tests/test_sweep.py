@@ -1,4 +1,5 @@
-"""Tests for feederplan.studies.sweep and feederplan.drawing.htmlreport (``feederplan sweep``).
+"""Tests for feederplan.studies, feederplan.readwrite.sweep_report, feederplan.cli.sweep and
+feederplan.drawing.htmlreport (``feederplan sweep``).
 
 The worked example is the 2 x 1 rectangle of MECHANICS.md: critical friction
 mu = 0.5 and 2; free pushes need 2 steps below mu = 0.5 and 1 above it.
@@ -16,9 +17,12 @@ from pathlib import Path
 
 import pytest
 
+from feederplan import studies as sw
+from feederplan.cli import sweep as cli_sweep
 from feederplan.drawing import htmlreport
 from feederplan.errors import ConfigError
-from feederplan.studies import sweep as sw
+from feederplan.readwrite.sweep_report import sweep_csv, sweep_json, sweep_table
+from feederplan.studies import backends, recommendation
 
 ROOT = Path(__file__).resolve().parents[1]
 PARTS = ROOT / "configs" / "parts"
@@ -30,9 +34,9 @@ STARTS = 1000
 
 
 def parse(argv):
-    """Parse like ``feederplan sweep ...`` will (cli.py calls add_arguments)."""
+    """Parse like ``feederplan sweep ...`` will (feederplan.cli.main calls add_arguments)."""
     p = argparse.ArgumentParser(prog="feederplan sweep")
-    sw.add_arguments(p)
+    cli_sweep.add_arguments(p)
     return p.parse_args(argv)
 
 
@@ -114,13 +118,13 @@ def test_recommendation_prefers_short_then_wide():
 
 
 def test_search_helpers():
-    assert sw._runs([False, True, True, False, True]) == [(1, 2), (4, 4)]
+    assert recommendation._runs([False, True, True, False, True]) == [(1, 2), (4, 4)]
     # windows of at most 3 points are feasible
     feas = lambda i, j: j - i <= 2
-    assert sw._maximal_windows(0, 5, feas) == [(0, 2), (1, 3), (2, 4), (3, 5)]
-    assert sw._maximal_windows(2, 2, feas) == [(2, 2)]
-    assert sw._last_true(lambda k: k <= 7, 0, 9) == 7
-    assert sw._first_true(lambda k: k >= 4, 1, 9) == 4
+    assert recommendation._maximal_windows(0, 5, feas) == [(0, 2), (1, 3), (2, 4), (3, 5)]
+    assert recommendation._maximal_windows(2, 2, feas) == [(2, 2)]
+    assert recommendation._last_true(lambda k: k <= 7, 0, 9) == 7
+    assert recommendation._first_true(lambda k: k >= 4, 1, 9) == 4
 
 
 # --------------------------------------------------------------------------
@@ -128,7 +132,7 @@ def test_search_helpers():
 
 
 def test_json_rows_and_recommendation_keys(rect):
-    d = json.loads(rect.to_json())
+    d = json.loads(sweep_json(rect))
     assert set(d) >= {"rows", "recommendation", "parts", "mu_grid", "models"}
     row = d["rows"][0]
     for key in ("part", "mu", "push_length", "conveyor_length", "push_margin_deg", "conveyor_margin_deg",
@@ -171,13 +175,13 @@ def test_no_plan_row_from_the_jamming_rule():
 
 def test_catalogue_table_csv(rect, tmp_path):
     res = sw.sweep([RECT, TRIANGLE], "0:1:0.5", models="push", n_starts=STARTS)
-    table = res.table()
+    table = sweep_table(res)
     lines = table.splitlines()
     assert lines[0].split()[:3] == ["part", "mu", "push"]
     assert sum(1 for ln in lines if ln.startswith("rectangle-2x1 ")) == 3
     assert sum(1 for ln in lines if ln.startswith("triangle-3-4-5 ")) == 3
     assert "critical mu of rectangle-2x1: 0.5, 2" in table
-    text = res.to_csv()
+    text = sweep_csv(res)
     import csv
     rows = list(csv.DictReader(io.StringIO(text)))
     assert len(rows) == 6 and rows[0]["part"] == "rectangle-2x1" and rows[-1]["part"] == "triangle-3-4-5"
@@ -189,7 +193,7 @@ def test_run_writes_every_output(tmp_path, capsys):
     out = tmp_path / "report"
     args = parse([RECT, TRIANGLE, "--mu", "0:1:0.25", "--model", "push", "--starts", "1000", "--json",
                   "--csv", str(tmp_path / "s.csv"), "--plot", str(tmp_path / "s.png"), "-o", str(out)])
-    assert sw.run(args) == 0
+    assert cli_sweep.run(args) == 0
     d = json.loads(capsys.readouterr().out)
     assert len(d["rows"]) == 10
     assert (tmp_path / "s.csv").read_text().count("\n") == 11
@@ -220,7 +224,7 @@ def test_nothing_is_written_when_rendering_fails(tmp_path, monkeypatch):
     monkeypatch.setattr(htmlreport, "render_index", boom)
     args = parse([RECT, "--mu", "0:1:0.5", "--csv", str(tmp_path / "s.csv"), "-o", str(tmp_path / "rep")])
     with pytest.raises(RuntimeError):
-        sw.run(args)
+        cli_sweep.run(args)
     assert list(tmp_path.iterdir()) == []
 
 
@@ -244,7 +248,7 @@ def test_plots_carry_the_data(rect):
     ax3 = htmlreport.plot_epsd_interval(ps, 1.0, rect.models)
     slabs = [c for c in ax3.collections if c.get_gid() == "recommended push"]
     assert len(slabs) == 1
-    fig = rect.plot()
+    fig = htmlreport.plot_sweep(rect)
     assert len(fig.axes) == 2
 
 
@@ -253,35 +257,35 @@ def test_plots_carry_the_data(rect):
 
 
 def test_jobs_do_not_change_the_result():
-    a = sw.sweep([RECT, TRIANGLE], "0:1:0.1", models="both", jobs=1, n_starts=STARTS).to_json()
-    b = sw.sweep([RECT, TRIANGLE], "0:1:0.1", models="both", jobs=2, n_starts=STARTS).to_json()
+    a = sweep_json(sw.sweep([RECT, TRIANGLE], "0:1:0.1", models="both", jobs=1, n_starts=STARTS))
+    b = sweep_json(sw.sweep([RECT, TRIANGLE], "0:1:0.1", models="both", jobs=2, n_starts=STARTS))
     assert a == b
 
 
 def test_dask_cluster_gives_the_same_result():
     distributed = pytest.importorskip("distributed")
-    serial = sw.sweep([RECT, TRIANGLE], "0:1:0.2", models="both", n_starts=STARTS).to_json()
+    serial = sweep_json(sw.sweep([RECT, TRIANGLE], "0:1:0.2", models="both", n_starts=STARTS))
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster:
         res = sw.sweep([RECT, TRIANGLE], "0:1:0.2", models="both", n_starts=STARTS,
                        dask=cluster.scheduler_address)
-    assert res.to_json() == serial
+    assert sweep_json(res) == serial
 
 
 def test_dask_missing_names_the_extra(monkeypatch):
     monkeypatch.setitem(sys.modules, "distributed", None)   # import distributed -> ImportError
     with pytest.raises(ConfigError, match=r"^--dask: .*pip install 'feederplan\[dask\]'"):
-        sw.run(parse([RECT, "--mu", "0.3", "--dask", "tcp://127.0.0.1:1"]))
+        cli_sweep.run(parse([RECT, "--mu", "0.3", "--dask", "tcp://127.0.0.1:1"]))
 
 
 def test_progress_bar_only_when_asked_or_on_a_terminal():
     buf = io.StringIO()
-    bar = sw._Progress(4, stream=buf)             # a StringIO is not a terminal
+    bar = backends._Progress(4, stream=buf)             # a StringIO is not a terminal
     bar.update(4)
     bar.close()
     assert buf.getvalue() == ""
     buf = io.StringIO()
-    bar = sw._Progress(4, enabled=True, stream=buf, delay=0.0)
+    bar = backends._Progress(4, enabled=True, stream=buf, delay=0.0)
     for _ in range(4):
         bar.update()
     bar.close()
@@ -306,19 +310,19 @@ def test_progress_bar_only_when_asked_or_on_a_terminal():
 ])
 def test_bad_flags_name_the_flag(argv, match):
     with pytest.raises(ConfigError, match=match):
-        sw.run(parse([RECT] + argv))
+        cli_sweep.run(parse([RECT] + argv))
 
 
 def test_bad_part_file_names_the_file(tmp_path):
     with pytest.raises(ConfigError, match="nope.yaml: no such file"):
-        sw.run(parse([str(tmp_path / "nope.yaml"), "--mu", "0.3"]))
+        cli_sweep.run(parse([str(tmp_path / "nope.yaml"), "--mu", "0.3"]))
 
 
 def test_output_must_be_a_directory(tmp_path):
     f = tmp_path / "file"
     f.write_text("x")
     with pytest.raises(ConfigError, match=r"^-o .*: expected a directory, got a file$"):
-        sw.run(parse([RECT, "--mu", "0.3", "-o", str(f)]))
+        cli_sweep.run(parse([RECT, "--mu", "0.3", "-o", str(f)]))
 
 
 # --------------------------------------------------------------------------

@@ -405,7 +405,7 @@ def _parser(sweep: bool = False) -> argparse.ArgumentParser:
     help_ = "plan length, margin and stability across a friction grid; a recommended fence friction"
     s = sub.add_parser("sweep", help=help_, description=help_)
     if sweep:   # its module is imported only when it is the command
-        from ..studies import sweep as sw
+        from . import sweep as sw
         sw.add_arguments(s)
         s.set_defaults(func=sw.run)
     else:

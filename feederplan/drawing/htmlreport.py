@@ -37,7 +37,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..studies.sweep import PartSweep, SweepResult
+    from ..studies.results import PartSweep, SweepResult
 
 __all__ = [
     "HTML_DPI",
@@ -146,7 +146,7 @@ def plot_lengths(ps: PartSweep, mu, models, ax=None, *, shade: bool = True):
     Examples
     --------
     >>> from feederplan.geometry.part import make_part
-    >>> from feederplan.studies.sweep import sweep
+    >>> from feederplan.studies import sweep
     >>> res = sweep([make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="r")], "0:1:0.25",
     ...             models="push", n_starts=1000)
     >>> ax = plot_lengths(res.parts[0], res.mu, res.models)
@@ -341,7 +341,7 @@ def render_part_page(res: SweepResult, ps: PartSweep, *, index_name: str | None 
     from ..mechanics.psd import push_stability_diagram
     from ..mechanics.vote import vote_curve
     from ..readwrite.report import plan_table
-    from ..studies.sweep import recommendation_text
+    from ..readwrite.sweep_report import recommendation_text
     from . import plotting
 
     vote = vote_curve(ps.part)

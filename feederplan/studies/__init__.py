@@ -1,1 +1,57 @@
-"""studies"""
+"""Studies: friction as a design parameter.
+
+A sweep solves parts over a grid of fence friction values and recommends the
+widest friction interval one plan covers. Modules:
+
+- :mod:`~feederplan.studies.friction_sweep` -- :func:`sweep`, the driver: the parts, the grid, the
+  tasks, the :class:`SweepResult`.
+- :mod:`~feederplan.studies.grid` -- :func:`parse_mu_grid` (``LO:HI:STEP``) and where a grid mu lies
+  among the critical friction values.
+- :mod:`~feederplan.studies.solving` -- one friction value: the shortest plan per model, the stable
+  counts of a grid row, the per-process vote cache.
+- :mod:`~feederplan.studies.recommendation` -- :func:`recommend`, the search for the widest interval one
+  shortest plan covers, re-verified at every grid mu in it.
+- :mod:`~feederplan.studies.results` -- the result dataclasses (:class:`ModelPoint`, :class:`SweepRow`,
+  :class:`Recommendation`, :class:`PartSweep`, :class:`SweepResult`).
+- :mod:`~feederplan.studies.backends` -- where the tasks run (this process, worker processes, a dask
+  cluster) and the progress bar.
+
+The table, CSV and JSON are written by :mod:`feederplan.readwrite.sweep_report`, the pictures and
+HTML pages by :mod:`feederplan.drawing.htmlreport`, and ``feederplan sweep``
+is :mod:`feederplan.cli.sweep`. Importing it is cheap: tqdm, multiprocessing
+and dask are imported only when a sweep runs.
+
+Examples
+--------
+>>> from feederplan.geometry.part import make_part
+>>> from feederplan.studies import sweep
+>>> res = sweep([make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="rect")], "0:1:0.5", models="push",
+...             n_starts=1000)
+>>> [r.length("push") for r in res.rows], res.recommendation("rect", "push").interval
+([2, 2, 1], (1.0, 1.0))
+"""
+
+from .backends import check_dask
+from .friction_sweep import sweep
+from .grid import CRITICAL_MATCH_TOL, DEFAULT_MU_GRID, MAX_GRID, parse_mu_grid
+from .recommendation import MIN_MARGIN, recommend
+from .results import ROW_KEYS, ModelPoint, PartSweep, Recommendation, SweepResult, SweepRow
+from .solving import DEFAULT_STARTS
+
+__all__ = [
+    "CRITICAL_MATCH_TOL",
+    "DEFAULT_MU_GRID",
+    "DEFAULT_STARTS",
+    "MAX_GRID",
+    "MIN_MARGIN",
+    "ROW_KEYS",
+    "ModelPoint",
+    "PartSweep",
+    "Recommendation",
+    "SweepResult",
+    "SweepRow",
+    "check_dask",
+    "parse_mu_grid",
+    "recommend",
+    "sweep",
+]

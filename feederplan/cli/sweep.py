@@ -1,0 +1,146 @@
+"""``feederplan sweep``: the arguments, and the command that reads, sweeps and writes.
+
+:func:`add_arguments` adds the options to the ``sweep`` subparser of
+:mod:`feederplan.cli.main`; :func:`run` checks them, reads the part files
+(:func:`feederplan.readwrite.config.load_part_file`), calls
+:func:`feederplan.studies.sweep`, and prints or writes the result with
+:mod:`feederplan.readwrite.sweep_report` and :mod:`feederplan.drawing.htmlreport`.
+No computation here.
+
+Examples
+--------
+>>> import argparse
+>>> p = argparse.ArgumentParser(prog="feederplan sweep")
+>>> add_arguments(p)
+>>> a = p.parse_args(["part.yaml", "--mu", "0:1:0.1", "-j", "2"])
+>>> a.parts, a.mu, a.model, a.jobs, a.starts
+(['part.yaml'], '0:1:0.1', 'both', 2, 10000)
+"""
+
+from __future__ import annotations
+
+import math
+import os
+
+from ..errors import ConfigError
+from ..readwrite.report import write_atomic
+from ..readwrite.sweep_report import sweep_csv, sweep_json, sweep_table
+from ..studies import DEFAULT_MU_GRID, DEFAULT_STARTS, MIN_MARGIN, check_dask, parse_mu_grid, sweep
+from ..studies.friction_sweep import _check_int, _models
+
+__all__ = ["PICTURE_SUFFIXES", "add_arguments", "run"]
+
+def add_arguments(parser) -> None:
+    """Add the ``sweep`` options to an argparse parser (see :func:`run`)."""
+    import argparse
+
+    parser.add_argument("parts", nargs="+", metavar="part", help="part files (YAML); several make a catalogue")
+    parser.add_argument("--mu", default=DEFAULT_MU_GRID,
+                        help=f"friction grid LO:HI:STEP (default {DEFAULT_MU_GRID})")
+    parser.add_argument("--model", default="both",
+                        help="push, conveyor, squeeze, push-grasp, both (push and conveyor, the default) or all")
+    parser.add_argument("--jobs", "-j", type=int, default=1, help="worker processes (default 1)")
+    parser.add_argument("--starts", type=int, default=DEFAULT_STARTS,
+                        help=f"initial orientations verified per friction value (default {DEFAULT_STARTS})")
+    parser.add_argument("--min-margin", type=float, default=math.degrees(MIN_MARGIN), metavar="DEG",
+                        help="smallest margin of a recommended plan in degrees "
+                        f"(default {math.degrees(MIN_MARGIN):g})")
+    parser.add_argument("--json", action="store_true", help="print the sweep as JSON")
+    parser.add_argument("--csv", metavar="FILE", help="write the rows as CSV")
+    parser.add_argument("-o", "--output", metavar="DIR", help="write an HTML report per part and an index")
+    parser.add_argument("--plot", metavar="FILE", help="plan length against mu and the extended PSD "
+                        "(.png, .svg, .pdf)")
+    parser.add_argument("--dask", metavar="ADDRESS", help="run on a dask.distributed scheduler "
+                        "(pip install 'feederplan[dask]')")
+    parser.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                        help="progress bar on stderr (default: when stderr is a terminal)")
+
+
+PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
+
+
+def _check_file(path, flag, suffixes=None):
+    if path is None:
+        return
+    path = os.fspath(path)
+    if suffixes is not None:
+        ext = os.path.splitext(path)[1].lower()
+        if ext not in suffixes:
+            raise ConfigError(f"{flag} {path}: expected a file ending in {', '.join(suffixes)}, "
+                              f"got {ext or 'no suffix'!r}")
+    if os.path.isdir(path):
+        raise ConfigError(f"{flag} {path}: expected a file name, got a directory")
+    d = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(d):
+        raise ConfigError(f"{flag} {path}: the directory {d} does not exist")
+
+
+def _check_dir(path, flag):
+    if path is None:
+        return
+    path = os.fspath(path)
+    if os.path.exists(path) and not os.path.isdir(path):
+        raise ConfigError(f"{flag} {path}: expected a directory, got a file")
+    parent = os.path.dirname(os.path.abspath(path))
+    if not os.path.isdir(parent):
+        raise ConfigError(f"{flag} {path}: the directory {parent} does not exist")
+
+
+def run(args) -> int:
+    """Run ``feederplan sweep`` from parsed arguments; returns the exit code (0).
+
+    ``args`` has ``parts`` (paths), ``mu`` (``"LO:HI:STEP"``), ``model``
+    (``"push"``, ``"conveyor"`` or ``"both"``), ``jobs``, ``json``, ``csv``,
+    ``output``, ``plot`` and ``dask``; ``starts`` and ``progress`` are
+    optional. Outputs are rendered completely before any is written, and
+    each is written atomically.
+
+    Raises
+    ------
+    ConfigError
+        One line, naming the flag (``--mu``, ``--model``, ``--jobs``,
+        ``--starts``, ``--csv``, ``--plot``, ``-o``, ``--dask``) or the part file.
+    """
+    mu_text = getattr(args, "mu", None) or DEFAULT_MU_GRID
+    grid = parse_mu_grid(mu_text)
+    models = _models(getattr(args, "model", None) or "both")
+    jobs = _check_int(getattr(args, "jobs", 1), "--jobs", 1)
+    starts = _check_int(getattr(args, "starts", DEFAULT_STARTS), "--starts", 1000)
+    mm = getattr(args, "min_margin", None)
+    mm = math.degrees(MIN_MARGIN) if mm is None else mm
+    if isinstance(mm, bool) or not isinstance(mm, (int, float)) or not (0 <= mm < 180):
+        raise ConfigError(f"--min-margin: expected degrees from 0 to 180, got {mm!r}")
+    csv_path = getattr(args, "csv", None)
+    plot_path = getattr(args, "plot", None)
+    out_dir = getattr(args, "output", None)
+    address = getattr(args, "dask", None)
+    _check_file(csv_path, "--csv")
+    _check_file(plot_path, "--plot", PICTURE_SUFFIXES)
+    _check_dir(out_dir, "-o")
+    if address is not None:
+        check_dask()
+    parts = list(getattr(args, "parts", None) or [])
+    if not parts:
+        raise ConfigError("parts: expected at least one part file, got none")
+    res = sweep(parts, grid, models=models, jobs=jobs, n_starts=starts, min_margin=math.radians(mm),
+                dask=address,
+                progress=getattr(args, "progress", None), grid_text=mu_text)
+    # render everything first: nothing is written unless all of it is ready
+    plot_bytes = None
+    if plot_path:
+        from ..drawing.htmlreport import figure_bytes, plot_sweep
+        plot_bytes = figure_bytes(plot_sweep(res), os.path.splitext(plot_path)[1][1:].lower())
+    pages = None
+    if out_dir:
+        from ..drawing.htmlreport import render_report
+        pages = render_report(res)
+    csv_text = sweep_csv(res) if csv_path else None
+    if csv_text is not None:
+        write_atomic(csv_path, csv_text)
+    if plot_bytes is not None:
+        write_atomic(plot_path, plot_bytes)
+    if pages is not None:
+        from ..drawing.htmlreport import write_pages
+        write_pages(pages, out_dir)
+    print(sweep_json(res) if getattr(args, "json", False) else sweep_table(res))
+    return 0

@@ -1,0 +1,131 @@
+"""The friction grid of a sweep: ``LO:HI:STEP`` parsed, checked, and placed among critical values.
+
+:func:`parse_mu_grid` turns the ``--mu`` text into the ascending grid;
+``_grid`` accepts that text or the values themselves; ``_critical_place``
+says which open interval between neighbouring critical friction values
+(:func:`feederplan.mechanics.critical.critical_mu`) a grid mu lies in, or
+that it lies on one (within :data:`CRITICAL_MATCH_TOL`).
+
+Examples
+--------
+>>> parse_mu_grid("0:1:0.25").tolist()
+[0.0, 0.25, 0.5, 0.75, 1.0]
+>>> import numpy as np
+>>> _critical_place(0.3, np.array([0.5, 2.0])), _critical_place(0.5, np.array([0.5, 2.0]))
+((0.0, 0.5, False), (0.5, 0.5, True))
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import ConfigError
+
+__all__ = ["CRITICAL_MATCH_TOL", "DEFAULT_MU_GRID", "GRID_DECIMALS", "MAX_GRID", "parse_mu_grid"]
+
+#: The --mu default.
+DEFAULT_MU_GRID = "0:1.5:0.01"
+#: Most grid values a sweep takes.
+MAX_GRID = 10_000
+#: Grid values are rounded to this many decimals (0.05 * 10 is 0.5, not 0.5000000000000001).
+GRID_DECIMALS = 12
+#: A grid mu this close (relative) to a critical value lies on it.
+CRITICAL_MATCH_TOL = 1e-9
+
+
+def parse_mu_grid(text, *, flag: str = "--mu") -> np.ndarray:
+    """The friction grid of ``LO:HI:STEP`` (or one value), ascending.
+
+    Values are ``LO + k * STEP`` for k = 0, 1, ... up to HI (included when
+    the step lands on it), rounded to 12 decimals.
+
+    Parameters
+    ----------
+    text : str
+        ``"0:1.5:0.01"``, or one number.
+    flag : str
+        Named at the start of error messages.
+
+    Returns
+    -------
+    ndarray, shape (n,)
+
+    Raises
+    ------
+    ConfigError
+        Not numbers, LO > HI, STEP <= 0, negative friction, or more than
+        :data:`MAX_GRID` values.
+
+    Examples
+    --------
+    >>> parse_mu_grid("0:1:0.25").tolist()
+    [0.0, 0.25, 0.5, 0.75, 1.0]
+    >>> parse_mu_grid("0:1:0.05")[10]
+    np.float64(0.5)
+    >>> parse_mu_grid("0.3").tolist()
+    [0.3]
+    >>> parse_mu_grid("1:0:0.1")
+    Traceback (most recent call last):
+    ...
+    feederplan.errors.ConfigError: --mu: expected LO:HI:STEP with LO <= HI, got '1:0:0.1'
+    >>> parse_mu_grid("abc")
+    Traceback (most recent call last):
+    ...
+    feederplan.errors.ConfigError: --mu: expected LO:HI:STEP (numbers, e.g. 0:1.5:0.01) or one number, got 'abc'
+    """
+    s = str(text).strip()
+    fields = s.split(":")
+    try:
+        vals = [float(f) for f in fields]
+    except ValueError:
+        vals = None
+    if vals is None or len(vals) not in (1, 3):
+        raise ConfigError(f"{flag}: expected LO:HI:STEP (numbers, e.g. 0:1.5:0.01) or one number, got {s!r}")
+    if not all(math.isfinite(v) for v in vals):
+        raise ConfigError(f"{flag}: expected finite numbers, got {s!r}")
+    if len(vals) == 1:
+        lo = hi = vals[0]
+        step = 1.0
+    else:
+        lo, hi, step = vals
+    if lo < 0:
+        raise ConfigError(f"{flag}: expected friction >= 0, got {s!r}")
+    if lo > hi:
+        raise ConfigError(f"{flag}: expected LO:HI:STEP with LO <= HI, got {s!r}")
+    if step <= 0:
+        raise ConfigError(f"{flag}: expected LO:HI:STEP with STEP > 0, got {s!r}")
+    ratio = (hi - lo) / step
+    if not ratio < MAX_GRID:
+        raise ConfigError(f"{flag}: expected at most {MAX_GRID} friction values, got "
+                          f"{'more' if not math.isfinite(ratio) else int(ratio) + 1} from {s!r}")
+    n = int(math.floor(ratio * (1 + 1e-12) + 1e-9)) + 1
+    return np.round(lo + step * np.arange(n), GRID_DECIMALS)
+
+
+def _grid(mu, flag="--mu") -> np.ndarray:
+    if isinstance(mu, str):
+        return parse_mu_grid(mu, flag=flag)
+    g = np.atleast_1d(np.asarray(mu, dtype=float)).ravel()
+    if len(g) == 0:
+        raise ConfigError(f"{flag}: expected at least one friction value, got none")
+    if not np.all(np.isfinite(g)) or np.any(g < 0):
+        raise ConfigError(f"{flag}: expected finite friction values >= 0, got {g.tolist()!r:.80}")
+    if np.any(np.diff(g) <= 0):
+        raise ConfigError(f"{flag}: expected strictly ascending friction values, got {g.tolist()!r:.80}")
+    if len(g) > MAX_GRID:
+        raise ConfigError(f"{flag}: expected at most {MAX_GRID} friction values, got {len(g)}")
+    return g
+
+
+def _critical_place(mu: float, crit: np.ndarray):
+    """(lo, hi, on_critical): the critical-mu interval that contains mu."""
+    for c in crit:
+        if abs(mu - c) <= CRITICAL_MATCH_TOL * max(1.0, c):
+            return float(c), float(c), True
+    below = crit[crit < mu]
+    above = crit[crit > mu]
+    lo = float(below[-1]) if len(below) else 0.0
+    hi = float(above[0]) if len(above) else math.inf
+    return lo, hi, False
