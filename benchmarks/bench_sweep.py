@@ -25,6 +25,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
 
+from feederplan.readwrite.config import load_part_file
 from feederplan.readwrite.sweep_report import recommendation_text
 from feederplan.studies import parse_mu_grid, sweep
 
@@ -38,7 +39,7 @@ def main(argv=None):
     parts = sorted(glob.glob(os.path.join(ROOT, "configs", "parts", "*.yaml")))
     n_mu = len(parse_mu_grid(a.mu))
     t0, c0 = time.perf_counter(), os.times()
-    res = sweep(parts, a.mu, models="both", jobs=a.jobs, n_starts=a.starts)
+    res = sweep([load_part_file(p) for p in parts], a.mu, models="both", jobs=a.jobs, n_starts=a.starts)
     dt, c1 = time.perf_counter() - t0, os.times()
     cpu = (c1.user - c0.user) + (c1.children_user - c0.children_user)
     n_plans = sum(1 for r in res.rows for m in res.models if r.length(m) is not None)

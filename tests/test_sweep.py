@@ -14,6 +14,7 @@ import shutil
 import subprocess
 import sys
 from pathlib import Path
+from types import SimpleNamespace
 
 import pytest
 
@@ -21,6 +22,7 @@ from feederplan import studies as sw
 from feederplan.cli import sweep as cli_sweep
 from feederplan.drawing import htmlreport
 from feederplan.errors import ConfigError
+from feederplan.readwrite.config import load_part_file
 from feederplan.readwrite.sweep_report import sweep_csv, sweep_json, sweep_table
 from feederplan.studies import backends, recommendation
 
@@ -42,7 +44,7 @@ def parse(argv):
 
 @pytest.fixture(scope="module")
 def rect():
-    return sw.sweep([RECT], GRID, models="both", n_starts=STARTS)
+    return sw.sweep([load_part_file(RECT)], GRID, models="both", n_starts=STARTS)
 
 
 # --------------------------------------------------------------------------
@@ -76,7 +78,7 @@ def test_rectangle_push_length_jumps_at_the_critical_value(rect):
 
 
 def test_rectangle_rolls_above_mu_2():
-    res = sw.sweep([RECT], "2.5", models="push", n_starts=STARTS)
+    res = sw.sweep([load_part_file(RECT)], "2.5", models="push", n_starts=STARTS)
     (row,) = res.rows
     assert row.rolls and row.stable_right_line == 0 and row.stable_left_line == 0
     assert row.stable_normal == 4
@@ -147,7 +149,7 @@ def test_json_rows_and_recommendation_keys(rect):
 
 def test_no_plan_gives_null_length_and_the_reason():
     # a hexagon on a conveyor above its critical mu = tan(30 deg): both fences roll it
-    res = sw.sweep([str(PARTS / "hexagon.yaml")], "1.0", models="conveyor", n_starts=STARTS)
+    res = sw.sweep([load_part_file(PARTS / "hexagon.yaml")], "1.0", models="conveyor", n_starts=STARTS)
     (r,) = res.to_dict()["rows"]
     assert r["conveyor_length"] is None and r["conveyor_margin_deg"] is None
     assert "rolls" in r["conveyor_reason"] and r["rolls"] is True
@@ -156,7 +158,7 @@ def test_no_plan_gives_null_length_and_the_reason():
 
 
 def test_fences_that_would_jam_are_cut():
-    res = sw.sweep([SVG_CAM], "1.0", models="conveyor", n_starts=STARTS, recommend_plans=False)
+    res = sw.sweep([load_part_file(SVG_CAM)], "1.0", models="conveyor", n_starts=STARTS, recommend_plans=False)
     (r,) = res.to_dict()["rows"]
     assert r["conveyor_note"].startswith("beta_deg cut to [15, 43")   # 90 - 45 - 2 deg
     assert r["conveyor_length"] is not None or r["conveyor_reason"]
@@ -174,7 +176,7 @@ def test_no_plan_row_from_the_jamming_rule():
 
 
 def test_catalogue_table_csv(rect, tmp_path):
-    res = sw.sweep([RECT, TRIANGLE], "0:1:0.5", models="push", n_starts=STARTS)
+    res = sw.sweep([load_part_file(RECT), load_part_file(TRIANGLE)], "0:1:0.5", models="push", n_starts=STARTS)
     table = sweep_table(res)
     lines = table.splitlines()
     assert lines[0].split()[:3] == ["part", "mu", "push"]
@@ -257,17 +259,17 @@ def test_plots_carry_the_data(rect):
 
 
 def test_jobs_do_not_change_the_result():
-    a = sweep_json(sw.sweep([RECT, TRIANGLE], "0:1:0.1", models="both", jobs=1, n_starts=STARTS))
-    b = sweep_json(sw.sweep([RECT, TRIANGLE], "0:1:0.1", models="both", jobs=2, n_starts=STARTS))
+    a = sweep_json(sw.sweep([load_part_file(RECT), load_part_file(TRIANGLE)], "0:1:0.1", models="both", jobs=1, n_starts=STARTS))
+    b = sweep_json(sw.sweep([load_part_file(RECT), load_part_file(TRIANGLE)], "0:1:0.1", models="both", jobs=2, n_starts=STARTS))
     assert a == b
 
 
 def test_dask_cluster_gives_the_same_result():
     distributed = pytest.importorskip("distributed")
-    serial = sweep_json(sw.sweep([RECT, TRIANGLE], "0:1:0.2", models="both", n_starts=STARTS))
+    serial = sweep_json(sw.sweep([load_part_file(RECT), load_part_file(TRIANGLE)], "0:1:0.2", models="both", n_starts=STARTS))
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
                                   dashboard_address=None) as cluster:
-        res = sw.sweep([RECT, TRIANGLE], "0:1:0.2", models="both", n_starts=STARTS,
+        res = sw.sweep([load_part_file(RECT), load_part_file(TRIANGLE)], "0:1:0.2", models="both", n_starts=STARTS,
                        dask=cluster.scheduler_address)
     assert sweep_json(res) == serial
 
@@ -316,6 +318,18 @@ def test_bad_flags_name_the_flag(argv, match):
 def test_bad_part_file_names_the_file(tmp_path):
     with pytest.raises(ConfigError, match="nope.yaml: no such file"):
         cli_sweep.run(parse([str(tmp_path / "nope.yaml"), "--mu", "0.3"]))
+
+
+def test_sweep_takes_parts_not_paths():
+    # the library reads no file: a path is loaded first (the CLI does it)
+    with pytest.raises(ConfigError, match=r"^parts\[1\]: expected a Part or a loaded part file "
+                                          r"\(load_part_file\(path\)\), got '.*rectangle\.yaml'$"):
+        sw.sweep([load_part_file(TRIANGLE), RECT], "0.3", models="push", n_starts=STARTS)
+    with pytest.raises(ConfigError, match=r"^parts\[0\]: expected a Part .*, got 3 \(int\)$"):
+        sw.sweep([3], "0.3", models="push", n_starts=STARTS)
+    with pytest.raises(ConfigError, match=r"^parts\[0\]\.feeder: expected a FeederSpec, got dict$"):
+        sw.sweep([SimpleNamespace(part=load_part_file(RECT).part, feeder={"model": "push"})], "0.3",
+                 models="push", n_starts=STARTS)
 
 
 def test_output_must_be_a_directory(tmp_path):

@@ -23,6 +23,7 @@ import math
 import os
 
 from ..errors import ConfigError
+from ..readwrite.config import load_part_file
 from ..readwrite.report import write_atomic
 from ..readwrite.sweep_report import sweep_csv, sweep_json, sweep_table
 from ..studies import DEFAULT_MU_GRID, DEFAULT_STARTS, MIN_MARGIN, check_dask, parse_mu_grid, sweep
@@ -122,7 +123,8 @@ def run(args) -> int:
     parts = list(getattr(args, "parts", None) or [])
     if not parts:
         raise ConfigError("parts: expected at least one part file, got none")
-    res = sweep(parts, grid, models=models, jobs=jobs, n_starts=starts, min_margin=math.radians(mm),
+    part_files = [load_part_file(p) for p in parts]
+    res = sweep(part_files, grid, models=models, jobs=jobs, n_starts=starts, min_margin=math.radians(mm),
                 dask=address,
                 progress=getattr(args, "progress", None), grid_text=mu_text)
     # render everything first: nothing is written unless all of it is ready

@@ -16,7 +16,9 @@ widest friction interval one plan covers. Modules:
 - :mod:`~feederplan.studies.backends` -- where the tasks run (this process, worker processes, a dask
   cluster) and the progress bar.
 
-The table, CSV and JSON are written by :mod:`feederplan.readwrite.sweep_report`, the pictures and
+This package reads and writes no files: part files are loaded by
+:func:`feederplan.readwrite.config.load_part_file`, the table, CSV and JSON
+are written by :mod:`feederplan.readwrite.sweep_report`, the pictures and
 HTML pages by :mod:`feederplan.drawing.htmlreport`, and ``feederplan sweep``
 is :mod:`feederplan.cli.sweep`. Importing it is cheap: tqdm, multiprocessing
 and dask are imported only when a sweep runs.

@@ -23,7 +23,10 @@ over it by construction, verified at 21 mu values), and re-verified at EVERY
 grid mu inside its interval (:func:`feederplan.studies.recommendation.recommend`,
 whose module describes the search).
 
-The results are :mod:`feederplan.studies.results`; their text, CSV
+The parts are :class:`~feederplan.geometry.part.Part` objects or loaded part
+files (:class:`~feederplan.readwrite.config.PartFile`, from
+``feederplan.load_part_file(path)``): this module reads no file and writes
+none. The results are :mod:`feederplan.studies.results`; their text, CSV
 and JSON are :mod:`feederplan.readwrite.sweep_report`, their pictures and
 HTML pages :mod:`feederplan.drawing.htmlreport`.
 
@@ -62,19 +65,35 @@ Examples
 >>> rec = res.recommendation("rect", "push")
 >>> rec.interval, rec.length, rec.reverified_ok
 ((0.75, 1.0), 1, True)
+
+A part file's feeder settings are used (any object with ``.part``,
+``.feeder`` and ``.path``, such as the PartFile of
+``feederplan.load_part_file(path)``); a path is not read here:
+
+>>> from types import SimpleNamespace
+>>> pf = SimpleNamespace(part=rect, feeder=FeederSpec("conveyor", beta_range=tuple(np.radians([40, 60]))),
+...                      path="r.yaml")
+>>> res = sweep([pf], "0:1.2:1.2", models="conveyor", n_starts=1000, recommend_plans=False)
+>>> [(r.mu, r.length("conveyor")) for r in res.rows]       # the fences jam at mu = 1.2
+[(0.0, 2), (1.2, None)]
+>>> sweep(["rect.yaml"], "0.7")
+Traceback (most recent call last):
+...
+feederplan.errors.ConfigError: parts[0]: expected a Part or a loaded part file (load_part_file(path)), got 'rect.yaml'
 """
 
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Sequence
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..errors import ConfigError
 from ..geometry.part import Part
 from ..mechanics.critical import critical_mu
-from ..mechanics.friction import Friction
 from ..planning.feeder import MODELS, FeederSpec
 from .backends import _Dask, _Local, _Progress, _run_all, _Serial
 from .grid import DEFAULT_MU_GRID, _grid
@@ -90,17 +109,40 @@ GRID_TASKS_PER_WORKER = 16
 _MODEL_CHOICES = {**{m: (m,) for m in MODELS}, "both": ("push", "conveyor"), "all": MODELS}
 
 
-def _as_part_files(parts):
-    from ..readwrite.config import PartFile, load_part_file
+@dataclass(frozen=True)
+class _PartInput:
+    """One part to sweep, with its feeder settings and the file it came from ("" if none)."""
 
+    part: Part
+    feeder: FeederSpec
+    path: str = ""
+
+
+def _as_part_files(parts) -> list:
+    """The parts to sweep: a Part (default feeder settings) or an object that carries one.
+
+    An object with a ``.part`` (a :class:`~feederplan.readwrite.config.PartFile`) gives its
+    ``.feeder`` (default: :class:`FeederSpec`'s) and ``.path`` (default: the part's source).
+    Paths are not read here: the caller loads them (``feederplan.load_part_file``).
+    """
     out = []
-    for p in parts:
-        if isinstance(p, PartFile):
-            out.append(p)
-        elif isinstance(p, Part):
-            out.append(PartFile(part=p, friction=Friction(0.0), feeder=FeederSpec(), path=p.source or ""))
-        else:
-            out.append(load_part_file(p))
+    for k, p in enumerate(parts):
+        if isinstance(p, Part):
+            out.append(_PartInput(part=p, feeder=FeederSpec(), path=p.source or ""))
+            continue
+        part = getattr(p, "part", None)
+        if not isinstance(part, Part):
+            got = repr(os.fspath(p)) if isinstance(p, (str, os.PathLike)) else f"{p!r:.60} ({type(p).__name__})"
+            raise ConfigError(f"parts[{k}]: expected a Part or a loaded part file (load_part_file(path)), "
+                              f"got {got}")
+        feeder = getattr(p, "feeder", None)
+        if feeder is None:
+            feeder = FeederSpec()
+        elif not isinstance(feeder, FeederSpec):
+            raise ConfigError(f"parts[{k}].feeder: expected a FeederSpec, got {type(feeder).__name__}")
+        path = getattr(p, "path", None)
+        out.append(_PartInput(part=part, feeder=feeder,
+                              path=(part.source or "") if path is None else os.fspath(path)))
     return out
 
 
@@ -146,9 +188,12 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
 
     Parameters
     ----------
-    parts : sequence of path, PartFile or Part
+    parts : sequence of Part or PartFile
         One part or a catalogue. A Part alone uses the default feeder
         settings; a part file its own ``feeder:`` (with the model swept).
+        A part file is any object with ``.part`` and, optionally,
+        ``.feeder`` and ``.path`` (:class:`~feederplan.readwrite.config.PartFile`):
+        read paths first, ``[feederplan.load_part_file(p) for p in paths]``.
     mu : str or array_like
         ``"LO:HI:STEP"`` (see :func:`~feederplan.studies.grid.parse_mu_grid`)
         or ascending values.
@@ -175,8 +220,8 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
     Raises
     ------
     ConfigError
-        A bad grid, model, job count or part file; dask missing or
-        unreachable.
+        A bad grid, model, job count or part (a path not read); dask
+        missing or unreachable.
 
     See Also
     --------
