@@ -9,8 +9,9 @@ SVG, sampling) -> :mod:`~feederplan.geometry.part` (hull, centre of mass, symmet
 -> :mod:`~feederplan.planning.arcs` and :mod:`~feederplan.planning.fences` (the exact planners
 over arcs) -> :mod:`~feederplan.planning.verify` (proof, re-simulation) -> :mod:`~feederplan.planning.plan`
 -> :mod:`~feederplan.readwrite.report`. Pictures live in :mod:`feederplan.drawing.plotting`,
-friction studies in :mod:`feederplan.studies.sweep`, the MuJoCo check in
-:mod:`feederplan.sim.simulate` (optional extra); none of them is imported here.
+friction studies in :mod:`feederplan.studies` (its :func:`~feederplan.studies.sweep` is
+re-exported here), the MuJoCo check in :mod:`feederplan.sim.simulate` (optional extra);
+the pictures and the MuJoCo check are not imported here.
 
 Examples
 --------
@@ -41,6 +42,7 @@ from .planning.feeder import FeederSpec
 from .planning.plan import Plan, PlanStep, plan_from_dict, solve
 from .planning.verify import Verification, verify_plan
 from .readwrite.config import PartFile, load_part_file
+from .studies import sweep
 
 __version__ = "0.1.0"
 
@@ -50,6 +52,6 @@ __all__ = [
     "PushStabilityDiagram", "SqueezeFunction", "StableOrientation", "Verification", "VoteCurve", "critical_mu",
     "diameter_function", "effective_direction", "extended_psd", "friction_intervals", "load_part_file", "make_part",
     "plan_from_dict", "push_function", "push_grasp_function", "push_stability_diagram", "radius_function",
-    "solve", "squeeze_function",
+    "solve", "squeeze_function", "sweep",
     "verify_plan", "vote_curve",
 ]
