@@ -1,7 +1,7 @@
 """Tests for feederplan.studies, feederplan.readwrite.sweep_report, feederplan.cli.sweep and
 feederplan.drawing.htmlreport (``feederplan sweep``).
 
-The worked example is the 2 x 1 rectangle of MECHANICS.md: critical friction
+The worked example is the 2 x 1 rectangle of docs/mechanics.md: critical friction
 mu = 0.5 and 2; free pushes need 2 steps below mu = 0.5 and 1 above it.
 """
 
