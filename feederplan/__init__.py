@@ -38,6 +38,7 @@ from .planning.solver import solve
 from .planning.verify import Verification, verify_plan
 from .readwrite.config import PartFile, load_part_file
 from .readwrite.plan_file import plan_from_dict
+from .studies import sweep
 
 __version__ = "0.1.0"
 
@@ -47,6 +48,6 @@ __all__ = [
     "PushStabilityDiagram", "SqueezeFunction", "StableOrientation", "Verification", "VoteCurve", "critical_mu",
     "diameter_function", "effective_direction", "extended_psd", "friction_intervals", "load_part_file", "make_part",
     "plan_from_dict", "push_function", "push_grasp_function", "push_stability_diagram", "radius_function",
-    "solve", "squeeze_function",
+    "solve", "squeeze_function", "sweep",
     "verify_plan", "vote_curve",
 ]

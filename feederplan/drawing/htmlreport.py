@@ -3,7 +3,7 @@
 :func:`plot_lengths` draws a part's plan length against mu (a step plot per
 model, the critical friction values as vertical lines, the recommended
 intervals shaded); :func:`plot_epsd_interval` the extended PSD
-(:func:`feederplan.drawing.plotting.plot_epsd`) with the recommended friction
+(:func:`feederplan.drawing.psd.plot_epsd`) with the recommended friction
 intervals as shaded slabs; :func:`plot_sweep` both for every part of a
 sweep in one figure (``feederplan sweep --plot``).
 
@@ -16,7 +16,7 @@ a base64 ``data:`` URI, so a page can be mailed or moved alone.
 :func:`write_pages` writes them atomically: into a staging directory
 first, then moved into place, so an error leaves nothing half-written.
 
-Like :mod:`feederplan.drawing.plotting`, matplotlib is imported lazily and figures
+Like the rest of :mod:`feederplan.drawing`, matplotlib is imported lazily and figures
 are :class:`matplotlib.figure.Figure` objects with an Agg canvas (no pyplot,
 no GUI backend).
 """
@@ -37,7 +37,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 if TYPE_CHECKING:  # pragma: no cover
-    from ..studies.sweep import PartSweep, SweepResult
+    from ..studies.results import PartSweep, SweepResult
 
 __all__ = [
     "HTML_DPI",
@@ -146,7 +146,7 @@ def plot_lengths(ps: PartSweep, mu, models, ax=None, *, shade: bool = True):
     Examples
     --------
     >>> from feederplan.geometry.part import make_part
-    >>> from feederplan.studies.sweep import sweep
+    >>> from feederplan.studies import sweep
     >>> res = sweep([make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="r")], "0:1:0.25",
     ...             models="push", n_starts=1000)
     >>> ax = plot_lengths(res.parts[0], res.mu, res.models)
@@ -215,7 +215,7 @@ def plot_epsd_interval(ps: PartSweep, mu_max: float, models, ax=None, *, n_mu: i
     Returns
     -------
     Axes3D
-        :func:`feederplan.drawing.plotting.plot_epsd`'s artists, and one
+        :func:`feederplan.drawing.psd.plot_epsd`'s artists, and one
         ``Poly3DCollection`` per model with gid ``"recommended <model>"``: the
         slab between the interval's friction levels.
     """
@@ -342,7 +342,7 @@ def render_part_page(res: SweepResult, ps: PartSweep, *, index_name: str | None 
     from ..mechanics.psd import push_stability_diagram
     from ..mechanics.vote import vote_curve
     from ..readwrite.report import plan_table
-    from ..studies.sweep import recommendation_text
+    from ..readwrite.sweep_report import recommendation_text
 
     vote = vote_curve(ps.part)
     mu = np.asarray(res.mu, dtype=float)
