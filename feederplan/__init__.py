@@ -1,16 +1,30 @@
 """feederplan: sensorless part-orienting plans from push-stability diagrams.
 
-The pipeline, one module per concept: :mod:`~feederplan.geometry.outline` (segments,
-SVG, sampling) -> :mod:`~feederplan.geometry.part` (hull, centre of mass, symmetry) ->
-:mod:`~feederplan.mechanics.vote` (vote transition curve) -> :mod:`~feederplan.mechanics.psd` and
-:mod:`~feederplan.mechanics.funnels` (push functions), :mod:`~feederplan.mechanics.squeeze`
-(parallel jaws: squeeze and push-grasp functions) -> :mod:`~feederplan.mechanics.critical`
-(critical friction, extended PSD) -> :mod:`~feederplan.planning.actions` (step maps)
--> :mod:`~feederplan.planning.arcs` and :mod:`~feederplan.planning.fences` (the exact planners
-over arcs) -> :mod:`~feederplan.planning.verify` (proof, re-simulation) -> :mod:`~feederplan.planning.plan`
--> :mod:`~feederplan.readwrite.report`. Pictures live in :mod:`feederplan.drawing`,
-friction studies in :mod:`feederplan.studies.sweep`, the MuJoCo check in
-:mod:`feederplan.sim` (optional extra); none of them is imported here.
+The package is laid out by stage of the pipeline; each stage imports only
+the stages below it (an import-linter contract in pyproject.toml keeps it so):
+
+geometry
+    Outline segments and sampling, the :class:`Part` (hull, centre of mass,
+    symmetry), the radius function.
+mechanics
+    Mason's voting rule: vote curve, push functions, PSD, critical friction
+    and the extended PSD; the diameter, squeeze and push-grasp functions.
+planning
+    One module per model (push, conveyor, parallel jaws), the exact planners
+    over arcs, the bitmap cross-check, the proof, the :class:`Plan`.
+studies
+    Friction sweeps and the recommended fence friction.
+sim
+    The MuJoCo check (optional extra ``feederplan[sim]``).
+readwrite
+    Part files, CAD drawings (DXF, SVG), plan files, tables and JSON.
+drawing
+    Every picture, and the HTML sweep report (matplotlib imported lazily).
+cli
+    The ``feederplan`` command, one module per command.
+
+The names below are the public API; :mod:`feederplan.drawing`,
+:mod:`feederplan.sim` and the other subpackages re-export theirs.
 
 Examples
 --------
