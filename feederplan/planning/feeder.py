@@ -1,6 +1,6 @@
 """Feeder settings: which actions a plan may use (the part file's ``feeder:``).
 
-Four action models (docs/mechanics.md, "Plans"; docs/parallel-jaws.md):
+Four action models (docs/planning.md, "Action models"; docs/parallel-jaws.md):
 
 * ``push`` — free pushes: each step turns the part by alpha relative to the
   fence and pushes in a direction delta within ``delta_range``.
