@@ -1,7 +1,8 @@
 """feederplan: sensorless part-orienting plans from push-stability diagrams.
 
-The pipeline, one module per concept: :mod:`~feederplan.geometry.outline` (segments,
-SVG, sampling) -> :mod:`~feederplan.geometry.part` (hull, centre of mass, symmetry) ->
+The pipeline, one module per concept: :mod:`~feederplan.geometry.segments` and
+:mod:`~feederplan.geometry.sampling` (outline segments, dense sampling; SVG path data in
+:mod:`~feederplan.readwrite.svg_path`) -> :mod:`~feederplan.geometry.part` (hull, centre of mass, symmetry) ->
 :mod:`~feederplan.mechanics.vote` (vote transition curve) -> :mod:`~feederplan.mechanics.psd` and
 :mod:`~feederplan.mechanics.funnels` (push functions), :mod:`~feederplan.mechanics.squeeze`
 (parallel jaws: squeeze and push-grasp functions) -> :mod:`~feederplan.mechanics.critical`

@@ -127,7 +127,8 @@ def test_proof_rejects_a_broken_plan():
 
 
 def test_proof_refuses_curved_outlines():
-    from feederplan.geometry.outline import Arc, sample_segments
+    from feederplan.geometry.sampling import sample_segments
+    from feederplan.geometry.segments import Arc
     s = sample_segments([Arc((0, 0), 1, 0, 2 * np.pi)])
     disc = make_part(s.points, outline_curved=s.curved)
     with pytest.raises(ValueError, match="polygon hull"):

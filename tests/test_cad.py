@@ -21,7 +21,7 @@ from hypothesis import strategies as st
 
 from feederplan.cli.main import main
 from feederplan.errors import ConfigError, FeederplanError, GeometryError
-from feederplan.geometry.outline import Arc, CubicBezier, EllipticalArc, Line, QuadraticBezier
+from feederplan.geometry.segments import Arc, CubicBezier, EllipticalArc, Line, QuadraticBezier
 from feederplan.readwrite.cad import (
     CHAIN_TOL,
     _Piece,

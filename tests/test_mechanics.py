@@ -17,9 +17,10 @@ from hypothesis import strategies as st
 from polygons import random_convex_part, random_star_part
 from scipy.optimize import minimize_scalar
 
-from feederplan.geometry.outline import Arc, Line, sample_segments
 from feederplan.geometry.part import make_part
 from feederplan.geometry.radius import radius_function
+from feederplan.geometry.sampling import sample_segments
+from feederplan.geometry.segments import Arc, Line
 from feederplan.mechanics.critical import critical_mu, friction_intervals
 from feederplan.mechanics.friction import Friction
 from feederplan.mechanics.funnels import effective_direction, push_function

@@ -9,19 +9,10 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from feederplan.errors import ConfigError, GeometryError
-from feederplan.geometry.outline import (
-    MAX_TURN,
-    Arc,
-    CubicBezier,
-    EllipticalArc,
-    Line,
-    QuadraticBezier,
-    SampledOutline,
-    check_closed,
-    parse_svg_path,
-    sample_segments,
-    segments_from_yaml,
-)
+from feederplan.geometry.sampling import MAX_TURN, SampledOutline, check_closed, sample_segments
+from feederplan.geometry.segments import Arc, CubicBezier, EllipticalArc, Line, QuadraticBezier
+from feederplan.readwrite.segments_yaml import segments_from_yaml
+from feederplan.readwrite.svg_path import parse_svg_path
 
 SQUARE = [
     Line((0, 0), (1, 0)),

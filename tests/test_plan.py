@@ -20,8 +20,9 @@ from hypothesis import strategies as st  # noqa: E402
 from shapely.geometry import Polygon  # noqa: E402
 
 from feederplan.errors import ConfigError, FeederplanError, NoPlanError  # noqa: E402
-from feederplan.geometry.outline import Arc, sample_segments  # noqa: E402
 from feederplan.geometry.part import make_part  # noqa: E402
+from feederplan.geometry.sampling import sample_segments  # noqa: E402
+from feederplan.geometry.segments import Arc  # noqa: E402
 from feederplan.mechanics.friction import Friction  # noqa: E402
 from feederplan.mechanics.funnels import push_function  # noqa: E402
 from feederplan.mechanics.vote import vote_curve  # noqa: E402

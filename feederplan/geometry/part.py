@@ -207,7 +207,7 @@ def make_part(outline, *, outline_curved=None, holes=(), com=None, name="part",
     outline_curved : array_like of bool, shape (n,), optional
         Which outline sides are chords of curves (default: none).
     segments : sequence of Segment, optional
-        The exact curves the outline samples (:mod:`feederplan.geometry.outline`).
+        The exact curves the outline samples (:mod:`feederplan.geometry.segments`).
     outline_segment : array_like of int, shape (n,), optional
         For each outline side, the index of the segment it samples; with
         ``segments`` it lets contacts on curves be computed exactly.

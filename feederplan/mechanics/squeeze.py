@@ -396,7 +396,7 @@ def _drop_wiggles(vals: np.ndarray, is_min: np.ndarray, tol: float) -> np.ndarra
 
 def _exact_support(part: Part, u: np.ndarray) -> np.ndarray:
     """The outline's point farthest along ``u`` (body frame), on the exact curves."""
-    from ..geometry.outline import support_point
+    from ..geometry.support import support_point
 
     h = part.hull
     j = int(np.argmax(h @ u))

@@ -96,7 +96,7 @@ class VoteCurve:
         The contact is the point of those curves lowest on the fence, i.e.
         farthest along the body-frame direction u = (-sin phi, -cos phi).
         """
-        from ..geometry.outline import support_point
+        from ..geometry.support import support_point
 
         u = np.array([-np.sin(phi), -np.cos(phi)])
         pts = [support_point(self.segments[i], u, near) for i in segs]
@@ -268,7 +268,7 @@ def vote_curve(part: Part) -> VoteCurve:
     seg = part.hull_segment if len(part.hull_segment) == len(a) else np.full(len(a), -1)
     if part.segments:
         # chords of known curves: the exact tangent point for the chord's direction
-        from ..geometry.outline import support_point
+        from ..geometry.support import support_point
         for i in np.nonzero(curved & (seg >= 0))[0]:
             normal = np.array([np.sin(e[i]), -np.cos(e[i])])
             mid[i] = support_point(part.segments[seg[i]], normal, mid[i])

@@ -80,15 +80,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ConfigError, GeometryError
-from ..geometry.outline import (
-    Arc,
-    CubicBezier,
-    EllipticalArc,
-    Line,
-    QuadraticBezier,
-    SampledOutline,
-    sample_segments,
-)
+from ..geometry.sampling import SampledOutline, sample_segments
+from ..geometry.segments import Arc, CubicBezier, EllipticalArc, Line, QuadraticBezier
 
 __all__ = [
     "CHAIN_TOL",
@@ -825,7 +818,7 @@ def _svg_shape_segments(shape, where, label):
     """A shape's own (untransformed) segments and whether it is closed; None for no geometry."""
     import svgelements as se
 
-    from ..geometry.outline import svg_subpaths
+    from .svg_path import svg_subpaths
 
     if isinstance(shape, se.Path):
         d = shape.values.get("d") or ""

@@ -140,7 +140,9 @@ def _range(v, where, *, lo=None, hi=None, unit=""):
 
 
 def _outline(data, where, *, base_dir="", units=None, cad_where=None):
-    from ..geometry import outline as ol  # noqa: PLC0415
+    from ..geometry.sampling import check_closed, sample_segments  # noqa: PLC0415
+    from .segments_yaml import segments_from_yaml  # noqa: PLC0415
+    from .svg_path import parse_svg_path  # noqa: PLC0415
 
     if not isinstance(data, dict):
         raise ConfigError(f"{where}: expected a mapping with one of 'polygon', 'path', 'svg', 'dxf', 'svg_file', "
@@ -162,16 +164,16 @@ def _outline(data, where, *, base_dir="", units=None, cad_where=None):
     if kind in CAD_OPTIONS:
         return _cad_outline(data, kind, where, base_dir=base_dir, units=units, cad_where=cad_where)
     if kind == "path":
-        segs = ol.segments_from_yaml(data["path"], f"{where}.path")
-        ol.check_closed(segs, f"{where}.path")
+        segs = segments_from_yaml(data["path"], f"{where}.path")
+        check_closed(segs, f"{where}.path")
         key = f"{where}.path"
     else:
         d = data["svg"]
         if not isinstance(d, str):
             raise ConfigError(f"{where}.svg: expected an SVG path string, got {d!r:.60}")
-        segs = ol.parse_svg_path(d, f"{where}.svg")
+        segs = parse_svg_path(d, f"{where}.svg")
         key = f"{where}.svg"
-    sampled = ol.sample_segments(segs, where=key)
+    sampled = sample_segments(segs, where=key)
     if len(sampled.points) > MAX_POINTS:
         raise ConfigError(f"{key}: expected an outline of at most {MAX_POINTS} sampled points, "
                           f"got {len(sampled.points)}")
