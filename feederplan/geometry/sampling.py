@@ -293,4 +293,3 @@ def sample_segments(
             f"points), got {len(points)} distinct point{'s' if len(points) != 1 else ''}"
         )
     return SampledOutline(points, curved, index)
-

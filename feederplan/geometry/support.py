@@ -28,6 +28,7 @@ __all__ = ["support_point"]
 # Support points (exact contacts with a straight fence)
 # ---------------------------------------------------------------------------
 
+
 def _in_sweep(angle: float, start: float, end: float) -> bool:
     """Whether ``angle`` lies on the sweep from ``start`` to ``end`` (either sense)."""
     lo, hi = (start, end) if end >= start else (end, start)

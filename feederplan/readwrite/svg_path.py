@@ -426,4 +426,3 @@ def parse_svg_path(d: str, where: str, *, tol: float = CLOSE_TOL) -> list[Segmen
                 f"({start[0]:.6g}, {start[1]:.6g})"
             )
     return segments
-
