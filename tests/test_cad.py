@@ -22,16 +22,11 @@ from hypothesis import strategies as st
 from feederplan.cli.main import main
 from feederplan.errors import ConfigError, FeederplanError, GeometryError
 from feederplan.geometry.segments import Arc, CubicBezier, EllipticalArc, Line, QuadraticBezier
-from feederplan.readwrite.cad import (
-    CHAIN_TOL,
-    _Piece,
-    chain_loops,
-    read_cad,
-    read_dxf,
-    reverse_segment,
-    transform_segments,
-)
+from feederplan.geometry.transform import reverse_segment, transform_segments
+from feederplan.readwrite.cad import read_cad
+from feederplan.readwrite.cad_loops import CHAIN_TOL, _Piece, chain_loops
 from feederplan.readwrite.config import load_part_file
+from feederplan.readwrite.dxf import read_dxf
 
 ROOT = Path(__file__).resolve().parents[1]
 PARTS = ROOT / "configs" / "parts"

@@ -263,7 +263,8 @@ def _cmd_solve(args):
 
 
 def _cmd_import(args):
-    from ..readwrite.cad import CAD_SUFFIXES, part_file_yaml
+    from ..readwrite.cad import CAD_SUFFIXES
+    from ..readwrite.part_yaml import part_file_yaml
     from ..readwrite.report import write_atomic
 
     if os.path.splitext(args.part)[1].lower() not in CAD_SUFFIXES:

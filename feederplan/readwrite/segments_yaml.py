@@ -4,13 +4,18 @@
 ``arc:``, ``bezier:``, ``ellipse_arc:``) into the segments of
 :mod:`feederplan.geometry.segments`, with one-line errors that name the key
 path, what was expected and what was received, and a did-you-mean for
-misspelt kinds and keys. Angles are in degrees here, radians in the
-segments.
+misspelt kinds and keys. :func:`_segment_yaml` writes one segment back in the
+same form (for ``feederplan import``, :mod:`feederplan.readwrite.part_yaml`).
+Angles are in degrees here, radians in the segments.
 
 Examples
 --------
->>> segments_from_yaml([{"bezier": [[0, 0], [1, 2], [2, 0]]}], "outline")
-[QuadraticBezier(p0=(0.0, 0.0), p1=(1.0, 2.0), p2=(2.0, 0.0))]
+>>> (arc,) = segments_from_yaml(
+...     [{"arc": {"center": [0, 0], "radius": 2, "start_deg": 0, "end_deg": 90}}], "outline")
+>>> arc
+Arc(center=(0.0, 0.0), radius=2.0, start=0.0, end=1.5707963267948966)
+>>> _segment_yaml(arc)
+'arc: {center: [0.0, 0.0], radius: 2.0, start_deg: 0.0, end_deg: 90.0}'
 """
 
 from __future__ import annotations
@@ -204,3 +209,25 @@ def segments_from_yaml(items, where: str) -> list[Segment]:
             segments.append(QuadraticBezier(*points) if len(points) == 3 else CubicBezier(*points))
     return segments
 
+
+# ---------------------------------------------------------------------------
+# Writing: one segment in the same form
+# ---------------------------------------------------------------------------
+
+
+def _segment_yaml(s) -> str:
+    import json
+
+    def pt(p):
+        return json.dumps([float(p[0]), float(p[1])])
+
+    if isinstance(s, Line):
+        return f"line: [{pt(s.start)}, {pt(s.end)}]"
+    if isinstance(s, Arc):
+        return (f"arc: {{center: {pt(s.center)}, radius: {float(s.radius)!r}, "
+                f"start_deg: {math.degrees(s.start)!r}, end_deg: {math.degrees(s.end)!r}}}")
+    if isinstance(s, EllipticalArc):
+        return (f"ellipse_arc: {{center: {pt(s.center)}, rx: {float(s.rx)!r}, ry: {float(s.ry)!r}, "
+                f"rotation_deg: {math.degrees(s.rotation)!r}, start_deg: {math.degrees(s.start)!r}, "
+                f"end_deg: {math.degrees(s.end)!r}}}")
+    return "bezier: [" + ", ".join(pt(p) for p in s._control) + "]"

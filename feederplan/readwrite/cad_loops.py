@@ -1,0 +1,293 @@
+"""Loops of a CAD drawing: loose pieces chained into closed loops, sorted into outline and holes.
+
+The readers (:mod:`feederplan.readwrite.dxf`, :mod:`feederplan.readwrite.svg`)
+turn each drawing entity into a :class:`_Piece`: an open chain of segments,
+or a closed loop. :func:`chain_loops` joins the open pieces whose ends meet
+within a tolerance (in either direction) into closed loops, :func:`_classify`
+samples each loop and finds the one outer loop and the holes inside it, and
+:func:`_finish` runs both on a reader's pieces and gives the
+:class:`CadOutline` that the readers return.
+
+Examples
+--------
+Three lines drawn in any direction close one triangle:
+
+>>> from feederplan.geometry.segments import Line
+>>> pieces = [_Piece([Line((0, 0), (1, 0))], "a"), _Piece([Line((0, 1), (1, 0))], "b"),
+...           _Piece([Line((0, 1), (0, 0))], "c")]
+>>> ((segments, sources),) = chain_loops(pieces, "t.dxf", tol=1e-9)
+>>> sources, segments[1]
+(['a', 'b', 'c'], Line(start=(1.0, 0.0), end=(0.0, 1.0)))
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import ConfigError, GeometryError
+from ..geometry.sampling import SampledOutline, sample_segments
+from ..geometry.segments import Line
+from ..geometry.transform import _movable, _with_ends, reverse_segment, transform_segments
+
+__all__ = ["CHAIN_TOL", "Loop", "CadOutline", "chain_loops"]
+
+#: Ends closer than CHAIN_TOL * max(1, extent) meet (extent: the drawing's
+#: largest bounding-box side), unless the part file gives ``tolerance:``.
+CHAIN_TOL = 1e-6
+
+
+# ---------------------------------------------------------------------------
+# Results
+# ---------------------------------------------------------------------------
+
+
+@dataclass(frozen=True, eq=False)
+class Loop:
+    """One closed loop of a drawing.
+
+    Attributes
+    ----------
+    segments : tuple of Segment
+        The loop in order, each starting where the previous one ends (within
+        the chaining tolerance).
+    sources : tuple of str
+        The entity each segment came from, e.g. ``"LINE 2A"`` or
+        ``"circle#hole"``.
+    sampled : SampledOutline
+        The loop sampled into a polygon (:func:`~feederplan.geometry.sampling.sample_segments`).
+    area : float
+        Enclosed area (positive), in the units of the outline.
+    """
+
+    segments: tuple
+    sources: tuple
+    sampled: SampledOutline
+    area: float
+
+    @property
+    def label(self) -> str:
+        """The first entity of the loop, the name used in messages."""
+        return self.sources[0]
+
+
+@dataclass(frozen=True, eq=False)
+class CadOutline:
+    """The outline and holes read from a CAD file.
+
+    Attributes
+    ----------
+    outline : Loop
+    holes : tuple of Loop
+    units : str
+        Units of the coordinates (one of the part file's units).
+    note : str
+        One line for the user: file, entities read, loops, units and where
+        they came from.
+    close_tol : float
+        The relative closing tolerance the loops were sampled with.
+    """
+
+    outline: Loop
+    holes: tuple
+    units: str
+    note: str
+    close_tol: float
+
+
+# ---------------------------------------------------------------------------
+# Chaining pieces into loops
+# ---------------------------------------------------------------------------
+
+
+@dataclass
+class _Piece:
+    segments: list       # an open chain (or a closed loop when `closed`)
+    source: str          # "LINE 2A", "path#cam", ...
+    closed: bool = False
+
+    @property
+    def start(self):
+        return self.segments[0].start_point
+
+    @property
+    def end(self):
+        return self.segments[-1].end_point
+
+
+def _extent(pieces) -> float:
+    pts = np.concatenate([s.point(np.linspace(0.0, 1.0, 5)) for p in pieces for s in p.segments])
+    return float(np.ptp(pts, axis=0).max())
+
+
+def _fmt(p) -> str:
+    return f"({p[0]:.6g}, {p[1]:.6g})"
+
+
+def _join(chain):
+    """Close tiny gaps between consecutive segments of a closed chain by moving line or Bezier ends."""
+    segs = list(chain)
+    n = len(segs)
+    for i in range(n):
+        a, b = segs[i], segs[(i + 1) % n]
+        pa, pb = a.end_point, b.start_point
+        if np.array_equal(pa, pb):
+            continue
+        if _movable(b) and n > 1:
+            segs[(i + 1) % n] = _with_ends(b, start=tuple(map(float, pa)))
+        elif _movable(a):
+            segs[i] = _with_ends(a, end=tuple(map(float, pb)))
+    return segs
+
+
+def chain_loops(pieces, where: str, *, tol: float):
+    """Chain open pieces whose ends meet within `tol` into closed loops.
+
+    Parameters
+    ----------
+    pieces : list of _Piece
+        Open chains and closed loops, in any order and direction.
+    where : str
+        The file, for error messages.
+    tol : float
+        Absolute distance within which two ends meet.
+
+    Returns
+    -------
+    list of (list of Segment, list of str)
+        Each loop's segments in order and the source of each.
+
+    Raises
+    ------
+    ConfigError
+        An end that meets no other end within `tol` (named with the nearest
+        other end and its distance), or three or more ends at one point.
+    """
+    loops = []
+    open_ = []
+    for p in pieces:
+        gap = float(np.hypot(*(p.end - p.start)))
+        if p.closed or (gap <= tol and (len(p.segments) > 1 or not isinstance(p.segments[0], Line))):
+            loops.append((p.segments, [p.source] * len(p.segments)))
+        else:
+            open_.append(p)
+    if not open_:
+        return loops
+    ends = np.array([q for p in open_ for q in (p.start, p.end)])  # end 2k: start of piece k, 2k+1: its end
+    cell = max(tol, 1e-300)
+    grid = {}
+    keys = np.floor(ends / cell).astype(np.int64)
+    for i, (kx, ky) in enumerate(keys):
+        grid.setdefault((int(kx), int(ky)), []).append(i)
+    partner = np.full(len(ends), -1)
+    for i, (kx, ky) in enumerate(keys):
+        near = [j for dx in (-1, 0, 1) for dy in (-1, 0, 1) for j in grid.get((int(kx) + dx, int(ky) + dy), ())
+                if j != i and np.hypot(*(ends[j] - ends[i])) <= tol]
+        if len(near) > 1:
+            names = ", ".join(sorted({open_[j // 2].source for j in [i, *near]}))
+            raise ConfigError(
+                f"{where}: expected each end to meet exactly one other, got {len(near) + 1} ends meeting at "
+                f"{_fmt(ends[i])} ({names}): a branch or a doubled entity")
+        if not near:
+            d = np.hypot(*(ends - ends[i]).T)
+            d[i] = np.inf
+            d[i ^ 1] = np.inf
+            j = int(np.argmin(d)) if np.isfinite(d).any() else -1
+            nearest = (f"; the nearest other end is {_fmt(ends[j])} of {open_[j // 2].source}, "
+                       f"{d[j]:.6g} away" if j >= 0 else "")
+            raise ConfigError(
+                f"{where}: expected closed loops, got an open end at {_fmt(ends[i])} of "
+                f"{open_[i // 2].source} that meets no other end within {tol:.3g}{nearest} "
+                "(close the gap in the drawing, or raise 'tolerance:')")
+        partner[i] = near[0]
+    used = np.zeros(len(open_), bool)
+    for k0 in range(len(open_)):
+        if used[k0]:
+            continue
+        segs, srcs = [], []
+        k, forward = k0, True
+        while not used[k]:
+            used[k] = True
+            piece = open_[k]
+            chain = piece.segments if forward else [reverse_segment(s) for s in piece.segments[::-1]]
+            segs += chain
+            srcs += [piece.source] * len(chain)
+            out_end = 2 * k + 1 if forward else 2 * k
+            j = int(partner[out_end])
+            k, forward = j // 2, j % 2 == 0
+        loops.append((segs, srcs))
+    return loops
+
+
+def _classify(loops, where, close_tol_rel, *, pick=None, pick_hint=""):
+    """Sample the loops, find the outer one and the holes inside it."""
+    import shapely
+    from shapely.geometry import Polygon
+
+    built = []
+    for segs, srcs in loops:
+        segs = _join(segs)
+        try:
+            sampled = sample_segments(segs, where=f"{where}: loop of {srcs[0]}", close_tol=close_tol_rel)
+        except GeometryError:
+            continue  # a loop without area (a line drawn there and back) bounds nothing
+        poly = Polygon(sampled.points)
+        if not poly.is_valid:
+            why = shapely.validation.explain_validity(poly)
+            raise GeometryError(f"{where}: expected simple loops, got a self-intersecting loop of "
+                                f"{srcs[0]} ({why})")
+        if poly.area <= 0:
+            continue
+        built.append((Loop(tuple(segs), tuple(srcs), sampled, float(poly.area)), poly))
+    if not built:
+        raise ConfigError(f"{where}: expected a closed outline, got no closed loop with an area")
+    inside = [[j for j, (_, q) in enumerate(built) if j != i and q.contains(p)] for i, (_, p) in enumerate(built)]
+    roots = [i for i, c in enumerate(inside) if not c]
+    if pick is not None:
+        chosen = [i for i, (lp, _) in enumerate(built) if pick in lp.sources]
+        if not chosen:
+            raise ConfigError(f"{where}: expected the handle to lie on a closed loop, got {pick} on none")
+        i = chosen[0]
+        if inside[i]:
+            outer = built[inside[i][0]][0].label
+            raise ConfigError(f"{where}: expected the handle of an outer loop, got {pick}, a hole of the loop "
+                              f"of {outer}")
+        root = i
+    elif len(roots) > 1:
+        labels = ", ".join(built[i][0].label for i in roots[:8]) + (", ..." if len(roots) > 8 else "")
+        raise ConfigError(f"{where}: expected one outer loop, got {len(roots)} ({labels}){pick_hint}")
+    else:
+        root = roots[0]
+    holes = []
+    for i, c in enumerate(inside):
+        if root in c:
+            if len(c) > 1:
+                raise GeometryError(f"{where}: expected holes in the outline, got a loop of {built[i][0].label} "
+                                    "inside a hole (a part inside a part)")
+            holes.append(built[i][0])
+    return built[root][0], tuple(holes)
+
+
+# ---------------------------------------------------------------------------
+# Both readers: chain, classify, the result
+# ---------------------------------------------------------------------------
+
+
+def _finish(pieces, where, tolerance, scale, units, note, *, pick=None, pick_hint="", matrix=None):
+    """Scale the pieces to the part's units, chain, classify; the CadOutline."""
+    m = np.diag([scale, scale]) if matrix is None else matrix
+    if not np.allclose(m, np.eye(2), rtol=0, atol=0):
+        for p in pieces:
+            p.segments = transform_segments(p.segments, m)
+    extent = _extent(pieces)
+    if tolerance is None:
+        tol = CHAIN_TOL * max(1.0, extent)
+    else:
+        tol = float(tolerance) * abs(np.linalg.det(m)) ** 0.5
+    loops = chain_loops(pieces, where, tol=tol)
+    rel = max(tol / max(1.0, extent), 1e-12)
+    outer, holes = _classify(loops, where, rel, pick=pick, pick_hint=pick_hint)
+    note += f"; outline of {len(outer.segments)} segments" + (f", {len(holes)} hole{'s' * (len(holes) != 1)}"
+                                                               if holes else ", no holes")
+    return CadOutline(outer, holes, units, note, rel)
