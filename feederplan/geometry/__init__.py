@@ -1,1 +1,63 @@
-"""geometry"""
+"""Geometry: outline segments, their sampling, and parts with their hull and centre of mass.
+
+The bottom layer of feederplan: it imports nothing from the package but
+:mod:`feederplan.errors`. The frames and conventions of the whole package are
+stated once, in :mod:`feederplan.geometry.part`.
+
+Modules
+-------
+segments
+    Outline segments: :class:`Line`, :class:`Arc`, :class:`EllipticalArc`,
+    :class:`QuadraticBezier`, :class:`CubicBezier`.
+sampling
+    Closure checks and dense sampling of segments into a polygon
+    (:func:`check_closed`, :func:`sample_segments`, :class:`SampledOutline`).
+support
+    Support points: the exact contact of a straight fence with a segment.
+transform
+    Affine images and reversal of segments (used by the CAD readers).
+part
+    Parts: outline, holes, convex hull, centre of mass and symmetry
+    (:func:`make_part`, :class:`Part`).
+radius
+    The radius function: height of the centre of mass above the fence.
+
+Reading outlines from files (YAML segments, SVG path data, DXF and SVG
+drawings) is :mod:`feederplan.readwrite`'s job.
+
+Examples
+--------
+A half disc, its arc sampled at 0.25 degrees per side:
+
+>>> import math
+>>> from feederplan.geometry import Arc, Line, make_part, sample_segments
+>>> half = sample_segments([Arc((0, 0), 1.0, 0.0, math.pi), Line((-1, 0), (1, 0))])
+>>> part = make_part(half.points, outline_curved=half.curved)
+>>> round(part.area, 5), round(float(part.com[1]), 5)   # pi / 2 and 4 / (3 pi)
+(1.57079, 0.42441)
+"""
+
+from .part import Part, make_part
+from .radius import radius_function
+from .sampling import SampledOutline, check_closed, sample_segments
+from .segments import Arc, CubicBezier, EllipticalArc, Line, QuadraticBezier, Segment
+from .support import support_point
+from .transform import reverse_segment, transform_segments
+
+__all__ = [
+    "Arc",
+    "CubicBezier",
+    "EllipticalArc",
+    "Line",
+    "Part",
+    "QuadraticBezier",
+    "SampledOutline",
+    "Segment",
+    "check_closed",
+    "make_part",
+    "radius_function",
+    "reverse_segment",
+    "sample_segments",
+    "support_point",
+    "transform_segments",
+]
