@@ -12,7 +12,8 @@ __all__ = ["register"]
 
 
 def _cmd_import(args):
-    from ..readwrite.cad import CAD_SUFFIXES, part_file_yaml
+    from ..readwrite.cad import CAD_SUFFIXES
+    from ..readwrite.part_yaml import part_file_yaml
     from ..readwrite.report import write_atomic
 
     if os.path.splitext(args.part)[1].lower() not in CAD_SUFFIXES:
