@@ -1,7 +1,7 @@
-"""Tests for feederplan.sim.simulate: the MuJoCo push rig against the quasi-static rules.
+"""Tests for feederplan.sim: the MuJoCo push rig against the quasi-static rules.
 
-As SIMULATION.md advises, the rig is tested with sweeps across known
-thresholds (MECHANICS.md's 2 x 1 rectangle), not only with random samples.
+As docs/simulation.md advises, the rig is tested with sweeps across known
+thresholds (the 2 x 1 rectangle of docs/mechanics.md), not only with random samples.
 The check of every bundled part's plans (all parts, both models, 20 starts)
 takes several minutes; it runs when FEEDERPLAN_SIM_FULL=1 is set, and a
 smaller sample runs by default.
@@ -150,7 +150,7 @@ def test_single_push_matches_voting_rule(phi0, delta, mu):
 
 @pytest.mark.parametrize("phi0", [62.0, 62.9, 64.0, 64.9])
 def test_orientation_threshold_of_the_rectangle(phi0):
-    """MECHANICS.md: under a normal push (mu = 0) the rectangle turns onto
+    """docs/mechanics.md: under a normal push (mu = 0) the rectangle turns onto
     a long edge below phi = atan(2) = 63.43 deg and onto a short edge above."""
     phi0 = math.radians(phi0)
     sense, final, _, _ = rules_for_push(RECT, phi0, math.pi / 2, 0.0)

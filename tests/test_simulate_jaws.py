@@ -1,6 +1,6 @@
 """MuJoCo parallel-jaw rig: squeezes and push-grasps against feederplan.mechanics.squeeze.
 
-As SIMULATION.md advises, the rig is tested across a known threshold (the
+As docs/simulation.md advises, the rig is tested across a known threshold (the
 2 x 1 rectangle's squeeze breakpoint at atan 2 = 63.43 deg), not only on
 random samples. The plan check runs 20 starts with FEEDERPLAN_SIM_FULL=1
 and 5 otherwise.

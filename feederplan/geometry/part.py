@@ -1,6 +1,6 @@
 """Parts: outline, holes, convex hull, centre of mass and symmetry.
 
-Conventions (stated once for the whole package; see MECHANICS.md)
+Conventions (stated once for the whole package; see docs/mechanics.md)
 ----------------------------------------------------------------
 * **Body frame** — the coordinates of the part file. The outline is stored
   anticlockwise.

@@ -32,6 +32,10 @@ report
     Text, JSON and YAML reports of parts, push functions and plans.
 layout_dxf
     The workshop drawing (DXF) of a conveyor's fences.
+plan_file
+    Plan files (``solve -o``) read back into a verified plan (:func:`plan_from_dict`).
+sweep_report
+    Friction-sweep results as a text table, JSON and CSV.
 
 Examples
 --------
@@ -46,10 +50,14 @@ from .cad import CAD_SUFFIXES, read_cad
 from .cad_loops import CadOutline, Loop
 from .config import PartFile, load_part_file, part_file_from_mapping
 from .dxf import read_dxf
+from .layout_dxf import layout_dxf_text, write_layout_dxf
 from .part_yaml import part_file_yaml
+from .plan_file import plan_from_dict
+from .report import plan_json, plan_table, plan_yaml, write_atomic
 from .segments_yaml import segments_from_yaml
 from .svg import read_svg_file
 from .svg_path import parse_svg_path, svg_subpaths
+from .sweep_report import sweep_csv, sweep_json, sweep_table
 
 __all__ = [
     "CAD_SUFFIXES",
@@ -65,4 +73,14 @@ __all__ = [
     "read_svg_file",
     "segments_from_yaml",
     "svg_subpaths",
+    "layout_dxf_text",
+    "write_layout_dxf",
+    "plan_from_dict",
+    "plan_json",
+    "plan_table",
+    "plan_yaml",
+    "write_atomic",
+    "sweep_csv",
+    "sweep_json",
+    "sweep_table",
 ]
