@@ -36,6 +36,7 @@ Examples
 1
 """
 
+from ._lazy import lazy_exports
 from .errors import ConfigError, FeederplanError, GeometryError, NoPlanError
 from .geometry.part import Part, make_part
 from .geometry.radius import radius_function
@@ -52,9 +53,11 @@ from .planning.solver import solve
 from .planning.verify import Verification, verify_plan
 from .readwrite.config import PartFile, load_part_file
 from .readwrite.plan_file import plan_from_dict
-from .studies import sweep
 
 __version__ = "0.1.0"
+
+# the friction study loads on first use: reading a part file or solving need none of it
+__getattr__, __dir__ = lazy_exports(__name__, {"sweep": "studies"})
 
 __all__ = [
     "ConfigError", "DiameterFunction", "ExtendedPSD", "FeederSpec", "FeederplanError", "Friction", "FrictionInterval",

@@ -46,41 +46,33 @@ Examples
 ['Line', 'Arc']
 """
 
-from .cad import CAD_SUFFIXES, read_cad
-from .cad_loops import CadOutline, Loop
-from .config import PartFile, load_part_file, part_file_from_mapping
-from .dxf import read_dxf
-from .layout_dxf import layout_dxf_text, write_layout_dxf
-from .part_yaml import part_file_yaml
-from .plan_file import plan_from_dict
-from .report import plan_json, plan_table, plan_yaml, write_atomic
-from .segments_yaml import segments_from_yaml
-from .svg import read_svg_file
-from .svg_path import parse_svg_path, svg_subpaths
-from .sweep_report import sweep_csv, sweep_json, sweep_table
+from .._lazy import lazy_exports
 
-__all__ = [
-    "CAD_SUFFIXES",
-    "CadOutline",
-    "Loop",
-    "PartFile",
-    "load_part_file",
-    "parse_svg_path",
-    "part_file_from_mapping",
-    "part_file_yaml",
-    "read_cad",
-    "read_dxf",
-    "read_svg_file",
-    "segments_from_yaml",
-    "svg_subpaths",
-    "layout_dxf_text",
-    "write_layout_dxf",
-    "plan_from_dict",
-    "plan_json",
-    "plan_table",
-    "plan_yaml",
-    "write_atomic",
-    "sweep_csv",
-    "sweep_json",
-    "sweep_table",
-]
+_EXPORTS = {
+    "CAD_SUFFIXES": "cad",
+    "read_cad": "cad",
+    "CadOutline": "cad_loops",
+    "Loop": "cad_loops",
+    "PartFile": "config",
+    "load_part_file": "config",
+    "part_file_from_mapping": "config",
+    "read_dxf": "dxf",
+    "layout_dxf_text": "layout_dxf",
+    "write_layout_dxf": "layout_dxf",
+    "part_file_yaml": "part_yaml",
+    "plan_from_dict": "plan_file",
+    "plan_json": "report",
+    "plan_table": "report",
+    "plan_yaml": "report",
+    "write_atomic": "report",
+    "segments_from_yaml": "segments_yaml",
+    "read_svg_file": "svg",
+    "parse_svg_path": "svg_path",
+    "svg_subpaths": "svg_path",
+    "sweep_csv": "sweep_report",
+    "sweep_json": "sweep_report",
+    "sweep_table": "sweep_report",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+
+__all__ = sorted(_EXPORTS)

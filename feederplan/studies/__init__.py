@@ -33,27 +33,25 @@ Examples
 ([2, 2, 1], (1.0, 1.0))
 """
 
-from .backends import check_dask
-from .friction_sweep import sweep
-from .grid import CRITICAL_MATCH_TOL, DEFAULT_MU_GRID, MAX_GRID, parse_mu_grid
-from .recommendation import MIN_MARGIN, recommend
-from .results import ROW_KEYS, ModelPoint, PartSweep, Recommendation, SweepResult, SweepRow
-from .solving import DEFAULT_STARTS
+from .._lazy import lazy_exports
 
-__all__ = [
-    "CRITICAL_MATCH_TOL",
-    "DEFAULT_MU_GRID",
-    "DEFAULT_STARTS",
-    "MAX_GRID",
-    "MIN_MARGIN",
-    "ROW_KEYS",
-    "ModelPoint",
-    "PartSweep",
-    "Recommendation",
-    "SweepResult",
-    "SweepRow",
-    "check_dask",
-    "parse_mu_grid",
-    "recommend",
-    "sweep",
-]
+_EXPORTS = {
+    "check_dask": "backends",
+    "sweep": "friction_sweep",
+    "CRITICAL_MATCH_TOL": "grid",
+    "DEFAULT_MU_GRID": "grid",
+    "MAX_GRID": "grid",
+    "parse_mu_grid": "grid",
+    "MIN_MARGIN": "recommendation",
+    "recommend": "recommendation",
+    "ROW_KEYS": "results",
+    "ModelPoint": "results",
+    "PartSweep": "results",
+    "Recommendation": "results",
+    "SweepResult": "results",
+    "SweepRow": "results",
+    "DEFAULT_STARTS": "solving",
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
+
+__all__ = sorted(_EXPORTS)
