@@ -32,27 +32,25 @@ def _mu(text: str):
 
 
 def _check_output(path, suffixes, flag):
+    """Check an output file name before any work: its suffix (unless ``suffixes`` is None) and directory."""
     if path is None:
         return
+    path = os.fspath(path)
     ext = os.path.splitext(path)[1].lower()
-    if ext not in suffixes:
+    if suffixes is not None and ext not in suffixes:
         raise ConfigError(f"{flag} {path}: expected a file ending in {', '.join(suffixes)}, got {ext or 'no suffix'!r}")
     if os.path.isdir(path):
         raise ConfigError(f"{flag} {path}: expected a file name, got a directory")
     d = os.path.dirname(os.path.abspath(path))
     if not os.path.isdir(d):
-        what = "is not a directory" if os.path.exists(d) else "does not exist"
-        raise ConfigError(f"{flag} {path}: {d} {what}")
+        what = f"{d} is not a directory" if os.path.exists(d) else f"the directory {d} does not exist"
+        raise ConfigError(f"{flag} {path}: {what}")
 
 
 def _save_figure(fig, path):
-    import io
+    from ..drawing.save import save_figure
 
-    from ..readwrite.report import write_atomic
-
-    buf = io.BytesIO()
-    fig.savefig(buf, format=os.path.splitext(path)[1][1:].lower(), dpi=150, bbox_inches="tight")
-    write_atomic(path, buf.getvalue())
+    save_figure(fig, path)
 
 
 def _load(args):

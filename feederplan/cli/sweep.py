@@ -28,8 +28,9 @@ from ..readwrite.report import write_atomic
 from ..readwrite.sweep_report import sweep_csv, sweep_json, sweep_table
 from ..studies import DEFAULT_MU_GRID, DEFAULT_STARTS, MIN_MARGIN, check_dask, parse_mu_grid, sweep
 from ..studies.friction_sweep import _check_int, _models
+from .common import PICTURE_SUFFIXES, _check_output
 
-__all__ = ["PICTURE_SUFFIXES", "add_arguments", "run"]
+__all__ = ["add_arguments", "run"]
 
 def add_arguments(parser) -> None:
     """Add the ``sweep`` options to an argparse parser (see :func:`run`)."""
@@ -57,23 +58,6 @@ def add_arguments(parser) -> None:
                         help="progress bar on stderr (default: when stderr is a terminal)")
 
 
-PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
-
-
-def _check_file(path, flag, suffixes=None):
-    if path is None:
-        return
-    path = os.fspath(path)
-    if suffixes is not None:
-        ext = os.path.splitext(path)[1].lower()
-        if ext not in suffixes:
-            raise ConfigError(f"{flag} {path}: expected a file ending in {', '.join(suffixes)}, "
-                              f"got {ext or 'no suffix'!r}")
-    if os.path.isdir(path):
-        raise ConfigError(f"{flag} {path}: expected a file name, got a directory")
-    d = os.path.dirname(os.path.abspath(path))
-    if not os.path.isdir(d):
-        raise ConfigError(f"{flag} {path}: the directory {d} does not exist")
 
 
 def _check_dir(path, flag):
@@ -115,8 +99,8 @@ def run(args) -> int:
     plot_path = getattr(args, "plot", None)
     out_dir = getattr(args, "output", None)
     address = getattr(args, "dask", None)
-    _check_file(csv_path, "--csv")
-    _check_file(plot_path, "--plot", PICTURE_SUFFIXES)
+    _check_output(csv_path, None, "--csv")
+    _check_output(plot_path, PICTURE_SUFFIXES, "--plot")
     _check_dir(out_dir, "-o")
     if address is not None:
         check_dask()
@@ -130,7 +114,8 @@ def run(args) -> int:
     # render everything first: nothing is written unless all of it is ready
     plot_bytes = None
     if plot_path:
-        from ..drawing.htmlreport import figure_bytes, plot_sweep
+        from ..drawing.htmlreport import plot_sweep
+        from ..drawing.save import figure_bytes
         plot_bytes = figure_bytes(plot_sweep(res), os.path.splitext(plot_path)[1][1:].lower())
     pages = None
     if out_dir:

@@ -25,7 +25,6 @@ from __future__ import annotations
 
 import base64
 import html
-import io
 import math
 import os
 import re
@@ -35,6 +34,8 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+
+from .save import figure_bytes
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..studies.results import PartSweep, SweepResult
@@ -72,17 +73,6 @@ def _new_figure(figsize):
     fig = Figure(figsize=figsize, layout="constrained")
     FigureCanvasAgg(fig)
     return fig
-
-
-def figure_bytes(fig, fmt: str = "png", dpi: int | None = None) -> bytes:
-    """A figure (or an Axes' figure) rendered to bytes: png, svg or pdf."""
-    from .save import SAVE_DPI
-
-    if not hasattr(fig, "savefig"):
-        fig = fig.figure
-    buf = io.BytesIO()
-    fig.savefig(buf, format=fmt, dpi=SAVE_DPI if dpi is None else dpi, bbox_inches="tight")
-    return buf.getvalue()
 
 
 # --------------------------------------------------------------------------

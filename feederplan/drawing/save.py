@@ -7,11 +7,13 @@ figure saves itself).
 
 from __future__ import annotations
 
+import io
 from pathlib import Path
 
 from ..errors import ConfigError
+from ..readwrite.report import write_atomic
 
-__all__ = ["save_figure", "SAVE_SUFFIXES", "SAVE_DPI"]
+__all__ = ["save_figure", "figure_bytes", "SAVE_SUFFIXES", "SAVE_DPI"]
 
 #: File suffixes :func:`save_figure` writes.
 SAVE_SUFFIXES = (".png", ".svg", ".pdf")
@@ -19,8 +21,19 @@ SAVE_SUFFIXES = (".png", ".svg", ".pdf")
 SAVE_DPI = 150
 
 
+def figure_bytes(fig, fmt: str = "png", dpi: int | None = None) -> bytes:
+    """A figure (or an Axes' figure) rendered to bytes: png, svg or pdf."""
+    if not hasattr(fig, "savefig"):
+        fig = fig.figure
+    buf = io.BytesIO()
+    fig.savefig(buf, format=fmt, dpi=SAVE_DPI if dpi is None else dpi, bbox_inches="tight")
+    return buf.getvalue()
+
+
 def save_figure(fig, path) -> Path:
     """Save a figure as PNG, SVG or PDF (chosen by the suffix), 150 dpi, tight.
+
+    The file is written whole or not at all (a temporary file renamed into place).
 
     Parameters
     ----------
@@ -49,7 +62,5 @@ def save_figure(fig, path) -> Path:
     if suffix.lower() not in SAVE_SUFFIXES:
         raise ConfigError(
             f"{path}: expected an output file ending in .png, .svg or .pdf, got '{suffix}'")
-    if not hasattr(fig, "savefig"):
-        fig = fig.figure
-    fig.savefig(path, dpi=SAVE_DPI, bbox_inches="tight", format=suffix.lower()[1:])
+    write_atomic(str(path), figure_bytes(fig, suffix.lower()[1:]))
     return path
