@@ -30,7 +30,7 @@ from .feeder import FeederSpec
 from .plan import PlanStep
 from .push import push_actions
 
-__all__ = ["JawAction", "jaw_period", "jaw_actions"]
+__all__ = ["JawAction", "jaw_period", "jaw_actions", "resting_jaws"]
 
 
 @dataclass(frozen=True)
@@ -87,7 +87,7 @@ def _steps_jaws(fp) -> list:
     return steps
 
 
-def _final_jaws(part, vote, period, final, step):
+def resting_jaws(part, vote, period, final, step):
     """(edge, contact, jaw contacts) of a parallel-jaw plan's final orientation."""
     from ..mechanics.squeeze import push_grasp_function, squeeze_function
 

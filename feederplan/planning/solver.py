@@ -33,25 +33,25 @@ from ..geometry.part import Part
 from ..mechanics.friction import Friction
 from ..mechanics.funnels import effective_direction
 from ..mechanics.vote import vote_curve, wrap
+from .actions import _cached_push_function
 from .arcs import free_plan
 from .conveyor import _steps_conveyor, fence_sides
 from .feeder import JAW_MODELS, MODELS, FeederSpec
 from .fences import fence_plan
-from .jaws import _final_jaws, _steps_jaws, jaw_actions
+from .jaws import _steps_jaws, jaw_actions, resting_jaws
 from .plan import DEFAULT_BELT_FACTOR, Plan, PlanStep
 from .push import _steps_push, push_actions
 from .verify import N_MU, N_STARTS, verify_plan
 
-__all__ = ["solve", "PLANNERS", "shortest_length", "shorter_friction", "FrictionHint"]
+__all__ = ["solve", "PLANNERS", "shortest_length", "shorter_friction", "FrictionHint", "resting_edge"]
 
 #: The planners :func:`solve` offers.
 PLANNERS = ("arcs", "bitmap")
 
 
-def _final_contact(vote, period, final, tau_lo, tau_hi):
+def resting_edge(vote, period, final, tau_lo, tau_hi):
     """The resting edge (or contact) of orientation ``final``; for a symmetric
     part the copy at ``final`` itself is preferred over its symmetric twins."""
-    from .actions import _cached_push_function
     best = None
     for tau in (tau_lo, tau_hi, 0.5 * (tau_lo + tau_hi)):
         p = _cached_push_function(vote, float(tau))
@@ -194,9 +194,9 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
         steps = [replace_orientations(st, X) for st, X in zip(steps, ver.proof.sets)]
     jaws = None
     if spec.model in JAW_MODELS:
-        edge, contact, jaws = _final_jaws(part, vote, period, final, steps[-1])
+        edge, contact, jaws = resting_jaws(part, vote, period, final, steps[-1])
     else:
-        edge, contact = _final_contact(vote, period, final, *steps[-1].tau_range)
+        edge, contact = resting_edge(vote, period, final, *steps[-1].tau_range)
     if spec.model in ("push",) + JAW_MODELS:
         margin = min((st.margin for st in steps[1:]), default=np.inf)
     else:

@@ -17,9 +17,9 @@ from ..mechanics.friction import Friction
 from ..mechanics.funnels import effective_direction
 from ..mechanics.vote import vote_curve, wrap
 from ..planning.feeder import JAW_MODELS, MODELS
-from ..planning.jaws import _final_jaws
+from ..planning.jaws import resting_jaws
 from ..planning.plan import DEFAULT_BELT_FACTOR, Plan, PlanStep
-from ..planning.solver import _final_contact
+from ..planning.solver import resting_edge
 from ..planning.verify import N_MU, N_STARTS, verify_plan
 
 __all__ = ["plan_from_dict"]
@@ -137,9 +137,9 @@ def plan_from_dict(part: Part, data, *, where: str = "plan", n_starts: int = N_S
     jaws = None
     try:
         if model in JAW_MODELS:
-            edge, contact, jaws = _final_jaws(part, vote, period, final, steps[-1])
+            edge, contact, jaws = resting_jaws(part, vote, period, final, steps[-1])
         else:
-            edge, contact = _final_contact(vote, period, final, *steps[-1].tau_range)
+            edge, contact = resting_edge(vote, period, final, *steps[-1].tau_range)
     except NoPlanError:
         edge, contact = None, np.full(2, np.nan)
     return Plan(part=part, model=model, friction=friction, steps=tuple(steps), final=final,
