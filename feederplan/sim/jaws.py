@@ -32,7 +32,6 @@ from .rig import (
     FENCE_SPEED,
     IMPOSE_EVERY,
     MIN_MU,
-    NOSLIP_ITERATIONS,
     PART_SIZE,
     RECORD_EVERY,
     REST_TIME,
@@ -40,9 +39,9 @@ from .rig import (
     SETTLE_DISTANCE,
     SOLIMP,
     TABLE_MU,
-    TIMESTEP,
     _fmt,
     _part_xml,
+    _scene_xml,
     require_mujoco,
 )
 
@@ -121,17 +120,7 @@ class JawRig:
         self.jaw_half_length = half
         solimp, jaw_ref = _fmt(SOLIMP), _fmt(JAW_SOLREF)
         jaw = f'<inertial pos="0 0 0.01" mass="{JAW_MASS}" diaginertia="1 1 1"/>'
-        xml = f"""
-<mujoco model="feederplan-jaws">
-  <compiler angle="radian" inertiafromgeom="false"/>
-  <option timestep="{TIMESTEP}" cone="elliptic" noslip_iterations="{NOSLIP_ITERATIONS}"
-          gravity="0 0 -9.81"/>
-  <asset>
-    {px["mesh"]}
-  </asset>
-  <worldbody>
-    <geom name="table" type="plane" size="{half + 2} {half + 2} 0.01" contype="0" conaffinity="0"/>
-    <body name="jaw0" pos="0 0 0">
+        bodies = f"""    <body name="jaw0" pos="0 0 0">
       <joint name="slide0" type="slide" axis="0 1 0" damping="0"/>
       {jaw}
       <geom name="jaw0" type="box" size="{half} 0.02 0.01" pos="0 -0.02 0.01"
@@ -142,18 +131,10 @@ class JawRig:
       {jaw}
       <geom name="jaw1" type="box" size="{half} 0.02 0.01" pos="0 0.02 0.01"
             contype="0" conaffinity="0" mass="0"/>
-    </body>
-{px["body"]}
-  </worldbody>
-  <contact>
-    <pair name="jaw0" geom1="jaw0" geom2="hull" condim="3" friction="1 1 0 0 0"
-          solref="{jaw_ref}" solimp="{solimp}"/>
-    <pair name="jaw1" geom1="jaw1" geom2="hull" condim="3" friction="1 1 0 0 0"
-          solref="{jaw_ref}" solimp="{solimp}"/>
-{px["pairs"]}
-  </contact>
-</mujoco>
-"""
+    </body>"""
+        pairs = "\n".join(f"""    <pair name="jaw{i}" geom1="jaw{i}" geom2="hull" condim="3" friction="1 1 0 0 0"
+          solref="{jaw_ref}" solimp="{solimp}"/>""" for i in (0, 1))
+        xml = _scene_xml("feederplan-jaws", px, half + 2, bodies, pairs)
         self.xml = xml
         self.model = mujoco.MjModel.from_xml_string(xml)
         m = self.model

@@ -234,6 +234,34 @@ def _part_xml(part: Part, scale: float, support: str, table_mu: float) -> dict:
     return {"hull": hull, "mesh": f'<mesh name="hull" vertex="{_fmt(verts)}"/>', "body": body, "pairs": pairs}
 
 
+def _scene_xml(model: str, px: dict, table_half: float, bodies: str, pairs: str) -> str:
+    """The MJCF of a rig: simulator options, the table, the part, and the rig's own bodies.
+
+    ``px`` is :func:`_part_xml`'s mesh, body and contact pairs of the part;
+    ``bodies`` and ``pairs`` are the rig's fences or jaws and their contact
+    pairs with the hull. Both rigs share every simulator setting this way.
+    """
+    return f"""
+<mujoco model="{model}">
+  <compiler angle="radian" inertiafromgeom="false"/>
+  <option timestep="{TIMESTEP}" cone="elliptic" noslip_iterations="{NOSLIP_ITERATIONS}"
+          gravity="0 0 -9.81"/>
+  <asset>
+    {px["mesh"]}
+  </asset>
+  <worldbody>
+    <geom name="table" type="plane" size="{table_half} {table_half} 0.01" contype="0" conaffinity="0"/>
+{bodies}
+{px["body"]}
+  </worldbody>
+  <contact>
+{pairs}
+{px["pairs"]}
+  </contact>
+</mujoco>
+"""
+
+
 class Rig:
     """A compiled MuJoCo model of one part, a table and a fence.
 
@@ -264,31 +292,15 @@ class Rig:
         half = self.max_push + 2.0 * PART_SIZE
         self.fence_half_length = half
         solref, solimp = _fmt(SOLREF), _fmt(SOLIMP)
-        xml = f"""
-<mujoco model="feederplan-push">
-  <compiler angle="radian" inertiafromgeom="false"/>
-  <option timestep="{TIMESTEP}" cone="elliptic" noslip_iterations="{NOSLIP_ITERATIONS}"
-          gravity="0 0 -9.81"/>
-  <asset>
-    {px["mesh"]}
-  </asset>
-  <worldbody>
-    <geom name="table" type="plane" size="{half + 1} {half + 1} 0.01" contype="0" conaffinity="0"/>
-    <body name="fence" pos="0 0 0">
+        bodies = f"""    <body name="fence" pos="0 0 0">
       <joint name="slide" type="slide" axis="0 1 0" damping="0"/>
       <inertial pos="0 -0.02 0.01" mass="{FENCE_MASS}" diaginertia="1 1 1"/>
       <geom name="fence" type="box" size="{half} 0.02 0.01" pos="0 -0.02 0.01"
             contype="0" conaffinity="0" mass="0"/>
-    </body>
-{px["body"]}
-  </worldbody>
-  <contact>
-    <pair name="fence" geom1="fence" geom2="hull" condim="3" friction="1 1 0 0 0"
-          solref="{solref}" solimp="{solimp}"/>
-{px["pairs"]}
-  </contact>
-</mujoco>
-"""
+    </body>"""
+        pairs = f"""    <pair name="fence" geom1="fence" geom2="hull" condim="3" friction="1 1 0 0 0"
+          solref="{solref}" solimp="{solimp}"/>"""
+        xml = _scene_xml("feederplan-push", px, half + 1, bodies, pairs)
         self.xml = xml
         self.model = mujoco.MjModel.from_xml_string(xml)
         m = self.model
