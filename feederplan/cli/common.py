@@ -8,12 +8,12 @@ import numpy as np
 
 from ..errors import ConfigError
 
-__all__ = ["PICTURE_SUFFIXES", "add_part_command"]
+__all__ = ["PICTURE_SUFFIXES", "add_part_command", "check_output", "load_part", "parse_mu", "save_picture"]
 
 PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
 
 
-def _mu(text: str):
+def parse_mu(text: str):
     """Parse --mu: '0.3', '0.2:0.4' or '0.2,0.4'."""
     from ..mechanics.friction import Friction
 
@@ -31,7 +31,7 @@ def _mu(text: str):
     return Friction(*vals)
 
 
-def _check_output(path, suffixes, flag):
+def check_output(path, suffixes, flag):
     """Check an output file name before any work: its suffix (unless ``suffixes`` is None) and directory."""
     if path is None:
         return
@@ -47,17 +47,19 @@ def _check_output(path, suffixes, flag):
         raise ConfigError(f"{flag} {path}: {what}")
 
 
-def _save_figure(fig, path):
+def save_picture(fig, path):
+    """Write a figure to ``path`` (suffix already checked), whole or not at all."""
     from ..drawing.save import save_figure
 
     save_figure(fig, path)
 
 
-def _load(args):
+def load_part(args):
+    """The part file of ``args.part``, and the friction: ``--mu`` if given, else the file's."""
     from ..readwrite.config import load_part_file
 
     pf = load_part_file(args.part)
-    friction = _mu(args.mu) if getattr(args, "mu", None) is not None else pf.friction
+    friction = parse_mu(args.mu) if getattr(args, "mu", None) is not None else pf.friction
     return pf, friction
 
 

@@ -6,7 +6,7 @@ import os
 import sys
 
 from ..errors import ConfigError
-from .common import _check_output, _load, add_part_command
+from .common import add_part_command, check_output, load_part
 
 __all__ = ["register"]
 
@@ -19,8 +19,8 @@ def _cmd_import(args):
     if os.path.splitext(args.part)[1].lower() not in CAD_SUFFIXES:
         raise ConfigError(f"{args.part}: expected a DXF or SVG drawing (.dxf, .svg), "
                           f"got {os.path.splitext(args.part)[1] or 'no suffix'!r}")
-    _check_output(args.output, (".yaml", ".yml"), "-o")
-    pf, _ = _load(args)
+    check_output(args.output, (".yaml", ".yml"), "-o")
+    pf, _ = load_part(args)
     text = part_file_yaml(pf)
     if args.output:
         write_atomic(args.output, text)

@@ -10,7 +10,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ConfigError
-from .common import PICTURE_SUFFIXES, _check_output, _load, _save_figure, add_part_command
+from .common import PICTURE_SUFFIXES, add_part_command, check_output, load_part, save_picture
 
 __all__ = ["register"]
 
@@ -19,13 +19,13 @@ def _cmd_show(args):
     from ..mechanics.vote import vote_curve
     from ..readwrite.report import part_summary
 
-    _check_output(args.output, PICTURE_SUFFIXES, "-o")
-    pf, _ = _load(args)
+    check_output(args.output, PICTURE_SUFFIXES, "-o")
+    pf, _ = load_part(args)
     vote = vote_curve(pf.part)
     if args.output:
         from .. import drawing
         ax = drawing.plot_part(pf.part)
-        _save_figure(ax.figure, args.output)
+        save_picture(ax.figure, args.output)
     print(part_summary(pf.part, vote))
     if pf.note:
         print(f"read from {pf.note}")
@@ -36,17 +36,17 @@ def _cmd_psd(args):
     from ..mechanics.psd import push_stability_diagram
     from ..mechanics.vote import vote_curve
 
-    _check_output(args.output, PICTURE_SUFFIXES, "-o")
+    check_output(args.output, PICTURE_SUFFIXES, "-o")
     if not 0.01 <= args.resolution <= 10:
         raise ConfigError(f"--resolution: expected degrees from 0.01 to 10, got {args.resolution:g}")
-    pf, friction = _load(args)
+    pf, friction = load_part(args)
     if friction.is_range:
         raise ConfigError(f"--mu: a PSD is drawn for one friction value, got the range {friction}")
     vote = vote_curve(pf.part)
     psd = push_stability_diagram(vote, friction.mu_lo, resolution=np.radians(args.resolution))
     from .. import drawing
     ax = drawing.plot_psd(psd, vote)
-    _save_figure(ax.figure, args.output)
+    save_picture(ax.figure, args.output)
     print(f"PSD of {pf.part.name} at mu = {friction.mu_lo:g}: {psd.shape[0]} x {psd.shape[1]} pixels "
           f"({args.resolution:g} deg) written to {args.output}")
     return 0
@@ -55,22 +55,22 @@ def _cmd_psd(args):
 def _cmd_vote(args):
     from ..mechanics.vote import vote_curve
 
-    _check_output(args.output, PICTURE_SUFFIXES, "-o")
-    pf, friction = _load(args)
+    check_output(args.output, PICTURE_SUFFIXES, "-o")
+    pf, friction = load_part(args)
     from .. import drawing
     ax = drawing.plot_vote_curve(vote_curve(pf.part), friction.mu_hi)
-    _save_figure(ax.figure, args.output)
+    save_picture(ax.figure, args.output)
     print(f"vote transition curve of {pf.part.name} written to {args.output}")
     return 0
 
 
 def _part_picture(args, plot_name: str, what: str):
     """Draw one picture of the part (``drawing.<plot_name>(part)``) to -o."""
-    _check_output(args.output, PICTURE_SUFFIXES, "-o")
-    pf, _ = _load(args)
+    check_output(args.output, PICTURE_SUFFIXES, "-o")
+    pf, _ = load_part(args)
     from .. import drawing
     ax = getattr(drawing, plot_name)(pf.part)
-    _save_figure(ax.figure, args.output)
+    save_picture(ax.figure, args.output)
     print(f"{what} of {pf.part.name} written to {args.output}")
     return 0
 
@@ -87,10 +87,10 @@ def _cmd_epsd(args):
     from ..mechanics.critical import extended_psd
     from ..mechanics.vote import vote_curve
 
-    _check_output(args.output, PICTURE_SUFFIXES, "-o")
+    check_output(args.output, PICTURE_SUFFIXES, "-o")
     if not (np.isfinite(args.mu_max) and args.mu_max > 0):
         raise ConfigError(f"--mu-max: expected a number > 0, got {args.mu_max:g}")
-    pf, _ = _load(args)
+    pf, _ = load_part(args)
     vote = vote_curve(pf.part)
     e = extended_psd(vote, args.mu_max)
     from .. import drawing
@@ -99,7 +99,7 @@ def _cmd_epsd(args):
         fig = drawing.plot_epsd_slices(e, vote, mus)
     else:
         fig = drawing.plot_epsd(e).figure
-    _save_figure(fig, args.output)
+    save_picture(fig, args.output)
     crit = ", ".join(f"{m:.6g}" for m in e.critical_mu) or "none"
     print(f"extended PSD of {pf.part.name} for mu in [0, {args.mu_max:g}] (critical mu: {crit}) "
           f"written to {args.output}")

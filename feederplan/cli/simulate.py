@@ -15,7 +15,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..planning.feeder import MODELS
-from .common import _check_output, _load, add_part_command
+from .common import add_part_command, check_output, load_part
 
 __all__ = ["register"]
 
@@ -24,7 +24,7 @@ def _cmd_simulate(args):
     from ..planning.solver import solve
     from ..readwrite.plan_file import plan_from_dict
 
-    _check_output(args.movie, (".gif", ".mp4"), "--movie")
+    check_output(args.movie, (".gif", ".mp4"), "--movie")
     if args.starts < 1:
         raise ConfigError(f"--starts: expected a whole number >= 1, got {args.starts}")
     if args.jobs < 1:
@@ -32,7 +32,7 @@ def _cmd_simulate(args):
     from .. import sim
 
     sim.require_mujoco()
-    pf, friction = _load(args)
+    pf, friction = load_part(args)
     if args.plan:
         import yaml
 

@@ -6,7 +6,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..planning.feeder import MODELS
-from .common import PICTURE_SUFFIXES, _check_output, _load, _save_figure, add_part_command
+from .common import PICTURE_SUFFIXES, add_part_command, check_output, load_part, save_picture
 
 __all__ = ["register"]
 
@@ -15,12 +15,12 @@ def _cmd_solve(args):
     from ..planning.solver import solve
     from ..readwrite.report import plan_json, plan_table, plan_yaml, write_atomic
 
-    _check_output(args.plot, PICTURE_SUFFIXES, "--plot")
-    _check_output(args.layout, PICTURE_SUFFIXES + (".dxf",), "--layout")
-    _check_output(args.output, (".yaml", ".yml", ".json"), "-o")
+    check_output(args.plot, PICTURE_SUFFIXES, "--plot")
+    check_output(args.layout, PICTURE_SUFFIXES + (".dxf",), "--layout")
+    check_output(args.output, (".yaml", ".yml", ".json"), "-o")
     if args.starts < 1000:
         raise ConfigError(f"--starts: expected at least 1000 initial orientations, got {args.starts}")
-    pf, friction = _load(args)
+    pf, friction = load_part(args)
     spec = pf.feeder
     if args.model:
         spec = spec.with_model(args.model)
@@ -72,7 +72,7 @@ def _cmd_solve(args):
     if layout_dxf:
         write_atomic(layout_dxf, layout_text)
     for fig, path in figures:
-        _save_figure(fig, path)
+        save_picture(fig, path)
     print(plan_json(plan) if args.json else plan_table(plan, hint=hint))
     return 0
 

@@ -28,7 +28,7 @@ from ..readwrite.report import write_atomic
 from ..readwrite.sweep_report import sweep_csv, sweep_json, sweep_table
 from ..studies import DEFAULT_MU_GRID, DEFAULT_STARTS, MIN_MARGIN, check_dask, parse_mu_grid, sweep
 from ..studies.friction_sweep import _check_int, _models
-from .common import PICTURE_SUFFIXES, _check_output
+from .common import PICTURE_SUFFIXES, check_output
 
 __all__ = ["add_arguments", "run"]
 
@@ -99,8 +99,8 @@ def run(args) -> int:
     plot_path = getattr(args, "plot", None)
     out_dir = getattr(args, "output", None)
     address = getattr(args, "dask", None)
-    _check_output(csv_path, None, "--csv")
-    _check_output(plot_path, PICTURE_SUFFIXES, "--plot")
+    check_output(csv_path, None, "--csv")
+    check_output(plot_path, PICTURE_SUFFIXES, "--plot")
     _check_dir(out_dir, "-o")
     if address is not None:
         check_dask()

@@ -7,7 +7,7 @@ import json
 import numpy as np
 
 from ..errors import ConfigError
-from .common import _load, add_part_command
+from .common import add_part_command, load_part
 
 __all__ = ["register"]
 
@@ -16,7 +16,7 @@ def _cmd_critical(args):
     from ..mechanics.vote import vote_curve
     from ..readwrite.report import critical_dict, critical_table
 
-    pf, _ = _load(args)
+    pf, _ = load_part(args)
     d = critical_dict(pf.part, vote_curve(pf.part))
     print(json.dumps(d, indent=2) if args.json else critical_table(d))
     return 0
@@ -29,7 +29,7 @@ def _cmd_stable(args):
 
     if not (np.isfinite(args.delta) and 0 < args.delta < 180):
         raise ConfigError(f"--delta: expected a push direction strictly between 0 and 180 deg, got {args.delta:g}")
-    pf, friction = _load(args)
+    pf, friction = load_part(args)
     if friction.is_range:
         raise ConfigError(f"--mu: stable orientations are for one friction value, got the range {friction}")
     delta = np.radians(args.delta)
