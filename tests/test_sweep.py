@@ -21,6 +21,7 @@ import pytest
 from feederplan import studies as sw
 from feederplan.cli import sweep as cli_sweep
 from feederplan.drawing import htmlreport
+from feederplan.drawing import sweep as sweep_pictures
 from feederplan.errors import ConfigError
 from feederplan.readwrite.config import load_part_file
 from feederplan.readwrite.sweep_report import sweep_csv, sweep_json, sweep_table
@@ -240,17 +241,17 @@ def test_write_pages_into_an_existing_directory(tmp_path):
 
 def test_plots_carry_the_data(rect):
     ps = rect.parts[0]
-    ax = htmlreport.plot_lengths(ps, rect.mu, rect.models)
+    ax = sweep_pictures.plot_lengths(ps, rect.mu, rect.models)
     (steps,) = [ln for ln in ax.lines if ln.get_gid() == "steps push"]
     x, y = steps.get_xdata(), steps.get_ydata()
     jump = [x[k] for k in range(1, len(y)) if y[k] != y[k - 1]]
     assert jump == [pytest.approx(0.5)]          # drawn at the exact critical value
     assert [ln.get_xdata()[0] for ln in ax.lines if ln.get_gid() == "critical"] == [pytest.approx(0.5)]
     assert len([p for p in ax.patches if p.get_gid() == "recommended push"]) == 1
-    ax3 = htmlreport.plot_epsd_interval(ps, 1.0, rect.models)
+    ax3 = sweep_pictures.plot_epsd_interval(ps, 1.0, rect.models)
     slabs = [c for c in ax3.collections if c.get_gid() == "recommended push"]
     assert len(slabs) == 1
-    fig = htmlreport.plot_sweep(rect)
+    fig = sweep_pictures.plot_sweep(rect)
     assert len(fig.axes) == 2
 
 

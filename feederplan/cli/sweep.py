@@ -114,8 +114,8 @@ def run(args) -> int:
     # render everything first: nothing is written unless all of it is ready
     plot_bytes = None
     if plot_path:
-        from ..drawing.htmlreport import plot_sweep
         from ..drawing.save import figure_bytes
+        from ..drawing.sweep import plot_sweep
         plot_bytes = figure_bytes(plot_sweep(res), os.path.splitext(plot_path)[1][1:].lower())
     pages = None
     if out_dir:

@@ -27,9 +27,11 @@ plan
     :func:`plot_plan`: a plan's trace, one panel per step.
 layout
     :func:`plot_layout`: a conveyor plan's belt and fences to scale.
+sweep
+    :func:`plot_lengths`, :func:`plot_epsd_interval`, :func:`plot_sweep`:
+    a friction sweep's plan lengths and recommended intervals.
 htmlreport
-    Pictures and HTML pages of a friction sweep (``feederplan sweep``);
-    not re-exported here.
+    The self-contained HTML pages of a friction sweep (``feederplan sweep -o``).
 
 Examples
 --------
@@ -44,7 +46,8 @@ from .layout import plot_layout
 from .part import plot_part
 from .plan import plot_plan
 from .psd import plot_epsd, plot_epsd_slices, plot_psd
-from .save import SAVE_DPI, SAVE_SUFFIXES, save_figure
+from .save import SAVE_DPI, SAVE_SUFFIXES, figure_bytes, save_figure
+from .sweep import plot_epsd_interval, plot_lengths, plot_sweep
 
 __all__ = [
     "plot_part",
@@ -56,7 +59,11 @@ __all__ = [
     "plot_diameter",
     "plot_plan",
     "plot_layout",
+    "plot_lengths",
+    "plot_epsd_interval",
+    "plot_sweep",
     "save_figure",
+    "figure_bytes",
     "SAVE_SUFFIXES",
     "SAVE_DPI",
 ]

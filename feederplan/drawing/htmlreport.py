@@ -1,20 +1,14 @@
-"""Pictures and self-contained HTML reports of a friction sweep.
-
-:func:`plot_lengths` draws a part's plan length against mu (a step plot per
-model, the critical friction values as vertical lines, the recommended
-intervals shaded); :func:`plot_epsd_interval` the extended PSD
-(:func:`feederplan.drawing.psd.plot_epsd`) with the recommended friction
-intervals as shaded slabs; :func:`plot_sweep` both for every part of a
-sweep in one figure (``feederplan sweep --plot``).
+"""Self-contained HTML reports of a friction sweep.
 
 :func:`render_report` builds one HTML page per part (the part, its PSD at
-the recommended friction, the extended PSD, the sweep plot, the
-recommended plans with :func:`feederplan.readwrite.report.plan_table` and, for
-conveyors, the fence layout, and every grid row) and an ``index.html`` for
-the catalogue. Pages are self-contained: every picture is a PNG embedded as
-a base64 ``data:`` URI, so a page can be mailed or moved alone.
-:func:`write_pages` writes them atomically: into a staging directory
-first, then moved into place, so an error leaves nothing half-written.
+the recommended friction, the extended PSD, the sweep pictures of
+:mod:`feederplan.drawing.sweep`, the recommended plans with
+:func:`feederplan.readwrite.report.plan_table` and, for conveyors, the fence
+layout, and every grid row) and an ``index.html`` for the catalogue. Pages
+are self-contained: every picture is a PNG embedded as a base64 ``data:``
+URI, so a page can be mailed or moved alone. :func:`write_pages` writes them
+atomically: into a staging directory first, then moved into place, so an
+error leaves nothing half-written.
 
 Like the rest of :mod:`feederplan.drawing`, matplotlib is imported lazily and figures
 are :class:`matplotlib.figure.Figure` objects with an Agg canvas (no pyplot,
@@ -36,233 +30,26 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .save import figure_bytes
+from .style import _new_figure
+from .sweep import plot_epsd_interval, plot_lengths
 
 if TYPE_CHECKING:  # pragma: no cover
     from ..studies.results import PartSweep, SweepResult
 
 __all__ = [
     "HTML_DPI",
-    "MODEL_COLORS",
-    "figure_bytes",
-    "plot_epsd_interval",
-    "plot_lengths",
-    "plot_sweep",
     "render_index",
     "render_part_page",
     "render_report",
-    "step_line",
     "write_html_report",
     "write_pages",
 ]
 
-#: One colour per action model (step plots and shaded intervals).
-MODEL_COLORS = {"push": "#1f77b4", "conveyor": "#d62728"}
-CRITICAL_COLOR = "#d95f02"
 #: Raster resolution of the pictures embedded in HTML pages.
 HTML_DPI = 100
 #: PSD pixel size in the report (radians).
 PSD_RESOLUTION = math.radians(1.0)
-#: Friction samples of the extended PSD in the report.
-EPSD_SAMPLES = 61
 
-
-def _new_figure(figsize):
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
-    from matplotlib.figure import Figure
-
-    fig = Figure(figsize=figsize, layout="constrained")
-    FigureCanvasAgg(fig)
-    return fig
-
-
-# --------------------------------------------------------------------------
-# pictures
-
-
-def step_line(mu, y, crit=()):
-    """The (x, y) of a step plot of grid samples whose jumps sit at the critical values.
-
-    Sample k holds between the jumps on either side of it; a jump between
-    neighbouring samples of different value is drawn at the critical friction
-    value between them (the one nearest the midpoint, ends included) when
-    there is one, else at the midpoint. NaN samples leave gaps.
-
-    Examples
-    --------
-    >>> x, y = step_line([0.4, 0.45, 0.5, 0.55], [2, 2, 2, 1], [0.5])
-    >>> [round(float(v), 3) for v in x], y.tolist()
-    ([0.4, 0.425, 0.425, 0.475, 0.475, 0.5, 0.5, 0.55], [2.0, 2.0, 2.0, 2.0, 2.0, 2.0, 1.0, 1.0])
-    """
-    mu = np.asarray(mu, dtype=float)
-    y = np.asarray(y, dtype=float)
-    crit = np.asarray(crit, dtype=float)
-    n = len(mu)
-    if n == 0:
-        return np.array([]), np.array([])
-    edges = []
-    for k in range(n - 1):
-        a, b = mu[k], mu[k + 1]
-        mid = 0.5 * (a + b)
-        same = (y[k] == y[k + 1]) or (np.isnan(y[k]) and np.isnan(y[k + 1]))
-        c = crit[(crit >= a) & (crit <= b)]
-        edges.append(float(c[np.argmin(np.abs(c - mid))]) if (not same and len(c)) else mid)
-    bounds = [float(mu[0])] + edges + [float(mu[-1])]
-    xs = np.repeat(np.asarray(bounds), 2)[1:-1]
-    return xs, np.repeat(y, 2)
-
-
-def plot_lengths(ps: PartSweep, mu, models, ax=None, *, shade: bool = True):
-    """Plan length against mu for one part: a step plot per model.
-
-    Parameters
-    ----------
-    ps : PartSweep
-    mu : array_like
-        The sweep's grid.
-    models : sequence of str
-    ax : matplotlib Axes, optional
-    shade : bool
-        Shade each model's recommended interval.
-
-    Returns
-    -------
-    Axes
-        Per model: the grid samples as markers (gid ``"length <model>"``, NaN
-        where no plan), the step line through them with its jumps at the
-        critical values (:func:`step_line`, gid ``"steps <model>"``) and the
-        span ``"recommended <model>"``; vertical lines ``"critical"`` at every
-        critical mu inside the grid.
-
-    Examples
-    --------
-    >>> from feederplan.geometry.part import make_part
-    >>> from feederplan.studies import sweep
-    >>> res = sweep([make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="r")], "0:1:0.25",
-    ...             models="push", n_starts=1000)
-    >>> ax = plot_lengths(res.parts[0], res.mu, res.models)
-    >>> [ln.get_ydata().tolist() for ln in ax.lines if ln.get_gid() == "length push"]
-    [[2.0, 2.0, 2.0, 1.0, 1.0]]
-    >>> [ln.get_xdata()[0] for ln in ax.lines if ln.get_gid() == "critical"]
-    [np.float64(0.5)]
-    """
-    if ax is None:
-        ax = _new_figure((6.8, 3.6)).add_subplot()
-    mu = np.asarray(mu, dtype=float)
-    crit = np.asarray(ps.critical_mu, dtype=float)
-    top = 1
-    for m in models:
-        color = MODEL_COLORS.get(m, "k")
-        y = np.array([np.nan if v is None else float(v) for v in ps.lengths(m)])
-        if np.any(np.isfinite(y)):
-            top = max(top, int(np.nanmax(y)))
-        xs, ys = step_line(mu, y, crit)
-        ax.plot(xs, ys, color=color, lw=2.6 if m == "push" else 1.5, ls="-" if m == "push" else "--",
-                gid=f"steps {m}", label=m)
-        ax.plot(mu, y, ls="none", marker="o", ms=2.5, color=color, gid=f"length {m}")
-        rec = ps.recommendations.get(m)
-        if shade and rec is not None and rec.interval is not None:
-            lo, hi = rec.interval
-            pad = 0.004 * max(float(mu[-1] - mu[0]), 1e-3) if lo == hi else 0.0
-            ax.axvspan(lo - pad, hi + pad, color=color, alpha=0.12, lw=0, gid=f"recommended {m}",
-                       label=f"recommended ({m}): one plan for $\\mu$ in [{lo:g}, {hi:g}]")
-    lo, hi = (float(mu.min()), float(mu.max()))
-    first = True
-    for c in crit:
-        if lo <= c <= hi:
-            ax.axvline(c, color=CRITICAL_COLOR, ls=":", lw=1.2, gid="critical",
-                       label="critical $\\mu$" if first else None)
-            first = False
-    span = max(hi - lo, 1e-3)
-    ax.set_xlim(lo - 0.01 * span, hi + 0.01 * span)
-    ax.set_ylim(0, top + 0.6)
-    ax.set_yticks(range(top + 1))
-    ax.set_xlabel("fence friction $\\mu$")
-    ax.set_ylabel("shortest plan (steps)")
-    ax.set_title(f"{ps.label}: plan length against friction")
-    ax.legend(loc="upper center", bbox_to_anchor=(0.5, -0.2), ncol=2, fontsize=7, frameon=False)
-    ax.grid(True, axis="y", alpha=0.3)
-    return ax
-
-
-def _slab(ax, lo, hi, color, gid):
-    from mpl_toolkits.mplot3d.art3d import Poly3DCollection
-
-    x0, x1, y0, y1 = 0.0, 360.0, 0.0, 180.0
-    faces = [[(x0, y0, lo), (x1, y0, lo), (x1, y1, lo), (x0, y1, lo)],
-             [(x0, y0, hi), (x1, y0, hi), (x1, y1, hi), (x0, y1, hi)]]
-    if hi > lo:
-        faces += [[(x0, y0, lo), (x1, y0, lo), (x1, y0, hi), (x0, y0, hi)],
-                  [(x1, y0, lo), (x1, y1, lo), (x1, y1, hi), (x1, y0, hi)]]
-    poly = Poly3DCollection(faces, facecolor=color, alpha=0.10, edgecolor=color, linewidths=0.6)
-    poly.set_gid(gid)
-    ax.add_collection3d(poly)
-    return poly
-
-
-def plot_epsd_interval(ps: PartSweep, mu_max: float, models, ax=None, *, n_mu: int = EPSD_SAMPLES):
-    """The part's extended PSD for mu in [0, mu_max] with the recommended intervals shaded.
-
-    Returns
-    -------
-    Axes3D
-        :func:`feederplan.drawing.psd.plot_epsd`'s artists, and one
-        ``Poly3DCollection`` per model with gid ``"recommended <model>"``: the
-        slab between the interval's friction levels.
-    """
-    from ..mechanics.critical import extended_psd
-    from ..mechanics.vote import vote_curve
-    from .psd import plot_epsd
-
-    vote = vote_curve(ps.part)
-    e = extended_psd(vote, max(float(mu_max), 1e-3), n_mu=n_mu)
-    if ax is None:
-        import mpl_toolkits.mplot3d  # noqa: F401  (registers the projection)
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-
-        fig = Figure(figsize=(8.0, 6.4))
-        fig.subplots_adjust(left=0.12, right=0.97, bottom=0.02, top=0.95)
-        FigureCanvasAgg(fig)
-        ax = fig.add_subplot(projection="3d")
-    plot_epsd(e, ax=ax)
-    from matplotlib.patches import Patch
-    handles, labels = ax.get_legend_handles_labels()
-    for m in models:
-        rec = ps.recommendations.get(m)
-        if rec is None or rec.interval is None:
-            continue
-        lo, hi = rec.interval
-        _slab(ax, lo, hi, MODEL_COLORS.get(m, "k"), f"recommended {m}")
-        handles.append(Patch(facecolor=MODEL_COLORS.get(m, "k"), alpha=0.25))
-        labels.append(f"recommended ({m}): $\\mu$ in [{lo:g}, {hi:g}]")
-    ax.legend(handles, labels, loc="upper left", fontsize=7, framealpha=0.9)
-    ax.set_title(f"{ps.label}: extended PSD")
-    return ax
-
-
-def plot_sweep(res: SweepResult, fig=None):
-    """Every part of a sweep: plan length against mu (left) and the extended PSD (right).
-
-    Returns
-    -------
-    Figure
-        Two Axes per part, in the sweep's order.
-    """
-    n = len(res.parts)
-    if fig is None:
-        import mpl_toolkits.mplot3d  # noqa: F401  (registers the projection)
-        from matplotlib.backends.backend_agg import FigureCanvasAgg
-        from matplotlib.figure import Figure
-
-        fig = Figure(figsize=(14.0, 4.6 * n))
-        FigureCanvasAgg(fig)
-    grid = fig.add_gridspec(n, 2, width_ratios=(1.0, 1.05), hspace=0.55, wspace=0.12,
-                            left=0.05, right=0.98, bottom=0.5 / (4.6 * n), top=1 - 0.4 / (4.6 * n))
-    mu_max = float(np.max(res.mu)) if len(res.mu) else 1.0
-    for k, ps in enumerate(res.parts):
-        plot_lengths(ps, res.mu, res.models, ax=fig.add_subplot(grid[k, 0]))
-        plot_epsd_interval(ps, mu_max, res.models, ax=fig.add_subplot(grid[k, 1], projection="3d"))
-    return fig
 
 
 # --------------------------------------------------------------------------

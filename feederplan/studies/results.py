@@ -260,7 +260,7 @@ class SweepResult:
     --------
     feederplan.readwrite.sweep_report.sweep_table, feederplan.readwrite.sweep_report.sweep_csv,
     feederplan.readwrite.sweep_report.sweep_json : The text outputs.
-    feederplan.drawing.htmlreport.plot_sweep : The picture.
+    feederplan.drawing.sweep.plot_sweep : The picture.
     """
 
     mu: np.ndarray
