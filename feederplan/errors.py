@@ -3,7 +3,9 @@
 Every error the library raises on bad input is a :class:`FeederplanError`,
 which also subclasses :class:`ValueError`, so callers may catch either.
 Messages are one line: where (file and key path), what was expected, what
-was received.
+was received. A failure of feederplan itself (a plan found but not proved,
+a search that contradicts itself) is an :class:`InternalError`: a bug,
+never the input's fault; the CLI says so and exits with code 3.
 
 Examples
 --------
@@ -21,6 +23,7 @@ __all__ = [
     "ConfigError",
     "GeometryError",
     "NoPlanError",
+    "InternalError",
 ]
 
 
@@ -42,3 +45,11 @@ class NoPlanError(FeederplanError):
     def __init__(self, message: str, reason: str = ""):
         super().__init__(message)
         self.reason = reason or message
+
+
+class InternalError(RuntimeError):
+    """feederplan contradicted itself (a bug, not bad input): the CLI exits with code 3.
+
+    It is not a :class:`FeederplanError`, so code that catches bad input does
+    not take a bug for it.
+    """

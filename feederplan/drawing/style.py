@@ -38,6 +38,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..tolerances import JUMP_TOL
+
 __all__ = [
     "CURVE_STEP", "JUMP_TOL",
     "ANTICLOCKWISE_COLOR", "CLOCKWISE_COLOR", "TRANSLATION_COLOR", "CONE_COLOR", "CONVERGENT_COLOR",
@@ -47,9 +49,6 @@ __all__ = [
 
 #: Curve sampling step along phi (radians).
 CURVE_STEP = np.radians(0.1)
-#: A change of psi larger than this between neighbouring samples is a jump
-#: (a flat edge): the line is broken there (radians).
-JUMP_TOL = np.radians(3.0)
 
 ANTICLOCKWISE_COLOR = "#3b4252"
 CLOCKWISE_COLOR = "#d8d8d8"

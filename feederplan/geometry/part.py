@@ -32,6 +32,7 @@ from shapely.geometry.polygon import orient
 from shapely.validation import explain_validity
 
 from ..errors import GeometryError
+from ..tolerances import COLLINEAR_TOL, INSIDE_TOL, SYMMETRY_TOL
 
 __all__ = [
     "Part",
@@ -40,12 +41,6 @@ __all__ = [
     "COLLINEAR_TOL",
 ]
 
-#: Relative tolerance (of the part's size) for matching rotated hull vertices.
-SYMMETRY_TOL = 1e-7
-#: Hull vertices whose turn is below this (radians) are dropped as collinear.
-COLLINEAR_TOL = 1e-10
-#: The centre of mass must lie at least this far (relative to size) inside the hull.
-INSIDE_TOL = 1e-9
 #: Largest k tried for k-fold symmetry of a curved hull.
 MAX_SYMMETRY = 360
 

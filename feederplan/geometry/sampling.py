@@ -31,7 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ConfigError, GeometryError
-from .segments import _SEGMENT_NAMES, Segment, _describe, _number
+from ..tolerances import CLOSE_TOL, DUPLICATE_TOL
+from .segments import _SEGMENT_NAMES, Segment, describe_value, finite_number
 
 __all__ = [
     "CLOSE_TOL",
@@ -39,20 +40,15 @@ __all__ = [
     "DUPLICATE_TOL",
     "SampledOutline",
     "check_closed",
+    "outline_extent",
     "sample_segments",
 ]
 
-#: Relative tolerance for segments meeting end to start, scaled by
-#: ``max(1, extent)`` of the outline (its largest bounding-box side).
-CLOSE_TOL = 1e-9
 
 #: Largest turn of the tangent between two consecutive samples of a curve
 #: (radians; 0.25 degrees).
 MAX_TURN = float(np.radians(0.25))
 
-#: Relative tolerance below which two consecutive sampled points are one
-#: point, scaled like :data:`CLOSE_TOL`.
-DUPLICATE_TOL = 1e-12
 
 # Parameters at which segments are evaluated to estimate an outline's extent.
 _EXTENT_T = np.linspace(0.0, 1.0, 9)
@@ -128,7 +124,7 @@ class SampledOutline:
 # ---------------------------------------------------------------------------
 
 
-def _extent(segments) -> float:
+def outline_extent(segments) -> float:
     """Largest bounding-box side of a few points on each segment."""
     points = np.concatenate([segment.point(_EXTENT_T) for segment in segments])
     return float(np.ptp(points, axis=0).max())
@@ -178,11 +174,11 @@ def check_closed(segments, where: str, *, tol: float = CLOSE_TOL) -> None:
     for i, segment in enumerate(segments):
         if not isinstance(segment, Segment):
             raise ConfigError(
-                f"{where}[{i}]: expected a segment ({_SEGMENT_NAMES}), got {_describe(segment)}"
+                f"{where}[{i}]: expected a segment ({_SEGMENT_NAMES}), got {describe_value(segment)}"
             )
     starts = np.array([segment.start_point for segment in segments])
     ends = np.array([segment.end_point for segment in segments])
-    limit = tol * max(1.0, _extent(segments))
+    limit = tol * max(1.0, outline_extent(segments))
     gaps = np.hypot(*(starts[1:] - ends[:-1]).T)
     bad = np.flatnonzero(gaps > limit)
     if bad.size:
@@ -265,7 +261,7 @@ def sample_segments(
     >>> len(outline.points), int(outline.curved.sum()), int(outline.segment_index[-1])
     (721, 720, 1)
     """
-    max_turn = _number(max_turn, "max_turn", positive=True)
+    max_turn = finite_number(max_turn, "max_turn", positive=True)
     segments = list(segments)
     check_closed(segments, where, tol=close_tol)
     points, curved, index = [], [], []

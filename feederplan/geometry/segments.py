@@ -50,6 +50,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from ..errors import ConfigError, GeometryError
+from ..tolerances import SWEEP_TOL
 
 __all__ = [
     "Line",
@@ -58,10 +59,13 @@ __all__ = [
     "QuadraticBezier",
     "CubicBezier",
     "Segment",
+    "TWO_PI",
+    "describe_value",
+    "finite_number",
+    "is_sequence",
+    "point_value",
 ]
 
-# How far |end - start| of an arc may exceed 2*pi (rounding of degrees).
-_SWEEP_TOL = 1e-12
 # Slack in ceil(turning / max_turn), so that e.g. a semicircle at 0.25 degrees
 # is 720 steps and not 721 after rounding.
 _STEP_SLACK = 1e-9
@@ -74,7 +78,7 @@ _ZERO_LEG_REL = 1e-12
 # Safety bound on Bezier subdivision levels (2**40 pieces is never reached).
 _BEZIER_MAX_DEPTH = 40
 
-_TWO_PI = 2.0 * math.pi
+TWO_PI = 2.0 * math.pi
 
 
 # ---------------------------------------------------------------------------
@@ -82,7 +86,7 @@ _TWO_PI = 2.0 * math.pi
 # ---------------------------------------------------------------------------
 
 
-def _describe(value) -> str:
+def describe_value(value) -> str:
     """Short one-line description of a received value for an error message."""
     if isinstance(value, (bool, np.bool_)):
         return repr(bool(value))
@@ -93,31 +97,32 @@ def _describe(value) -> str:
     return reprlib.repr(value)
 
 
-def _number(value, path: str, *, positive: bool = False, error=ConfigError) -> float:
+def finite_number(value, path: str, *, positive: bool = False, error=ConfigError) -> float:
     """Return ``value`` as a finite float (``> 0`` if `positive`), else raise."""
     expected = "a positive finite number" if positive else "a finite number"
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, numbers.Real):
-        raise error(f"{path}: expected {expected}, got {_describe(value)}")
+        raise error(f"{path}: expected {expected}, got {describe_value(value)}")
     try:
         number = float(value)
     except OverflowError:
         raise error(f"{path}: expected {expected}, got an integer too large for a float") from None
     if not math.isfinite(number) or (positive and number <= 0.0):
-        raise error(f"{path}: expected {expected}, got {_describe(value)}")
+        raise error(f"{path}: expected {expected}, got {describe_value(value)}")
     return number
 
 
-def _is_sequence(value) -> bool:
+def is_sequence(value) -> bool:
+    """True for a list, tuple or array (a YAML sequence read as one)."""
     return isinstance(value, (list, tuple, np.ndarray))
 
 
-def _point(value, path: str, *, error=ConfigError) -> tuple[float, float]:
+def point_value(value, path: str, *, error=ConfigError) -> tuple[float, float]:
     """Return ``value`` as an ``(x, y)`` tuple of finite floats, else raise."""
-    if not _is_sequence(value) or len(value) != 2:
-        raise error(f"{path}: expected a point [x, y], got {_describe(value)}")
+    if not is_sequence(value) or len(value) != 2:
+        raise error(f"{path}: expected a point [x, y], got {describe_value(value)}")
     return (
-        _number(value[0], f"{path}[0]", error=error),
-        _number(value[1], f"{path}[1]", error=error),
+        finite_number(value[0], f"{path}[0]", error=error),
+        finite_number(value[1], f"{path}[1]", error=error),
     )
 
 
@@ -128,16 +133,16 @@ def _freeze_fields(obj, error=GeometryError) -> None:
         value = getattr(obj, field.name)
         path = f"{name}.{field.name}"
         if str(field.type) == "tuple[float, float]":
-            clean = _point(value, path, error=error)
+            clean = point_value(value, path, error=error)
         else:
             positive = field.name in ("radius", "rx", "ry")
-            clean = _number(value, path, positive=positive, error=error)
+            clean = finite_number(value, path, positive=positive, error=error)
         object.__setattr__(obj, field.name, clean)
 
 
 def _check_sweep(arc, error=GeometryError) -> None:
     """Raise unless ``|arc.end - arc.start| <= 2*pi``."""
-    if abs(arc.end - arc.start) > _TWO_PI + _SWEEP_TOL:
+    if abs(arc.end - arc.start) > TWO_PI + SWEEP_TOL:
         raise error(
             f"{type(arc).__name__}.end: expected an angle within 2*pi of start "
             f"({arc.start:.6g}), got {arc.end!r}"

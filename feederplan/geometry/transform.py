@@ -23,12 +23,11 @@ import math
 import numpy as np
 
 from ..errors import GeometryError
+from ..tolerances import FLAT_TOL
 from .segments import Arc, CubicBezier, EllipticalArc, Line, QuadraticBezier
 
-__all__ = ["transform_segments", "reverse_segment"]
+__all__ = ["transform_segments", "reverse_segment", "movable", "with_ends"]
 
-# relative tolerance of "the same z" and of "a similarity transform"
-_FLAT_TOL = 1e-9
 
 
 # ---------------------------------------------------------------------------
@@ -45,7 +44,7 @@ def _similarity(matrix):
     """``(scale, reflected)`` when the 2x2 matrix is a rotation-and-scale (or its mirror), else None."""
     gram = matrix.T @ matrix
     s2 = 0.5 * (gram[0, 0] + gram[1, 1])
-    if s2 <= 0 or np.max(np.abs(gram - s2 * np.eye(2))) > _FLAT_TOL * s2:
+    if s2 <= 0 or np.max(np.abs(gram - s2 * np.eye(2))) > FLAT_TOL * s2:
         return None
     return math.sqrt(s2), bool(np.linalg.det(matrix) < 0)
 
@@ -134,7 +133,7 @@ def reverse_segment(s):
     return type(s)(*[tuple(p) for p in s._control[::-1]])
 
 
-def _with_ends(s, start=None, end=None):
+def with_ends(s, start=None, end=None):
     """A Line or Bezier with its first and/or last point moved (to close a tiny gap)."""
     if isinstance(s, Line):
         return Line(start if start is not None else s.start, end if end is not None else s.end)
@@ -146,5 +145,6 @@ def _with_ends(s, start=None, end=None):
     return type(s)(*ctrl)
 
 
-def _movable(s) -> bool:
+def movable(s) -> bool:
+    """True for a segment whose ends :func:`with_ends` can move (a line or a Bezier)."""
     return isinstance(s, (Line, QuadraticBezier, CubicBezier))

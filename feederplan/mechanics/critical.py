@@ -18,14 +18,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..tolerances import CRITICAL_TOL
 from .funnels import push_function
 from .vote import VoteCurve
 
 __all__ = ["critical_thetas", "critical_mu", "FrictionInterval", "friction_intervals",
            "ExtendedPSD", "extended_psd", "CRITICAL_TOL"]
 
-#: Critical values closer than this (radians of theta) are merged.
-CRITICAL_TOL = 1e-9
 
 
 def critical_thetas(vote: VoteCurve, *, tol: float = CRITICAL_TOL) -> np.ndarray:

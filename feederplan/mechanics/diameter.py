@@ -31,16 +31,11 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..geometry.part import Part
+from ..tolerances import KNOT_TOL, REFINE_TOL, SUPPORT_TOL
 from .vote import TWO_PI, wrap
 
 __all__ = ["DiameterFunction", "diameter_function", "KNOT_TOL"]
 
-#: Flush-edge orientations closer than this (radians) are one knot (parallel edges).
-KNOT_TOL = 1e-12
-#: Stationary points of d on curves are located to this (radians).
-REFINE_TOL = 1e-12
-#: (relative to the part's size).
-SUPPORT_TOL = 1e-12
 #: many chord sagittas are sampling wiggles, not funnels.
 WIGGLE_FACTOR = 4.0
 

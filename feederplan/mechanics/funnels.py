@@ -27,6 +27,7 @@ from typing import Optional
 
 import numpy as np
 
+from ..tolerances import REFINE_TOL, TIE_TOL
 from .vote import TWO_PI, VoteCurve, wrap
 
 __all__ = [
@@ -37,10 +38,6 @@ __all__ = [
     "TIE_TOL",
 ]
 
-#: |psi - tau| below this (radians) counts as a tie.
-TIE_TOL = 1e-9
-#: Crossings on exact curves are located to this (radians).
-REFINE_TOL = 1e-12
 
 
 def effective_direction(delta, theta):

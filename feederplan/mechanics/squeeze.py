@@ -58,6 +58,7 @@ from typing import Optional
 import numpy as np
 
 from ..geometry.part import Part
+from ..tolerances import SAME_TOL
 from .diameter import (
     WIGGLE_FACTOR,
     DiameterFunction,
@@ -78,8 +79,6 @@ __all__ = ["SqueezeFunction", "jaw_period", "diameter_curve", "squeeze_function"
 
 #: How a tie is resolved (see the module docstring).
 TIES = ("stall", "goldberg")
-#: A push outcome this close (radians) to a stable squeeze orientation is on it.
-SAME_TOL = 1e-9
 #: Sampling step of :func:`diameter_curve` (radians).
 CURVE_STEP = np.radians(0.1)
 #: A sampled vertex beats the exact curve's support point only by more than this

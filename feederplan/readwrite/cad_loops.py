@@ -29,13 +29,11 @@ import numpy as np
 from ..errors import ConfigError, GeometryError
 from ..geometry.sampling import SampledOutline, sample_segments
 from ..geometry.segments import Line
-from ..geometry.transform import _movable, _with_ends, reverse_segment, transform_segments
+from ..geometry.transform import movable, reverse_segment, transform_segments, with_ends
+from ..tolerances import CHAIN_TOL
 
 __all__ = ["CHAIN_TOL", "Loop", "CadOutline", "chain_loops"]
 
-#: Ends closer than CHAIN_TOL * max(1, extent) meet (extent: the drawing's
-#: largest bounding-box side), unless the part file gives ``tolerance:``.
-CHAIN_TOL = 1e-6
 
 
 # ---------------------------------------------------------------------------
@@ -116,7 +114,7 @@ class _Piece:
         return self.segments[-1].end_point
 
 
-def _extent(pieces) -> float:
+def outline_extent(pieces) -> float:
     pts = np.concatenate([s.point(np.linspace(0.0, 1.0, 5)) for p in pieces for s in p.segments])
     return float(np.ptp(pts, axis=0).max())
 
@@ -134,10 +132,10 @@ def _join(chain):
         pa, pb = a.end_point, b.start_point
         if np.array_equal(pa, pb):
             continue
-        if _movable(b) and n > 1:
-            segs[(i + 1) % n] = _with_ends(b, start=tuple(map(float, pa)))
-        elif _movable(a):
-            segs[i] = _with_ends(a, end=tuple(map(float, pb)))
+        if movable(b) and n > 1:
+            segs[(i + 1) % n] = with_ends(b, start=tuple(map(float, pa)))
+        elif movable(a):
+            segs[i] = with_ends(a, end=tuple(map(float, pb)))
     return segs
 
 
@@ -280,7 +278,7 @@ def _finish(pieces, where, tolerance, scale, units, note, *, pick=None, pick_hin
     if not np.allclose(m, np.eye(2), rtol=0, atol=0):
         for p in pieces:
             p.segments = transform_segments(p.segments, m)
-    extent = _extent(pieces)
+    extent = outline_extent(pieces)
     if tolerance is None:
         tol = CHAIN_TOL * max(1.0, extent)
     else:

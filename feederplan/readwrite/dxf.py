@@ -43,7 +43,8 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..geometry.segments import Arc, CubicBezier, EllipticalArc, Line, QuadraticBezier
-from ..geometry.transform import _FLAT_TOL, transform_segments
+from ..geometry.transform import transform_segments
+from ..tolerances import FLAT_TOL, PLANE_TOL
 from .cad_checks import _MM, MAX_ENTITIES, _check_file, _first_line
 from .cad_loops import CadOutline, _finish, _Piece
 
@@ -59,8 +60,6 @@ _INSUNITS = {
 _DXF_3D = ("3DFACE", "3DSOLID", "BODY", "REGION", "MESH", "SURFACE", "EXTRUDEDSURFACE",
            "LOFTEDSURFACE", "REVOLVEDSURFACE", "SWEPTSURFACE", "PLANESURFACE", "POLYFACE", "POLYMESH")
 _DXF_CURVES = ("LINE", "ARC", "CIRCLE", "LWPOLYLINE", "POLYLINE", "ELLIPSE", "SPLINE")
-# a unit normal this close to +-Z is the XY plane
-_PLANE_TOL = 1e-9
 
 
 # ---------------------------------------------------------------------------
@@ -105,7 +104,7 @@ def _ocs_mirror(e, where, label):
     ex = e.dxf.get("extrusion", (0.0, 0.0, 1.0))
     n = np.asarray(tuple(ex), dtype=float)
     n = n / np.linalg.norm(n)
-    if abs(n[0]) <= _PLANE_TOL and abs(n[1]) <= _PLANE_TOL:
+    if abs(n[0]) <= PLANE_TOL and abs(n[1]) <= PLANE_TOL:
         return None if n[2] > 0 else np.diag([-1.0, 1.0])
     raise ConfigError(f"{where}: expected a flat drawing in the XY plane, got a 3-D entity: {label} with "
                       f"extrusion ({n[0]:.3g}, {n[1]:.3g}, {n[2]:.3g})")
@@ -113,7 +112,7 @@ def _ocs_mirror(e, where, label):
 
 def _flat(points, where, label, scale):
     z = [float(p[2]) for p in points if len(p) > 2]
-    if z and max(z) - min(z) > _FLAT_TOL * max(1.0, scale):
+    if z and max(z) - min(z) > FLAT_TOL * max(1.0, scale):
         raise ConfigError(f"{where}: expected a flat drawing in the XY plane, got a 3-D entity: {label} with z "
                           f"from {min(z):.6g} to {max(z):.6g}")
 
@@ -191,7 +190,7 @@ def _dxf_piece(e, where):
         ex = np.asarray(tuple(e.dxf.extrusion), dtype=float)
         ex = ex / np.linalg.norm(ex)
         major = e.dxf.major_axis
-        if abs(ex[0]) > _PLANE_TOL or abs(ex[1]) > _PLANE_TOL or abs(float(major[2])) > _FLAT_TOL * abs(major):
+        if abs(ex[0]) > PLANE_TOL or abs(ex[1]) > PLANE_TOL or abs(float(major[2])) > FLAT_TOL * abs(major):
             raise ConfigError(f"{where}: expected a flat drawing in the XY plane, got a 3-D entity: {label}")
         rx = math.hypot(float(major[0]), float(major[1]))
         ry = rx * float(e.dxf.ratio)

@@ -32,10 +32,10 @@ from ..geometry.segments import (
     Line,
     QuadraticBezier,
     Segment,
-    _describe,
-    _is_sequence,
-    _number,
-    _point,
+    describe_value,
+    finite_number,
+    is_sequence,
+    point_value,
 )
 
 __all__ = ["segments_from_yaml"]
@@ -84,16 +84,16 @@ _ELLIPSE_KEYS = ("center", "rx", "ry", "rotation_deg", "start_deg", "end_deg")
 
 
 def _yaml_points(value, path: str, counts: tuple[int, ...], expected: str):
-    if not _is_sequence(value) or len(value) not in counts:
-        got = f"{len(value)} points" if _is_sequence(value) else _describe(value)
+    if not is_sequence(value) or len(value) not in counts:
+        got = f"{len(value)} points" if is_sequence(value) else describe_value(value)
         raise ConfigError(f"{path}: expected {expected}, got {got}")
-    return [_point(p, f"{path}[{k}]") for k, p in enumerate(value)]
+    return [point_value(p, f"{path}[{k}]") for k, p in enumerate(value)]
 
 
 def _yaml_arc(value, path: str, keys=_ARC_KEYS) -> Arc | EllipticalArc:
     if not isinstance(value, Mapping):
         raise ConfigError(
-            f"{path}: expected a mapping with keys {_quoted(keys)}, got {_describe(value)}"
+            f"{path}: expected a mapping with keys {_quoted(keys)}, got {describe_value(value)}"
         )
     for key in value:
         if key not in keys:
@@ -104,20 +104,20 @@ def _yaml_arc(value, path: str, keys=_ARC_KEYS) -> Arc | EllipticalArc:
     missing = [key for key in keys if key not in value]
     if missing:
         raise ConfigError(f"{path}: expected keys {_quoted(keys)}, missing {_quoted(missing)}")
-    center = _point(value["center"], f"{path}.center")
-    start = _number(value["start_deg"], f"{path}.start_deg")
-    end = _number(value["end_deg"], f"{path}.end_deg")
+    center = point_value(value["center"], f"{path}.center")
+    start = finite_number(value["start_deg"], f"{path}.start_deg")
+    end = finite_number(value["end_deg"], f"{path}.end_deg")
     if end == start or abs(end - start) > 360.0:
         raise ConfigError(
             f"{path}.end_deg: expected an angle different from start_deg ({start:g}) "
-            f"by at most 360 degrees, got {_describe(value['end_deg'])}"
+            f"by at most 360 degrees, got {describe_value(value['end_deg'])}"
         )
     if keys is _ELLIPSE_KEYS:
-        rx = _number(value["rx"], f"{path}.rx", positive=True)
-        ry = _number(value["ry"], f"{path}.ry", positive=True)
-        rotation = _number(value["rotation_deg"], f"{path}.rotation_deg")
+        rx = finite_number(value["rx"], f"{path}.rx", positive=True)
+        ry = finite_number(value["ry"], f"{path}.ry", positive=True)
+        rotation = finite_number(value["rotation_deg"], f"{path}.rotation_deg")
         return EllipticalArc(center, rx, ry, math.radians(rotation), math.radians(start), math.radians(end))
-    radius = _number(value["radius"], f"{path}.radius", positive=True)
+    radius = finite_number(value["radius"], f"{path}.radius", positive=True)
     return Arc(center, radius, math.radians(start), math.radians(end))
 
 
@@ -175,7 +175,7 @@ def segments_from_yaml(items, where: str) -> list[Segment]:
     feederplan.errors.ConfigError: part.yaml: outline[0]: expected one of 'line', 'arc', 'bezier', 'ellipse_arc', got 'circle' (did you mean 'arc'?)
     """
     if not isinstance(items, (list, tuple)):
-        raise ConfigError(f"{where}: expected a list of segments, got {_describe(items)}")
+        raise ConfigError(f"{where}: expected a list of segments, got {describe_value(items)}")
     if not items:
         raise ConfigError(f"{where}: expected a non-empty list of segments, got an empty list")
     segments: list[Segment] = []
@@ -183,7 +183,7 @@ def segments_from_yaml(items, where: str) -> list[Segment]:
         path = f"{where}[{i}]"
         if not isinstance(item, Mapping) or len(item) != 1:
             if not isinstance(item, Mapping):
-                got = _describe(item)
+                got = describe_value(item)
             else:
                 got = f"keys {_quoted(item)}" if item else "an empty mapping"
             raise ConfigError(

@@ -30,16 +30,16 @@ from __future__ import annotations
 import math
 
 from ..errors import ConfigError
-from ..geometry.sampling import CLOSE_TOL, _extent
+from ..geometry.sampling import CLOSE_TOL, outline_extent
 from ..geometry.segments import (
-    _TWO_PI,
+    TWO_PI,
     Arc,
     CubicBezier,
     EllipticalArc,
     Line,
     QuadraticBezier,
     Segment,
-    _describe,
+    describe_value,
 )
 
 __all__ = ["parse_svg_path", "svg_subpaths"]
@@ -272,9 +272,9 @@ def _svg_arc(p1, p2, rx, ry, rotation_deg, large, sweep) -> Segment | None:
     theta = _angle_between(1.0, 0.0, ux, uy)
     delta = _angle_between(ux, uy, vx, vy)
     if not sweep and delta > 0.0:
-        delta -= _TWO_PI
+        delta -= TWO_PI
     elif sweep and delta < 0.0:
-        delta += _TWO_PI
+        delta += TWO_PI
     if rx == ry:
         return Arc((cx, cy), rx, theta + phi, theta + phi + delta)
     return EllipticalArc((cx, cy), rx, ry, phi, theta, theta + delta)
@@ -314,7 +314,7 @@ def svg_subpaths(d: str, where: str, *, single: bool = False) -> list[tuple[list
     from svgelements import SVGLexicalParser
 
     if not isinstance(d, str):
-        raise ConfigError(f"{where}: expected an SVG path string, got {_describe(d)}")
+        raise ConfigError(f"{where}: expected an SVG path string, got {describe_value(d)}")
     text = d.strip()
     if not text:
         raise ConfigError(f"{where}: expected an SVG path, got an empty string")
@@ -419,7 +419,7 @@ def parse_svg_path(d: str, where: str, *, tol: float = CLOSE_TOL) -> list[Segmen
     if not closed:
         start, current = segments[0].start_point, segments[-1].end_point
         gap = math.hypot(*(current - start))
-        if gap > tol * max(1.0, _extent(segments)):
+        if gap > tol * max(1.0, outline_extent(segments)):
             raise ConfigError(
                 f"{where}: expected a closed SVG path (ending with Z), got a path that ends at "
                 f"({current[0]:.6g}, {current[1]:.6g}) away from its start "
