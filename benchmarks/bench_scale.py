@@ -67,7 +67,7 @@ def plan_time(part, model, mu, repeat=3):
         if model == "push":
             return free_plan(push_actions(vote, part.period, fr, spec)).length
         sides = fence_sides(vote, part.period, fr, spec.usable_beta_range(fr)[0])
-        return fence_plan({k: (v.map, v.offsets) for k, v in sides.items()}).length
+        return fence_plan(sides).length
 
     try:
         vote_curve(part)                    # built once per part, cached

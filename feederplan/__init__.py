@@ -37,7 +37,7 @@ Examples
 """
 
 from ._lazy import lazy_exports
-from .errors import ConfigError, FeederplanError, GeometryError, NoPlanError
+from .errors import ConfigError, FeederplanError, GeometryError, InternalError, NoPlanError
 from .geometry.part import Part, make_part
 from .geometry.radius import radius_function
 from .mechanics.critical import ExtendedPSD, FrictionInterval, critical_mu, extended_psd, friction_intervals
@@ -48,7 +48,8 @@ from .mechanics.psd import PushStabilityDiagram, push_stability_diagram
 from .mechanics.squeeze import SqueezeFunction, push_grasp_function, squeeze_function
 from .mechanics.vote import VoteCurve, vote_curve
 from .planning.feeder import FeederSpec
-from .planning.plan import Plan, PlanStep
+from .planning.model import FeederModel, feeder_model, model_names
+from .planning.plan import Plan
 from .planning.solver import solve
 from .planning.verify import Verification, verify_plan
 from .readwrite.config import PartFile, load_part_file
@@ -60,11 +61,11 @@ __version__ = "0.1.0"
 __getattr__, __dir__ = lazy_exports(__name__, {"sweep": "studies"})
 
 __all__ = [
-    "ConfigError", "DiameterFunction", "ExtendedPSD", "FeederSpec", "FeederplanError", "Friction", "FrictionInterval",
-    "GeometryError", "NoPlanError", "Part", "PartFile", "Plan", "PlanStep", "PushFunction",
-    "PushStabilityDiagram", "SqueezeFunction", "StableOrientation", "Verification", "VoteCurve", "critical_mu",
-    "diameter_function", "effective_direction", "extended_psd", "friction_intervals", "load_part_file", "make_part",
-    "plan_from_dict", "push_function", "push_grasp_function", "push_stability_diagram", "radius_function",
-    "solve", "squeeze_function", "sweep",
+    "ConfigError", "DiameterFunction", "ExtendedPSD", "FeederModel", "FeederSpec", "FeederplanError",
+    "Friction", "FrictionInterval", "GeometryError", "InternalError", "NoPlanError", "Part", "PartFile",
+    "Plan", "PushFunction", "PushStabilityDiagram", "SqueezeFunction", "StableOrientation", "Verification",
+    "VoteCurve", "critical_mu", "diameter_function", "effective_direction", "extended_psd", "feeder_model",
+    "friction_intervals", "load_part_file", "make_part", "model_names", "plan_from_dict", "push_function",
+    "push_grasp_function", "push_stability_diagram", "radius_function", "solve", "squeeze_function", "sweep",
     "verify_plan", "vote_curve",
 ]

@@ -25,9 +25,9 @@ from feederplan.mechanics.vote import VoteCurve, wrap
 from feederplan.planning.actions import (
     ORIENT_TOL,
     TauSet,
-    _cached_push_function,
-    _cells,
     blocked_regions,
+    cached_push_function,
+    tau_cells,
     unique_orientations,
 )
 from feederplan.planning.arcs import free_gaps
@@ -52,7 +52,7 @@ class _Base:
         self._blocked = lru_cache(maxsize=4096)(self._blocked_regions)
 
     def pf(self, tau: float) -> PushFunction:
-        return _cached_push_function(self.vote, float(tau))
+        return cached_push_function(self.vote, float(tau))
 
     def _blocked_regions(self, lo: float, hi: float):
         return blocked_regions(self.vote, lo, hi)
@@ -72,7 +72,7 @@ class _Base:
             hi = hi + CRITICAL_TAU_TOL
         if hi - lo <= 1e-15:
             return TauSet(lo, lo, (self.pf(lo),))
-        reps = [self.pf(t) for t in _cells(lo, hi, ext, include_ends=True)]
+        reps = [self.pf(t) for t in tau_cells(lo, hi, ext, include_ends=True)]
         return TauSet(lo, hi, tuple(reps))
 
     def outcomes(self, states: np.ndarray, shifts: np.ndarray, ts: TauSet, margins=None):
@@ -182,7 +182,7 @@ class PushModel(_Base):
         fp_lo, fp_hi = max(dlo, 0.5 * np.pi - tl), min(dhi, 0.5 * np.pi + tl)
         if fp_lo <= fp_hi:
             # friction-proof pushes: tau = delta for every mu in the range
-            taus = _cells(fp_lo, fp_hi, self.extrema, include_ends=False)
+            taus = tau_cells(fp_lo, fp_hi, self.extrema, include_ends=False)
             if vote.exact is False and fp_hi > fp_lo:
                 n = int(np.ceil((fp_hi - fp_lo) / CURVED_TAU_STEP))
                 taus = sorted(set(taus) | set(np.linspace(fp_lo, fp_hi, n + 1)[1:-1]))

@@ -94,7 +94,7 @@ def test_cover_of_arcs_on_the_circle():
 def test_triangle_fences_at_mu_03():
     vc = vote_curve(make_part(TRIANGLE))
     fs = fence_sides(vc, 2 * np.pi, Friction(0.3), (np.radians(10), np.radians(70)))
-    plan = fence_plan({k: (v.map, v.offsets) for k, v in fs.items()})
+    plan = fence_plan(fs)
     assert plan.length == 4
     assert [s.side for s in plan.steps] in (["left", "right"] * 2, ["right", "left"] * 2)
     assert len(plan.steps[-1].orientations) == 1
@@ -105,11 +105,10 @@ def test_fences_that_cannot_alternate_have_no_plan():
     # at mu = 3 every left fence rolls the rectangle; alternating fences cannot be built
     vc = vote_curve(make_part(RECT))
     fs = fence_sides(vc, np.pi, Friction(3.0), (np.radians(5), np.radians(15)))
-    sides = {k: (v.map, v.offsets) for k, v in fs.items()}
-    assert sides["left"][0] is None or sides["right"][0] is None
-    if sides["left"][0] is None and sides["right"][0] is None:
+    assert fs["left"].map is None or fs["right"].map is None
+    if fs["left"].map is None and fs["right"].map is None:
         with pytest.raises(NoPlanError, match="rolls"):
-            fence_plan(sides)
+            fence_plan(fs)
 
 
 # ---------------------------------------------------------------------------

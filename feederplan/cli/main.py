@@ -12,7 +12,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from ..errors import FeederplanError, NoPlanError
+from ..errors import FeederplanError, InternalError, NoPlanError
 from . import import_cad, pictures, simulate, solve, tables
 
 __all__ = ["main"]
@@ -57,6 +57,10 @@ def main(argv=None) -> int:
     except FeederplanError as err:
         print(f"feederplan: error: {err}", file=sys.stderr)
         return 2
+    except InternalError as err:    # feederplan contradicted itself: a bug, not the input's fault
+        print(f"feederplan: internal error (a bug in feederplan, not in your input; please report it): {err}",
+              file=sys.stderr)
+        return 3
     except ImportError as err:  # a picture asked for without matplotlib
         if "matplotlib" in str(err):
             print("feederplan: error: pictures need matplotlib: pip install 'feederplan[plot]'", file=sys.stderr)

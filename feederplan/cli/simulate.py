@@ -14,7 +14,7 @@ import os
 import numpy as np
 
 from ..errors import ConfigError
-from ..planning.feeder import MODELS
+from ..planning.model import model_names
 from .common import add_part_command, check_output, load_part
 
 __all__ = ["register"]
@@ -36,13 +36,13 @@ def _cmd_simulate(args):
     if args.plan:
         import yaml
 
-        from ..readwrite.config import _loader  # the same strict YAML reader as part files
+        from ..readwrite.config import strict_loader  # the same strict YAML reader as part files
 
         if not os.path.isfile(args.plan):
             raise ConfigError(f"{args.plan}: no such plan file")
         try:
             with open(args.plan, encoding="utf-8") as fh:
-                data = yaml.load(fh, Loader=_loader())
+                data = yaml.load(fh, Loader=strict_loader())
         except (yaml.YAMLError, UnicodeDecodeError) as err:
             raise ConfigError(f"{args.plan}: expected a plan file (YAML or JSON), got unreadable "
                               f"text ({str(err).splitlines()[0]})") from None
@@ -85,7 +85,7 @@ def register(sub) -> None:
     """Add ``simulate`` to the sub-parsers ``sub`` of the main parser."""
     s = add_part_command(sub, "simulate", "run a plan on a rigid body in MuJoCo (needs feederplan[sim])", _cmd_simulate)
     s.add_argument("--plan", help="plan file from 'solve -o' (default: solve the part first)")
-    s.add_argument("--model", choices=MODELS, help="action model when solving")
+    s.add_argument("--model", choices=model_names(), help="action model when solving")
     s.add_argument("--mu", help="fence friction: a value or a range MIN:MAX (overrides the file)")
     s.add_argument("--starts", type=int, default=20, help="random initial orientations (default 20)")
     s.add_argument("--seed", type=int, default=0, help="seed of the initial orientations")

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ConfigError
-from ..planning.feeder import MODELS
+from ..planning.feeder import check_max_length, check_min_margin
+from ..planning.model import model_names
 from .common import PICTURE_SUFFIXES, add_part_command, check_output, load_part, save_picture
 
 __all__ = ["register"]
@@ -25,12 +26,8 @@ def _cmd_solve(args):
     if args.model:
         spec = spec.with_model(args.model)
     if args.max_length is not None:
-        from ..planning.feeder import MAX_LENGTH_LIMIT
-        if not 1 <= args.max_length <= MAX_LENGTH_LIMIT:
-            raise ConfigError(f"--max-length: expected a whole number from 1 to {MAX_LENGTH_LIMIT}, "
-                              f"got {args.max_length}")
         from dataclasses import replace
-        spec = replace(spec, max_length=args.max_length)
+        spec = replace(spec, max_length=check_max_length(args.max_length, "--max-length"))
     resolution = None
     if args.resolution is not None:
         if args.planner != "bitmap":
@@ -40,12 +37,10 @@ def _cmd_solve(args):
             raise ConfigError(f"--resolution: expected degrees from 0.01 to 5, got {args.resolution:g}")
         resolution = np.radians(args.resolution)
     if args.min_margin is not None:
-        if not (np.isfinite(args.min_margin) and 0 <= args.min_margin < 45):
-            raise ConfigError(f"--min-margin: expected degrees from 0 to 45, got {args.min_margin:g}")
         from dataclasses import replace
-        spec = replace(spec, min_margin=np.radians(args.min_margin))
-    if args.layout and spec.model != "conveyor":
-        raise ConfigError("--layout: a fence layout is drawn for conveyor plans, got model 'push' "
+        spec = replace(spec, min_margin=check_min_margin(args.min_margin, "--min-margin"))
+    if args.layout and not spec.feeder.uses_belt:
+        raise ConfigError(f"--layout: a fence layout is drawn for conveyor plans, got model {spec.model!r} "
                           "(add --model conveyor)")
     plan = solve(pf.part, friction, spec, n_starts=args.starts, where=f"{args.part}: feeder",
                  planner=args.planner, resolution=resolution)
@@ -81,7 +76,7 @@ def register(sub) -> None:
     """Add ``solve`` to the subparsers ``sub``."""
     s = add_part_command(sub, "solve", "shortest verified orienting plan", _cmd_solve)
     s.add_argument("--mu", help="friction: a value or a range MIN:MAX (overrides the file)")
-    s.add_argument("--model", choices=MODELS, help="action model (overrides the file)")
+    s.add_argument("--model", choices=model_names(), help="action model (overrides the file)")
     s.add_argument("--max-length", type=int, help="longest plan wanted (default: no limit, the shortest is found)")
     s.add_argument("--planner", choices=("arcs", "bitmap"), default="arcs",
                    help="exact arc planner (default), or the seed paper's bitmap planner as a cross-check")

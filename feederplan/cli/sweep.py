@@ -23,11 +23,12 @@ import math
 import os
 
 from ..errors import ConfigError
+from ..planning.feeder import check_min_margin
 from ..readwrite.config import load_part_file
 from ..readwrite.report import write_atomic
 from ..readwrite.sweep_report import sweep_csv, sweep_json, sweep_table
 from ..studies import DEFAULT_MU_GRID, DEFAULT_STARTS, MIN_MARGIN, check_dask, parse_mu_grid, sweep
-from ..studies.friction_sweep import _check_int, _models
+from ..studies.friction_sweep import check_count, sweep_models
 from .common import PICTURE_SUFFIXES, check_output
 
 __all__ = ["add_arguments", "run"]
@@ -88,13 +89,11 @@ def run(args) -> int:
     """
     mu_text = getattr(args, "mu", None) or DEFAULT_MU_GRID
     grid = parse_mu_grid(mu_text)
-    models = _models(getattr(args, "model", None) or "both")
-    jobs = _check_int(getattr(args, "jobs", 1), "--jobs", 1)
-    starts = _check_int(getattr(args, "starts", DEFAULT_STARTS), "--starts", 1000)
+    models = sweep_models(getattr(args, "model", None) or "both")
+    jobs = check_count(getattr(args, "jobs", 1), "--jobs", 1)
+    starts = check_count(getattr(args, "starts", DEFAULT_STARTS), "--starts", 1000)
     mm = getattr(args, "min_margin", None)
-    mm = math.degrees(MIN_MARGIN) if mm is None else mm
-    if isinstance(mm, bool) or not isinstance(mm, (int, float)) or not (0 <= mm < 180):
-        raise ConfigError(f"--min-margin: expected degrees from 0 to 180, got {mm!r}")
+    min_margin = check_min_margin(math.degrees(MIN_MARGIN) if mm is None else mm, "--min-margin")
     csv_path = getattr(args, "csv", None)
     plot_path = getattr(args, "plot", None)
     out_dir = getattr(args, "output", None)
@@ -108,7 +107,7 @@ def run(args) -> int:
     if not parts:
         raise ConfigError("parts: expected at least one part file, got none")
     part_files = [load_part_file(p) for p in parts]
-    res = sweep(part_files, grid, models=models, jobs=jobs, n_starts=starts, min_margin=math.radians(mm),
+    res = sweep(part_files, grid, models=models, jobs=jobs, n_starts=starts, min_margin=min_margin,
                 dask=address,
                 progress=getattr(args, "progress", None), grid_text=mu_text)
     # render everything first: nothing is written unless all of it is ready

@@ -190,7 +190,7 @@ def render_part_page(res: SweepResult, ps: PartSweep, *, index_name: str | None 
         out.append("<details><summary>re-verification at every grid μ of the interval "
                    f"({len(rec.reverification)} values)</summary><table><tr><th>μ</th><th>successes</th>"
                    f"<th>result</th></tr>{rows}</table></details>")
-        if rec.plan.model == "conveyor":
+        if rec.plan.feeder.uses_belt:
             out.append(_figure(drawing.plot_layout(rec.plan), f"{m} fence layout",
                                "The conveyor's fences to scale."))
     out.append("<h2>Every grid value</h2>")

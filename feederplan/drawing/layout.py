@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from ..errors import FeederplanError
-from ..planning.layout import START_ORIENTATION, _layout_geometry, _rot
+from ..planning.layout import START_ORIENTATION, layout_geometry, rotation
 from .style import (
     BELT_FACE,
     COM_COLOR,
@@ -95,7 +95,7 @@ def plot_layout(plan: "Plan", ax: "Axes | None" = None, *,
     from matplotlib.patches import Patch, Rectangle
     from matplotlib.patches import Polygon as PolygonPatch
 
-    if plan.model != "conveyor":
+    if not plan.feeder.uses_belt:
         raise FeederplanError("plot_layout: a fence layout is drawn for conveyor plans, "
                               f"got a {plan.model!r} plan")
     part = plan.part
@@ -103,7 +103,7 @@ def plot_layout(plan: "Plan", ax: "Axes | None" = None, *,
     size = part.size
     W = float(plan.belt_width)
     half = 0.5 * W
-    fences, path, ghosts, (belt_lo, belt_hi) = _layout_geometry(plan, start)
+    fences, path, ghosts, (belt_lo, belt_hi) = layout_geometry(plan, start)
     body = part.outline - part.com
     holes = [h - part.com for h in part.holes]
     length = belt_hi - belt_lo
@@ -150,7 +150,7 @@ def plot_layout(plan: "Plan", ax: "Axes | None" = None, *,
                 bbox=dict(boxstyle="circle,pad=0.2", fc=FENCE_COLOR, ec="none"))
 
     def draw(omega, at, gid, alpha, lw):
-        R = _rot(omega)
+        R = rotation(omega)
         ax.add_patch(PolygonPatch(body @ R.T + at, closed=True, facecolor=PART_FACE,
                                   edgecolor=PART_EDGE, lw=lw, alpha=alpha, zorder=3, gid=gid))
         for h in holes:

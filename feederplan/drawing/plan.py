@@ -24,7 +24,9 @@ import numpy as np
 
 from ..mechanics.funnels import push_function
 from ..mechanics.vote import vote_curve, wrap
-from ..planning.layout import _fence_offset, _rot
+from ..planning.layout import rotation
+from ..planning.registry import CONVEYOR, PUSH, PUSH_GRASP, SQUEEZE
+from ..tolerances import STAIR_TOL
 from .style import (
     COM_COLOR,
     CONVERGENT_COLOR,
@@ -46,9 +48,6 @@ if TYPE_CHECKING:  # pragma: no cover
 
 __all__ = ["plot_plan"]
 
-#: Tolerance (degrees) of the plan trace's staircase: shorter pieces are
-#: dropped, smaller level changes are not risers.
-STAIR_TOL = 1e-9
 #: Size (inches) of one panel of :func:`plot_plan`.
 PANEL_SIZE = (3.3, 3.55)
 #: Room (degrees) left around [0, 360] in the plan trace's panels, so the
@@ -62,10 +61,8 @@ ARROW_LEN = 14.0
 def _step_shifts(plan):
     """alpha_k (radians) of every step: the part's rotation relative to fence
     k before step k (0 for the first step, which takes any orientation)."""
-    if plan.model != "conveyor":
-        return [0.0] + [float(st.alpha) for st in plan.steps[1:]]
-    off = [_fence_offset(st) for st in plan.steps]
-    return [0.0] + [float(off[k - 1] - off[k]) for k in range(1, len(off))]
+    model = plan.feeder
+    return [0.0] + [float(model.shift(plan.steps[k - 1], plan.steps[k])) for k in range(1, plan.length)]
 
 
 def _stair_pieces(p, tol=STAIR_TOL):
@@ -138,27 +135,81 @@ def _plan_grid(n_panels):
     return int(np.ceil(n_panels / cols)), cols
 
 
-def _step_title(plan, k, step, alpha):
-    """Two-line panel title: the action, then tau and the margin."""
-    if plan.model in ("squeeze", "push-grasp"):
+def _tau_line(step):
+    lo, hi = step.tau_range
+    return (f"τ = {_fmt_deg(lo)}" if np.isclose(lo, hi, atol=STAIR_TOL)
+            else f"τ = {np.degrees(lo):.1f}…{_fmt_deg(hi)}")
+
+
+def _margin_text(step):
+    return f"margin {_fmt_deg(step.margin)}" if np.isfinite(step.margin) else "any start orientation"
+
+
+class _PushPanels:
+    """Panels of a plan whose steps are pushes (a free push, a conveyor fence): the push
+    functions at both ends of the step's tau range."""
+
+    function_label = "push function"
+    ranged_labels = ("push function at $\\tau_{lo}$", "push function at $\\tau_{hi}$")
+    final_line = "on the last fence"
+
+    def __init__(self, head):
+        self.head = head          # (plan, k, step, alpha) -> the title's first line
+
+    def functions(self, plan, vote, step):
+        lo, hi = step.tau_range
+        taus = [lo] if np.isclose(lo, hi, atol=STAIR_TOL) else [lo, hi]
+        return [push_function(vote, float(tau)) for tau in taus]
+
+    def ranged(self, step):
+        return not np.isclose(*step.tau_range, atol=STAIR_TOL)
+
+    def title(self, plan, k, step, alpha):
+        return f"{self.head(plan, k, step, alpha)}\n{_tau_line(step)}, {_margin_text(step)}"
+
+    def final_title(self, plan):
+        return f"\n{self.final_line}"
+
+
+class _ConveyorPanels(_PushPanels):
+    def final_title(self, plan):
+        return f"\nworld orientation ω = {_fmt_deg(plan.final_world)}"
+
+
+class _JawPanels:
+    """Panels of a parallel-jaw plan: the squeeze or push-grasp function of each step."""
+
+    function_label = "squeeze or push-grasp function"
+    ranged_labels = (function_label, function_label)
+
+    def functions(self, plan, vote, step):
+        return [plan.feeder.step_function(plan.part, vote, step, plan.friction.mu_lo)]
+
+    def ranged(self, step):
+        return False
+
+    def title(self, plan, k, step, alpha):
         head = f"{step.action} {k}" + (f": α = {_fmt_deg(alpha)}" if k > 1 else "")
         if step.action == "squeeze":
-            margin = (f"margin {_fmt_deg(step.margin)}" if np.isfinite(step.margin) else "any start orientation")
-            return f"{head}\nfrictionless jaws, {margin}"
-        head += f", δ = {_fmt_deg(step.delta)}"
-    elif plan.model == "push":
-        head = f"push {k}: " + (f"α = {_fmt_deg(alpha)}, " if k > 1 else "")
-        head += f"δ = {_fmt_deg(step.delta)}"
-    else:
-        head = f"fence {k}: {step.side}, β = {_fmt_deg(step.beta)}"
-        if k > 1:
-            head += f" (α = {_fmt_deg(alpha, signed=True)})"
-    lo, hi = step.tau_range
-    tau = (f"τ = {_fmt_deg(lo)}" if np.isclose(lo, hi, atol=STAIR_TOL)
-           else f"τ = {np.degrees(lo):.1f}…{_fmt_deg(hi)}")
-    margin = (f"margin {_fmt_deg(step.margin)}" if np.isfinite(step.margin)
-              else "any start orientation")
-    return f"{head}\n{tau}, {margin}"
+            return f"{head}\nfrictionless jaws, {_margin_text(step)}"
+        return f"{head}, δ = {_fmt_deg(step.delta)}\n{_tau_line(step)}, {_margin_text(step)}"
+
+    def final_title(self, plan):
+        return "\nbetween the jaws"
+
+
+def _push_head(plan, k, step, alpha):
+    return f"push {k}: " + (f"α = {_fmt_deg(alpha)}, " if k > 1 else "") + f"δ = {_fmt_deg(step.delta)}"
+
+
+def _fence_head(plan, k, step, alpha):
+    return f"fence {k}: {step.side}, β = {_fmt_deg(step.beta)}" + (
+        f" (α = {_fmt_deg(alpha, signed=True)})" if k > 1 else "")
+
+
+#: How each feeder model's plan is drawn, keyed by the model.
+PANELS = {PUSH: _PushPanels(_push_head), CONVEYOR: _ConveyorPanels(_fence_head),
+          SQUEEZE: _JawPanels(), PUSH_GRASP: _JawPanels()}
 
 
 def _draw_step_panel(ax, plan, vote, k, step, alpha, before):
@@ -167,14 +218,8 @@ def _draw_step_panel(ax, plan, vote, k, step, alpha, before):
 
     ax.plot([0, 360], [0, 360], color="0.75", ls="--", lw=0.8, zorder=1, gid="identity")
     outs = []
-    if getattr(step, "action", None) is not None:     # parallel jaws: the squeeze or push-grasp function
-        from ..mechanics.squeeze import push_grasp_function, squeeze_function
-        fns = [squeeze_function(plan.part) if step.action == "squeeze"
-               else push_grasp_function(plan.part, step.tau_range[0], vote)]
-    else:
-        lo, hi = step.tau_range
-        taus = [lo] if np.isclose(lo, hi, atol=STAIR_TOL) else [lo, hi]
-        fns = [push_function(vote, float(tau)) for tau in taus]
+    panels = PANELS[plan.feeder]
+    fns = panels.functions(plan, vote, step)
     for j, p in enumerate(fns):
         pieces = _stair_pieces(p)
         color, suffix = (("black", "") if j == 0 else (TAU_HI_COLOR, " (tau hi)"))
@@ -235,14 +280,14 @@ def _draw_step_panel(ax, plan, vote, k, step, alpha, before):
     ax.set_aspect("equal")
     ax.set_xlabel("$\\phi$ before (deg)", fontsize=8, labelpad=1)
     ax.set_ylabel("$\\phi$ after (deg)", fontsize=8, labelpad=1)
-    ax.set_title(_step_title(plan, k, step, alpha), fontsize=8.5)
+    ax.set_title(panels.title(plan, k, step, alpha), fontsize=8.5)
     ax.set_gid(f"step {k}")
 
 
 def _part_on_fence(part, phi):
     """Outline and holes rotated by ``phi`` and shifted to rest on y = 0, and
     the shift (dx = 0, dy)."""
-    R = _rot(phi)
+    R = rotation(phi)
     outline = part.outline @ R.T
     dy = -float(outline[:, 1].min())
     shift = np.array([0.0, dy])
@@ -260,11 +305,14 @@ def _draw_final_panel(ax, plan):
     lo = outline.min(axis=0)
     hi = outline.max(axis=0)
     pad = 0.18 * size
-    ax.add_patch(Rectangle((lo[0] - pad, -0.12 * size), hi[0] - lo[0] + 2 * pad, 0.12 * size,
-                           facecolor="0.85", edgecolor="none", hatch="////", zorder=1,
-                           gid="fence base"))
-    ax.plot([lo[0] - pad, hi[0] + pad], [0, 0], color=FENCE_COLOR, lw=2.5, zorder=2,
-            gid="fence", solid_capstyle="butt")
+    jaws = isinstance(PANELS[plan.feeder], _JawPanels)
+    for y0, gid in (((0.0, "jaw"), (float(hi[1]), "jaw")) if jaws else ((0.0, "fence"),)):
+        below = y0 == 0.0
+        ax.add_patch(Rectangle((lo[0] - pad, y0 - 0.12 * size if below else y0), hi[0] - lo[0] + 2 * pad,
+                               0.12 * size, facecolor="0.85", edgecolor="none", hatch="////", zorder=1,
+                               gid=f"{gid} base"))
+        ax.plot([lo[0] - pad, hi[0] + pad], [y0, y0], color=FENCE_COLOR, lw=2.5, zorder=2,
+                gid=gid, solid_capstyle="butt")
     ax.add_patch(PolygonPatch(outline, closed=True, facecolor=PART_FACE, edgecolor=PART_EDGE,
                               lw=1.5, zorder=3, gid="final part"))
     for h in holes:
@@ -279,7 +327,7 @@ def _draw_final_panel(ax, plan):
             ls="none", zorder=6, gid="com")
     ax.set_aspect("equal")
     ax.set_xlim(lo[0] - pad, hi[0] + pad)
-    ax.set_ylim(-0.12 * size, hi[1] + pad)
+    ax.set_ylim(-0.12 * size, hi[1] + (0.12 * size if jaws else pad))
     ax.tick_params(labelsize=8)
     ax.set_xlabel(f"x ({part.units})", fontsize=8, labelpad=1)
     ax.set_ylabel(f"y ({part.units})", fontsize=8, labelpad=1)
@@ -287,12 +335,7 @@ def _draw_final_panel(ax, plan):
     period = getattr(plan, "period", part.period)
     if period < 2 * np.pi - 1e-9:
         title += f" (mod {np.degrees(period):g}°)"
-    if plan.model == "conveyor":
-        title += f"\nworld orientation ω = {_fmt_deg(plan.final_world)}"
-    elif plan.model in ("squeeze", "push-grasp"):
-        title += "\nbetween the jaws"
-    else:
-        title += "\non the last fence"
+    title += PANELS[plan.feeder].final_title(plan)
     ax.set_title(title, fontsize=8.5)
     ax.set_gid("final")
 
@@ -370,12 +413,12 @@ def plot_plan(plan: "Plan", fig: "Figure | None" = None) -> "Figure":
         previous = step.orientations
     _draw_final_panel(fig.add_subplot(grid[n // cols, n % cols:]), plan)
 
-    ranged = any(not np.isclose(*st.tau_range, atol=STAIR_TOL) for st in plan.steps)
-    handles = [Line2D([], [], color="black", lw=1.8, label="push function at $\\tau_{lo}$"
-                      if ranged else "push function")]
+    panels = PANELS[plan.feeder]
+    ranged = any(panels.ranged(st) for st in plan.steps)
+    handles = [Line2D([], [], color="black", lw=1.8, label=panels.ranged_labels[0]
+                      if ranged else panels.function_label)]
     if ranged:
-        handles.append(Line2D([], [], color=TAU_HI_COLOR, lw=1.4,
-                              label="push function at $\\tau_{hi}$"))
+        handles.append(Line2D([], [], color=TAU_HI_COLOR, lw=1.4, label=panels.ranged_labels[1]))
     handles += [
         Line2D([], [], color=DIVERGENT_COLOR, ls=":", lw=1.5, label="funnel breakpoint"),
         Line2D([], [], ls="none", marker="o", color=CONVERGENT_COLOR, mec="white",
@@ -388,8 +431,9 @@ def plot_plan(plan: "Plan", fig: "Figure | None" = None) -> "Figure":
     ]
     fig.legend(handles=handles, loc="outside lower center", ncol=min(len(handles), 4),
                fontsize=8, frameon=False)
-    from ..readwrite.report import NOUNS
-    title = f"Plan for {part.name}: {n} {NOUNS[plan.model][n != 1]}, $\\mu$ = {plan.friction}"
+    title = f"Plan for {part.name}: {n} {plan.feeder.noun(n)}"
+    if plan.feeder.uses_friction:
+        title += f", $\\mu$ = {plan.friction}"
     if np.isfinite(plan.margin):
         title += f", margin {_fmt_deg(plan.margin)}"
     ver = plan.verification

@@ -6,14 +6,19 @@ functions are monotone, so arcs map to arcs and the search is polynomial
 
 Modules
 -------
+model
+    :class:`FeederModel`, the protocol every feeder model follows, and the
+    registry the rest of the library asks (:func:`feeder_model`).
+registry
+    The one place the models are registered.
 feeder
-    :class:`FeederSpec`: the model (push, conveyor, squeeze, push-grasp) and its limits.
+    :class:`FeederSpec`: the model's name and every model's settings.
 actions
     What one step may do over a friction range, as a step map on the circle.
 push, conveyor, jaws
-    One module per model family: free pushes, conveyor fences, and the
-    parallel-jaw models (squeeze and push-grasp share one module, since
-    they differ only in the step function mechanics gives them).
+    One module per model (squeeze and push-grasp share one, since they
+    differ only in the step function mechanics gives them): its settings,
+    typed steps, search, step functions and table columns.
 arcs
     Goldberg's chain of widest arcs for freely rotated actions (push,
     squeeze, push-grasp): exact and optimal.
@@ -29,10 +34,16 @@ plan, solver
     The :class:`Plan` result, and :func:`solve`, which ties the above together.
 """
 
-from .feeder import MODELS, FeederSpec
-from .plan import Plan, PlanStep
+from . import registry  # noqa: F401  (registers the four models)
+from .conveyor import ConveyorStep
+from .feeder import FeederSpec
+from .jaws import PushGraspStep, SqueezeStep
+from .model import FeederModel, feeder_model, model_names, registered_models
+from .plan import Plan
+from .push import PushStep
 from .solver import FrictionHint, shorter_friction, shortest_length, solve
 from .verify import Proof, Verification, prove_plan, verify_plan
 
-__all__ = ["MODELS", "FeederSpec", "FrictionHint", "Plan", "PlanStep", "Proof", "Verification",
-           "prove_plan", "shortest_length", "shorter_friction", "solve", "verify_plan"]
+__all__ = ["ConveyorStep", "FeederModel", "FeederSpec", "FrictionHint", "Plan", "Proof", "PushGraspStep",
+           "PushStep", "SqueezeStep", "Verification", "feeder_model", "model_names", "prove_plan",
+           "registered_models", "shortest_length", "shorter_friction", "solve", "verify_plan"]

@@ -29,19 +29,17 @@ from functools import lru_cache
 
 import numpy as np
 
+from ..errors import InternalError
 from ..mechanics.funnels import PushFunction, push_function
 from ..mechanics.vote import VoteCurve, wrap
+from ..tolerances import CRITICAL_TAU_TOL, CURVED_TAU_STEP, FINAL_TOL, ORIENT_TOL
 from .arcs import StepMap, step_map
+from .model import NotProved
 
 __all__ = ["ORIENT_TOL", "CURVED_TAU_STEP", "TauSet", "tau_set", "blocked_regions", "tau_map",
-           "unique_orientations"]
+           "unique_orientations", "cached_push_function", "vote_extrema", "tau_cells", "tau_functions",
+           "resting_edge"]
 
-#: Orientations closer than this (radians) are one orientation.
-ORIENT_TOL = 1e-7
-#: A tau this close (radians) to an extremum of psi is taken on both sides of it.
-CRITICAL_TAU_TOL = 1e-7
-#: Grid step (radians) of the extra push directions tried on curved parts.
-CURVED_TAU_STEP = np.radians(2.0)
 
 
 def unique_orientations(x, period: float, tol: float = ORIENT_TOL) -> np.ndarray:
@@ -86,12 +84,19 @@ class TauSet:
 
 
 @lru_cache(maxsize=8192)
-def _cached_push_function(vote: VoteCurve, tau: float) -> PushFunction:
-    """Push functions shared by every model (and every solve) of one vote curve."""
+def cached_push_function(vote: VoteCurve, tau: float) -> PushFunction:
+    """The push function of ``tau``, shared by every model (and every solve) of one vote curve."""
     return push_function(vote, tau)
 
 
-def _cells(lo, hi, cuts, *, include_ends):
+def tau_cells(lo, hi, cuts, *, include_ends):
+    """One tau per cell of [lo, hi] cut at ``cuts`` (the cells' middles, and the ends if asked).
+
+    Examples
+    --------
+    >>> [float(t) for t in tau_cells(0.0, 1.0, [0.5, 2.0], include_ends=True)]
+    [0.0, 0.25, 0.75, 1.0]
+    """
     cut = np.sort(np.asarray([c for c in cuts if lo < c < hi]))
     edges = np.concatenate([[lo], cut, [hi]])
     pts = list(0.5 * (edges[:-1] + edges[1:]))
@@ -101,7 +106,8 @@ def _cells(lo, hi, cuts, *, include_ends):
 
 
 @lru_cache(maxsize=256)
-def _extrema(vote: VoteCurve) -> np.ndarray:
+def vote_extrema(vote: VoteCurve) -> np.ndarray:
+    """The distinct extrema of psi (radians): the taus where the PSD's topology changes."""
     return np.unique(np.round(vote.extrema(), 12))
 
 
@@ -124,14 +130,14 @@ def tau_set(vote: VoteCurve, lo: float, hi: float) -> TauSet:
     >>> [len(p.stable) for p in tau_set(vc, np.pi / 2 - t, np.pi / 2 - t).reps]
     [2, 2, 4, 4]
     """
-    ext = _extrema(vote)
+    ext = vote_extrema(vote)
     if len(ext) and np.min(np.abs(ext - lo)) <= CRITICAL_TAU_TOL:
         lo = lo - CRITICAL_TAU_TOL
     if len(ext) and np.min(np.abs(ext - hi)) <= CRITICAL_TAU_TOL:
         hi = hi + CRITICAL_TAU_TOL
     if hi - lo <= 1e-15:
-        return TauSet(lo, lo, (_cached_push_function(vote, float(lo)),))
-    reps = [_cached_push_function(vote, float(t)) for t in _cells(lo, hi, ext, include_ends=True)]
+        return TauSet(lo, lo, (cached_push_function(vote, float(lo)),))
+    reps = [cached_push_function(vote, float(t)) for t in tau_cells(lo, hi, ext, include_ends=True)]
     return TauSet(lo, hi, tuple(reps))
 
 
@@ -178,3 +184,49 @@ def tau_map(vote: VoteCurve, period: float, ts: TauSet, label=None) -> StepMap |
         b = np.concatenate([np.asarray(p.breakpoints) for p in ts.reps])
         blocked = (np.concatenate([blocked[0], b]), np.concatenate([blocked[1], b]))
     return step_map(ts.reps, period, blocked, label=label)
+
+
+def tau_functions(vote: VoteCurve, t0: float, t1: float, index: int) -> tuple:
+    """(push functions, blocked) of a push whose tau runs over [t0, t1], for the exact proof.
+
+    The push functions are one per topology cell of tau (and its ends); the
+    blocked intervals are the orientations the breakpoints sweep, with each
+    push function's breakpoints (see :func:`blocked_regions`).
+
+    Raises
+    ------
+    NotProved
+        When some tau of the range has no stable orientation (the part rolls).
+    """
+    ts = tau_set(vote, t0, t1)
+    if ts.rolls:
+        raise NotProved(f"not proved: step {index + 1} has no stable orientation "
+                        "for some friction value (the part rolls)")
+    bl = blocked_regions(vote, ts.lo, ts.hi)
+    b = np.concatenate([np.asarray(p.breakpoints) for p in ts.reps])
+    return ts.reps, (np.concatenate([bl[0], b]), np.concatenate([bl[1], b]))
+
+
+def resting_edge(vote: VoteCurve, period: float, final: float, tau_lo: float, tau_hi: float) -> tuple:
+    """(edge, contact) the part rests on at orientation ``final`` after a push with tau in [tau_lo, tau_hi].
+
+    For a symmetric part the copy at ``final`` itself is preferred over its
+    symmetric twins.
+
+    Raises
+    ------
+    InternalError
+        When ``final`` is no stable orientation of such a push (a plan that
+        says otherwise is a bug).
+    """
+    best = None
+    for tau in (tau_lo, tau_hi, 0.5 * (tau_lo + tau_hi)):
+        p = cached_push_function(vote, float(tau))
+        for so in p.orientations:
+            d = abs(wrap(so.phi - final + 0.5 * period, period) - 0.5 * period)
+            exact = abs(wrap(so.phi - final + np.pi) - np.pi)
+            if d < FINAL_TOL and (best is None or exact < best[0]):
+                best = (exact, so.edge, so.contact)
+    if best is not None:
+        return best[1], best[2]
+    raise InternalError("the final orientation is not a stable orientation")

@@ -60,19 +60,14 @@ from typing import Any, Optional, Sequence
 
 import numpy as np
 
-from ..errors import NoPlanError
+from ..errors import InternalError, NoPlanError
+from ..tolerances import BISECTION_TOL, MARGIN_BISECTIONS, MARGIN_EPS, SPAN_TOL
 
-__all__ = ["StepMap", "step_map", "lifted_outcome", "cover", "FreeStep", "FreePlan", "free_plan", "widest_margin",
+__all__ = ["StepMap", "step_map", "lifted_outcome", "cover", "FreeStep", "FreePlan", "PlanLength", "free_length",
+           "free_plan", "widest_margin",
            "span_of",
            "free_gaps", "MARGIN_EPS", "SPAN_TOL"]
 
-#: The smallest margin (radians) a plan may have: an arc end closer than this
-#: to a blocked interval rests on a tie.
-MARGIN_EPS = 1e-9
-#: Spans closer than this (radians) are equal.
-SPAN_TOL = 1e-11
-#: Bisection steps for the largest margin (P / 2**50 is far below any tolerance).
-MARGIN_BISECTIONS = 50
 
 
 def free_gaps(lo, hi, period: float, *, min_width: float = 2 * MARGIN_EPS):
@@ -460,14 +455,48 @@ def widest_margin(maps: Sequence[StepMap], length: int) -> float:
             good = mid
         else:
             bad = mid
-        if bad - good <= 1e-12:
+        if bad - good <= BISECTION_TOL:
             break
     return bad
 
 
+@dataclass(frozen=True)
+class PlanLength:
+    """The length of a shortest plan, found without building the plan.
+
+    Attributes
+    ----------
+    length : int
+        Steps of the shortest plan.
+    explored : int
+        How much the search looked at: chain links (free plans) or
+        (arc, side, offsets) pieces (fence designs).
+    """
+
+    length: int
+    explored: int
+
+
+def free_length(maps: Sequence[StepMap], *, min_margin: float = 0.0) -> PlanLength:
+    """The length of the shortest free plan (no margin search, no steps).
+
+    Raises NoPlanError as :func:`free_plan` does.
+
+    Examples
+    --------
+    >>> from feederplan.geometry.part import make_part
+    >>> from feederplan.mechanics.vote import vote_curve
+    >>> from feederplan.mechanics.funnels import push_function
+    >>> p = push_function(vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]])), np.pi / 2)
+    >>> free_length([step_map([p], np.pi)]).length
+    2
+    """
+    return free_plan(maps, min_margin=min_margin, lengths_only=True)
+
+
 def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None, *,
               min_margin: float = 0.0, max_length: Optional[int] = None,
-              lengths_only: bool = False) -> FreePlan:
+              lengths_only: bool = False):
     """The shortest plan of freely rotated actions, with the largest smallest margin.
 
     Parameters
@@ -482,12 +511,12 @@ def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None
     max_length : int, optional
         Longest plan wanted; None for no limit (the optimum decides).
     lengths_only : bool
-        Skip the margin search (the steps are then not built: ``steps`` holds
-        only placeholders of the right length).
+        Skip the margin search and return only the length
+        (:class:`PlanLength`; :func:`free_length` says it shorter).
 
     Returns
     -------
-    FreePlan
+    FreePlan, or PlanLength with ``lengths_only``
 
     Raises
     ------
@@ -537,7 +566,7 @@ def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None
         steps = "step" if max_length == 1 else "steps"
         raise NoPlanError(f"no plan of at most {max_length} {steps} (the shortest has {n})", reason="length")
     if lengths_only:
-        return FreePlan(steps=(None,) * n, margin=np.nan, chain=tuple(A[1:]))
+        return PlanLength(length=n, explored=len(A) - 1)
     # the largest margin that keeps the length
     good, bad = floor, 0.5 * period
     if n > 1:
@@ -547,7 +576,7 @@ def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None
                 good = mid
             else:
                 bad = mid
-            if bad - good <= 1e-12:
+            if bad - good <= BISECTION_TOL:
                 break
     m = good
     _, A = length_at(m, n - 1)
@@ -564,6 +593,6 @@ def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None
         X = sm.image(X + alpha)
         steps.append(FreeStep(alpha, sm.label, float(margin), X))
     if len(X) != 1:
-        raise NoPlanError("internal: the arc plan does not end in one orientation", reason="internal")
+        raise InternalError("the arc plan does not end in one orientation")
     margin = min((s.margin for s in steps[1:]), default=np.inf)
     return FreePlan(steps=tuple(steps), margin=float(margin), chain=tuple(A[1:]))

@@ -79,11 +79,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import NoPlanError
+from ..errors import ConfigError, NoPlanError
 from ..geometry.part import Part
 from ..mechanics.friction import Friction
 from ..mechanics.funnels import PushFunction, push_function
 from ..mechanics.vote import TWO_PI, VoteCurve, vote_curve
+from ..tolerances import CRITICAL_TAU_TOL, ORIENT_TOL
 from .feeder import FeederSpec
 
 __all__ = ["FunnelBitmap", "funnel_bitmap", "bitmap_plan", "BitmapPlan", "RESOLUTION"]
@@ -94,10 +95,6 @@ RESOLUTION = np.radians(0.5)
 TAU_STEP = np.radians(0.5)
 #: A cell is widened by this (radians) on both sides when finding the funnels it meets.
 CELL_SLACK = 1e-9
-#: A tau this close (radians) to an extremum of psi is taken on both sides of it.
-CRITICAL_TAU_TOL = 1e-7
-#: Stable orientations closer than this (radians) modulo the period are one.
-ORIENT_TOL = 1e-7
 #: Most tau samples of one action over a friction range; faster breakpoints sweep.
 MAX_TAU_SAMPLES = 2000
 
@@ -475,9 +472,11 @@ def bitmap_plan(part: Part, friction: Friction, spec: FeederSpec = None, *,
     k, P, h = _grid(part, resolution)
     cap = spec.max_length
     grid = f"no plan exists on a grid of {np.degrees(h):.4g} deg"
-    if spec.model == "push":
-        return _push_plan(vote, friction, spec, k, P, h, tau_step, cap, grid)
-    return _conveyor_plan(vote, friction, spec, k, P, h, beta_step, cap, grid)
+    planner = _PLANNERS.get(spec.model)
+    if planner is None:
+        raise ConfigError(f"planner: the bitmap planner plans {' and '.join(_PLANNERS)}, got model {spec.model!r}")
+    step = tau_step if planner is _push_plan else beta_step
+    return planner(vote, friction, spec, k, P, h, step, cap, grid)
 
 
 def _push_plan(vote, friction, spec, k, P, h, tau_step, cap, grid):
@@ -658,3 +657,7 @@ def _conveyor_plan(vote, friction, spec, k, P, h, beta_step, cap, grid):
     actions.reverse()
     return BitmapPlan(len(actions), "conveyor", tuple(actions), int(np.floor(final / h + 1e-12)) % P,
                       h, final)
+
+
+#: The bitmap planner's search for each model it plans, by the model's name.
+_PLANNERS = {"push": _push_plan, "conveyor": _conveyor_plan}

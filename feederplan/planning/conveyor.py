@@ -3,7 +3,9 @@
 A fence's push function depends on its side only (tau = 90 -+ theta while
 the part slides along it); the fence angle beta sets the offset between
 consecutive fences (docs/mechanics.md, "Conveyor fences"). The plan is the
-forward search of :mod:`feederplan.planning.fences`.
+forward search of :mod:`feederplan.planning.fences`. The allowed fence
+angles are cut below the jamming angle of the friction
+(:func:`usable_beta_range`).
 
 References
 ----------
@@ -13,17 +15,32 @@ References
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
+from typing import Optional
 
 import numpy as np
 
+from ..errors import ConfigError, NoPlanError
 from ..mechanics.friction import Friction
-from ..mechanics.vote import VoteCurve
-from .actions import tau_map, tau_set
+from ..mechanics.vote import VoteCurve, wrap
+from .actions import cached_push_function, resting_edge, tau_functions, tau_map, tau_set
 from .arcs import StepMap
-from .plan import PlanStep
+from .fences import fence_plan
+from .layout import drawn_fence_length
+from .model import Column, FeederModel, ModelPlan, NotProved, Setting, deg, number, orientations_from_dict
 
-__all__ = ["FenceSide", "fence_sides"]
+__all__ = ["FenceSide", "ConveyorStep", "ConveyorModel", "fence_sides", "fence_taus", "usable_beta_range",
+           "DEFAULT_BETA_DEG", "JAM_MARGIN", "DEFAULT_BELT_FACTOR", "SIDES"]
+
+#: The default fence angles (degrees), cut below the jamming angle of the friction.
+DEFAULT_BETA_DEG = (10.0, 75.0)
+#: The default beta range stays this far (radians) below the jamming angle.
+JAM_MARGIN = np.radians(2.0)
+#: Default belt width as a multiple of the part's size.
+DEFAULT_BELT_FACTOR = 4.0
+#: The belt's sides a fence can stand on.
+SIDES = ("left", "right")
 
 
 @dataclass(frozen=True)
@@ -41,6 +58,20 @@ class FenceSide:
     tau_hi: float
 
 
+def fence_taus(side: str, friction: Friction) -> tuple:
+    """(tau_lo, tau_hi) of a fence on ``side``: 90 deg - theta on the left, 90 deg + theta on the right.
+
+    Examples
+    --------
+    >>> [round(math.degrees(t), 2) for t in fence_taus("left", Friction(0.0, 1.0))]
+    [45.0, 90.0]
+    """
+    tl, th = friction.theta_lo, friction.theta_hi
+    if side == "left":
+        return 0.5 * np.pi - th, 0.5 * np.pi - tl
+    return 0.5 * np.pi + tl, 0.5 * np.pi + th
+
+
 def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: tuple) -> dict:
     """The left and right fences' step maps and offset intervals.
 
@@ -54,22 +85,225 @@ def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: 
     ([105.0, 170.0], [10.0, 75.0])
     """
     blo, bhi = beta_range
-    tl, th = friction.theta_lo, friction.theta_hi
     out = {}
-    for side, (t0, t1), O in (("left", (0.5 * np.pi - th, 0.5 * np.pi - tl), (np.pi - bhi, np.pi - blo)),
-                              ("right", (0.5 * np.pi + tl, 0.5 * np.pi + th), (blo, bhi))):
-        ts = tau_set(vote, t0, t1)
+    for side, O in (("left", (np.pi - bhi, np.pi - blo)), ("right", (blo, bhi))):
+        ts = tau_set(vote, *fence_taus(side, friction))
         out[side] = FenceSide(side, tau_map(vote, period, ts, label=side), (float(O[0]), float(O[1])),
                               ts.lo, ts.hi)
     return out
 
 
-def _steps_conveyor(fp, sides, belt) -> list:
-    steps = []
-    for st in fp.steps:
-        beta = np.pi - st.offset if st.side == "left" else st.offset
-        s = sides[st.side]
-        steps.append(PlanStep(side=st.side, beta=float(beta), fence_length=float(belt / np.sin(beta)),
-                              tau_range=(s.tau_lo, s.tau_hi),
-                              orientations=tuple(float(v) for v in st.orientations), margin=st.margin))
-    return steps
+def usable_beta_range(beta_range: Optional[tuple], friction: Friction, *, where: str = "feeder") -> tuple:
+    """(beta range, note): the allowed fence angles that let the part slide (radians).
+
+    A fence at beta >= 90 deg - theta_max jams the part. The user states
+    what the hardware allows (None: the default [10, 75] deg) and the physics
+    narrows it: the range is cut to ``JAM_MARGIN`` below the jamming angle,
+    with a note saying so (None when nothing was cut).
+
+    Raises
+    ------
+    ConfigError
+        When no allowed angle lets the part slide.
+
+    Examples
+    --------
+    >>> r, note = usable_beta_range((np.radians(10), np.radians(75)), Friction(0.3))
+    >>> np.degrees(r).round(2).tolist(), note
+    ([10.0, 71.3], 'beta_deg cut to [10, 71.30]: steeper fences jam the part at mu = 0.3 (it slides only below 73.3 deg)')
+    >>> usable_beta_range((np.radians(75), np.radians(80)), Friction(0.3), where="f.yaml: feeder")
+    Traceback (most recent call last):
+    ...
+    feederplan.errors.ConfigError: f.yaml: feeder.beta_deg: expected fence angles below 90 - theta_max = 73.3 deg (mu up to 0.3), got [75, 80]: every allowed fence jams the part
+    """
+    jam = 0.5 * np.pi - friction.theta_hi
+    top = jam - JAM_MARGIN
+    if beta_range is None:
+        lo, hi = np.radians(DEFAULT_BETA_DEG[0]), min(np.radians(DEFAULT_BETA_DEG[1]), top)
+        if hi <= lo:
+            raise ConfigError(
+                f"{where}.beta_deg: no default fence angle lets the part slide: the friction "
+                f"(mu up to {friction.mu_hi:g}) jams it on any fence steeper than "
+                f"{np.degrees(jam):.1f} deg; give beta_deg below that")
+        return (float(lo), float(hi)), None
+    lo, hi = beta_range
+    if hi < jam:
+        return (float(lo), float(hi)), None
+    if top <= lo:
+        raise ConfigError(
+            f"{where}.beta_deg: expected fence angles below 90 - theta_max = {np.degrees(jam):.1f} deg "
+            f"(mu up to {friction.mu_hi:g}), got [{np.degrees(lo):g}, {np.degrees(hi):g}]: "
+            "every allowed fence jams the part")
+    note = (f"beta_deg cut to [{np.degrees(lo):g}, {np.degrees(top):.2f}]: steeper fences jam the part "
+            f"at mu = {friction} (it slides only below {np.degrees(jam):.1f} deg)")
+    return (float(lo), float(top)), note
+
+
+@dataclass(frozen=True)
+class ConveyorStep:
+    """One fence of a conveyor design (radians; degrees only in :meth:`to_dict`).
+
+    Attributes
+    ----------
+    side : {"left", "right"}
+        The side of the belt the fence is mounted on.
+    beta : float
+        The fence's angle to the belt's motion.
+    fence_length : float
+        Its length across the whole belt (belt width / sin beta), the part's units.
+    drawn_length : float
+        Its length in the layout: it stops a clearance short of the far
+        edge, so the part can leave its end
+        (:func:`feederplan.planning.layout.drawn_fence_length`).
+    tau_range : (float, float)
+        Effective force directions over the friction range.
+    orientations : tuple of float
+        Orientations still possible after the fence, relative to it.
+    margin : float
+        Smallest distance from a possible orientation to a funnel boundary
+        (inf for the first fence, which takes any orientation).
+    """
+
+    side: str
+    beta: float
+    fence_length: float
+    drawn_length: float
+    tau_range: tuple
+    orientations: tuple = ()
+    margin: float = np.inf
+
+    direction_margin = np.inf
+
+    @property
+    def offset(self) -> float:
+        """World angle (radians) of the fence's frame: pi - beta (left), beta (right)."""
+        return float(np.pi - self.beta if self.side == "left" else self.beta)
+
+    @property
+    def push_direction(self) -> float:
+        """The fence's motion relative to the part in the fence's frame (radians): the belt's
+        motion seen from a fence at angle beta."""
+        return float(self.beta if self.side == "left" else np.pi - self.beta)
+
+    @classmethod
+    def make(cls, side: str, beta: float, friction: Friction, belt_width: float, part_size: float,
+             **fields) -> "ConveyorStep":
+        """A fence with its lengths and effective directions computed from the belt and the part."""
+        return cls(side=side, beta=float(beta), fence_length=float(belt_width / np.sin(beta)),
+                   drawn_length=drawn_fence_length(beta, belt_width, part_size),
+                   tau_range=fence_taus(side, friction), **fields)
+
+    def to_dict(self) -> dict:
+        """The fence in a plan file (degrees; lengths in the part's units)."""
+        return {"side": self.side, "beta_deg": deg(self.beta), "fence_length": float(self.fence_length),
+                "drawn_length": float(self.drawn_length),
+                "orientations_deg": [deg(o) for o in self.orientations], "margin_deg": deg(self.margin)}
+
+    @classmethod
+    def from_dict(cls, data: dict, *, where: str, friction: Friction, belt_width: float,
+                  part_size: float) -> "ConveyorStep":
+        """The fence from its :meth:`to_dict` form (its lengths follow from the belt)."""
+        side = data.get("side")
+        if side not in SIDES:
+            raise ConfigError(f"{where}.side: expected 'left' or 'right', got {side!r:.40}")
+        if "beta_deg" not in data:
+            raise ConfigError(f"{where}.beta_deg: expected a number, got nothing")
+        beta = np.radians(number(data["beta_deg"], f"{where}.beta_deg"))
+        if not 0 < beta < 0.5 * np.pi:
+            raise ConfigError(f"{where}.beta_deg: expected an angle strictly between 0 and 90, "
+                              f"got {np.degrees(beta):g}")
+        return cls.make(side, beta, friction, belt_width, part_size,
+                        orientations=orientations_from_dict(data, where))
+
+
+class ConveyorModel(FeederModel):
+    """Fixed fences over a moving belt, alternating sides (Berretty et al.'s forward search).
+
+    The search is exact for one friction value: every (arc, side, offset
+    interval) state the fences can reach is explored breadth-first, so the
+    first design found is the shortest (:mod:`feederplan.planning.fences`).
+    Over a friction range it is sound but not exhaustive: "no design" is
+    then "not found", not a proof.
+    """
+
+    name = "conveyor"
+    nouns = ("fence", "fences")
+    step_type = ConveyorStep
+    settings = (Setting("beta_deg", "beta_range", "angle range", (0.0, 90.0)),
+                Setting("alternate", "alternate", "bool"),
+                Setting("belt_width", "belt_width", "length"))
+    bitmap = True
+    uses_belt = True
+
+    def prepare(self, spec, friction, part, *, where="feeder"):
+        beta_range, note = usable_beta_range(spec.beta_range, friction, where=where)
+        belt = spec.belt_width or DEFAULT_BELT_FACTOR * part.size
+        return replace(spec, beta_range=beta_range, belt_width=float(belt)), (() if note is None else (note,))
+
+    def search(self, part, vote, friction, spec, *, where="feeder"):
+        sides = fence_sides(vote, part.period, friction, spec.beta_range)
+        try:
+            fp = fence_plan(sides, alternate=spec.alternate, min_margin=spec.min_margin,
+                            max_length=spec.max_length)
+        except NoPlanError as err:
+            if friction.is_range and err.reason == "stuck":
+                # the union over the range may hold orientations no single mu reaches: arcs are
+                # sound there but not exhaustive (see feederplan.planning.fences), so this is no proof
+                raise NoPlanError(f"no fence design found for every mu in {friction}: "
+                                  f"{str(err).removeprefix('no plan exists: ')}; over a friction range "
+                                  "the arc search is not exhaustive, so this is not a proof (a narrower "
+                                  "range, or one friction value, may help)", reason="not found") from None
+            raise
+        steps = []
+        for st in fp.steps:
+            beta = np.pi - st.offset if st.side == "left" else st.offset
+            steps.append(ConveyorStep.make(st.side, beta, friction, spec.belt_width, part.size,
+                                           orientations=tuple(float(v) for v in st.orientations),
+                                           margin=st.margin))
+        return ModelPlan(tuple(steps), part.period, float(steps[-1].orientations[0]))
+
+    def shortest(self, part, vote, friction, spec):
+        sides = fence_sides(vote, part.period, friction, spec.beta_range)
+        return fence_plan(sides, alternate=spec.alternate, min_margin=spec.min_margin, lengths_only=True).length
+
+    def bitmap_step(self, part, action, friction, spec):
+        side, beta = action
+        return ConveyorStep.make(side, beta, friction, spec.belt_width, part.size)
+
+    def shift(self, previous, step):
+        return (0.0 if previous is None else previous.offset) - step.offset
+
+    def step_function(self, part, vote, step, mu):
+        theta = math.atan(mu)
+        if step.beta >= 0.5 * np.pi - theta:      # the fence jams the part
+            return None
+        return cached_push_function(vote, 0.5 * np.pi - theta if step.side == "left" else 0.5 * np.pi + theta)
+
+    def step_functions(self, part, vote, step, friction, index=0):
+        if step.beta >= 0.5 * np.pi - friction.theta_hi:
+            raise NotProved(f"not proved: fence {index + 1} at beta = {np.degrees(step.beta):.2f} deg "
+                            f"jams the part at mu = {friction.mu_hi:g}")
+        return tau_functions(vote, *fence_taus(step.side, friction), index)
+
+    def resting(self, part, vote, period, final, step):
+        return (*resting_edge(vote, period, final, *step.tau_range), None)
+
+    def world_orientation(self, plan) -> float:
+        """The part's world orientation after the last fence (radians)."""
+        return float(wrap(plan.final + plan.steps[-1].offset))
+
+    def columns(self, plan):
+        return (Column("side", 5, lambda s: s.side), Column("beta", 8, lambda s: f"{np.degrees(s.beta):.2f}"),
+                Column("across", 9, lambda s: f"{s.fence_length:.4g}"),
+                Column("drawn", 9, lambda s: f"{s.drawn_length:.4g}"))
+
+    def legend_text(self, plan):
+        return (f"beta: fence angle to the belt's motion; across: the fence's length across a belt "
+                f"{plan.belt_width:g} {plan.part.units} wide; drawn: its length in the layout (it stops short "
+                "of the far edge, so the part can leave its end)")
+
+    def final_extras(self, plan):
+        return {"world_orientation_deg": deg(self.world_orientation(plan))}
+
+    def plan_extras(self, plan):
+        return {"belt_width": float(plan.belt_width)}

@@ -1,39 +1,96 @@
 """Feeder settings: which actions a plan may use (the part file's ``feeder:``).
 
-Four action models (docs/planning.md, "Action models"; docs/parallel-jaws.md):
+Four action models (docs/planning.md, "Action models"; docs/parallel-jaws.md),
+each one :class:`~feederplan.planning.model.FeederModel` in its own module:
 
-* ``push`` — free pushes: each step turns the part by alpha relative to the
-  fence and pushes in a direction delta within ``delta_range``.
-* ``conveyor`` — fixed fences over a belt moving in +x, each on a side
-  (left/right) at an angle beta to the belt's motion within ``beta_range``;
-  a fence at beta >= pi/2 - theta jams the part, so beta_max must be below
-  pi/2 - theta_hi.
-* ``squeeze`` — a parallel-jaw gripper: each step turns the gripper by alpha
-  and closes its (frictionless) jaws on the part.
+* ``push`` (:mod:`~feederplan.planning.push`) — free pushes: each step turns
+  the part by alpha relative to the fence and pushes in a direction delta
+  within ``delta_range``.
+* ``conveyor`` (:mod:`~feederplan.planning.conveyor`) — fixed fences over a
+  belt moving in +x, each on a side (left/right) at an angle beta to the
+  belt's motion within ``beta_range``; a fence at beta >= pi/2 - theta jams
+  the part, so beta_max must be below pi/2 - theta_hi.
+* ``squeeze`` (:mod:`~feederplan.planning.jaws`) — a parallel-jaw gripper:
+  each step turns the gripper by alpha and closes its (frictionless) jaws.
 * ``push-grasp`` — the same, but one jaw first pushes the part (in a
   direction within ``delta_range``, as a fence would) and then both close.
+
+:class:`FeederSpec` holds the settings of every model (so that one part
+file serves several); each model declares the keys it reads
+(:attr:`FeederModel.settings`), and :func:`feeder_keys` is their union.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..errors import ConfigError
 from ..mechanics.friction import Friction
+from ..tolerances import MAX_MIN_MARGIN_DEG
+from .conveyor import usable_beta_range
+from .model import check_model_name, feeder_model, registered_models
 
-__all__ = ["FeederSpec", "MODELS", "JAW_MODELS", "DEFAULT_DELTA_DEG", "DEFAULT_BETA_DEG", "JAM_MARGIN", "MAX_LENGTH_LIMIT"]
+__all__ = ["FeederSpec", "DEFAULT_DELTA_DEG", "MAX_LENGTH_LIMIT", "COMMON_KEYS", "feeder_keys",
+           "check_min_margin", "check_max_length"]
 
-MODELS = ("push", "conveyor", "squeeze", "push-grasp")
-#: The parallel-jaw models: step k turns the gripper by alpha_k, then squeezes (or push-grasps).
-JAW_MODELS = ("squeeze", "push-grasp")
 DEFAULT_DELTA_DEG = (5.0, 175.0)
-DEFAULT_BETA_DEG = (10.0, 75.0)
-#: The default beta range stays this far (radians) below the jamming angle.
-JAM_MARGIN = np.radians(2.0)
 #: The largest ``max_length`` a user may ask for (the planner itself has no cap).
 MAX_LENGTH_LIMIT = 1000
+#: The ``feeder:`` keys every model reads.
+COMMON_KEYS = ("model", "max_length", "min_margin_deg")
+
+
+def feeder_keys() -> tuple:
+    """Every ``feeder:`` key some registered model reads, in a stable order.
+
+    Examples
+    --------
+    >>> feeder_keys()
+    ('model', 'delta_deg', 'beta_deg', 'alternate', 'belt_width', 'max_length', 'min_margin_deg')
+    """
+    keys = [COMMON_KEYS[0]]
+    for m in registered_models():
+        keys += [s.key for s in m.settings if s.key not in keys]
+    return tuple(keys) + COMMON_KEYS[1:]
+
+
+def check_min_margin(deg, where: str) -> float:
+    """A minimum margin given in degrees, in radians: from 0 up to (not including) 45 deg.
+
+    One cap for every input (part files, ``solve``, ``sweep``).
+
+    Examples
+    --------
+    >>> round(check_min_margin(2, "--min-margin"), 6)
+    0.034907
+    >>> check_min_margin(50, "--min-margin")
+    Traceback (most recent call last):
+    ...
+    feederplan.errors.ConfigError: --min-margin: expected degrees from 0 to 45, got 50
+    """
+    if isinstance(deg, bool) or not isinstance(deg, (int, float)) or not (math.isfinite(deg)
+                                                                          and 0 <= deg < MAX_MIN_MARGIN_DEG):
+        shown = f"{deg:g}" if isinstance(deg, (int, float)) and not isinstance(deg, bool) else repr(deg)
+        raise ConfigError(f"{where}: expected degrees from 0 to {MAX_MIN_MARGIN_DEG:g}, got {shown}")
+    return math.radians(deg)
+
+
+def check_max_length(n, where: str) -> int:
+    """A plan-length limit: a whole number from 1 to :data:`MAX_LENGTH_LIMIT`.
+
+    Examples
+    --------
+    >>> check_max_length(0, "--max-length")
+    Traceback (most recent call last):
+    ...
+    feederplan.errors.ConfigError: --max-length: expected a whole number from 1 to 1000, got 0
+    """
+    if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_LENGTH_LIMIT:
+        raise ConfigError(f"{where}: expected a whole number from 1 to {MAX_LENGTH_LIMIT}, got {n!r}")
+    return n
 
 
 @dataclass(frozen=True)
@@ -43,8 +100,9 @@ class FeederSpec:
     Attributes
     ----------
     model : {"push", "conveyor", "squeeze", "push-grasp"}
+        A registered model's name (:attr:`feeder` is the model object).
     delta_range : (float, float)
-        Allowed push directions (radians), push model.
+        Allowed push directions (radians), push and push-grasp models.
     beta_range : (float, float) or None
         Allowed fence angles (radians), conveyor model; None means the
         default [10, 75] deg, cut below the jamming angle of the friction.
@@ -65,6 +123,8 @@ class FeederSpec:
     >>> s = FeederSpec("conveyor", beta_range=(np.radians(10), np.radians(80)))
     >>> np.degrees(s.checked_beta_range(Friction(0.3))).round(2).tolist()   # cut below jamming
     [10.0, 71.3]
+    >>> s.feeder.nouns
+    ('fence', 'fences')
     """
 
     model: str = "push"
@@ -76,63 +136,28 @@ class FeederSpec:
     min_margin: float = 0.0
 
     def __post_init__(self):
-        if self.model not in MODELS:
-            import difflib
-            near = difflib.get_close_matches(str(self.model), MODELS, n=1)
-            hint = f" (did you mean {near[0]!r}?)" if near else ""
-            raise ConfigError(f"feeder.model: expected one of {', '.join(repr(m) for m in MODELS)}, "
-                              f"got {self.model!r}{hint}")
+        check_model_name(self.model)
+
+    @property
+    def feeder(self):
+        """The :class:`~feederplan.planning.model.FeederModel` of :attr:`model`."""
+        return feeder_model(self.model)
 
     def with_model(self, model: str) -> "FeederSpec":
-        from dataclasses import replace
         return replace(self, model=model)
 
     def usable_beta_range(self, friction: Friction, *, where: str = "feeder") -> tuple:
         """(beta range, note): the allowed fence angles that let the part slide (radians).
 
-        A fence at beta >= 90 deg - theta_max jams the part. The user states
-        what the hardware allows and the physics narrows it: the range is cut
-        to ``JAM_MARGIN`` below the jamming angle, with a note saying so
-        (None when nothing was cut).
-
-        Raises
-        ------
-        ConfigError
-            When no allowed angle lets the part slide.
+        See :func:`feederplan.planning.conveyor.usable_beta_range`.
 
         Examples
         --------
-        >>> s = FeederSpec("conveyor", beta_range=(np.radians(10), np.radians(75)))
-        >>> r, note = s.usable_beta_range(Friction(0.3))
+        >>> r, note = FeederSpec("conveyor").usable_beta_range(Friction(0.3))
         >>> np.degrees(r).round(2).tolist(), note
-        ([10.0, 71.3], 'beta_deg cut to [10, 71.30]: steeper fences jam the part at mu = 0.3 (it slides only below 73.3 deg)')
-        >>> FeederSpec("conveyor", beta_range=(np.radians(75), np.radians(80))).usable_beta_range(
-        ...     Friction(0.3), where="f.yaml: feeder")
-        Traceback (most recent call last):
-        ...
-        feederplan.errors.ConfigError: f.yaml: feeder.beta_deg: expected fence angles below 90 - theta_max = 73.3 deg (mu up to 0.3), got [75, 80]: every allowed fence jams the part
+        ([10.0, 71.3], None)
         """
-        jam = 0.5 * np.pi - friction.theta_hi
-        top = jam - JAM_MARGIN
-        if self.beta_range is None:
-            lo, hi = np.radians(DEFAULT_BETA_DEG[0]), min(np.radians(DEFAULT_BETA_DEG[1]), top)
-            if hi <= lo:
-                raise ConfigError(
-                    f"{where}.beta_deg: no default fence angle lets the part slide: the friction "
-                    f"(mu up to {friction.mu_hi:g}) jams it on any fence steeper than "
-                    f"{np.degrees(jam):.1f} deg; give beta_deg below that")
-            return (float(lo), float(hi)), None
-        lo, hi = self.beta_range
-        if hi < jam:
-            return (float(lo), float(hi)), None
-        if top <= lo:
-            raise ConfigError(
-                f"{where}.beta_deg: expected fence angles below 90 - theta_max = {np.degrees(jam):.1f} deg "
-                f"(mu up to {friction.mu_hi:g}), got [{np.degrees(lo):g}, {np.degrees(hi):g}]: "
-                "every allowed fence jams the part")
-        note = (f"beta_deg cut to [{np.degrees(lo):g}, {np.degrees(top):.2f}]: steeper fences jam the part "
-                f"at mu = {friction} (it slides only below {np.degrees(jam):.1f} deg)")
-        return (float(lo), float(top)), note
+        return usable_beta_range(self.beta_range, friction, where=where)
 
     def checked_beta_range(self, friction: Friction, *, where: str = "feeder") -> tuple:
         """The usable beta range (radians), see :meth:`usable_beta_range`."""

@@ -70,16 +70,12 @@ from typing import Optional
 
 import numpy as np
 
-from ..errors import NoPlanError
-from .arcs import MARGIN_EPS, SPAN_TOL, StepMap, widest_margin
+from ..errors import InternalError, NoPlanError
+from ..tolerances import MARGIN_BISECTIONS, MARGIN_TOL, OFFSET_TOL
+from .arcs import MARGIN_EPS, SPAN_TOL, PlanLength, StepMap, widest_margin
 
 __all__ = ["FenceStep", "FencePlan", "fence_plan", "OFFSET_TOL"]
 
-#: Offset intervals thinner than this (radians) are not kept.
-OFFSET_TOL = 1e-9
-#: Bisection steps for the largest margin of a design, and the bracket (radians) that ends it.
-MARGIN_BISECTIONS = 30
-MARGIN_TOL = 2e-4
 
 
 @dataclass(frozen=True)
@@ -375,7 +371,7 @@ def _path_offsets(path, sides: dict):
 
     good, bad = 0.0, min([0.5 * (c[1] - c[0]) for c in cells[1:]] or [0.0])
     if forward(0.0) is None:
-        raise NoPlanError("internal: the fence angles found by the search are not feasible", reason="internal")
+        raise InternalError("the fence angles found by the search are not feasible")
     if forward(bad) is not None:
         good = bad
     for _ in range(60):
@@ -405,8 +401,10 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
     Parameters
     ----------
     sides : dict
-        ``{"left": (StepMap or None, (o_min, o_max)), "right": ...}``: each
-        side's step map and the offsets its fences may take (radians).
+        ``{"left": FenceSide, "right": FenceSide}``
+        (:func:`feederplan.planning.conveyor.fence_sides`): each side's step
+        map (None where the part rolls) and the offsets its fences may take
+        (radians).
     alternate : bool
         Fences alternate sides.
     min_margin : float
@@ -414,7 +412,7 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
     max_length : int, optional
         Longest design wanted (None: no limit, the optimum decides).
     lengths_only : bool
-        Stop at the length (``steps`` then holds placeholders).
+        Stop at the length: return a :class:`~feederplan.planning.arcs.PlanLength`.
 
     Raises
     ------
@@ -432,10 +430,10 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
     >>> from feederplan.mechanics.friction import Friction
     >>> vc = vote_curve(make_part([[0, 0], [3, 0], [0, 4]]))
     >>> fs = fence_sides(vc, 2 * np.pi, Friction(0.3), (np.radians(10), np.radians(70)))
-    >>> fence_plan({k: (v.map, v.offsets) for k, v in fs.items()}).length
+    >>> fence_plan(fs).length
     4
     """
-    S = {name: _Side(name, m, O) for name, (m, O) in sides.items() if m is not None}
+    S = {name: _Side(name, s.map, s.offsets) for name, s in sides.items() if s.map is not None}
     if not S:
         raise NoPlanError("no plan exists: the part rolls along every fence (no stable orientation)",
                           reason="rolls")
@@ -454,7 +452,7 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
                           reason="stuck")
     n = goal.depth
     if lengths_only:
-        return FencePlan(steps=(None,) * n, margin=np.nan, states=explored)
+        return PlanLength(length=n, explored=explored)
 
     def chain(g):
         path = []
@@ -492,5 +490,5 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
             X = side.map.image(X + al)
         steps.append(FenceStep(piece.key[0], float(o), float(al), piece.cell, float(mg), X))
     if len(X) != 1 or any(mg < MARGIN_EPS - SPAN_TOL for mg in margins[1:]):
-        raise NoPlanError("internal: the fence design does not end in one orientation", reason="internal")
+        raise InternalError("the fence design does not end in one orientation")
     return FencePlan(steps=tuple(steps), margin=float(min(margins)), states=explored)

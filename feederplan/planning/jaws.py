@@ -17,20 +17,23 @@ References
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import NoPlanError
+from ..errors import ConfigError, InternalError, NoPlanError
 from ..mechanics.friction import Friction
-from ..mechanics.squeeze import jaw_period
+from ..mechanics.funnels import effective_direction
+from ..mechanics.squeeze import jaw_period, push_grasp_function, squeeze_function
 from ..mechanics.vote import VoteCurve, wrap
-from .arcs import step_map
-from .feeder import FeederSpec
-from .plan import PlanStep
-from .push import push_actions
+from ..tolerances import FINAL_TOL
+from .arcs import free_length, free_plan, step_map
+from .model import Column, FeederModel, ModelPlan, NotProved, Setting, deg, number, orientations_from_dict
+from .push import check_direction, push_actions, push_taus
 
-__all__ = ["JawAction", "jaw_period", "jaw_actions", "resting_jaws"]
+__all__ = ["JawAction", "SqueezeStep", "PushGraspStep", "SqueezeModel", "PushGraspModel", "jaw_period",
+           "jaw_actions", "resting_jaws"]
 
 
 @dataclass(frozen=True)
@@ -48,17 +51,78 @@ class JawAction:
     direction_margin: float = np.inf
 
 
-def jaw_actions(part, vote: VoteCurve, friction: Friction, spec: FeederSpec, model: str) -> list:
+@dataclass(frozen=True)
+class SqueezeStep:
+    """One squeeze: turn the gripper by alpha relative to the part, close the frictionless jaws.
+
+    Attributes
+    ----------
+    alpha : float
+        Rotation (radians) of the gripper relative to the part before the squeeze.
+    orientations : tuple of float
+        Orientations (relative to the jaws) still possible after the step.
+    margin : float
+        Smallest distance from a possible orientation to a squeeze boundary
+        (inf for the first step).
+    """
+
+    alpha: float
+    orientations: tuple = ()
+    margin: float = np.inf
+
+    action = "squeeze"
+    direction_margin = np.inf
+
+    def to_dict(self) -> dict:
+        """The step in a plan file (degrees)."""
+        return {"alpha_deg": deg(self.alpha), "action": self.action,
+                "orientations_deg": [deg(o) for o in self.orientations], "margin_deg": deg(self.margin)}
+
+
+@dataclass(frozen=True)
+class PushGraspStep:
+    """One push-grasp: turn the gripper by alpha, push with one jaw in direction delta, close both.
+
+    Attributes
+    ----------
+    alpha : float
+        Rotation (radians) of the gripper relative to the part before the step.
+    delta : float
+        The pushing jaw's direction (radians, as a fence's).
+    tau_range : (float, float)
+        Effective force directions of the push over the jaw friction range.
+    orientations : tuple of float
+        Orientations still possible after the step.
+    margin : float
+        Smallest distance from a possible orientation to a boundary (inf for the first step).
+    direction_margin : float
+        How far tau may move before a stable orientation appears or vanishes.
+    """
+
+    alpha: float
+    delta: float
+    tau_range: tuple
+    orientations: tuple = ()
+    margin: float = np.inf
+    direction_margin: float = np.inf
+
+    action = "push-grasp"
+
+    def to_dict(self) -> dict:
+        """The step in a plan file (degrees)."""
+        return {"alpha_deg": deg(self.alpha), "action": self.action, "delta_deg": deg(self.delta),
+                "orientations_deg": [deg(o) for o in self.orientations], "margin_deg": deg(self.margin)}
+
+
+def jaw_actions(part, vote: VoteCurve, friction: Friction, spec, model: str) -> list:
     """The step maps of a parallel-jaw model: the squeeze, or one push-grasp per push direction.
 
     A push-grasp's push is a push by one jaw (true centre of mass, jaw
     friction ``friction``), chosen as :func:`push_actions` chooses free
     pushes: friction-proof directions, one per topology cell of tau.
     """
-    from ..mechanics.squeeze import push_grasp_function, squeeze_function
-
     sq = squeeze_function(part)
-    if model == "squeeze":
+    if model == SQUEEZE_NAME:
         m = step_map([sq], jaw_period(part), label=JawAction("squeeze"))
         return [m] if m is not None else []
     out = []
@@ -76,29 +140,130 @@ def jaw_actions(part, vote: VoteCurve, friction: Friction, spec: FeederSpec, mod
     return out
 
 
-def _steps_jaws(fp) -> list:
-    steps = []
-    for k, st in enumerate(fp.steps):
-        a = st.label
-        tr = (a.tau_lo, a.tau_hi) if a.tau_lo is not None else (np.nan, np.nan)
-        steps.append(PlanStep(alpha=float(st.alpha), delta=a.delta, action=a.action, tau_range=tr,
-                              orientations=tuple(float(v) for v in st.orientations),
-                              margin=st.margin if k else np.inf, direction_margin=a.direction_margin))
-    return steps
-
-
 def resting_jaws(part, vote, period, final, step):
     """(edge, contact, jaw contacts) of a parallel-jaw plan's final orientation."""
-    from ..mechanics.squeeze import push_grasp_function, squeeze_function
-
     f = (squeeze_function(part) if step.action == "squeeze"
          else push_grasp_function(part, step.tau_range[0], vote))
     d = np.abs(wrap(f.stable - final + 0.5 * period, period) - 0.5 * period)
     exact = np.abs(wrap(f.stable - final + np.pi) - np.pi)
-    cand = np.nonzero(d < 1e-6)[0]
+    cand = np.nonzero(d < FINAL_TOL)[0]
     if len(cand) == 0:
-        raise NoPlanError("internal: the final orientation is not a stable orientation of the jaws",
-                          reason="internal")
+        raise InternalError("the final orientation is not a stable orientation of the jaws")
     i = int(cand[np.argmin(exact[cand])])
     o = f.orientations[i]
     return o.edge, o.contact, np.asarray(f.contacts[i])
+
+
+def _degrees(x) -> str:
+    return f"{math.degrees(x):.2f}"
+
+
+SQUEEZE_NAME = "squeeze"
+
+
+class _JawModel(FeederModel):
+    """What squeezes and push-grasps share: Goldberg's chain over the jaw step functions.
+
+    The plan is optimal as free pushes are (the chain of widest arcs holds
+    the widest arc any k steps collapse, over every admissible step).
+    """
+
+    legend = ("alpha: rotation of the gripper relative to the part before the step; a push-grasp's jaw "
+              "pushes in direction delta, then both jaws close (frictionless jaws)")
+
+    def _maps(self, part, vote, friction, spec):
+        maps = jaw_actions(part, vote, friction, spec, self.name)
+        if not maps:
+            raise NoPlanError(f"no plan exists: every admissible {self.nouns[0]} rolls the part", reason="rolls")
+        return maps
+
+    def search(self, part, vote, friction, spec, *, where="feeder"):
+        maps = self._maps(part, vote, friction, spec)
+        fp = free_plan(maps, min_margin=spec.min_margin, max_length=spec.max_length)
+        steps = []
+        for k, st in enumerate(fp.steps):
+            a, margin = st.label, (st.margin if k else np.inf)
+            orients = tuple(float(v) for v in st.orientations)
+            if a.action == "squeeze":
+                steps.append(SqueezeStep(alpha=float(st.alpha), orientations=orients, margin=margin))
+            else:
+                steps.append(PushGraspStep(alpha=float(st.alpha), delta=float(a.delta), tau_range=(a.tau_lo, a.tau_hi),
+                                           orientations=orients, margin=margin, direction_margin=a.direction_margin))
+        return ModelPlan(tuple(steps), maps[0].period, float(steps[-1].orientations[0]))
+
+    def shortest(self, part, vote, friction, spec):
+        return free_length(self._maps(part, vote, friction, spec), min_margin=spec.min_margin).length
+
+    def shift(self, previous, step):
+        return 0.0 if previous is None else float(step.alpha)
+
+    def step_function(self, part, vote, step, mu):
+        if step.action == "squeeze":
+            return squeeze_function(part)
+        return push_grasp_function(part, float(effective_direction(step.delta, math.atan(mu))), vote)
+
+    def step_functions(self, part, vote, step, friction, index=0):
+        if step.action == "squeeze":
+            f = squeeze_function(part)
+        else:
+            t0, t1 = push_taus(step.delta, friction)
+            if t0 != t1:
+                raise NotProved(f"not proved: push-grasp {index + 1} depends on friction")
+            f = push_grasp_function(part, t0, vote)
+        if len(f.stable) == 0:
+            raise NotProved(f"not proved: step {index + 1} has no stable orientation")
+        bp = np.asarray(f.breakpoints)
+        return (f,), (bp, bp)
+
+    def final_period(self, part, steps):
+        return jaw_period(part) if steps[-1].action == "squeeze" else part.period
+
+    def resting(self, part, vote, period, final, step):
+        return resting_jaws(part, vote, period, final, step)
+
+    def columns(self, plan):
+        return (Column("alpha", 9, lambda s: _degrees(s.alpha)), Column("action", 10, lambda s: s.action),
+                Column("delta", 8, lambda s: _degrees(s.delta) if s.action == "push-grasp" else "-"))
+
+    def final_extras(self, plan):
+        out = {}
+        if plan.final_jaws is not None:
+            out["jaw_contacts"] = [[float(v) for v in p] for p in plan.final_jaws]
+        if plan.jaw_ambiguity:
+            out["either_deg"] = [deg(v) for v in plan.jaw_ambiguity]
+        return out
+
+    def step_from_dict(self, data, *, where, friction, belt_width=None, part_size=None):
+        if "alpha_deg" not in data:
+            raise ConfigError(f"{where}.alpha_deg: expected a number, got nothing")
+        action = data.get("action")
+        allowed = tuple(t.action for t in self.step_types)
+        if action not in allowed:
+            raise ConfigError(f"{where}.action: expected {' or '.join(repr(a) for a in allowed)}, "
+                              f"got {action!r:.40}")
+        alpha = math.radians(number(data["alpha_deg"], f"{where}.alpha_deg"))
+        orients = orientations_from_dict(data, where)
+        if action == "squeeze":
+            return SqueezeStep(alpha=alpha, orientations=orients)
+        delta = check_direction(number(data.get("delta_deg", 90.0), f"{where}.delta_deg"), f"{where}.delta_deg")
+        return PushGraspStep(alpha=alpha, delta=delta, tau_range=push_taus(delta, friction), orientations=orients)
+
+
+class SqueezeModel(_JawModel):
+    """A parallel-jaw gripper: turn by alpha, close the frictionless jaws (friction plays no part)."""
+
+    name = SQUEEZE_NAME
+    nouns = ("squeeze", "squeezes")
+    step_type = SqueezeStep
+    step_types = (SqueezeStep,)
+    uses_friction = False
+
+
+class PushGraspModel(_JawModel):
+    """Push-grasps: one jaw pushes the part in direction delta (jaw friction), then both close."""
+
+    name = "push-grasp"
+    nouns = ("push-grasp", "push-grasps")
+    step_type = PushGraspStep
+    step_types = (SqueezeStep, PushGraspStep)
+    settings = (Setting("delta_deg", "delta_range", "angle range", (0.0, 180.0)),)

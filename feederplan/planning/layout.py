@@ -21,7 +21,7 @@ Examples
 >>> from feederplan.planning.feeder import FeederSpec
 >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
 >>> plan = solve(rect, Friction(0.0), FeederSpec("conveyor"), n_starts=500)
->>> fences, path, ghosts, belt = _layout_geometry(plan, START_ORIENTATION)
+>>> fences, path, ghosts, belt = layout_geometry(plan, START_ORIENTATION)
 >>> [st.side for st in plan.steps], [float(f["start"][1]) for f in fences]
 (['right', 'left'], [-4.0, 4.0])
 >>> [round(float(f["length"]), 3) for f in fences], path.shape
@@ -35,35 +35,51 @@ import numpy as np
 from ..mechanics.funnels import push_function
 from ..mechanics.vote import vote_curve, wrap
 
-__all__ = ["START_ORIENTATION"]
+__all__ = ["START_ORIENTATION", "rotation", "fence_clearance", "drawn_fence_length", "layout_geometry"]
 
 #: World orientation (radians) of the part drawn at the start of a conveyor
 #: layout: any orientation reaches the exit in the same one.
 START_ORIENTATION = np.radians(37.0)
 
 
-def _rot(angle):
-    """The 2 x 2 anticlockwise rotation by ``angle`` (radians)."""
+def rotation(angle):
+    """The 2 x 2 anticlockwise rotation by ``angle`` (radians).
+
+    Examples
+    --------
+    >>> (rotation(np.pi / 2) @ [1.0, 0.0]).round(12).tolist()
+    [0.0, 1.0]
+    """
     c, s = np.cos(angle), np.sin(angle)
     return np.array([[c, -s], [s, c]])
 
 
-def _fence_offset(step):
-    """World angle (radians) of a conveyor fence's frame: pi - beta (left), beta (right)."""
-    return np.pi - step.beta if step.side == "left" else step.beta
+def fence_clearance(part_size: float, belt_width: float) -> float:
+    """How far short of the far edge of the belt a fence stops (the part's units), so the part can leave its end."""
+    return float(min(max(1.3 * part_size, 0.12 * belt_width), 0.45 * belt_width))
 
 
-def _fence_geometry(plan, clearance, gap):
+def drawn_fence_length(beta: float, belt_width: float, part_size: float) -> float:
+    """A fence's length in the layout: from its edge of the belt to a clearance short of the far edge.
+
+    Examples
+    --------
+    >>> round(drawn_fence_length(np.pi / 2, 8.0, 2.0), 6)     # a 2-unit part on a belt 8 wide
+    5.4
+    """
+    return float((belt_width - fence_clearance(part_size, belt_width)) / np.sin(beta))
+
+
+def _fence_geometry(plan, gap):
     """Start, end, direction, upstream normal and drawn length of every fence."""
     W = float(plan.belt_width)
     half = 0.5 * W
-    across = W - clearance
     x = 0.0
     out = []
     for st in plan.steps:
         b = float(st.beta)
         sgn = 1.0 if st.side == "left" else -1.0
-        length = min(float(st.fence_length), across / np.sin(b))
+        length = float(st.drawn_length)
         start = np.array([x, sgn * half])
         d = np.array([np.cos(b), -sgn * np.sin(b)])          # along the fence, downstream
         normal = np.array([-np.sin(b), -sgn * np.cos(b)])    # the side the part is on
@@ -73,7 +89,7 @@ def _fence_geometry(plan, clearance, gap):
     return out
 
 
-def _layout_geometry(plan, start):
+def layout_geometry(plan, start):
     """Fences, the part's trip for one start, and the belt's extent of a conveyor layout.
 
     Returns ``(fences, path, ghosts, (belt_lo, belt_hi))``: the fences of
@@ -86,9 +102,7 @@ def _layout_geometry(plan, start):
     """
     part = plan.part
     size = part.size
-    W = float(plan.belt_width)
-    clearance = min(max(1.3 * size, 0.12 * W), 0.45 * W)
-    fences = _fence_geometry(plan, clearance, 2.0 * size)
+    fences = _fence_geometry(plan, 2.0 * size)
     body = part.outline - part.com
     vote = vote_curve(part)
 
@@ -99,10 +113,10 @@ def _layout_geometry(plan, start):
     path = [(x0, y)]
     ghosts = []
     for st, f in zip(plan.steps, fences):
-        off = _fence_offset(st)
+        off = st.offset
         p = push_function(vote, float(st.tau_range[0]))
         omega = float(wrap(p(wrap(omega - off)) + off))
-        q = body @ _rot(omega).T
+        q = body @ rotation(omega).T
         height = -float((q @ f["n"]).min())
         s_end = max(f["length"] - float((q @ f["d"]).max()) - 0.04 * size, 0.0)
         line0 = f["start"] + height * f["n"]                 # the com slides on this line

@@ -18,18 +18,29 @@ References
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import ConfigError, NoPlanError
 from ..mechanics.friction import Friction
 from ..mechanics.funnels import effective_direction
 from ..mechanics.vote import VoteCurve
-from .actions import CURVED_TAU_STEP, _cells, _extrema, tau_map, tau_set
-from .feeder import FeederSpec
-from .plan import PlanStep
+from .actions import (
+    CURVED_TAU_STEP,
+    cached_push_function,
+    resting_edge,
+    tau_cells,
+    tau_functions,
+    tau_map,
+    tau_set,
+    vote_extrema,
+)
+from .arcs import free_length, free_plan
+from .model import Column, FeederModel, ModelPlan, Setting, deg, number, orientations_from_dict
 
-__all__ = ["PushAction", "push_actions"]
+__all__ = ["PushAction", "PushStep", "PushModel", "push_actions", "push_taus", "check_direction"]
 
 
 @dataclass(frozen=True)
@@ -46,24 +57,91 @@ class PushAction:
     direction_margin: float = np.inf
 
 
-def push_actions(vote: VoteCurve, period: float, friction: Friction, spec: FeederSpec) -> list:
+def push_taus(delta: float, friction: Friction) -> tuple:
+    """(tau_lo, tau_hi): the effective directions of a push in direction ``delta`` over the range.
+
+    Examples
+    --------
+    >>> [round(math.degrees(t), 2) for t in push_taus(math.radians(60), Friction(0.0, 1.0))]
+    [60.0, 90.0]
+    """
+    t = sorted(float(effective_direction(delta, th)) for th in (friction.theta_lo, friction.theta_hi))
+    return t[0], t[1]
+
+
+def check_direction(delta_deg: float, where: str) -> float:
+    """The push direction ``delta_deg`` in radians, if strictly between 0 and 180 deg, else a ConfigError."""
+    if not 0 < delta_deg < 180:
+        raise ConfigError(f"{where}: expected a direction strictly between 0 and 180, got {delta_deg:g}")
+    return math.radians(delta_deg)
+
+
+@dataclass(frozen=True)
+class PushStep:
+    """One free push of a plan (radians; degrees only in :meth:`to_dict`).
+
+    Attributes
+    ----------
+    alpha : float
+        Rotation of the part relative to the fence before the push
+        (phi_k = p_delta(phi_{k-1} + alpha)).
+    delta : float
+        The push direction.
+    tau_range : (float, float)
+        Effective force directions over the friction range.
+    orientations : tuple of float
+        Orientations still possible after the step, relative to its fence.
+    margin : float
+        Smallest distance from a possible orientation to a funnel boundary
+        at this step (inf for the first step, which takes any orientation).
+    direction_margin : float
+        How far tau may move before a stable orientation appears or
+        vanishes (inf when none can).
+    """
+
+    alpha: float
+    delta: float
+    tau_range: tuple
+    orientations: tuple = ()
+    margin: float = np.inf
+    direction_margin: float = np.inf
+
+    def to_dict(self) -> dict:
+        """The step in a plan file (degrees)."""
+        return {"alpha_deg": deg(self.alpha), "delta_deg": deg(self.delta),
+                "orientations_deg": [deg(o) for o in self.orientations], "margin_deg": deg(self.margin)}
+
+    @classmethod
+    def from_dict(cls, data: dict, *, where: str, friction: Friction, belt_width=None, part_size=None) -> "PushStep":
+        """The step from its :meth:`to_dict` form (``where`` names the step in errors)."""
+        for k in ("alpha_deg", "delta_deg"):
+            if k not in data:
+                raise ConfigError(f"{where}.{k}: expected a number, got nothing")
+        alpha = math.radians(number(data["alpha_deg"], f"{where}.alpha_deg"))
+        delta = check_direction(number(data["delta_deg"], f"{where}.delta_deg"), f"{where}.delta_deg")
+        return cls(alpha=alpha, delta=delta, tau_range=push_taus(delta, friction),
+                   orientations=orientations_from_dict(data, where))
+
+
+def push_actions(vote: VoteCurve, period: float, friction: Friction, spec) -> list:
     """The step maps of the free pushes worth trying, largest direction margin first.
 
     Examples
     --------
     >>> from feederplan.geometry.part import make_part
     >>> from feederplan.mechanics.vote import vote_curve
+    >>> from feederplan.planning.feeder import FeederSpec
     >>> vc = vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
     >>> [round(float(np.degrees(m.label.delta)), 2) for m in push_actions(vc, np.pi, Friction(0.6), FeederSpec())]
     [90.0, 61.24, 118.76]
     """
     dlo, dhi = spec.delta_range
     tl, th = friction.theta_lo, friction.theta_hi
-    ext = _extrema(vote)
+    ext = vote_extrema(vote)
     out = []
     fp_lo, fp_hi = max(dlo, 0.5 * np.pi - tl), min(dhi, 0.5 * np.pi + tl)
     if fp_lo <= fp_hi:
-        taus = _cells(fp_lo, fp_hi, ext, include_ends=False)
+        taus = tau_cells(fp_lo, fp_hi, ext, include_ends=False)
         if vote.exact is False and fp_hi > fp_lo:
             n = int(np.ceil((fp_hi - fp_lo) / CURVED_TAU_STEP))
             taus = sorted(set(taus) | set(np.linspace(fp_lo, fp_hi, n + 1)[1:-1]))
@@ -83,11 +161,70 @@ def push_actions(vote: VoteCurve, period: float, friction: Friction, spec: Feede
     return [m for m in maps if m is not None]
 
 
-def _steps_push(fp) -> list:
-    steps = []
-    for k, st in enumerate(fp.steps):
-        a = st.label
-        steps.append(PlanStep(alpha=float(st.alpha), delta=float(a.delta), tau_range=(a.tau_lo, a.tau_hi),
-                              orientations=tuple(float(v) for v in st.orientations),
-                              margin=st.margin if k else np.inf, direction_margin=a.direction_margin))
-    return steps
+def _degrees(x, digits: int = 2) -> str:
+    return f"{math.degrees(x):.{digits}f}"
+
+
+def _tau_text(step) -> str:
+    lo, hi = step.tau_range
+    return _degrees(lo) if lo == hi else f"{_degrees(lo, 1)}..{_degrees(hi, 1)}"
+
+
+ROLLS = ("no plan exists: no admissible push has a stable orientation (each rolls the part along the fence, "
+         "or it translates without turning)")
+
+
+class PushModel(FeederModel):
+    """Free pushes: turn the part by alpha, push it in direction delta (Goldberg's chain of widest arcs).
+
+    The plan is optimal: :func:`~feederplan.planning.arcs.free_plan`'s chain
+    A_1, A_2, ... holds the widest arc any k steps collapse, over every
+    admissible push, so no shorter plan is missed (docs/planning.md).
+    """
+
+    name = "push"
+    nouns = ("push", "pushes")
+    step_type = PushStep
+    settings = (Setting("delta_deg", "delta_range", "angle range", (0.0, 180.0)),)
+    bitmap = True
+    legend = ("alpha: rotation of the part relative to the fence before the push; "
+              "delta: push direction (deg; see the README, Conventions)")
+
+    def _maps(self, part, vote, friction, spec):
+        maps = push_actions(vote, part.period, friction, spec)
+        if not maps:
+            raise NoPlanError(ROLLS, reason="rolls")
+        return maps
+
+    def search(self, part, vote, friction, spec, *, where="feeder"):
+        fp = free_plan(self._maps(part, vote, friction, spec), min_margin=spec.min_margin,
+                       max_length=spec.max_length)
+        steps = tuple(PushStep(alpha=float(st.alpha), delta=float(st.label.delta),
+                               tau_range=(st.label.tau_lo, st.label.tau_hi),
+                               orientations=tuple(float(v) for v in st.orientations),
+                               margin=st.margin if k else np.inf, direction_margin=st.label.direction_margin)
+                      for k, st in enumerate(fp.steps))
+        return ModelPlan(steps, part.period, float(steps[-1].orientations[0]))
+
+    def shortest(self, part, vote, friction, spec):
+        return free_length(self._maps(part, vote, friction, spec), min_margin=spec.min_margin).length
+
+    def bitmap_step(self, part, action, friction, spec):
+        alpha, delta = action
+        return PushStep(alpha=float(alpha), delta=float(delta), tau_range=push_taus(delta, friction))
+
+    def shift(self, previous, step):
+        return 0.0 if previous is None else float(step.alpha)
+
+    def step_function(self, part, vote, step, mu):
+        return cached_push_function(vote, float(effective_direction(step.delta, math.atan(mu))))
+
+    def step_functions(self, part, vote, step, friction, index=0):
+        return tau_functions(vote, *push_taus(step.delta, friction), index)
+
+    def resting(self, part, vote, period, final, step):
+        return (*resting_edge(vote, period, final, *step.tau_range), None)
+
+    def columns(self, plan):
+        return (Column("alpha", 9, lambda s: _degrees(s.alpha)), Column("delta", 8, lambda s: _degrees(s.delta)),
+                Column("tau", 15, _tau_text))

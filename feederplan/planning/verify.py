@@ -29,18 +29,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..mechanics.friction import Friction
-from ..mechanics.funnels import effective_direction
 from ..mechanics.vote import TWO_PI, VoteCurve, wrap
-
-#: Orientations closer than this (radians) are one in the proof.
-PROOF_TOL = 1e-7
+from ..tolerances import FINAL_TOL, ORIENT_TOL
+from .model import NotProved, feeder_model
 
 __all__ = ["Verification", "Proof", "verify_plan", "prove_plan", "N_STARTS", "N_MU", "FINAL_TOL"]
 
 N_STARTS = 10_000
 N_MU = 21
-#: Final orientations within this (radians) of the plan's count as success.
-FINAL_TOL = 1e-6
 
 
 @dataclass(frozen=True)
@@ -120,61 +116,36 @@ class Proof:
     detail: str
 
 
-def _push(vote: VoteCurve, tau: float):
-    """The push function of tau (shared with the planner's cache: the same function, computed once)."""
-    from .actions import _cached_push_function
-    return _cached_push_function(vote, float(tau))
-
-
-def _jaw_function(part, vote: VoteCurve, step, tau: float):
-    from ..mechanics.squeeze import push_grasp_function, squeeze_function
-
-    if part is None:
-        raise ValueError("a parallel-jaw plan is verified with its part (part=...)")
-    if step.action == "squeeze":
-        return squeeze_function(part)
-    return push_grasp_function(part, tau, vote)
-
-
-def simulate(vote: VoteCurve, model: str, steps, mu: float, start: np.ndarray, *, part=None):
+def simulate(vote: VoteCurve, model, steps, mu: float, start: np.ndarray, *, part=None):
     """Apply concrete plan steps at friction ``mu`` to orientations ``start``.
 
-    Returns the orientations relative to the last fence (or the jaws) and the
-    smallest breakpoint distance seen before steps 2..n (NaN where the part
-    rolled or jammed). Parallel-jaw steps need the ``part``.
+    ``model`` is a :class:`~feederplan.planning.model.FeederModel` (or its
+    name): it says how each step acts (:meth:`~FeederModel.step_function`)
+    and how the part turns between steps (:meth:`~FeederModel.shift`), so
+    step k maps x to f_k(x + shift_k). ``start`` is relative to the first
+    step's frame before its shift (for a conveyor, the world orientation).
+
+    Returns the orientations relative to the last step's frame and the
+    smallest breakpoint distance seen before steps 2..n (NaN orientations
+    where a fence jammed the part). Parallel-jaw steps need the ``part``.
     """
-    theta = float(np.arctan(mu))
+    model = feeder_model(model)
     x = np.array(start, dtype=float)
     margin = np.inf
+    previous = None
     for k, st in enumerate(steps):
-        if model in ("squeeze", "push-grasp"):
-            tau = float(effective_direction(st.delta, theta)) if st.action == "push-grasp" else np.nan
-            f = _jaw_function(part, vote, st, tau)
-            phi = wrap(x + (st.alpha if k else 0.0))
-            if k:
-                margin = min(margin, float(np.min(f.margin(phi))))
-            x = f(phi)
-            continue
-        if model == "push":
-            tau = float(effective_direction(st.delta, theta))
-            phi = wrap(x + (st.alpha if k else 0.0))
-        else:
-            if st.beta >= 0.5 * np.pi - theta:      # the fence jams the part
-                return np.full_like(x, np.nan), margin
-            off = np.pi - st.beta if st.side == "left" else st.beta
-            tau = 0.5 * np.pi - theta if st.side == "left" else 0.5 * np.pi + theta
-            phi = wrap(x - off)
-        p = _push(vote, tau)
+        f = model.step_function(part, vote, st, mu)
+        if f is None:                       # the step jams the part
+            return np.full_like(x, np.nan), margin
+        phi = wrap(x + model.shift(previous, st))
         if k:
-            margin = min(margin, float(np.min(p.margin(phi))))
-        y = p(phi)
-        x = y if model == "push" else y + off
-    if model == "conveyor":
-        x = wrap(x - off)
+            margin = min(margin, float(np.min(f.margin(phi))))
+        x = f(phi)
+        previous = st
     return x, margin
 
 
-def verify_plan(vote: VoteCurve, period: float, model: str, steps, final: float,
+def verify_plan(vote: VoteCurve, period: float, model, steps, final: float,
                 friction: Friction, *, n_starts: int = N_STARTS, n_mu: int = N_MU,
                 seed: int = 0, prove: bool = True, part=None) -> Verification:
     """Prove a plan (polygon hulls) and re-simulate it, counting the starts that end in ``final``.
@@ -184,10 +155,9 @@ def verify_plan(vote: VoteCurve, period: float, model: str, steps, final: float,
     vote : VoteCurve
     period : float
         Symmetry period 2*pi/k (radians).
-    model : {"push", "conveyor"}
+    model : FeederModel or str
     steps : sequence
-        Concrete steps: ``alpha``, ``delta`` (push) or ``side``, ``beta``
-        (conveyor), radians.
+        The model's typed steps (radians).
     final : float
         The plan's final orientation (radians, relative to the last fence).
     friction : Friction
@@ -216,18 +186,6 @@ def verify_plan(vote: VoteCurve, period: float, model: str, steps, final: float,
                         min_margin=margin, proof=proof)
 
 
-def _step_taus(model: str, step, friction: Friction):
-    """(tau_lo, tau_hi, shift-independent jam flag) of one concrete step."""
-    tl, th = friction.theta_lo, friction.theta_hi
-    if model == "push":
-        t = sorted(float(effective_direction(step.delta, v)) for v in (tl, th))
-        return t[0], t[1], False
-    jam = step.beta >= 0.5 * np.pi - th
-    if step.side == "left":
-        return 0.5 * np.pi - th, 0.5 * np.pi - tl, jam
-    return 0.5 * np.pi + tl, 0.5 * np.pi + th, jam
-
-
 def _outcomes(vote: VoteCurve, period: float, reps, blocked, x: np.ndarray) -> np.ndarray:
     """Every outcome (modulo period) of the orientations x under the union of ``reps``."""
     from .arcs import free_gaps, lifted_outcome
@@ -252,12 +210,12 @@ def _outcomes(vote: VoteCurve, period: float, reps, blocked, x: np.ndarray) -> n
             st = np.asarray(p.stable)
             for k in range(int(np.floor(a / TWO_PI)) - 1, int(np.ceil(b / TWO_PI)) + 2):
                 cand = st + k * TWO_PI
-                out.extend(cand[(cand >= a - PROOF_TOL) & (cand <= b + PROOF_TOL)].tolist())
+                out.extend(cand[(cand >= a - ORIENT_TOL) & (cand <= b + ORIENT_TOL)].tolist())
     from .actions import unique_orientations
-    return unique_orientations(np.array(out), period, tol=PROOF_TOL)
+    return unique_orientations(np.array(out), period, tol=ORIENT_TOL)
 
 
-def prove_plan(vote: VoteCurve, period: float, model: str, steps, final: float,
+def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
                friction: Friction, *, part=None) -> Proof:
     """Compose a plan's exact step functions over the whole circle (polygon hulls).
 
@@ -267,11 +225,11 @@ def prove_plan(vote: VoteCurve, period: float, model: str, steps, final: float,
         Must be exact (``vote.exact``): a polygon hull.
     period : float
         Symmetry period 2*pi/k (radians).
-    model : {"push", "conveyor", "squeeze", "push-grasp"}
+    model : FeederModel or str
+        The plan's model: it gives each step's functions over the friction
+        range (:meth:`~feederplan.planning.model.FeederModel.step_functions`).
     steps : sequence
-        Concrete steps: ``alpha``, ``delta`` (push) or ``side``, ``beta``
-        (conveyor), or ``alpha``, ``action`` and ``delta`` (parallel jaws),
-        radians.
+        The model's typed steps (radians).
     final : float
         The plan's final orientation (radians, relative to the last fence).
     friction : Friction
@@ -284,67 +242,40 @@ def prove_plan(vote: VoteCurve, period: float, model: str, steps, final: float,
 
     Examples
     --------
-    >>> from types import SimpleNamespace as S
     >>> from feederplan.geometry.part import make_part
     >>> from feederplan.mechanics.vote import vote_curve
+    >>> from feederplan.planning.push import PushStep
     >>> vc = vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
-    >>> plan = [S(alpha=0.0, delta=np.pi / 2), S(alpha=np.pi / 4, delta=np.pi / 2)]
+    >>> plan = [PushStep(0.0, np.pi / 2, (np.pi / 2,) * 2), PushStep(np.pi / 4, np.pi / 2, (np.pi / 2,) * 2)]
     >>> prove_plan(vc, np.pi, "push", plan, 0.0, Friction(0.0)).ok
     True
     >>> prove_plan(vc, np.pi, "push", plan[:1], 0.0, Friction(0.0)).detail
     'not proved: after step 1 the part may be in 2 orientations (0, 90 deg)'
     """
-    from .actions import blocked_regions, tau_set
+    from .actions import unique_orientations
 
     if not vote.exact:
         raise ValueError("prove_plan: the proof needs a polygon hull (vote.exact)")
+    model = feeder_model(model)
     sets = []
     X = None
-    prev_off = 0.0
+    previous = None
     for k, st in enumerate(steps):
-        if model in ("squeeze", "push-grasp"):
-            t = (float(effective_direction(st.delta, friction.theta_lo)) if st.action == "push-grasp"
-                 else np.nan)
-            if st.action == "push-grasp" and t != float(effective_direction(st.delta, friction.theta_hi)):
-                return Proof(False, tuple(sets), f"not proved: push-grasp {k + 1} depends on friction")
-            f = _jaw_function(part, vote, st, t)
-            if len(f.stable) == 0:
-                return Proof(False, tuple(sets), f"not proved: step {k + 1} has no stable orientation")
-            bp = np.asarray(f.breakpoints)
-            if k == 0:
-                from .actions import unique_orientations
-                X = unique_orientations(np.asarray(f.stable), period, tol=PROOF_TOL)
-            else:
-                X = _outcomes(vote, period, [f], (bp, bp), X + st.alpha)
-            sets.append(X)
-            continue
-        t0, t1, jam = _step_taus(model, st, friction)
-        if jam:
-            return Proof(False, tuple(sets), f"not proved: fence {k + 1} at beta = "
-                         f"{np.degrees(st.beta):.2f} deg jams the part at mu = {friction.mu_hi:g}")
-        ts = tau_set(vote, t0, t1)
-        if ts.rolls:
-            return Proof(False, tuple(sets), f"not proved: step {k + 1} has no stable orientation "
-                         "for some friction value (the part rolls)")
-        bl = blocked_regions(vote, ts.lo, ts.hi)
-        b = np.concatenate([np.asarray(p.breakpoints) for p in ts.reps])
-        blocked = (np.concatenate([bl[0], b]), np.concatenate([bl[1], b]))
-        if model == "push":
-            shift = st.alpha if k else 0.0
+        try:
+            reps, blocked = model.step_functions(part, vote, st, friction, k)
+        except NotProved as why:
+            return Proof(False, tuple(sets), str(why))
+        if k == 0:     # from every orientation: the stable orientations of every function
+            X = unique_orientations(np.concatenate([np.asarray(p.stable) for p in reps]), period, tol=ORIENT_TOL)
         else:
-            off = np.pi - st.beta if st.side == "left" else st.beta
-            shift, prev_off = prev_off - off, off
-        if k == 0:     # from every orientation: the stable orientations of every tau
-            from .actions import unique_orientations
-            X = unique_orientations(np.concatenate([np.asarray(p.stable) for p in ts.reps]), period,
-                                    tol=PROOF_TOL)
-        else:
-            X = _outcomes(vote, period, ts.reps, blocked, X + shift)
+            X = _outcomes(vote, period, reps, blocked, X + model.shift(previous, st))
         sets.append(X)
+        previous = st
     d = np.abs(wrap(X - final + 0.5 * period, period) - 0.5 * period)
     if len(X) == 1 and d[0] <= FINAL_TOL:
+        every = f" for every mu in {friction}" if model.uses_friction else ""
         return Proof(True, tuple(sets), f"proved: every orientation ends at {np.degrees(final):.6g} deg "
-                     f"(modulo {np.degrees(period):g}) for every mu in {friction}, by exact composition "
+                     f"(modulo {np.degrees(period):g}){every}, by exact composition "
                      f"of the {len(steps)} step function{'s' if len(steps) != 1 else ''}")
     shown = ", ".join(f"{np.degrees(v):.6g}" for v in X[:6]) + (", ..." if len(X) > 6 else "")
     return Proof(False, tuple(sets), f"not proved: after step {len(steps)} the part may be in "

@@ -48,9 +48,10 @@ import numpy as np
 from ..errors import ConfigError, FeederplanError, GeometryError
 from ..geometry.part import Part, make_part
 from ..mechanics.friction import Friction
-from ..planning.feeder import MAX_LENGTH_LIMIT, MODELS, FeederSpec
+from ..planning.feeder import FeederSpec, check_max_length, check_min_margin, feeder_keys
+from ..planning.model import check_model_name, registered_models
 
-__all__ = ["PartFile", "load_part_file", "part_file_from_mapping", "MAX_FILE_BYTES",
+__all__ = ["PartFile", "load_part_file", "part_file_from_mapping", "strict_loader", "MAX_FILE_BYTES",
            "MAX_POINTS", "DEFAULT_MU"]
 
 #: Larger files are not parts.
@@ -64,7 +65,8 @@ OUTLINE_KEYS = ("polygon", "path", "svg", "dxf", "svg_file")
 #: Keys that go with a CAD outline.
 CAD_OPTIONS = {"dxf": ("layer", "block", "handle", "tolerance"), "svg_file": ("id", "tolerance")}
 FRICTION_KEYS = ("mu",)
-FEEDER_KEYS = ("model", "delta_deg", "beta_deg", "alternate", "belt_width", "max_length", "min_margin_deg")
+#: The ``feeder:`` keys: those every model reads and each registered model's own.
+FEEDER_KEYS = feeder_keys()
 UNITS = ("mm", "cm", "m", "in", "um")
 
 
@@ -230,42 +232,40 @@ def _friction(data, where):
     return Friction(v)
 
 
+def _setting(setting, value, where):
+    """A model's ``feeder:`` setting read as its kind says (angles into radians)."""
+    key = f"{where}.{setting.key}"
+    if setting.kind == "angle range":
+        lo, hi = setting.limits
+        a, b = _range(value, key, lo=lo, hi=hi, unit=" deg")
+        return (math.radians(a), math.radians(b))
+    if setting.kind == "bool":
+        if not isinstance(value, bool):
+            raise ConfigError(f"{key}: expected true or false, got {value!r}")
+        return value
+    if setting.kind == "length":
+        return _number(value, key, positive=True)
+    raise ValueError(f"unknown setting kind {setting.kind!r}")       # a model declared a new kind
+
+
 def _feeder(data, where):
     if not isinstance(data, dict):
         raise ConfigError(f"{where}: expected a mapping, got {data!r:.60}")
     _unknown(data, FEEDER_KEYS, where)
     kw = {}
     if "model" in data:
-        m = data["model"]
-        if m not in MODELS:
-            near = difflib.get_close_matches(str(m), MODELS, n=1)
-            hint = f" (did you mean {near[0]!r}?)" if near else ""
-            raise ConfigError(f"{where}.model: expected one of {', '.join(repr(v) for v in MODELS)}, "
-                              f"got {m!r}{hint}")
-        kw["model"] = m
-    if "delta_deg" in data:
-        a, b = _range(data["delta_deg"], f"{where}.delta_deg", lo=0, hi=180, unit=" deg")
-        kw["delta_range"] = (math.radians(a), math.radians(b))
-    if "beta_deg" in data:
-        a, b = _range(data["beta_deg"], f"{where}.beta_deg", lo=0, hi=90, unit=" deg")
-        kw["beta_range"] = (math.radians(a), math.radians(b))
-    if "alternate" in data:
-        if not isinstance(data["alternate"], bool):
-            raise ConfigError(f"{where}.alternate: expected true or false, got {data['alternate']!r}")
-        kw["alternate"] = data["alternate"]
-    if "belt_width" in data:
-        kw["belt_width"] = _number(data["belt_width"], f"{where}.belt_width", positive=True)
+        kw["model"] = check_model_name(data["model"], f"{where}.model")
+    seen = set()
+    for model in registered_models():
+        for setting in model.settings:
+            if setting.key in data and setting.key not in seen:
+                seen.add(setting.key)
+                kw[setting.attr] = _setting(setting, data[setting.key], where)
     if "max_length" in data:
-        n = data["max_length"]
-        if isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_LENGTH_LIMIT:
-            raise ConfigError(f"{where}.max_length: expected a whole number from 1 to {MAX_LENGTH_LIMIT}, "
-                              f"got {n!r}")
-        kw["max_length"] = n
+        kw["max_length"] = check_max_length(data["max_length"], f"{where}.max_length")
     if "min_margin_deg" in data:
         m = _number(data["min_margin_deg"], f"{where}.min_margin_deg", nonneg=True)
-        if m >= 45:
-            raise ConfigError(f"{where}.min_margin_deg: expected degrees from 0 to 45, got {m:g}")
-        kw["min_margin"] = math.radians(m)
+        kw["min_margin"] = check_min_margin(m, f"{where}.min_margin_deg")
     return FeederSpec(**kw)
 
 
@@ -340,7 +340,7 @@ def part_file_from_mapping(data, where: str = "part", *, base_dir: str | None = 
                     friction_given=friction_given, note=cad.note if cad is not None else "")
 
 
-def _loader():
+def strict_loader():
     """A safe YAML loader that reads 1e-3 as a number and refuses duplicate keys."""
     import re
 
@@ -402,7 +402,7 @@ def load_part_file(path) -> PartFile:
     except OSError as err:
         raise ConfigError(f"{path}: cannot read file ({err.strerror})") from None
     try:
-        data = yaml.load(text, Loader=_loader())
+        data = yaml.load(text, Loader=strict_loader())
     except yaml.MarkedYAMLError as err:
         mark = err.problem_mark
         loc = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""

@@ -86,9 +86,9 @@ def layout_document(plan, *, start=None):
     """
     import ezdxf
 
-    from ..planning.layout import START_ORIENTATION, _layout_geometry, _rot
+    from ..planning.layout import START_ORIENTATION, layout_geometry, rotation
 
-    if plan.model != "conveyor":
+    if not plan.feeder.uses_belt:
         raise FeederplanError("layout_document: a fence layout is drawn for conveyor plans, "
                               f"got a {plan.model!r} plan")
     start = START_ORIENTATION if start is None else float(start)
@@ -97,7 +97,7 @@ def layout_document(plan, *, start=None):
     W = float(plan.belt_width)
     half = 0.5 * W
     h = _TEXT * W
-    fences, path, ghosts, (belt_lo, belt_hi) = _layout_geometry(plan, start)
+    fences, path, ghosts, (belt_lo, belt_hi) = layout_geometry(plan, start)
 
     doc = ezdxf.new("R2010", units=INSUNITS.get(units, 0))
     for name, color in LAYERS.items():
@@ -119,7 +119,7 @@ def layout_document(plan, *, start=None):
     body = part.outline - part.com
     holes = [hh - part.com for hh in part.holes]
     for omega, at, layer in ((start, path[0], "PART_ENTRY"), (float(plan.final_world), path[-1], "PART_EXIT")):
-        R = _rot(omega)
+        R = rotation(omega)
         for ring in [body, *holes]:
             pts = ring @ R.T + at
             msp.add_lwpolyline([tuple(map(float, p)) for p in pts], close=True, dxfattribs={"layer": layer})

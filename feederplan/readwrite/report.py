@@ -117,49 +117,31 @@ def critical_table(d: dict) -> str:
     return "\n".join(lines)
 
 
-#: What one step of each model is called (singular, plural).
-NOUNS = {"push": ("push", "pushes"), "conveyor": ("fence", "fences"), "squeeze": ("squeeze", "squeezes"),
-         "push-grasp": ("push-grasp", "push-grasps")}
-
-
 def plan_table(plan: Plan, hint=None) -> str:
     """A readable table of a plan with its proof and verification figures.
 
-    ``hint`` (a :class:`feederplan.planning.plan.FrictionHint`) is printed with the
+    The columns and the wording are the plan's model's
+    (:meth:`~feederplan.planning.model.FeederModel.columns`); a model that
+    does not use friction (frictionless jaws) says nothing of it. ``hint``
+    (a :class:`feederplan.planning.solver.FrictionHint`) is printed with the
     warnings for a long plan or a small margin.
     """
     part = plan.part
     ver = plan.verification
-    noun = NOUNS[plan.model][plan.length != 1]
-    head = f"plan for {part.name}: {plan.length} {noun}, mu = {plan.friction}, symmetry {part.symmetry}-fold"
-    lines = [head]
-    if plan.model in ("squeeze", "push-grasp"):
-        lines.append(f"{'step':>4} {'alpha':>9} {'action':>10} {'delta':>8} {'margin':>8}  orientations after (deg)")
-        for i, s in enumerate(plan.steps, 1):
-            m = "-" if not np.isfinite(s.margin) else _d(s.margin, 2)
-            d = "-" if s.delta is None else _d(s.delta, 2)
-            lines.append(f"{i:4d} {_d(s.alpha, 2):>9} {s.action:>10} {d:>8} {m:>8}  "
-                         + ", ".join(_d(o, 2) for o in s.orientations))
-        lines.append("alpha: rotation of the gripper relative to the part before the step; a push-grasp's jaw "
-                     "pushes in direction delta, then both jaws close (frictionless jaws)")
-    elif plan.model == "push":
-        lines.append(f"{'step':>4} {'alpha':>9} {'delta':>8} {'tau':>15} {'margin':>8}  orientations after (deg)")
-        for i, s in enumerate(plan.steps, 1):
-            tau = (f"{_d(s.tau_range[0], 2)}" if s.tau_range[0] == s.tau_range[1]
-                   else f"{_d(s.tau_range[0], 1)}..{_d(s.tau_range[1], 1)}")
-            m = "-" if not np.isfinite(s.margin) else _d(s.margin, 2)
-            lines.append(f"{i:4d} {_d(s.alpha, 2):>9} {_d(s.delta, 2):>8} {tau:>15} {m:>8}  "
-                         + ", ".join(_d(o, 2) for o in s.orientations))
-        lines.append("alpha: rotation of the part relative to the fence before the push; "
-                     "delta: push direction (deg; see the README, Conventions)")
-    else:
-        lines.append(f"{'step':>4} {'side':>5} {'beta':>8} {'length':>9} {'margin':>8}  orientations after (deg)")
-        for i, s in enumerate(plan.steps, 1):
-            m = "-" if not np.isfinite(s.margin) else _d(s.margin, 2)
-            lines.append(f"{i:4d} {s.side:>5} {_d(s.beta, 2):>8} {s.fence_length:9.4g} {m:>8}  "
-                         + ", ".join(_d(o, 2) for o in s.orientations))
-        lines.append(f"beta: fence angle to the belt's motion; length across a belt {plan.belt_width:g} "
-                     f"{part.units} wide")
+    model = plan.feeder
+    noun = model.noun(plan.length)
+    head = f"plan for {part.name}: {plan.length} {noun}"
+    if model.uses_friction:
+        head += f", mu = {plan.friction}"
+    lines = [head + f", symmetry {part.symmetry}-fold"]
+    cols = model.columns(plan)
+    lines.append(f"{'step':>4} " + " ".join(f"{c.title:>{c.width}}" for c in cols)
+                 + f" {'margin':>8}  orientations after (deg)")
+    for i, s in enumerate(plan.steps, 1):
+        m = "-" if not np.isfinite(s.margin) else _d(s.margin, 2)
+        lines.append(f"{i:4d} " + " ".join(f"{c.cell(s):>{c.width}}" for c in cols) + f" {m:>8}  "
+                     + ", ".join(_d(o, 2) for o in s.orientations))
+    lines.append(model.legend_text(plan))
     edge = ("edge " + " - ".join(_pt(q) for q in plan.final_edge)) if plan.final_edge is not None \
         else "curve at " + _pt(plan.final_contact)
     lines.append(f"final: orientation {_d(plan.final, 3)} deg (modulo {np.degrees(plan.period):g}), "
@@ -171,12 +153,12 @@ def plan_table(plan: Plan, hint=None) -> str:
                      + " or ".join(f"{_d(v, 3)}" for v in plan.jaw_ambiguity)
                      + f" deg (modulo {360 / part.symmetry:g}); only its centre of mass tells them apart "
                      "(end with a push-grasp, --model push-grasp, to know which)")
-    if plan.model == "conveyor":
+    if plan.final_world is not None:
         lines.append(f"       world orientation after the last fence {_d(plan.final_world, 3)} deg")
     mtxt = "- (one step from any orientation)" if not np.isfinite(plan.margin) else f"{_d(plan.margin, 3)} deg"
     lines.append(f"margin: {mtxt}" + (
         f"; push directions may be off by {_d(plan.direction_margin, 3)} deg"
-        if plan.model == "push" and np.isfinite(plan.direction_margin) else ""))
+        if np.isfinite(plan.direction_margin) else ""))
     if ver.proof is not None:
         lines.append(ver.proof.detail)
     lines.append(f"verified: {ver.successes}/{ver.trials} trials ({ver.n_starts} starts x "
@@ -194,11 +176,11 @@ def plan_table(plan: Plan, hint=None) -> str:
                      "funnel boundary (in a rigid-body simulator such plans failed on half their starts); "
                      "--min-margin 2 asks for a safer, possibly longer plan")
     if hint is not None:
-        unit = NOUNS[plan.model][0]
+        unit = model.nouns[0]
         lines.append(f"hint: a fence friction of mu = {hint.mu:.3g} (anywhere in ({hint.interval[0]:.4g}, "
                      f"{hint.interval[1]:.4g}), between critical values) gives a {hint.length}-{unit} plan; "
                      "'feederplan sweep' compares fence surfaces")
-    crit = critical_mu(vote_curve(part))
+    crit = critical_mu(vote_curve(part)) if model.uses_friction else ()
     if len(crit):
         lo, hi = plan.friction.mu_lo, plan.friction.mu_hi
         near = crit[np.argmin(np.minimum(np.abs(crit - lo), np.abs(crit - hi)))]

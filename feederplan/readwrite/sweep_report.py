@@ -40,8 +40,8 @@ import math
 
 import numpy as np
 
+from ..planning.model import feeder_model
 from ..studies.results import ROW_KEYS, ModelPoint, Recommendation, SweepResult, SweepRow
-from .report import NOUNS
 
 __all__ = ["recommendation_text", "sweep_csv", "sweep_json", "sweep_table"]
 
@@ -76,13 +76,13 @@ def recommendation_text(rec: Recommendation) -> str:
     if rec.plan is None:
         return f"{rec.part} {rec.model}: no recommendation ({rec.reason})"
     lo, hi = rec.interval
-    unit = NOUNS[rec.model][rec.length != 1]
+    unit = feeder_model(rec.model).noun(rec.length)
 
     def deg(x):
         return "-" if not np.isfinite(x) else f"{np.degrees(x):.2f} deg"
 
     margin = f"margin {deg(rec.plan.margin)}"
-    if rec.model == "push":
+    if np.isfinite(rec.plan.direction_margin):
         margin += f", push direction margin {deg(rec.plan.direction_margin)}"
     if rec.required_margin < rec.asked_margin:
         margin += f" (no grid plan keeps the {np.degrees(rec.asked_margin):g} deg asked for)"

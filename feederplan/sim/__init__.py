@@ -64,7 +64,7 @@ from .rig import (
     make_rig,
     require_mujoco,
 )
-from .runs import JAW_MODELS, PlanRun, StepRun, jaw_plan_period, run_plan
+from .runs import RIG_STEPS, PlanRun, StepRun, jaw_plan_period, run_plan
 
 __all__ = [
     "SimulationUnavailable",
@@ -85,7 +85,7 @@ __all__ = [
     "squeeze_once",
     "JAW_SPEED",
     "JAW_FORCE",
-    "JAW_MODELS",
+    "RIG_STEPS",
     "jaw_plan_period",
     "PART_SIZE",
     "PART_MASS",

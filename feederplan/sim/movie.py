@@ -13,6 +13,7 @@ import numpy as np
 
 from ..errors import FeederplanError
 from ..geometry.part import Part
+from ..planning.model import feeder_model
 from .push import PushResult
 from .runs import StepRun
 
@@ -25,7 +26,7 @@ MOVIE_FRAMES_PER_STEP = 40
 
 def _step_title(plan_model: str, k: int, n: int, s: StepRun) -> str:
     what = f"push at delta = {np.degrees(s.delta):.1f} deg"
-    head = f"step {k + 1}/{n}: {what}" if plan_model == "push" else f"fence {k + 1}/{n}: {what}"
+    head = f"{feeder_model(plan_model).nouns[0]} {k + 1}/{n}: {what}"
     meas = "jammed" if s.jammed else ("did not settle" if s.rolled else
                                       f"-> {np.degrees(s.measured):.1f} deg")
     pred = "" if not math.isfinite(s.predicted) else f" (rules: {np.degrees(s.predicted):.1f})"

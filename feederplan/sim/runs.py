@@ -33,12 +33,14 @@ import numpy as np
 
 from ..errors import FeederplanError
 from ..geometry.part import Part
-from ..mechanics.vote import TWO_PI, wrap
+from ..mechanics.vote import wrap
+from ..planning.model import feeder_model
+from ..planning.registry import CONVEYOR, PUSH, PUSH_GRASP, SQUEEZE
 from .jaws import SqueezeResult, make_jaw_rig, squeeze_once
 from .push import PushResult, push_once
 from .rig import MATCH_TOL, MAX_PUSH, PART_SIZE, SENSE_ANGLE, make_rig
 
-__all__ = ["StepRun", "PlanRun", "run_plan", "JAW_MODELS", "jaw_plan_period"]
+__all__ = ["StepRun", "PlanRun", "run_plan", "RIG_STEPS", "jaw_plan_period"]
 
 
 def _deg(x) -> Optional[float]:
@@ -119,7 +121,8 @@ class PlanRun:
 
     Attributes
     ----------
-    model : {"push", "conveyor"}
+    model : str
+        The plan's model.
     mu : float
     phi0 : float
         Initial orientation (radians): relative to the first fence for free
@@ -163,108 +166,151 @@ class PlanRun:
                 "cpu_seconds": round(self.cpu_time, 3), "steps": [s.to_dict() for s in self.steps]}
 
 
-def _fence_offset(step) -> float:
-    """omega - phi at a conveyor fence (docs/mechanics.md)."""
-    return math.pi - step.beta if step.side == "left" else step.beta
+class _PushRigSteps:
+    """How the push rig runs the steps of a push or conveyor plan (one fresh push per step)."""
+
+    def __init__(self, direction, fence_lengths: bool):
+        self.direction = direction              # the push direction of a step (radians)
+        self.fence_lengths = fence_lengths      # the step's fence ends its push
+
+    def start(self, part, plan, fence_length_limit, options):
+        scale = PART_SIZE / part.size
+        max_push = float(options.pop("max_push", MAX_PUSH))
+        slides = [None] * len(plan.steps)
+        if self.fence_lengths and fence_length_limit:
+            slides = [None if st.fence_length is None else st.fence_length * scale for st in plan.steps]
+            # the fence travel that slides the part along the whole fence
+            need = [s / max(abs(math.cos(st.beta)), 0.05) for s, st in zip(slides, plan.steps) if s]
+            max_push = max([max_push] + need)
+        rig = make_rig(part, max_push=max_push)
+
+        def run(k, st, phi_in, mu, predicted, possible):
+            r = push_once(part, phi_in, self.direction(st), mu, rig=rig, max_push=max_push,
+                          max_slide=slides[k], **options)
+            return StepRun(index=k, phi_in=phi_in, delta=self.direction(st), measured=r.phi, predicted=predicted,
+                           possible=possible, sense=r.sense, rolled=r.rolled, push=r)
+        return run
+
+    def period(self, part, plan):
+        return part.period
+
+
+class _JawRigSteps:
+    """How the jaw rig runs the squeezes and push-grasps of a parallel-jaw plan."""
+
+    def direction(self, st):
+        return float(st.delta) if st.action == "push-grasp" else math.nan
+
+    def start(self, part, plan, fence_length_limit, options):
+        rig = make_jaw_rig(part)
+
+        def run(k, st, phi_in, mu, predicted, possible):
+            if st.action not in JAW_ACTIONS:
+                raise FeederplanError(f"plan.steps[{k}].action: expected 'squeeze' or 'push-grasp', "
+                                      f"got {st.action!r}")
+            pg = st.action == "push-grasp"
+            r = squeeze_once(part, phi_in, push_first=pg, delta=float(st.delta) if pg else 0.5 * math.pi, mu=mu,
+                             rig=rig, **options)
+            sense = 0 if abs(r.turned) < SENSE_ANGLE else (1 if r.turned > 0 else -1)
+            return StepRun(index=k, phi_in=phi_in, delta=self.direction(st), measured=r.phi, predicted=predicted,
+                           possible=possible, sense=sense, rolled=not r.settled, action=st.action, squeeze=r)
+        return run
+
+    def period(self, part, plan):
+        return jaw_plan_period(part, plan)
+
+
+#: The rig each feeder model runs on, keyed by the model.
+RIG_STEPS = {
+    PUSH: _PushRigSteps(lambda st: float(st.delta), fence_lengths=False),
+    CONVEYOR: _PushRigSteps(lambda st: float(st.push_direction), fence_lengths=True),
+    SQUEEZE: _JawRigSteps(),
+    PUSH_GRASP: _JawRigSteps(),
+}
 
 
 def run_plan(part: Part, plan, mu: float, phi0: float, *, tol: float = MATCH_TOL,
              fence_length_limit: bool = True, **push_options) -> PlanRun:
     """Simulate ``plan`` on ``part`` at fence friction ``mu`` from ``phi0``.
 
-    Every step is a fresh :func:`~feederplan.sim.push.push_once`: a free push starts at
-    phi = (measured orientation after the previous push) + alpha_k and is
-    pushed at delta_k; a conveyor fence takes the world orientation omega
-    (unchanged between fences) to phi = omega - (pi - beta) at a left fence
-    or omega - beta at a right fence and pushes at delta = beta (left) or
-    pi - beta (right). A conveyor fence is only as long as the plan says
-    (``PlanStep.fence_length``, across the plan's belt): by default its push
-    ends when the part has slid that far along it, settled or not, so a
-    fence too short to finish turning the part fails the run.
+    One loop runs every model: step k starts at phi = (measured orientation
+    after step k - 1) + the model's shift (:meth:`FeederModel.shift`) and
+    is simulated on the model's rig (:data:`RIG_STEPS`). On the push rig every
+    step is a fresh :func:`~feederplan.sim.push.push_once`: a free push at
+    delta_k; a conveyor fence takes the world orientation omega (unchanged
+    between fences) to phi = omega - (pi - beta) at a left fence or omega -
+    beta at a right fence and pushes at delta = beta (left) or pi - beta
+    (right). A conveyor fence is only as long as the plan says
+    (``ConveyorStep.fence_length``, across the plan's belt): by default its
+    push ends when the part has slid that far along it, settled or not, so
+    a fence too short to finish turning the part fails the run. On the jaw
+    rig each step is a :func:`~feederplan.sim.jaws.squeeze_once`.
 
     Parameters
     ----------
     part : Part
     plan : Plan
-        A plan from :func:`feederplan.planning.solver.solve` (``plan.model`` "push",
-        "conveyor", "squeeze" or "push-grasp"; the last two are run by
-        :func:`~feederplan.sim.jaws.squeeze_once`, see :func:`jaw_plan_period`).
+        A plan from :func:`feederplan.planning.solver.solve` (``plan.model``
+        "push", "conveyor", "squeeze" or "push-grasp"; see :func:`jaw_plan_period`).
     mu : float
         Fence/part friction for every step.
     phi0 : float
-        Initial orientation (radians): relative to the first fence (push),
-        or the world orientation (conveyor).
+        Initial orientation (radians): relative to the first fence (push,
+        parallel jaws), or the world orientation (conveyor).
     tol : float
         Largest final error (radians, modulo the symmetry period) counted
         as a match.
     fence_length_limit : bool
         Conveyor plans: stop each push at the fence's length (see above).
     **push_options
-        Passed to :func:`~feederplan.sim.push.push_once` (``speed``, ``max_push``, ...).
+        Passed to :func:`~feederplan.sim.push.push_once` (``speed``, ``max_push``, ...)
+        or :func:`~feederplan.sim.jaws.squeeze_once`.
 
     Returns
     -------
     PlanRun
     """
-    if plan.model in JAW_MODELS:
-        return _run_jaw_plan(part, plan, mu, phi0, tol=tol, **push_options)
     from ..mechanics.vote import vote_curve
-    from ..planning.verify import simulate as rules
 
-    if plan.model not in ("push", "conveyor"):
-        raise FeederplanError(f"plan.model: expected 'push', 'conveyor', 'squeeze' or 'push-grasp', "
-                              f"got {plan.model!r}")
+    try:
+        model = feeder_model(plan.model, "plan.model")
+    except FeederplanError as err:
+        raise FeederplanError(str(err)) from None
+    rig_steps = RIG_STEPS[model]
     cpu0 = time.process_time()
-    scale = PART_SIZE / part.size
-    max_push = float(push_options.pop("max_push", MAX_PUSH))
-    slides = [None] * len(plan.steps)
-    if plan.model == "conveyor" and fence_length_limit:
-        slides = [None if st.fence_length is None else st.fence_length * scale for st in plan.steps]
-        # the fence travel that slides the part along the whole fence
-        need = [s / max(abs(math.cos(st.beta)), 0.05) for s, st in zip(slides, plan.steps) if s]
-        max_push = max([max_push] + need)
-    rig = make_rig(part, max_push=max_push)
     vote = vote_curve(part)
-    theta = math.atan(mu)
+    run_step = rig_steps.start(part, plan, fence_length_limit, dict(push_options))
     steps = []
-    x = float(phi0)             # push: phi after the last push; conveyor: omega
-    jammed = False
-    rolled = False
+    x = float(phi0)             # the measured orientation, relative to the last step's frame
+    pred = float(phi0)          # ... as the rules predict it from phi0
+    previous = None
+    jammed = rolled = False
     for k, st in enumerate(plan.steps):
-        pred = float(rules(vote, plan.model, plan.steps[:k + 1], mu, np.array([phi0]))[0][0])
-        possible = tuple(float(v) for v in st.orientations)
-        if plan.model == "push":
-            phi_in = float(wrap(x + (st.alpha if k else 0.0)))
-            delta = float(st.delta)
-        else:
-            off = _fence_offset(st)
-            phi_in = float(wrap(x - off))
-            delta = float(st.beta if st.side == "left" else math.pi - st.beta)
-            if st.beta >= 0.5 * math.pi - theta:
-                steps.append(StepRun(index=k, phi_in=phi_in, delta=delta, measured=math.nan,
-                                     predicted=pred, possible=possible, sense=0, rolled=False,
-                                     jammed=True))
-                jammed = True
-                break
-        r = push_once(part, phi_in, delta, mu, rig=rig, max_push=max_push, max_slide=slides[k],
-                      **push_options)
+        shift = model.shift(previous, st)
+        phi_in = float(wrap(x + shift))
+        f = model.step_function(part, vote, st, mu)
+        possible = tuple(float(v) for v in getattr(st, "orientations", ()))
+        if f is None:           # the rules say the step jams the part: no push is simulated
+            steps.append(StepRun(index=k, phi_in=phi_in, delta=rig_steps.direction(st), measured=math.nan,
+                                 predicted=math.nan, possible=possible, sense=0, rolled=False, jammed=True))
+            jammed = True
+            break
+        pred = float(f(np.array([wrap(pred + shift)]))[0])
+        r = run_step(k, st, phi_in, mu, pred, possible)
         rolled = rolled or r.rolled
-        steps.append(StepRun(index=k, phi_in=phi_in, delta=delta, measured=r.phi, predicted=pred,
-                             possible=possible, sense=r.sense, rolled=r.rolled, push=r))
-        x = r.phi if plan.model == "push" else float(wrap(r.phi + off))
+        steps.append(r)
+        x = r.measured
+        previous = st
     final = math.nan if jammed else steps[-1].measured
-    predicted = steps[-1].predicted if not jammed else math.nan
-    if len(steps) < len(plan.steps):
-        predicted = float(rules(vote, plan.model, plan.steps, mu, np.array([phi0]))[0][0])
-    err = math.inf if not math.isfinite(final) else _mod_distance(final, plan.final, part.period)
+    predicted = math.nan if jammed else pred
+    period = rig_steps.period(part, plan)
+    err = math.inf if not math.isfinite(final) else _mod_distance(final, plan.final, period)
     matched = bool((not jammed) and (not rolled) and err <= tol)
-    return PlanRun(model=plan.model, mu=float(mu), phi0=float(phi0), steps=tuple(steps), final=final,
-                   predicted=predicted, target=float(plan.final), period=part.period, error=err,
+    return PlanRun(model=model.name, mu=float(mu), phi0=float(phi0), steps=tuple(steps), final=final,
+                   predicted=predicted, target=float(plan.final), period=period, error=err,
                    matched=matched, tol=tol, cpu_time=time.process_time() - cpu0)
 
 
-#: Plan models run on the jaw rig.
-JAW_MODELS = ("squeeze", "push-grasp")
 #: Step actions of a parallel-jaw plan.
 JAW_ACTIONS = ("squeeze", "push-grasp")
 
@@ -282,7 +328,7 @@ def jaw_plan_period(part: Part, plan) -> float:
     >>> from types import SimpleNamespace
     >>> from feederplan.geometry.part import make_part
     >>> tri = make_part([[0, 0], [4, 0], [0, 3]])
-    >>> plan = SimpleNamespace(steps=[SimpleNamespace(alpha=0.0, action="squeeze")])
+    >>> plan = SimpleNamespace(model="squeeze", steps=[SimpleNamespace(alpha=0.0, action="squeeze")])
     >>> round(math.degrees(jaw_plan_period(tri, plan)), 6)
     180.0
     >>> plan.steps[0].action = "push-grasp"
@@ -292,54 +338,4 @@ def jaw_plan_period(part: Part, plan) -> float:
     given = getattr(plan, "final_period", None)
     if given is not None:
         return float(given)
-    if plan.steps and plan.steps[-1].action == "push-grasp":
-        return part.period
-    return TWO_PI / math.lcm(int(part.symmetry), 2)
-
-
-def _jaw_rules(part: Part, action: str, delta: float, mu: float):
-    """The squeeze or push-grasp function of a step (feederplan.mechanics.squeeze)."""
-    from ..mechanics.funnels import effective_direction
-    from ..mechanics.squeeze import push_grasp_function, squeeze_function
-
-    if action == "squeeze":
-        return squeeze_function(part)
-    tau = float(effective_direction(delta, math.atan(mu)))
-    return push_grasp_function(part, tau)
-
-
-def _run_jaw_plan(part: Part, plan, mu: float, phi0: float, *, tol: float = MATCH_TOL,
-                  **squeeze_options) -> PlanRun:
-    """Simulate a squeeze or push-grasp plan: phi_k = step_k(phi_{k-1} + alpha_k)."""
-    cpu0 = time.process_time()
-    rig = make_jaw_rig(part)
-    steps = []
-    x = float(phi0)            # the part's orientation relative to the jaws, measured
-    pred = float(phi0)         # ... as the rules predict it from phi0
-    rolled = False
-    for k, st in enumerate(plan.steps):
-        action = st.action
-        if action not in JAW_ACTIONS:
-            raise FeederplanError(f"plan.steps[{k}].action: expected 'squeeze' or 'push-grasp', "
-                                  f"got {action!r}")
-        delta = float(getattr(st, "delta", None) or 0.5 * math.pi)
-        alpha = float(st.alpha)
-        phi_in = float(wrap(x + alpha))
-        f = _jaw_rules(part, action, delta, mu)
-        pred = float(f(np.array([wrap(pred + alpha)]))[0])
-        r = squeeze_once(part, phi_in, push_first=action == "push-grasp", delta=delta, mu=mu, rig=rig,
-                         **squeeze_options)
-        rolled = rolled or not r.settled
-        sense = 0 if abs(r.turned) < SENSE_ANGLE else (1 if r.turned > 0 else -1)
-        possible = tuple(float(v) for v in getattr(st, "orientations", ()))
-        steps.append(StepRun(index=k, phi_in=phi_in, delta=delta if action == "push-grasp" else math.nan,
-                             measured=r.phi, predicted=pred, possible=possible, sense=sense,
-                             rolled=not r.settled, action=action, squeeze=r))
-        x = r.phi
-    period = jaw_plan_period(part, plan)
-    final = steps[-1].measured if steps else float(phi0)
-    err = _mod_distance(final, plan.final, period)
-    matched = bool(not rolled and err <= tol)
-    return PlanRun(model=plan.model, mu=float(mu), phi0=float(phi0), steps=tuple(steps), final=final,
-                   predicted=pred, target=float(plan.final), period=period, error=err, matched=matched,
-                   tol=tol, cpu_time=time.process_time() - cpu0)
+    return feeder_model(getattr(plan, "model", "squeeze")).final_period(part, plan.steps)

@@ -94,19 +94,23 @@ import numpy as np
 from ..errors import ConfigError
 from ..geometry.part import Part
 from ..mechanics.critical import critical_mu
-from ..planning.feeder import MODELS, FeederSpec
+from ..planning.feeder import FeederSpec
+from ..planning.model import model_names
 from .backends import _Dask, _Local, _Progress, _run_all, _Serial
 from .grid import DEFAULT_MU_GRID, _grid
 from .recommendation import MIN_MARGIN, _recommend_task
 from .results import PartSweep, SweepResult
 from .solving import DEFAULT_STARTS, _grid_chunk, _vote
 
-__all__ = ["GRID_TASKS_PER_WORKER", "sweep"]
+__all__ = ["GRID_TASKS_PER_WORKER", "sweep", "sweep_models", "model_choices", "check_count"]
 
 #: Grid tasks per worker (smaller chunks balance better, larger ones cost less to send).
 GRID_TASKS_PER_WORKER = 16
 
-_MODEL_CHOICES = {**{m: (m,) for m in MODELS}, "both": ("push", "conveyor"), "all": MODELS}
+def model_choices() -> dict:
+    """What ``--model`` of a sweep accepts: each model, ``"both"`` (push and conveyor) and ``"all"``."""
+    names = model_names()
+    return {**{m: (m,) for m in names}, "both": ("push", "conveyor"), "all": names}
 
 
 @dataclass(frozen=True)
@@ -157,24 +161,33 @@ def _labels(pfs):
     return labels
 
 
-def _models(model) -> tuple:
+def sweep_models(model) -> tuple:
+    """The models a sweep's ``model`` argument names (a choice of :func:`model_choices` or a sequence).
+
+    Examples
+    --------
+    >>> sweep_models("both")
+    ('push', 'conveyor')
+    """
+    choices = model_choices()
+    names = model_names()
     if isinstance(model, str):
-        if model not in _MODEL_CHOICES:
+        if model not in choices:
             import difflib
-            near = difflib.get_close_matches(model, list(_MODEL_CHOICES), n=1)
+            near = difflib.get_close_matches(model, list(choices), n=1)
             hint = f" (did you mean {near[0]!r}?)" if near else ""
-            names = ", ".join(repr(m) for m in _MODEL_CHOICES)
-            raise ConfigError(f"--model: expected one of {names}, got {model!r}{hint}")
-        return _MODEL_CHOICES[model]
+            raise ConfigError(f"--model: expected one of {', '.join(repr(m) for m in choices)}, got {model!r}{hint}")
+        return choices[model]
     ms = tuple(model)
-    bad = [m for m in ms if m not in MODELS]
+    bad = [m for m in ms if m not in names]
     if bad or not ms:
-        raise ConfigError(f"--model: expected models among {', '.join(repr(m) for m in MODELS)}, "
+        raise ConfigError(f"--model: expected models among {', '.join(repr(m) for m in names)}, "
                           f"got {list(ms)!r}")
-    return tuple(m for m in MODELS if m in ms)
+    return tuple(m for m in names if m in ms)
 
 
-def _check_int(v, flag, lo):
+def check_count(v, flag, lo):
+    """``v`` as an int if it is a whole number >= ``lo`` (a CLI count), else a ConfigError."""
     if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < lo:
         raise ConfigError(f"{flag}: expected a whole number >= {lo}, got {v!r}")
     return int(v)
@@ -231,9 +244,9 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
     grid = _grid(mu)
     if grid_text is None and isinstance(mu, str):
         grid_text = mu
-    ms = _models(models)
-    jobs = _check_int(jobs, "--jobs", 1)
-    n_starts = _check_int(n_starts, "--starts", 1000)
+    ms = sweep_models(models)
+    jobs = check_count(jobs, "--jobs", 1)
+    n_starts = check_count(n_starts, "--starts", 1000)
     if not (isinstance(min_margin, (int, float)) and 0 <= min_margin < math.pi):
         raise ConfigError(f"--min-margin: expected an angle from 0 to 180 deg, got {min_margin!r}")
     pfs = _as_part_files(parts)

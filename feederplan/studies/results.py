@@ -32,7 +32,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..geometry.part import Part
-from ..planning.feeder import MODELS, FeederSpec
+from ..planning.feeder import FeederSpec
+from ..planning.model import model_names
 
 __all__ = ["ROW_KEYS", "ModelPoint", "PartSweep", "Recommendation", "SweepResult", "SweepRow"]
 
@@ -119,7 +120,7 @@ class SweepRow:
     def to_dict(self) -> dict:
         """The JSON row (degrees; null for a missing plan or an infinite margin)."""
         d = {"part": self.part, "mu": float(self.mu)}
-        for m in (m for m in MODELS if m in ("push", "conveyor") or m in self.results):
+        for m in (m for m in model_names() if m in ("push", "conveyor") or m in self.results):
             r = self.results.get(m)
             d[f"{m}_length"] = None if r is None else r.length
             d[f"{m}_margin_deg"] = None if r is None or r.length is None else _deg(r.margin)

@@ -47,24 +47,22 @@ __all__ = ["DEFAULT_STARTS", "VOTE_CACHE_SIZE"]
 DEFAULT_STARTS = N_STARTS
 
 
-def _spec_at(spec: FeederSpec, model: str, mu_hi: float):
-    """(spec, note, reason): the spec for friction up to mu_hi, fences cut below jamming
-    (:meth:`FeederSpec.usable_beta_range`, as ``solve`` does)."""
+def _spec_at(spec: FeederSpec, model: str, mu_hi: float, part: Part):
+    """(spec, note, reason): the spec for friction up to mu_hi as the model prepares it
+    (:meth:`FeederModel.prepare`: fences cut below jamming, as ``solve`` does)."""
     spec = spec.with_model(model)
-    if model != "conveyor":
-        return spec, None, None
     try:
-        beta_range, note = spec.usable_beta_range(Friction(mu_hi), where="feeder")
+        spec, notes = spec.feeder.prepare(spec, Friction(mu_hi), part, where="feeder")
     except ConfigError as err:
         return None, None, f"{err}".replace("feeder.beta_deg: ", "", 1)
-    return replace(spec, beta_range=beta_range), note, None
+    return spec, (notes[0] if notes else None), None
 
 
 def _solve(part, spec, model, friction, n_starts, max_length=None, n_mu=N_MU, where="feeder"):
     """(plan or None, reason, note) for one model and friction."""
     from ..planning.solver import solve
 
-    s, note, reason = _spec_at(spec, model, friction.mu_hi)
+    s, note, reason = _spec_at(spec, model, friction.mu_hi, part)
     if s is None:
         return None, reason, None
     if max_length is not None:

@@ -1,0 +1,295 @@
+"""The feeder-model protocol: what one kind of step can do, as one object.
+
+A *feeder model* is a kind of orienting step: a free push, a conveyor fence,
+a squeeze, a push-grasp. Everything that differs between them lives in one
+subclass of :class:`FeederModel` in one module (:mod:`~feederplan.planning.push`,
+:mod:`~feederplan.planning.conveyor`, :mod:`~feederplan.planning.jaws`), and
+the rest of the library asks the model object it gets from the registry
+(:func:`feeder_model`), never compares names. Adding a model is one module
+and one line in :mod:`feederplan.planning.registry` (docs/planning.md,
+"Adding a feeder model").
+
+The protocol, in the order the pipeline uses it:
+
+* **settings**: the ``feeder:`` keys the model reads (:class:`Setting`,
+  with their limits), and :meth:`FeederModel.prepare`, which narrows the
+  settings to what the physics allows (the conveyor cuts fence angles
+  below jamming);
+* **search**: :meth:`FeederModel.search` (the shortest, largest-margin plan
+  as typed steps) and :meth:`FeederModel.shortest` (its length only);
+* **concrete steps**: :meth:`FeederModel.shift` (the rotation before a
+  step), :meth:`FeederModel.step_function` (what a step does at one
+  friction value: the re-simulation) and :meth:`FeederModel.step_functions`
+  (what it may do over a friction range: the proof);
+* **the result**: :meth:`FeederModel.final_period`,
+  :meth:`FeederModel.resting` (what the part rests on at the end), the
+  model's typed step (``step_type``, with ``to_dict``/``from_dict``),
+  its table columns (:class:`Column`) and wording.
+
+Model classes hold data and mechanics only; readers, writers, pictures and
+simulators keep small adapters keyed by the model object.
+"""
+
+from __future__ import annotations
+
+import abc
+import difflib
+from dataclasses import dataclass
+from typing import Callable, Optional
+
+import numpy as np
+
+from ..errors import ConfigError
+
+__all__ = ["FeederModel", "Setting", "Column", "ModelPlan", "NotProved", "register_model", "feeder_model",
+           "model_names", "registered_models", "check_model_name", "deg", "number", "orientations_from_dict"]
+
+
+@dataclass(frozen=True)
+class Setting:
+    """One ``feeder:`` key a model reads.
+
+    Attributes
+    ----------
+    key : str
+        The key in the part file (``"delta_deg"``).
+    attr : str
+        The :class:`~feederplan.planning.feeder.FeederSpec` attribute it sets.
+    kind : {"angle range", "bool", "length"}
+        How the value is read: a range [min, max] of degrees strictly
+        between ``limits``, true/false, or a positive length in the part's units.
+    limits : tuple
+        ``(lo, hi)`` for an angle range (degrees, exclusive).
+    """
+
+    key: str
+    attr: str
+    kind: str
+    limits: tuple = ()
+
+
+@dataclass(frozen=True)
+class Column:
+    """One column of a model's plan table: its title, width and cell text."""
+
+    title: str
+    width: int
+    cell: Callable
+
+
+@dataclass(frozen=True)
+class ModelPlan:
+    """What a model's search returns: typed steps, their period and notes.
+
+    Attributes
+    ----------
+    steps : tuple
+        The model's typed steps (radians).
+    period : float
+        The period (radians) of the final orientation.
+    final : float
+        The final orientation, relative to the last step's frame (radians).
+    """
+
+    steps: tuple
+    period: float
+    final: float
+
+
+class NotProved(Exception):
+    """A step that the exact composition cannot take (its text is the proof's detail)."""
+
+
+class FeederModel(abc.ABC):
+    """The protocol every feeder model follows (one instance per model, in the registry).
+
+    Attributes
+    ----------
+    name : str
+        The model's name in part files, the CLI and JSON.
+    nouns : (str, str)
+        What one step is called, singular and plural ("push", "pushes").
+    step_type : type or tuple of type
+        The model's typed step(s).
+    uses_friction : bool
+        False for a model whose outcome does not depend on mu (frictionless
+        jaws): its output says nothing of friction.
+    settings : tuple of Setting
+        The ``feeder:`` keys the model reads (besides ``model``,
+        ``max_length`` and ``min_margin_deg``, which every model reads).
+    bitmap : bool
+        The seed paper's bitmap planner plans this model too.
+    uses_belt : bool
+        The plan's steps stand over a belt of a width (``belt_width``).
+    legend : str
+        The line under the plan table that explains its columns.
+    """
+
+    name: str = ""
+    nouns: tuple = ("step", "steps")
+    step_type: type = object
+    uses_friction: bool = True
+    settings: tuple = ()
+    bitmap: bool = False
+    uses_belt: bool = False
+    legend: str = ""
+
+    def __repr__(self) -> str:
+        return f"<feeder model {self.name!r}>"
+
+    def noun(self, n: int) -> str:
+        """The step's name for ``n`` steps (``"1 push"``, ``"3 pushes"``)."""
+        return self.nouns[n != 1]
+
+    # -- settings ---------------------------------------------------------------------------
+    def prepare(self, spec, friction, part, *, where: str = "feeder"):
+        """(spec, notes): the settings narrowed to what the physics allows at ``friction``.
+
+        The default changes nothing.
+        """
+        return spec, ()
+
+    # -- search -----------------------------------------------------------------------------
+    @abc.abstractmethod
+    def search(self, part, vote, friction, spec, *, where: str = "feeder") -> ModelPlan:
+        """The shortest plan with the largest margin (raises NoPlanError when none exists)."""
+
+    @abc.abstractmethod
+    def shortest(self, part, vote, friction, spec) -> int:
+        """The length of the shortest plan (no margin search; raises NoPlanError)."""
+
+    def bitmap_step(self, part, action, friction, spec):
+        """A step of the bitmap planner's plan from its (shift, direction or side) pair."""
+        raise ConfigError(f"planner: the bitmap planner plans pushes and fences, got model {self.name!r}")
+
+    # -- concrete steps ---------------------------------------------------------------------
+    @abc.abstractmethod
+    def shift(self, previous, step) -> float:
+        """Rotation (radians) of the part relative to ``step``'s frame before it.
+
+        ``previous`` is the step before (None for the first): an orientation
+        relative to the previous step's frame, plus this shift, is relative
+        to this step's.
+        """
+
+    @abc.abstractmethod
+    def step_function(self, part, vote, step, mu: float):
+        """The step's function at friction ``mu`` (callable on orientations, with
+        ``margin``, ``stable`` and ``breakpoints``), or None where the step jams the part."""
+
+    @abc.abstractmethod
+    def step_functions(self, part, vote, step, friction, index: int = 0) -> tuple:
+        """(functions, blocked) of the step over a friction range, for the exact proof.
+
+        ``functions`` are one step function per topology cell (their union
+        is every outcome), ``blocked`` the arrays (lo, hi) of orientations
+        whose outcome may change inside the range. Raises :class:`NotProved`
+        with the reason when the composition cannot take the step
+        (``index`` is the step's place in the plan, for that reason).
+        """
+
+    def final_period(self, part, steps) -> float:
+        """The period (radians) of the plan's final orientation (the part's symmetry)."""
+        return part.period
+
+    @abc.abstractmethod
+    def resting(self, part, vote, period, final, step) -> tuple:
+        """(edge, contact, jaw contacts or None) of the final orientation after ``step``."""
+
+    # -- output -----------------------------------------------------------------------------
+    @abc.abstractmethod
+    def columns(self, plan) -> tuple:
+        """The :class:`Column` of the plan table between the step number and the margin."""
+
+    def legend_text(self, plan) -> str:
+        """The line under the plan table."""
+        return self.legend
+
+    def final_extras(self, plan) -> dict:
+        """Model-specific keys of the JSON ``final`` object."""
+        return {}
+
+    def plan_extras(self, plan) -> dict:
+        """Model-specific top-level keys of the plan's JSON."""
+        return {}
+
+    def step_from_dict(self, data: dict, *, where: str, friction, belt_width: float, part_size: float):
+        """A typed step from its ``to_dict`` form (raises ConfigError naming the key ``where``)."""
+        return self.step_type.from_dict(data, where=where, friction=friction, belt_width=belt_width,
+                                        part_size=part_size)
+
+
+_REGISTRY: dict = {}
+
+
+def register_model(model: FeederModel) -> FeederModel:
+    """Add ``model`` to the registry (its name must be new)."""
+    if not model.name or model.name in _REGISTRY:
+        raise ValueError(f"register_model: a model needs a new name, got {model.name!r}")
+    _REGISTRY[model.name] = model
+    return model
+
+
+def model_names() -> tuple:
+    """The registered models' names, in registration order."""
+    return tuple(_REGISTRY)
+
+
+def registered_models() -> tuple:
+    """The registered model objects, in registration order."""
+    return tuple(_REGISTRY.values())
+
+
+def check_model_name(name, where: str = "feeder.model") -> str:
+    """``name`` if it names a registered model, else a ConfigError with a did-you-mean."""
+    if isinstance(name, str) and name in _REGISTRY:
+        return name
+    near = difflib.get_close_matches(str(name), list(_REGISTRY), n=1)
+    hint = f" (did you mean {near[0]!r}?)" if near else ""
+    raise ConfigError(f"{where}: expected one of {', '.join(repr(m) for m in _REGISTRY)}, got {name!r}{hint}")
+
+
+def feeder_model(name, where: str = "feeder.model") -> FeederModel:
+    """The registered model called ``name`` (a FeederModel passes through).
+
+    Examples
+    --------
+    >>> import feederplan.planning
+    >>> feeder_model("conveyor").nouns
+    ('fence', 'fences')
+    >>> feeder_model("pushh")
+    Traceback (most recent call last):
+    ...
+    feederplan.errors.ConfigError: feeder.model: expected one of 'push', 'conveyor', 'squeeze', 'push-grasp', got 'pushh' (did you mean 'push'?)
+    """
+    if isinstance(name, FeederModel):
+        return name
+    return _REGISTRY[check_model_name(name, where)]
+
+
+def deg(x) -> Optional[float]:
+    """Degrees, rounded to 1e-9 deg (None for an infinite value): the JSON's angles."""
+    x = float(x)
+    return float(np.round(np.degrees(x), 9)) if np.isfinite(x) else None
+
+
+def number(v, where: str) -> float:
+    """``v`` as a finite float, else a ConfigError naming ``where`` (plan files).
+
+    Examples
+    --------
+    >>> number(3, "plan.yaml: mu")
+    3.0
+    >>> number("x", "plan.yaml: mu")
+    Traceback (most recent call last):
+    ...
+    feederplan.errors.ConfigError: plan.yaml: mu: expected a finite number, got 'x'
+    """
+    if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v):
+        raise ConfigError(f"{where}: expected a finite number, got {v!r:.40}")
+    return float(v)
+
+
+def orientations_from_dict(data: dict, where: str) -> tuple:
+    """A step's ``orientations_deg`` (optional) in radians."""
+    return tuple(float(np.radians(number(o, f"{where}.orientations_deg"))) for o in data.get("orientations_deg", []))
