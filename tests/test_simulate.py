@@ -96,19 +96,33 @@ def test_rig_follows_simulation_md():
 
 def test_fence_friction_acts_along_the_fence_only():
     """MuJoCo's contact frame for the fence: first tangent vertical, second along x."""
-    r = sim.push_once(RECT, math.radians(30), math.radians(70), 0.3, max_push=0.01,
-                      settle_distance=1.0)
+    from feederplan.sim.loop import PushSettling
+    from feederplan.sim.push import _start_push
+    from feederplan.sim.rig import IMPOSE_EVERY
+
     rig = sim.make_rig(RECT)
-    d = rig.data
+    delta, mu, speed = math.radians(70), 0.3, sim.FENCE_SPEED
+    ep = _start_push(rig, math.radians(30), delta, mu)
+    ep.rest((0.0,), record=False)
+    settling = PushSettling(ep, rig.fence_geom, 1.0, 0.0)
+    while not settling.contact:                           # push until the fence touches the hull
+        assert speed * (ep.time - ep.t0) < 0.01
+        ep.move((speed * (ep.time - ep.t0),), (speed,), IMPOSE_EVERY)
+        settling.update(speed * (ep.time - ep.t0))
+    d = ep.data
     frames = [c.frame.reshape(3, 3) for c in d.contact
               if {int(c.geom[0]), int(c.geom[1])} == {rig.fence_geom, rig.hull_geom}]
-    assert frames and r.distance * rig.scale == pytest.approx(0.01, abs=1e-3)
+    assert frames
     for f in frames:
         assert abs(f[0, 1]) == pytest.approx(1.0, abs=1e-3)          # normal along y
         assert abs(f[1, 2]) == pytest.approx(1.0, abs=1e-3)          # first tangent along z
         assert abs(f[2, 0]) == pytest.approx(1.0, abs=1e-3)          # second along x
-    fr = rig.model.pair_friction[rig.fence_pair]
+    fr = ep.model.pair_friction[rig.fence_pair]
     assert fr[0] <= 1e-3 and fr[1] == pytest.approx(0.3)
+    assert ep.model.jnt_axis[rig.slide] == pytest.approx([math.cos(delta), math.sin(delta), 0.0])
+    # the push's direction and friction went into the episode's copy, not into the rig
+    assert rig.model.pair_friction[rig.fence_pair][:2] == pytest.approx([1.0, 1.0])
+    assert rig.model.jnt_axis[rig.slide] == pytest.approx([0.0, 1.0, 0.0])
 
 
 def test_slab_inertia_of_a_rectangle():

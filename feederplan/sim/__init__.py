@@ -11,7 +11,12 @@ Modules
 -------
 rig
     The push rig's constants, the part's MJCF model (mass, inertia, support
-    spheres), :class:`Rig` and :func:`make_rig`; :func:`require_mujoco`.
+    spheres), the rig base :class:`~feederplan.sim.rig.BaseRig`, :class:`Rig`
+    and :func:`make_rig`; :func:`require_mujoco`.
+loop
+    The simulation loop both rigs share: one call's :class:`~feederplan.sim.loop.Episode`
+    (a per-call copy of the rig's model, stepping, contacts, yaw unwrapping),
+    the argument checks and the settling tests.
 push
     One push of the fence until the part settles: :func:`push_once`, :class:`PushResult`.
 jaws

@@ -5,6 +5,10 @@ between two jaw boxes on slide joints; :func:`squeeze_once` closes them on
 the part (a squeeze), or first pushes it with the bottom jaw like a fence
 (a push-grasp), and reads the outcome into a :class:`SqueezeResult`. The
 rules it is checked against are those of :mod:`feederplan.mechanics.squeeze`.
+The stepping, contact test, settling tests and yaw unwrapping are the
+simulation loop's (:mod:`feederplan.sim.loop`), shared with the push rig;
+each call runs on its own copy of the rig's model, so a cached rig serves
+concurrent calls.
 
 References
 ----------
@@ -14,8 +18,6 @@ References
 
 from __future__ import annotations
 
-import bisect
-import functools
 import math
 import time
 from dataclasses import dataclass, field
@@ -23,10 +25,9 @@ from typing import Optional
 
 import numpy as np
 
-from ..errors import FeederplanError
 from ..geometry.part import Part
 from ..mechanics.vote import wrap
-from .push import _angle_diff, _fence_friction, _flat_contact, _yaw
+from .loop import Episode, PushSettling, SettleWindow, check_direction, check_friction, hull_heights, rig_for
 from .rig import (
     FENCE_MASS,
     FENCE_SPEED,
@@ -34,14 +35,13 @@ from .rig import (
     MIN_MU,
     PART_SIZE,
     RECORD_EVERY,
-    REST_TIME,
     SETTLE_ANGLE,
     SETTLE_DISTANCE,
     SOLIMP,
     TABLE_MU,
+    BaseRig,
     _fmt,
-    _part_xml,
-    _scene_xml,
+    cached_rig,
     require_mujoco,
 )
 
@@ -85,9 +85,11 @@ SETTLE_TIME = 0.25
 MAX_SQUEEZE_TIME = 12.0
 #: Longest push of a push-grasp (m of jaw travel).
 MAX_JAW_PUSH = 0.5
+#: The jaws' indices: the bottom jaw (it pushes in a push-grasp) and the top jaw.
+JAWS = (0, 1)
 
 
-class JawRig:
+class JawRig(BaseRig):
     """A compiled MuJoCo model of one part, a table and two parallel jaws.
 
     The world frame is the jaw frame: the jaws are boxes parallel to the x
@@ -102,22 +104,32 @@ class JawRig:
 
     Attributes
     ----------
-    part : Part
-    scale : float
-        Metres per part unit.
-    model : mujoco.MjModel
+    part, scale, support, hull, xml, model, hull_geom, part_qpos, part_dof, slide_joints, drives
+        As in :class:`~feederplan.sim.rig.BaseRig`.
     jaw_half_length : float
         Half a jaw's length (m).
+    jaw_geoms, pairs, slides : tuple of int
+        Ids of the bottom and top jaws' geoms, their contact pairs with the
+        hull and their slide joints.
+    slide_qpos, slide_dof : tuple of int
+        Addresses of the two slide joints in qpos and qvel.
     """
 
+    model_name = "feederplan-jaws"
+    slide_names = ("slide0", "slide1")
+    #: The table reaches this far (m) past the jaws' ends (the top jaw waits at JAW_PARK).
+    table_margin = 2.0
+
     def __init__(self, part: Part, *, support: str = "vertices", table_mu: float = TABLE_MU):
-        mujoco = require_mujoco()
-        self.part = part
-        self.scale = PART_SIZE / part.size
-        px = _part_xml(part, self.scale, support, table_mu)
-        self.hull = px["hull"]
-        half = MAX_JAW_PUSH + 2.0 * PART_SIZE
-        self.jaw_half_length = half
+        self.jaw_half_length = MAX_JAW_PUSH + 2.0 * PART_SIZE
+        super().__init__(part, support=support, table_mu=table_mu, half_length=self.jaw_half_length)
+        self.jaw_geoms = tuple(self._id("geom", f"jaw{i}") for i in JAWS)
+        self.pairs = tuple(self._id("pair", f"jaw{i}") for i in JAWS)
+        self.slides = self.slide_joints
+        self.slide_qpos = tuple(q for q, _ in self.drives)
+        self.slide_dof = tuple(v for _, v in self.drives)
+
+    def _rig_xml(self, half: float) -> tuple:
         solimp, jaw_ref = _fmt(SOLIMP), _fmt(JAW_SOLREF)
         jaw = f'<inertial pos="0 0 0.01" mass="{JAW_MASS}" diaginertia="1 1 1"/>'
         bodies = f"""    <body name="jaw0" pos="0 0 0">
@@ -133,28 +145,8 @@ class JawRig:
             contype="0" conaffinity="0" mass="0"/>
     </body>"""
         pairs = "\n".join(f"""    <pair name="jaw{i}" geom1="jaw{i}" geom2="hull" condim="3" friction="1 1 0 0 0"
-          solref="{jaw_ref}" solimp="{solimp}"/>""" for i in (0, 1))
-        xml = _scene_xml("feederplan-jaws", px, half + 2, bodies, pairs)
-        self.xml = xml
-        self.model = mujoco.MjModel.from_xml_string(xml)
-        m = self.model
-        self._mujoco = mujoco
-        obj = mujoco.mjtObj
-        self.jaw_geoms = tuple(mujoco.mj_name2id(m, obj.mjOBJ_GEOM, f"jaw{i}") for i in (0, 1))
-        self.hull_geom = mujoco.mj_name2id(m, obj.mjOBJ_GEOM, "hull")
-        self.slides = tuple(mujoco.mj_name2id(m, obj.mjOBJ_JOINT, f"slide{i}") for i in (0, 1))
-        self.pairs = tuple(mujoco.mj_name2id(m, obj.mjOBJ_PAIR, f"jaw{i}") for i in (0, 1))
-        self.slide_qpos = tuple(int(m.jnt_qposadr[j]) for j in self.slides)
-        self.slide_dof = tuple(int(m.jnt_dofadr[j]) for j in self.slides)
-        j = mujoco.mj_name2id(m, obj.mjOBJ_JOINT, "part")
-        self.part_qpos = int(m.jnt_qposadr[j])
-        self.part_dof = int(m.jnt_dofadr[j])
-        self.data = mujoco.MjData(m)
-
-
-@functools.lru_cache(maxsize=8)
-def _cached_jaw_rig(part: Part, support: str, table_mu: float) -> JawRig:
-    return JawRig(part, support=support, table_mu=table_mu)
+          solref="{jaw_ref}" solimp="{solimp}"/>""" for i in JAWS)
+        return bodies, pairs
 
 
 def make_jaw_rig(part: Part, *, support: str = "vertices", table_mu: float = TABLE_MU) -> JawRig:
@@ -165,7 +157,7 @@ def make_jaw_rig(part: Part, *, support: str = "vertices", table_mu: float = TAB
     SimulationUnavailable
         MuJoCo is not installed.
     """
-    return _cached_jaw_rig(part, support, float(table_mu))
+    return cached_rig(JawRig, part, support=support, table_mu=float(table_mu))
 
 
 @dataclass(frozen=True, eq=False)
@@ -217,17 +209,12 @@ class SqueezeResult:
         return not self.settled
 
 
-def _jaw_y(rig: JawRig, d) -> tuple:
-    """y (m) of the bottom and top jaws' working faces."""
-    s0 = d.qpos[rig.slide_qpos[0]] * rig.model.jnt_axis[rig.slides[0]][1]
-    s1 = JAW_PARK - d.qpos[rig.slide_qpos[1]]
+def _jaw_y(rig: JawRig, ep: Episode) -> tuple:
+    """y (m) of the bottom and top jaws' working faces in the episode ``ep``."""
+    q = ep.data.qpos
+    s0 = q[rig.slide_qpos[0]] * ep.model.jnt_axis[rig.slides[0]][1]
+    s1 = JAW_PARK - q[rig.slide_qpos[1]]
     return float(s0), float(s1)
-
-
-def _touches(d, rig: JawRig, jaw: int) -> bool:
-    pair = {rig.jaw_geoms[jaw], rig.hull_geom}
-    g = d.contact.geom[:d.ncon]
-    return any({int(a), int(b)} == pair for a, b in g)
 
 
 def squeeze_once(part: Part, phi0: float, *, push_first: bool = False, delta: float = 0.5 * math.pi,
@@ -285,128 +272,70 @@ def squeeze_once(part: Part, phi0: float, *, push_first: bool = False, delta: fl
     FeederplanError
         ``delta`` outside (0, pi), a negative ``mu``, or a rig of another part.
     """
-    mujoco = require_mujoco()
-    if not 0.0 < delta < math.pi:
-        raise FeederplanError(f"delta: expected a push direction in (0, 180) deg, "
-                              f"got {math.degrees(delta):g} deg")
-    for name, v in (("mu", mu), ("squeeze_mu", squeeze_mu)):
-        if not (v >= 0 and math.isfinite(v)):
-            raise FeederplanError(f"{name}: expected a finite friction coefficient >= 0, got {v!r}")
+    require_mujoco()
+    check_direction(delta)
+    check_friction("mu", mu)
+    check_friction("squeeze_mu", squeeze_mu)
     cpu0 = time.process_time()
-    if rig is None:
-        rig = make_jaw_rig(part)
-    elif rig.part is not part:
-        raise FeederplanError(f"rig: expected a rig built for part {part.name!r}, "
-                              f"got one for {rig.part.name!r}")
-    m, d = rig.model, rig.data
-    mujoco.mj_resetData(m, d)
-    qp = rig.part_qpos
-    c, s = math.cos(phi0), math.sin(phi0)
-    y = rig.hull[:, 0] * s + rig.hull[:, 1] * c
-    ymin, ymax = float(y.min()), float(y.max())
-    (q0, q1), (v0, v1) = rig.slide_qpos, rig.slide_dof
-    d.qpos[qp:qp + 3] = (0.0, JAW_GAP - ymin, 0.0)
-    d.qpos[qp + 3:qp + 7] = (math.cos(0.5 * phi0), 0.0, 0.0, math.sin(0.5 * phi0))
-    m.jnt_axis[rig.slides[0]] = (math.cos(delta), math.sin(delta), 0.0) if push_first else (0.0, 1.0, 0.0)
-    m.pair_friction[rig.pairs[0], :2] = _fence_friction(mu if push_first else squeeze_mu)
-    m.pair_friction[rig.pairs[1], :2] = _fence_friction(squeeze_mu)
+    rig = rig_for(part, rig, lambda: make_jaw_rig(part))
+    y = hull_heights(rig.hull, phi0)
     # the top jaw: JAW_GAP above the part for a squeeze, parked during a push
-    pos = [0.0, 0.0 if push_first else JAW_PARK - (2 * JAW_GAP + ymax - ymin)]
-    d.qvel[:] = 0.0
-    dt = m.opt.timestep
-    inv = 1.0 / rig.scale
-    every = max(1, int(round(record_every / (JAW_IMPOSE_EVERY * dt))))
-    yaw = float(phi0)
-    rec = []
-    state = {"last": _yaw(d.qpos[qp + 3:qp + 7]), "k": 0}
-
-    def impose(vel):
-        for q, v, x, u in ((q0, v0, pos[0], vel[0]), (q1, v1, pos[1], vel[1])):
-            d.qpos[q] = x
-            d.qvel[v] = u
+    pos = [0.0, 0.0 if push_first else JAW_PARK - (2 * JAW_GAP + float(y.max()) - float(y.min()))]
+    axis = (math.cos(delta), math.sin(delta), 0.0) if push_first else (0.0, 1.0, 0.0)
+    every = max(1, int(round(record_every / (JAW_IMPOSE_EVERY * rig.model.opt.timestep))))
+    ep = Episode(rig, phi0, JAW_GAP, pos, axes={rig.slides[0]: axis},
+                 friction={rig.pairs[0]: mu if push_first else squeeze_mu, rig.pairs[1]: squeeze_mu},
+                 every=every, columns=lambda: _jaw_y(rig, ep))
 
     def advance(vel, nstep):
-        nonlocal yaw
-        if state["k"] % every == 0:
-            j0, j1 = _jaw_y(rig, d)
-            rec.append((d.time, d.qpos[qp] * inv, d.qpos[qp + 1] * inv, yaw, j0 * inv, j1 * inv))
-        state["k"] += 1
-        impose(vel)
-        mujoco.mj_step(m, d, nstep=nstep)
-        for i in (0, 1):
-            pos[i] += vel[i] * nstep * dt
-        now = _yaw(d.qpos[qp + 3:qp + 7])
-        yaw += _angle_diff(now, state["last"])
-        state["last"] = now
+        ep.tick()
+        ep.move(pos, vel, nstep)
+        for i in JAWS:
+            pos[i] += vel[i] * nstep * ep.dt
 
-    impose((0.0, 0.0))
-    mujoco.mj_forward(m, d)
-    for _ in range(0, max(1, int(round(REST_TIME / dt))), IMPOSE_EVERY):     # rest on the table
-        advance((0.0, 0.0), IMPOSE_EVERY)
+    ep.rest(pos, record=True)
     pushed = math.nan
     ok = True
     if push_first:
         # the bottom jaw pushes like a fence until the orientation settles on a flat side
-        hist_s, hist_yaw = [], []
-        contact_at = None
+        settling = PushSettling(ep, rig.jaw_geoms[0], SETTLE_DISTANCE, SETTLE_ANGLE)
         ok = False
         while pos[0] < MAX_JAW_PUSH:
             advance((speed, 0.0), IMPOSE_EVERY)
-            if contact_at is None:
-                if d.ncon and _touches(d, rig, 0):
-                    contact_at = pos[0]
-                continue
-            hist_s.append(pos[0])
-            hist_yaw.append(yaw)
-            if pos[0] - contact_at >= SETTLE_DISTANCE:
-                lo = bisect.bisect_left(hist_s, pos[0] - SETTLE_DISTANCE)
-                w = hist_yaw[lo:]
-                if max(w) - min(w) < SETTLE_ANGLE and _flat_contact(rig.hull, yaw):
-                    ok = True
-                    break
-        pushed = float(wrap(yaw))
+            if settling.update(pos[0]):
+                ok = True
+                break
+        pushed = float(wrap(ep.yaw))
         # the bottom jaw holds; the top jaw comes down to JAW_GAP above the part
-        c, s = math.cos(yaw), math.sin(yaw)
-        top = float(np.max(rig.hull[:, 0] * s + rig.hull[:, 1] * c)) + d.qpos[qp + 1]
+        top = float(np.max(hull_heights(rig.hull, ep.yaw))) + ep.xy[1]
         pos[1] = JAW_PARK - (top + JAW_GAP)
-        impose((0.0, 0.0))
-        mujoco.mj_forward(m, d)
+        ep.impose(pos, (0.0, 0.0))
+        ep.forward()
     # the squeeze: each closing jaw moves at constant speed while the part
     # pushes back with less than JAW_FORCE, and holds otherwise
     closing = (0.0 if push_first else speed, speed)
-    t_sq = d.time
-    hist_t, hist_open, hist_yaw = [], [], []
+    t_sq = ep.time
+    window = SettleWindow(SETTLE_TIME)
     settled = False
-    force = np.zeros(6)
-    while d.time - t_sq < max_time:
-        f = [0.0, 0.0]
-        for i in range(d.ncon):
-            g = {int(d.contact.geom[i][0]), int(d.contact.geom[i][1])}
-            for j in (0, 1):
-                if g == {rig.jaw_geoms[j], rig.hull_geom}:
-                    mujoco.mj_contactForce(m, d, i, force)
-                    f[j] += float(force[0])
+    while ep.time - t_sq < max_time:
+        f = [ep.normal_force(g) for g in rig.jaw_geoms]
         held = max(f) >= JAW_FORCE
         advance((0.0, 0.0) if held else closing, JAW_IMPOSE_EVERY)
         if not (f[0] > 0 and f[1] > 0):
-            hist_t, hist_open, hist_yaw = [], [], []
+            window.clear()
             continue
-        hist_t.append(d.time)
-        j0, j1 = _jaw_y(rig, d)
-        hist_open.append(j1 - j0)
-        hist_yaw.append(yaw)
-        if d.time - hist_t[0] >= SETTLE_TIME:
-            lo = bisect.bisect_left(hist_t, d.time - SETTLE_TIME)
-            wo, wy = hist_open[lo:], hist_yaw[lo:]
-            if max(wo) - min(wo) < SETTLE_OPENING and max(wy) - min(wy) < SETTLE_ANGLE:
-                settled = True
-                break
-    j0, j1 = _jaw_y(rig, d)
-    rec.append((d.time, d.qpos[qp] * inv, d.qpos[qp + 1] * inv, yaw, j0 * inv, j1 * inv))
-    rec = np.array(rec)
-    rec[:, 0] -= rec[0, 0]
-    return SqueezeResult(phi0=float(phi0), phi=float(wrap(yaw)), settled=bool(settled and ok),
+        if window.start is None:
+            window.open(ep.time)
+        j0, j1 = _jaw_y(rig, ep)
+        window.add(ep.time, j1 - j0, ep.yaw)
+        if window.still(ep.time, (SETTLE_OPENING, SETTLE_ANGLE)):
+            settled = True
+            break
+    ep.record()
+    j0, j1 = _jaw_y(rig, ep)
+    poses, jaws = ep.poses()
+    inv = 1.0 / rig.scale
+    return SqueezeResult(phi0=float(phi0), phi=float(wrap(ep.yaw)), settled=bool(settled and ok),
                          pushed=pushed, opening=float((j1 - j0) * inv), push_first=bool(push_first),
-                         delta=float(delta), mu=float(mu), turned=float(yaw - phi0),
-                         poses=rec[:, :4].copy(), jaws=rec[:, 4:].copy(),
-                         cpu_time=time.process_time() - cpu0)
+                         delta=float(delta), mu=float(mu), turned=float(ep.yaw - phi0),
+                         poses=poses, jaws=jaws, cpu_time=time.process_time() - cpu0)

@@ -3,8 +3,10 @@
 :func:`push_once` pushes a part on the rig of :mod:`feederplan.sim.rig`
 from one initial orientation in one push direction and reads the outcome
 (first rotation sense, final orientation, whether it settled) into a
-:class:`PushResult`; the contact helpers here are shared with the jaw rig
-(:mod:`feederplan.sim.jaws`).
+:class:`PushResult`. The stepping, the contact test, the settling test and
+the yaw unwrapping are the simulation loop's (:mod:`feederplan.sim.loop`),
+shared with the jaw rig (:mod:`feederplan.sim.jaws`); each push runs on its
+own copy of the rig's model, so a cached rig serves concurrent pushes.
 
 What it measured (see docs/simulation.md for the earlier harness): single
 pushes agree with the voting rule's first rotation sense and final
@@ -30,7 +32,6 @@ References
 
 from __future__ import annotations
 
-import bisect
 import math
 import time
 from dataclasses import dataclass, field
@@ -38,22 +39,18 @@ from typing import Optional
 
 import numpy as np
 
-from ..errors import FeederplanError
 from ..geometry.part import Part
 from ..mechanics.vote import TWO_PI, wrap
+from .loop import Episode, PushSettling, check_direction, check_friction, rig_for
 from .rig import (
     FENCE_SPEED,
-    FLAT_ANGLE,
     GAP,
     IMPOSE_EVERY,
     MAX_PUSH,
-    MIN_MU,
     RECORD_EVERY,
-    REST_TIME,
     SENSE_ANGLE,
     SETTLE_ANGLE,
     SETTLE_DISTANCE,
-    VERTICAL_MU,
     Rig,
     make_rig,
     require_mujoco,
@@ -113,17 +110,6 @@ class PushResult:
         return not self.rolled
 
 
-def _yaw(q) -> float:
-    w, x, y, z = q
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-
-
-def _angle_diff(a: float, b: float) -> float:
-    """a - b reduced to (-pi, pi]."""
-    d = (a - b) % TWO_PI
-    return d - TWO_PI if d > math.pi else d
-
-
 def push_once(part: Part, phi0: float, delta: float, mu: float, *, rig: Optional[Rig] = None,
               speed: float = FENCE_SPEED, max_push: float = MAX_PUSH,
               max_slide: Optional[float] = None, settle_angle: float = SETTLE_ANGLE,
@@ -174,123 +160,55 @@ def push_once(part: Part, phi0: float, delta: float, mu: float, *, rig: Optional
     FeederplanError
         ``delta`` outside (0, pi) or a negative ``mu``.
     """
-    mujoco = require_mujoco()
-    if not 0.0 < delta < math.pi:
-        raise FeederplanError(f"delta: expected a push direction in (0, 180) deg, "
-                              f"got {math.degrees(delta):g} deg")
-    if not (mu >= 0 and math.isfinite(mu)):
-        raise FeederplanError(f"mu: expected a finite friction coefficient >= 0, got {mu!r}")
+    require_mujoco()
+    check_direction(delta)
+    check_friction("mu", mu)
     cpu0 = time.process_time()
-    if rig is None:
-        rig = make_rig(part, max_push=max(max_push, MAX_PUSH))
-    elif rig.part is not part:
-        raise FeederplanError(f"rig: expected a rig built for part {part.name!r}, "
-                              f"got one for {rig.part.name!r}")
+    rig = rig_for(part, rig, lambda: make_rig(part, max_push=max(max_push, MAX_PUSH)))
     max_push = min(max_push, rig.max_push)
-    m, d = rig.model, rig.data
-    mujoco.mj_resetData(m, d)
     cd, sd = math.cos(delta), math.sin(delta)
-    m.jnt_axis[rig.slide] = (cd, sd, 0.0)
-    # Contact frame for a normal along +-y: first tangent vertical, second
-    # along the fence (see _fence_friction); friction only along the fence.
-    m.pair_friction[rig.fence_pair, :2] = _fence_friction(mu)
-    c, s = math.cos(phi0), math.sin(phi0)
-    ymin = float(np.min(rig.hull[:, 0] * s + rig.hull[:, 1] * c))
-    qp = rig.part_qpos
-    d.qpos[qp:qp + 3] = (0.0, GAP - ymin, 0.0)
-    d.qpos[qp + 3:qp + 7] = (math.cos(0.5 * phi0), 0.0, 0.0, math.sin(0.5 * phi0))
-    d.qpos[rig.slide_qpos] = 0.0
-    d.qvel[:] = 0.0
-    mujoco.mj_forward(m, d)
-    dt = m.opt.timestep
-    # let the part settle on the table
-    n_rest = max(1, int(round(REST_TIME / dt)))
-    for _ in range(0, n_rest, IMPOSE_EVERY):
-        d.qpos[rig.slide_qpos] = 0.0
-        d.qvel[rig.slide_dof] = 0.0
-        mujoco.mj_step(m, d, nstep=IMPOSE_EVERY)
-    t0 = d.time
-    chunk = IMPOSE_EVERY * dt
-    every = max(1, int(round(record_every / chunk)))
-    inv = 1.0 / rig.scale
-    yaw = float(phi0)           # continuous angle
-    last = _yaw(d.qpos[qp + 3:qp + 7])
-    yaw += _angle_diff(last, phi0)
-    rec = []
-    hist_s, hist_yaw = [], []
-    sense = 0
-    contact_at = None
-    rolled = True
-    pair = {rig.fence_geom, rig.hull_geom}
-    x_start = float(d.qpos[qp])
-    k = 0
     s_travel = 0.0
+
+    def fence():
+        return s_travel * cd, s_travel * sd
+
+    every = max(1, int(round(record_every / (IMPOSE_EVERY * rig.model.opt.timestep))))
+    ep = _start_push(rig, phi0, delta, mu, every=every, columns=fence)
+    ep.rest((0.0,), record=False)
+    settling = PushSettling(ep, rig.fence_geom, settle_distance, settle_angle)
+    sense = 0
+    rolled = True
+    x_start = ep.xy[0]
     while True:
-        if k % every == 0:
-            x, y = d.qpos[qp], d.qpos[qp + 1]
-            rec.append((d.time - t0, x * inv, y * inv, yaw, s_travel * cd * inv, s_travel * sd * inv))
+        ep.tick()
         if s_travel >= max_push or (max_slide is not None and
-                                    abs(d.qpos[qp] - x_start - s_travel * cd) >= max_slide):
+                                    abs(ep.xy[0] - x_start - s_travel * cd) >= max_slide):
             break
-        s_travel = speed * (d.time - t0)
-        d.qpos[rig.slide_qpos] = s_travel
-        d.qvel[rig.slide_dof] = speed
-        mujoco.mj_step(m, d, nstep=IMPOSE_EVERY)
-        k += 1
-        s_travel = speed * (d.time - t0)
-        now = _yaw(d.qpos[qp + 3:qp + 7])
-        yaw += _angle_diff(now, last)
-        last = now
-        turned = yaw - phi0
+        s_travel = speed * (ep.time - ep.t0)
+        ep.move((s_travel,), (speed,), IMPOSE_EVERY)
+        s_travel = speed * (ep.time - ep.t0)
+        turned = ep.yaw - phi0
         if sense == 0 and abs(turned) >= SENSE_ANGLE:
             sense = 1 if turned > 0 else -1
         if abs(turned) > TWO_PI + SENSE_ANGLE:
             break                                   # a full turn: it rolls
-        if contact_at is None:
-            if d.ncon and _touching(d, pair):
-                contact_at = s_travel
-            else:
-                continue
-        hist_s.append(s_travel)
-        hist_yaw.append(yaw)
-        if s_travel - contact_at >= settle_distance:
-            lo = bisect.bisect_left(hist_s, s_travel - settle_distance)
-            w = hist_yaw[lo:]
-            if max(w) - min(w) < settle_angle and _flat_contact(rig.hull, yaw):
-                rolled = False
-                break
-    x, y = d.qpos[qp], d.qpos[qp + 1]
-    rec.append((d.time - t0, x * inv, y * inv, yaw, s_travel * cd * inv, s_travel * sd * inv))
-    rec = np.array(rec)
-    return PushResult(phi0=float(phi0), delta=float(delta), mu=float(mu), phi=float(wrap(yaw)),
-                      sense=sense, rolled=rolled, turned=float(yaw - phi0), distance=float(s_travel * inv),
-                      slide=float((d.qpos[qp] - x_start - s_travel * cd) * inv),
-                      poses=rec[:, :4].copy(), fence=rec[:, 4:].copy(),
-                      cpu_time=time.process_time() - cpu0)
+        if settling.update(s_travel):
+            rolled = False
+            break
+    ep.record()
+    poses, fence_path = ep.poses()
+    inv = 1.0 / rig.scale
+    return PushResult(phi0=float(phi0), delta=float(delta), mu=float(mu), phi=float(wrap(ep.yaw)),
+                      sense=sense, rolled=rolled, turned=float(ep.yaw - phi0), distance=float(s_travel * inv),
+                      slide=float((ep.xy[0] - x_start - s_travel * cd) * inv),
+                      poses=poses, fence=fence_path, cpu_time=time.process_time() - cpu0)
 
 
-def _fence_friction(mu: float):
-    """Pair friction (first tangent, second tangent) for the fence contact.
+def _start_push(rig: Rig, phi0: float, delta: float, mu: float, **options) -> Episode:
+    """A push's episode on ``rig``: the part at rest at ``phi0``, ``GAP`` above the fence,
+    which slides along (cos delta, sin delta) with friction ``mu`` along its face.
 
-    MuJoCo builds the frame of a contact whose normal n has |n_y| >= 0.5
-    with the first tangent along z (vertical) and the second along n x z
-    (horizontal, along the fence): friction acts along the fence only.
+    ``options`` go to :class:`~feederplan.sim.loop.Episode` (``every``, ``columns``).
     """
-    return (VERTICAL_MU, max(float(mu), MIN_MU))
-
-
-def _flat_contact(hull: np.ndarray, phi: float, flat: float = FLAT_ANGLE) -> bool:
-    """True when a hull side at the lowest vertex lies within ``flat`` of the fence."""
-    c, s = math.cos(phi), math.sin(phi)
-    y = hull[:, 0] * s + hull[:, 1] * c
-    x = hull[:, 0] * c - hull[:, 1] * s
-    i = int(np.argmin(y))
-    for j in (i - 1, (i + 1) % len(hull)):
-        if abs(math.atan2(y[j] - y[i], abs(x[j] - x[i]))) < flat:
-            return True
-    return False
-
-
-def _touching(d, pair) -> bool:
-    g = d.contact.geom[:d.ncon]
-    return any({int(a), int(b)} == pair for a, b in g)
+    return Episode(rig, phi0, GAP, (0.0,), axes={rig.slide: (math.cos(delta), math.sin(delta), 0.0)},
+                   friction={rig.fence_pair: mu}, **options)

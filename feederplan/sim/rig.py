@@ -6,8 +6,10 @@ simulator asks whether a plan also works on a rigid body with friction: it
 pushes an extruded copy of the part's convex hull across a table with a
 moving fence in the MuJoCo physics engine. This module holds the rig: its
 constants (SI units), the MJCF model of the part that the push rig and the
-jaw rig (:mod:`feederplan.sim.jaws`) share, and :class:`Rig` /
-:func:`make_rig`.
+jaw rig (:mod:`feederplan.sim.jaws`) share, the rig base :class:`BaseRig`
+that builds and caches both, and :class:`Rig` / :func:`make_rig`. A rig is
+only read once built: each push runs on its own copy of the model
+(:class:`~feederplan.sim.loop.Episode`), so a cached rig is reentrant.
 
 The set-up follows docs/simulation.md (the one that agreed with the rules
 on threshold sweeps):
@@ -58,8 +60,10 @@ from ..geometry.part import Part
 __all__ = [
     "SimulationUnavailable",
     "require_mujoco",
+    "BaseRig",
     "Rig",
     "make_rig",
+    "cached_rig",
     "PART_SIZE",
     "PART_MASS",
     "FENCE_SPEED",
@@ -262,35 +266,123 @@ def _scene_xml(model: str, px: dict, table_half: float, bodies: str, pairs: str)
 """
 
 
-class Rig:
-    """A compiled MuJoCo model of one part, a table and a fence.
+class BaseRig:
+    """A compiled MuJoCo model of one part on a table with the rig's own moving bodies.
 
-    Build it with :func:`make_rig`; :func:`~feederplan.sim.push.push_once` sets the push direction
-    and the fence friction of the model before each push.
+    What both rigs share: the part's scale, body and support points
+    (:func:`_part_xml`), the scene template (:func:`_scene_xml`), the
+    compiled model and the ids and addresses the simulation loop
+    (:mod:`feederplan.sim.loop`) needs. A subclass names the model
+    (``model_name``), its slide joints (``slide_names``), how far the table
+    reaches past its bodies (``table_margin``, m) and writes its bodies and
+    contact pairs (:meth:`_rig_xml`).
+
+    A rig is only read once built: each call copies :attr:`model` into its
+    own :class:`~feederplan.sim.loop.Episode` with that call's directions
+    and frictions, so one (cached) rig can serve concurrent calls.
+
+    Parameters
+    ----------
+    part : Part
+    support : {"vertices", "grid"}
+        How the part touches the table.
+    table_mu : float
+        Table/part friction.
+    half_length : float
+        Half the length of the rig's fence or jaws (m).
 
     Attributes
     ----------
     part : Part
     scale : float
         Metres per part unit.
-    model : mujoco.MjModel
     support : str
-        How the part touches the table ("vertices" or "grid").
-    fence_half_length : float
-        Half the fence's length (m).
+    hull : ndarray, shape (n, 2)
+        The part's hull in its body frame (m, relative to the centre of mass).
+    xml : str
+        The MJCF of the model.
+    model : mujoco.MjModel
+        The compiled model (never changed by a call).
+    hull_geom : int
+        The hull's geom id.
+    part_qpos, part_dof : int
+        Addresses of the part's free joint in qpos and qvel.
+    slide_joints : tuple of int
+        Ids of the slide joints in ``slide_names``.
+    drives : tuple of (int, int)
+        (qpos address, dof address) of each of them.
     """
 
-    def __init__(self, part: Part, *, support: str = "vertices", max_push: float = MAX_PUSH,
-                 table_mu: float = TABLE_MU):
+    #: Set by each subclass: the MJCF model's name, its slide joints, the table's margin (m).
+    model_name: str
+    slide_names: tuple
+    table_margin: float
+
+    def __init__(self, part: Part, *, support: str, table_mu: float, half_length: float):
         mujoco = require_mujoco()
+        self._mujoco = mujoco
         self.part = part
         self.support = support
         self.scale = PART_SIZE / part.size
-        self.max_push = float(max_push)
         px = _part_xml(part, self.scale, support, table_mu)
         self.hull = px["hull"]
-        half = self.max_push + 2.0 * PART_SIZE
-        self.fence_half_length = half
+        bodies, pairs = self._rig_xml(half_length)
+        self.xml = _scene_xml(self.model_name, px, half_length + self.table_margin, bodies, pairs)
+        self.model = mujoco.MjModel.from_xml_string(self.xml)
+        m = self.model
+        self.hull_geom = self._id("geom", "hull")
+        j = self._id("joint", "part")
+        self.part_qpos = int(m.jnt_qposadr[j])
+        self.part_dof = int(m.jnt_dofadr[j])
+        self.slide_joints = tuple(self._id("joint", n) for n in self.slide_names)
+        self.drives = tuple((int(m.jnt_qposadr[j]), int(m.jnt_dofadr[j])) for j in self.slide_joints)
+
+    def _id(self, kind: str, name: str) -> int:
+        """The id of the model's object ``name`` of ``kind`` ("geom", "joint", "pair")."""
+        mujoco = self._mujoco
+        return mujoco.mj_name2id(self.model, getattr(mujoco.mjtObj, f"mjOBJ_{kind.upper()}"), name)
+
+    def _rig_xml(self, half_length: float) -> tuple:
+        """The rig's bodies and their contact pairs with the hull (MJCF strings)."""
+        raise NotImplementedError
+
+
+class Rig(BaseRig):
+    """A compiled MuJoCo model of one part, a table and a fence.
+
+    Build it with :func:`make_rig`; :func:`~feederplan.sim.push.push_once` sets the push direction
+    and the fence friction of its own copy of the model for each push (the rig is not changed).
+
+    Attributes
+    ----------
+    part, scale, support, hull, xml, model, hull_geom, part_qpos, part_dof, slide_joints, drives
+        As in :class:`BaseRig`.
+    max_push : float
+        Longest push (m of fence travel) the fence is long enough for.
+    fence_half_length : float
+        Half the fence's length (m).
+    fence_geom, fence_pair, slide : int
+        Ids of the fence's geom, its contact pair with the hull and its slide joint.
+    slide_qpos, slide_dof : int
+        Addresses of the slide joint in qpos and qvel.
+    """
+
+    model_name = "feederplan-push"
+    slide_names = ("slide",)
+    #: The table reaches this far (m) past the fence's ends.
+    table_margin = 1.0
+
+    def __init__(self, part: Part, *, support: str = "vertices", max_push: float = MAX_PUSH,
+                 table_mu: float = TABLE_MU):
+        self.max_push = float(max_push)
+        self.fence_half_length = self.max_push + 2.0 * PART_SIZE
+        super().__init__(part, support=support, table_mu=table_mu, half_length=self.fence_half_length)
+        self.fence_geom = self._id("geom", "fence")
+        self.fence_pair = self._id("pair", "fence")
+        self.slide = self.slide_joints[0]
+        self.slide_qpos, self.slide_dof = self.drives[0]
+
+    def _rig_xml(self, half: float) -> tuple:
         solref, solimp = _fmt(SOLREF), _fmt(SOLIMP)
         bodies = f"""    <body name="fence" pos="0 0 0">
       <joint name="slide" type="slide" axis="0 1 0" damping="0"/>
@@ -300,26 +392,17 @@ class Rig:
     </body>"""
         pairs = f"""    <pair name="fence" geom1="fence" geom2="hull" condim="3" friction="1 1 0 0 0"
           solref="{solref}" solimp="{solimp}"/>"""
-        xml = _scene_xml("feederplan-push", px, half + 1, bodies, pairs)
-        self.xml = xml
-        self.model = mujoco.MjModel.from_xml_string(xml)
-        m = self.model
-        self._mujoco = mujoco
-        self.fence_geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "fence")
-        self.hull_geom = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, "hull")
-        self.slide = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "slide")
-        self.fence_pair = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_PAIR, "fence")
-        self.slide_qpos = int(m.jnt_qposadr[self.slide])
-        self.slide_dof = int(m.jnt_dofadr[self.slide])
-        j = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "part")
-        self.part_qpos = int(m.jnt_qposadr[j])
-        self.part_dof = int(m.jnt_dofadr[j])
-        self.data = mujoco.MjData(m)
+        return bodies, pairs
 
 
-@functools.lru_cache(maxsize=8)
-def _cached_rig(part: Part, support: str, max_push: float, table_mu: float) -> Rig:
-    return Rig(part, support=support, max_push=max_push, table_mu=table_mu)
+#: How many compiled rigs are kept (the least recently used is dropped).
+RIG_CACHE_SIZE = 16
+
+
+@functools.lru_cache(maxsize=RIG_CACHE_SIZE)
+def cached_rig(kind: type, part: Part, **options) -> BaseRig:
+    """The rig ``kind(part, **options)``, built once and kept (rigs are only read once built)."""
+    return kind(part, **options)
 
 
 def make_rig(part: Part, *, support: str = "vertices", max_push: float = MAX_PUSH,
@@ -342,4 +425,4 @@ def make_rig(part: Part, *, support: str = "vertices", max_push: float = MAX_PUS
     SimulationUnavailable
         MuJoCo is not installed.
     """
-    return _cached_rig(part, support, float(max_push), float(table_mu))
+    return cached_rig(Rig, part, support=support, max_push=float(max_push), table_mu=float(table_mu))
