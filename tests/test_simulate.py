@@ -11,7 +11,7 @@ import json
 import math
 import os
 import sys
-from dataclasses import replace
+from dataclasses import fields, replace
 from pathlib import Path
 
 import numpy as np
@@ -123,6 +123,32 @@ def test_fence_friction_acts_along_the_fence_only():
     # the push's direction and friction went into the episode's copy, not into the rig
     assert rig.model.pair_friction[rig.fence_pair][:2] == pytest.approx([1.0, 1.0])
     assert rig.model.jnt_axis[rig.slide] == pytest.approx([0.0, 1.0, 0.0])
+
+
+def same_result(a, b):
+    """Two results of push_once or squeeze_once are equal in every field but the CPU time."""
+    return all(np.array_equal(getattr(a, f.name), getattr(b, f.name), equal_nan=True)
+               for f in fields(a) if f.name != "cpu_time")
+
+
+def test_one_rig_serves_concurrent_pushes():
+    """The cached rig is reentrant: two pushes with other directions and frictions,
+    run at once from two threads on it, give exactly the serial results."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    rig = sim.make_rig(RECT)
+    axis, friction = rig.model.jnt_axis.copy(), rig.model.pair_friction.copy()
+    cases = [(math.radians(30), math.radians(70), 0.3), (math.radians(200), math.radians(120), 0.8)]
+
+    def push(case):
+        return sim.push_once(RECT, *case, rig=rig, max_push=0.15)
+
+    serial = [push(c) for c in cases]
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        threaded = list(pool.map(push, cases))
+    assert all(same_result(a, b) for a, b in zip(serial, threaded))
+    assert serial[0].phi != serial[1].phi
+    assert np.array_equal(rig.model.jnt_axis, axis) and np.array_equal(rig.model.pair_friction, friction)
 
 
 def test_slab_inertia_of_a_rectangle():

@@ -8,6 +8,7 @@ and 5 otherwise.
 
 import math
 import os
+from dataclasses import fields
 from pathlib import Path
 from types import SimpleNamespace
 
@@ -33,6 +34,12 @@ AGREE = math.radians(1.0)
 def circ(a, b, period=2 * np.pi):
     d = (a - b) % period
     return min(d, period - d)
+
+
+def same_result(a, b):
+    """Two results of squeeze_once are equal in every field but the CPU time."""
+    return all(np.array_equal(getattr(a, f.name), getattr(b, f.name), equal_nan=True)
+               for f in fields(a) if f.name != "cpu_time")
 
 
 def test_jaw_rig_follows_simulation_md():
@@ -103,6 +110,27 @@ def test_squeeze_once_rejects_another_parts_rig():
     other = make_part([[0, 0], [3, 0], [3, 1], [0, 1]], name="other")
     with pytest.raises(FeederplanError, match="rig: expected a rig built for part 'rectangle', got one for 'other'"):
         sim.squeeze_once(RECT, 0.3, rig=sim.make_jaw_rig(other))
+
+
+def test_one_jaw_rig_serves_concurrent_calls():
+    """The cached jaw rig is reentrant: a squeeze and push-grasps with other
+    directions and frictions, run at once from threads, give exactly the serial results."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    rig = sim.make_jaw_rig(RECT)
+    axis, friction = rig.model.jnt_axis.copy(), rig.model.pair_friction.copy()
+    cases = [dict(phi0=math.radians(40.0)),
+             dict(phi0=math.radians(30.0), push_first=True, delta=math.radians(80.0), mu=0.3),
+             dict(phi0=math.radians(250.0), push_first=True, delta=math.radians(100.0), mu=0.8)]
+
+    def squeeze(kw):
+        return sim.squeeze_once(RECT, rig=rig, max_time=2.0, **kw)
+
+    serial = [squeeze(kw) for kw in cases]
+    with ThreadPoolExecutor(max_workers=len(cases)) as pool:
+        threaded = list(pool.map(squeeze, cases))
+    assert all(same_result(a, b) for a, b in zip(serial, threaded))
+    assert np.array_equal(rig.model.jnt_axis, axis) and np.array_equal(rig.model.pair_friction, friction)
 
 
 # --------------------------------------------------------------------------
