@@ -10,6 +10,8 @@ Run:  python benchmarks/bench_simulate.py [--starts N] [--jobs J]
 * The parallel-jaw rig: CPU seconds per squeeze and per push-grasp (10
   random starts each) for the rectangle, the thin L and the rounded
   rectangle, and the rectangle's 2-step squeeze plan from N starts.
+* One cached rig shared by threads (rigs are reentrant): wall seconds for
+  the same pushes run one after the other and from J threads.
 """
 
 from __future__ import annotations
@@ -83,6 +85,30 @@ def main(argv=None):
               f"{rep.cpu_time / pushes:.2f} s CPU per push, {rep.wall_time:.1f} s wall")
 
     squeeze_rows(args.starts, parts)
+    threaded_rows(parts["rectangle 2x1"], max(2, args.jobs))
+
+
+def threaded_rows(part, threads, pushes=4):
+    """Wall time of ``pushes`` random pushes on one cached rig: serially and from ``threads`` threads."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    rng = np.random.default_rng(2)
+    rig = sim.make_rig(part)
+    cases = [(rng.uniform(0, 2 * np.pi), rng.uniform(0.2, np.pi - 0.2), rng.uniform(0, 1))
+             for _ in range(pushes)]
+
+    def push(case):
+        return sim.push_once(part, *case, rig=rig)
+
+    t0 = time.perf_counter()
+    serial = [push(c).phi for c in cases]
+    t1 = time.perf_counter()
+    with ThreadPoolExecutor(max_workers=threads) as pool:
+        threaded = [r.phi for r in pool.map(push, cases)]
+    t2 = time.perf_counter()
+    same = "the same results" if serial == threaded else "DIFFERENT results"
+    print(f"\none cached rig, {pushes} pushes of the rectangle: {t1 - t0:.2f} s wall serially, "
+          f"{t2 - t1:.2f} s from {threads} threads ({same})")
 
 
 def squeeze_rows(starts, parts):
