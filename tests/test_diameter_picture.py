@@ -80,7 +80,7 @@ def test_cli_diameter_writes_png(tmp_path, capsys):
     code, out, err = run(["diameter", PARTS / "thin-l.yaml", "-o", target], capsys)
     assert code == 0, err
     assert target.read_bytes().startswith(b"\x89PNG\r\n\x1a\n") and target.stat().st_size > 1000
-    assert out == f"diameter function of thin-l written to {target}\n"
+    assert out == "" and err == f"diameter function of thin-l written to {target}\n"
     assert sorted(p.name for p in tmp_path.iterdir()) == ["d.png"]
 
 

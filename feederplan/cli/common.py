@@ -1,14 +1,21 @@
-"""What the commands share: the --mu parser, output checks, loading the part, saving figures."""
+"""What the commands share: the --mu parser, output checks, loading the part, saving figures.
+
+Every command that writes a file says so with :func:`report_written`: one line
+``<what> written to <path>`` on stderr, so that stdout carries only the
+command's own output (a table, or JSON to pipe on).
+"""
 
 from __future__ import annotations
 
 import os
+import sys
 
 import numpy as np
 
 from ..errors import ConfigError
 
-__all__ = ["PICTURE_SUFFIXES", "add_part_command", "check_output", "load_part", "parse_mu", "save_picture"]
+__all__ = ["PICTURE_SUFFIXES", "add_part_command", "check_output", "load_part", "parse_mu", "report_written",
+           "save_picture"]
 
 PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
 
@@ -45,6 +52,31 @@ def check_output(path, suffixes, flag):
     if not os.path.isdir(d):
         what = f"{d} is not a directory" if os.path.exists(d) else f"the directory {d} does not exist"
         raise ConfigError(f"{flag} {path}: {what}")
+
+
+def report_written(what: str, path) -> None:
+    """Say on stderr that a file was written: one line ``<what> written to <path>``.
+
+    The one rule of the command line for every file (or directory of files)
+    it writes; stdout is left to the command's table or JSON.
+
+    Parameters
+    ----------
+    what : str
+        What the file holds, e.g. ``"picture of rectangle-2x1"``.
+    path : str or os.PathLike
+        The file (or directory) written.
+
+    Examples
+    --------
+    >>> import contextlib, io
+    >>> err = io.StringIO()
+    >>> with contextlib.redirect_stderr(err):
+    ...     report_written("picture of block", "block.png")
+    >>> err.getvalue()
+    'picture of block written to block.png\\n'
+    """
+    print(f"{what} written to {os.fspath(path)}", file=sys.stderr)
 
 
 def save_picture(fig, path):

@@ -6,7 +6,7 @@ import os
 import sys
 
 from ..errors import ConfigError
-from .common import add_part_command, check_output, load_part
+from .common import add_part_command, check_output, load_part, report_written
 
 __all__ = ["register"]
 
@@ -24,7 +24,7 @@ def _cmd_import(args):
     text = part_file_yaml(pf)
     if args.output:
         write_atomic(args.output, text)
-        print(f"part file of {pf.part.name} ({pf.note}) written to {args.output}")
+        report_written(f"part file of {pf.part.name} ({pf.note})", args.output)
     else:
         sys.stdout.write(text)
     return 0

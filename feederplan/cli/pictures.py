@@ -2,7 +2,9 @@
 
 The six picture commands share one module: each reads the part, calls one
 function of :mod:`feederplan.mechanics` and one of :mod:`feederplan.drawing`,
-and writes the figure with -o.
+and writes the figure with -o, saying so on stderr
+(:func:`feederplan.cli.common.report_written`); ``show`` prints its
+description on stdout.
 """
 
 from __future__ import annotations
@@ -10,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ConfigError
-from .common import PICTURE_SUFFIXES, add_part_command, check_output, load_part, save_picture
+from .common import PICTURE_SUFFIXES, add_part_command, check_output, load_part, report_written, save_picture
 
 __all__ = ["register"]
 
@@ -26,6 +28,7 @@ def _cmd_show(args):
         from .. import drawing
         ax = drawing.plot_part(pf.part)
         save_picture(ax.figure, args.output)
+        report_written(f"picture of {pf.part.name}", args.output)
     print(part_summary(pf.part, vote))
     if pf.note:
         print(f"read from {pf.note}")
@@ -47,8 +50,8 @@ def _cmd_psd(args):
     from .. import drawing
     ax = drawing.plot_psd(psd, vote)
     save_picture(ax.figure, args.output)
-    print(f"PSD of {pf.part.name} at mu = {friction.mu_lo:g}: {psd.shape[0]} x {psd.shape[1]} pixels "
-          f"({args.resolution:g} deg) written to {args.output}")
+    report_written(f"PSD of {pf.part.name} at mu = {friction.mu_lo:g}: {psd.shape[0]} x {psd.shape[1]} pixels "
+                   f"({args.resolution:g} deg)", args.output)
     return 0
 
 
@@ -60,7 +63,7 @@ def _cmd_vote(args):
     from .. import drawing
     ax = drawing.plot_vote_curve(vote_curve(pf.part), friction.mu_hi)
     save_picture(ax.figure, args.output)
-    print(f"vote transition curve of {pf.part.name} written to {args.output}")
+    report_written(f"vote transition curve of {pf.part.name}", args.output)
     return 0
 
 
@@ -71,7 +74,7 @@ def _part_picture(args, plot_name: str, what: str):
     from .. import drawing
     ax = getattr(drawing, plot_name)(pf.part)
     save_picture(ax.figure, args.output)
-    print(f"{what} of {pf.part.name} written to {args.output}")
+    report_written(f"{what} of {pf.part.name}", args.output)
     return 0
 
 
@@ -101,8 +104,8 @@ def _cmd_epsd(args):
         fig = drawing.plot_epsd(e).figure
     save_picture(fig, args.output)
     crit = ", ".join(f"{m:.6g}" for m in e.critical_mu) or "none"
-    print(f"extended PSD of {pf.part.name} for mu in [0, {args.mu_max:g}] (critical mu: {crit}) "
-          f"written to {args.output}")
+    report_written(f"extended PSD of {pf.part.name} for mu in [0, {args.mu_max:g}] (critical mu: {crit})",
+                   args.output)
     return 0
 
 

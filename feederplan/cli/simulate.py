@@ -15,7 +15,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..planning.feeder import MODELS
-from .common import add_part_command, check_output, load_part
+from .common import add_part_command, check_output, load_part, report_written
 
 __all__ = ["register"]
 
@@ -54,6 +54,7 @@ def _cmd_simulate(args):
     report = sim.simulate_plan(pf.part, plan, starts=args.starts, mu=mus, seed=args.seed, jobs=args.jobs)
     if args.movie:
         sim.write_movie(pf.part, report.first_failure or report.runs[0], args.movie)
+        report_written(f"movie of a {pf.part.name} run", args.movie)
     if args.json:
         d = report.to_dict()
         d["plan"] = plan.to_dict()

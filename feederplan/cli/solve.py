@@ -6,7 +6,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..planning.feeder import MODELS
-from .common import PICTURE_SUFFIXES, add_part_command, check_output, load_part, save_picture
+from .common import PICTURE_SUFFIXES, add_part_command, check_output, load_part, report_written, save_picture
 
 __all__ = ["register"]
 
@@ -63,16 +63,20 @@ def _cmd_solve(args):
     if args.plot or (args.layout and not layout_dxf):
         from .. import drawing
         if args.plot:
-            figures.append((drawing.plot_plan(plan), args.plot))
+            figures.append((drawing.plot_plan(plan), args.plot, "plan trace"))
         if args.layout and not layout_dxf:
-            figures.append((drawing.plot_layout(plan).figure, args.layout))
+            figures.append((drawing.plot_layout(plan).figure, args.layout, "fence layout"))
+    name = pf.part.name
     if args.output:
         text = plan_json(plan) if args.output.endswith(".json") else plan_yaml(plan)
         write_atomic(args.output, text)
+        report_written(f"plan file of {name}", args.output)
     if layout_dxf:
         write_atomic(layout_dxf, layout_text)
-    for fig, path in figures:
+        report_written(f"fence layout drawing of {name}", layout_dxf)
+    for fig, path, what in figures:
         save_picture(fig, path)
+        report_written(f"{what} of {name}", path)
     print(plan_json(plan) if args.json else plan_table(plan, hint=hint))
     return 0
 

@@ -28,7 +28,7 @@ from ..readwrite.report import write_atomic
 from ..readwrite.sweep_report import sweep_csv, sweep_json, sweep_table
 from ..studies import DEFAULT_MU_GRID, DEFAULT_STARTS, MIN_MARGIN, check_dask, parse_mu_grid, sweep
 from ..studies.friction_sweep import _check_int, _models
-from .common import PICTURE_SUFFIXES, check_output
+from .common import PICTURE_SUFFIXES, check_output, report_written
 
 __all__ = ["add_arguments", "run"]
 
@@ -124,10 +124,13 @@ def run(args) -> int:
     csv_text = sweep_csv(res) if csv_path else None
     if csv_text is not None:
         write_atomic(csv_path, csv_text)
+        report_written("sweep rows (CSV)", csv_path)
     if plot_bytes is not None:
         write_atomic(plot_path, plot_bytes)
+        report_written("sweep picture", plot_path)
     if pages is not None:
         from ..drawing.htmlreport import write_pages
         write_pages(pages, out_dir)
+        report_written(f"HTML report ({len(pages)} pages)", out_dir)
     print(sweep_json(res) if getattr(args, "json", False) else sweep_table(res))
     return 0

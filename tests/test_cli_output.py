@@ -1,0 +1,97 @@
+"""What the command line prints: the "written to" lines, ``solve --json`` without a plan,
+human-readable numbers without float noise, the PSD's memory bound and the part picture.
+
+Called as ``main([...])``, output read with capsys.
+"""
+
+import json
+from pathlib import Path
+
+import pytest
+
+from feederplan.cli.main import main
+
+ROOT = Path(__file__).resolve().parents[1]
+PARTS = ROOT / "configs" / "parts"
+RECT = PARTS / "rectangle.yaml"
+STARTS = ["--starts", "1000"]
+
+
+def run(argv, capsys):
+    """Call main(argv); return (exit code, stdout, stderr)."""
+    try:
+        code = main([str(a) for a in argv])
+    except SystemExit as exc:
+        code = exc.code
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def written_lines(err):
+    return [line for line in err.splitlines() if " written to " in line]
+
+
+# ------------------------------------------------------- one "written to" rule
+
+PICTURE_COMMANDS = [
+    ["show"], ["psd", "--resolution", "2"], ["vote"], ["radius"], ["diameter"], ["epsd", "--slices"],
+]
+
+
+@pytest.mark.parametrize("command", PICTURE_COMMANDS, ids=lambda c: c[0])
+def test_picture_commands_say_written_on_stderr(tmp_path, capsys, command):
+    target = tmp_path / "pic.png"
+    code, out, err = run([command[0], RECT, *command[1:], "-o", target], capsys)
+    assert code == 0, err
+    assert target.is_file()
+    assert written_lines(err) == [err.strip()]
+    assert err.strip().endswith(f" written to {target}")
+    assert "written to" not in out
+
+
+def test_show_without_output_writes_and_says_nothing(capsys):
+    code, out, err = run(["show", RECT], capsys)
+    assert code == 0 and err == "" and out.startswith("part ")
+
+
+def test_solve_says_each_file_written_and_keeps_stdout_json(tmp_path, capsys):
+    plan, plot, layout = tmp_path / "plan.yaml", tmp_path / "trace.png", tmp_path / "layout.dxf"
+    code, out, err = run(["solve", RECT, "--model", "conveyor", "--json", "-o", plan, "--plot", plot,
+                          "--layout", layout, *STARTS], capsys)
+    assert code == 0, err
+    json.loads(out)                                     # stdout is the JSON, nothing else
+    lines = written_lines(err)
+    assert len(lines) == 3
+    for path in (plan, plot, layout):
+        assert path.is_file()
+        assert sum(line.endswith(f" written to {path}") for line in lines) == 1
+
+
+def test_solve_picture_layout_says_written(tmp_path, capsys):
+    layout = tmp_path / "layout.png"
+    code, out, err = run(["solve", RECT, "--model", "conveyor", "--layout", layout, *STARTS], capsys)
+    assert code == 0, err
+    assert written_lines(err) == [f"fence layout of rectangle-2x1 written to {layout}"]
+    assert "written to" not in out
+
+
+def test_sweep_says_each_output_written(tmp_path, capsys):
+    out_dir, csv, plot = tmp_path / "report", tmp_path / "rows.csv", tmp_path / "sweep.png"
+    code, out, err = run(["sweep", RECT, "--mu", "0.3", "--model", "push", "--json", "-o", out_dir,
+                          "--csv", csv, "--plot", plot, "--no-progress",
+                          *STARTS], capsys)
+    assert code == 0, err
+    json.loads(out)
+    lines = written_lines(err)
+    assert len(lines) == 3
+    for path in (out_dir, csv, plot):
+        assert path.exists()
+        assert sum(line.endswith(f" written to {path}") for line in lines) == 1
+
+
+def test_import_says_written_on_stderr(tmp_path, capsys):
+    target = tmp_path / "bracket.yaml"
+    code, out, err = run(["import", PARTS / "bracket.dxf", "-o", target], capsys)
+    assert code == 0, err
+    assert out == ""
+    assert written_lines(err) == [err.strip()] and err.strip().endswith(f"written to {target}")
