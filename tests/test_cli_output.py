@@ -95,3 +95,28 @@ def test_import_says_written_on_stderr(tmp_path, capsys):
     assert code == 0, err
     assert out == ""
     assert written_lines(err) == [err.strip()] and err.strip().endswith(f"written to {target}")
+
+
+# ------------------------------------------------------- solve --json, no plan
+
+LBRACKET = PARTS / "l-bracket.yaml"
+
+
+def test_solve_json_without_a_plan_prints_why(capsys):
+    code, out, err = run(["solve", LBRACKET, "--max-length", "2", "--json", *STARTS], capsys)
+    assert code == 1
+    d = json.loads(out)
+    assert d == {"part": "l-bracket", "model": "push", "mu": 0.3, "plan": None, "length": None,
+                 "reason": "length", "message": "no plan of at most 2 steps (the shortest has 3)"}
+    assert err == f"feederplan: no plan: {d['message']}\n"
+
+
+def test_solve_json_without_a_plan_for_a_friction_range(tmp_path, capsys):
+    # mu = 3: the part rolls along every conveyor fence; nothing is written
+    target = tmp_path / "plan.yaml"
+    code, out, err = run(["solve", RECT, "--model", "conveyor", "--mu", "3", "--json", "-o", target,
+                          *STARTS], capsys)
+    assert code == 1 and not target.exists()
+    d = json.loads(out)
+    assert d["plan"] is None and d["length"] is None and d["model"] == "conveyor" and d["mu"] == 3
+    assert d["reason"] and err == f"feederplan: no plan: {d['message']}\n"

@@ -1,14 +1,60 @@
-"""``feederplan solve``: the shortest proved plan, printed, and written as a plan file or pictures."""
+"""``feederplan solve``: the shortest proved plan, printed, and written as a plan file or pictures.
+
+With ``--json`` stdout is always one JSON object: the plan, or, when there is
+none (exit code 1), :func:`no_plan_json`'s object saying why.
+"""
 
 from __future__ import annotations
 
+import json
+
 import numpy as np
 
-from ..errors import ConfigError
+from ..errors import ConfigError, NoPlanError
 from ..planning.feeder import MODELS
 from .common import PICTURE_SUFFIXES, add_part_command, check_output, load_part, report_written, save_picture
 
-__all__ = ["register"]
+__all__ = ["no_plan_json", "register"]
+
+
+def no_plan_json(part_name: str, model: str, friction, err: NoPlanError) -> str:
+    """The ``solve --json`` object when no plan exists (exit code 1).
+
+    Parameters
+    ----------
+    part_name : str
+    model : str
+        The action model searched (``"push"``, ``"conveyor"``, ...).
+    friction : Friction
+        The friction the plan was sought for.
+    err : NoPlanError
+        Why there is none.
+
+    Returns
+    -------
+    str
+        ``{"part", "model", "mu": m | [lo, hi], "plan": null, "length": null,
+        "reason", "message"}``: the keys of a plan's object that still make
+        sense, ``plan`` and ``length`` null, ``reason`` a short word
+        (``"rolls"``, ``"stuck"``, ``"length"``, ``"unverified"``,
+        ``"internal"``) and ``message`` the one line printed on stderr.
+
+    Examples
+    --------
+    >>> from feederplan.mechanics.friction import Friction
+    >>> print(no_plan_json("block", "push", Friction(0.3), NoPlanError("no plan of at most 2 steps", "length")))
+    {
+      "part": "block",
+      "model": "push",
+      "mu": 0.3,
+      "plan": null,
+      "length": null,
+      "reason": "length",
+      "message": "no plan of at most 2 steps"
+    }
+    """
+    return json.dumps({"part": part_name, "model": model, "mu": friction.to_json(), "plan": None,
+                       "length": None, "reason": err.reason, "message": str(err)}, indent=2)
 
 
 def _cmd_solve(args):
@@ -47,8 +93,13 @@ def _cmd_solve(args):
     if args.layout and spec.model != "conveyor":
         raise ConfigError("--layout: a fence layout is drawn for conveyor plans, got model 'push' "
                           "(add --model conveyor)")
-    plan = solve(pf.part, friction, spec, n_starts=args.starts, where=f"{args.part}: feeder",
-                 planner=args.planner, resolution=resolution)
+    try:
+        plan = solve(pf.part, friction, spec, n_starts=args.starts, where=f"{args.part}: feeder",
+                     planner=args.planner, resolution=resolution)
+    except NoPlanError as err:
+        if args.json:   # stdout stays JSON; main still says why on stderr and exits 1
+            print(no_plan_json(pf.part.name, spec.model, friction, err))
+        raise
     hint = None
     if not args.json:
         from ..planning.plan import LONG_PLAN, SMALL_MARGIN
