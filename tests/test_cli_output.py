@@ -120,3 +120,27 @@ def test_solve_json_without_a_plan_for_a_friction_range(tmp_path, capsys):
     d = json.loads(out)
     assert d["plan"] is None and d["length"] is None and d["model"] == "conveyor" and d["mu"] == 3
     assert d["reason"] and err == f"feederplan: no plan: {d['message']}\n"
+
+
+# ------------------------------------------------------- sweep grid without float noise
+
+def test_sweep_grid_values_are_the_decimals_written(capsys):
+    code, out, err = run(["sweep", RECT, "--mu", "0:1:0.05", "--model", "push", "--json", "--no-progress",
+                          *STARTS], capsys)
+    assert code == 0, err
+    mus = sorted({row["mu"] for row in json.loads(out)["rows"]})
+    assert mus == [float(f"{k * 5}e-2") for k in range(21)]
+    assert 0.2 in mus and 0.19999999999999968 not in mus
+
+
+@pytest.mark.parametrize("text, n", [("0:9e-10:1e-13", 9001), ("1000:1000.0009:0.0000001", 9001),
+                                     ("0.1:0.7:0.1", 7), ("0:1.5:0.01", 151)])
+def test_grid_values_are_exact_and_distinct(text, n):
+    from decimal import Decimal
+
+    from feederplan.studies.grid import parse_mu_grid
+
+    lo, hi, step = (Decimal(f) for f in text.split(":"))
+    g = parse_mu_grid(text)
+    assert len(g) == n and len(set(g.tolist())) == n        # steps finer than 1e-12 stay distinct
+    assert g.tolist() == [float(lo + k * step) for k in range(n)]

@@ -18,19 +18,21 @@ Examples
 from __future__ import annotations
 
 import math
+from decimal import ROUND_FLOOR, Decimal, InvalidOperation, localcontext
 
 import numpy as np
 
 from ..errors import ConfigError
 
-__all__ = ["CRITICAL_MATCH_TOL", "DEFAULT_MU_GRID", "GRID_DECIMALS", "MAX_GRID", "parse_mu_grid"]
+__all__ = ["CRITICAL_MATCH_TOL", "DEFAULT_MU_GRID", "GRID_PRECISION", "MAX_GRID", "parse_mu_grid"]
 
 #: The --mu default.
 DEFAULT_MU_GRID = "0:1.5:0.01"
 #: Most grid values a sweep takes.
 MAX_GRID = 10_000
-#: Grid values are rounded to this many decimals (0.05 * 10 is 0.5, not 0.5000000000000001).
-GRID_DECIMALS = 12
+#: Significant digits of the decimal arithmetic that places the grid values
+#: (``LO + k * STEP`` exactly as written, so 0.05 * 4 is 0.2, not 0.19999999999999968).
+GRID_PRECISION = 60
 #: A grid mu this close (relative) to a critical value lies on it.
 CRITICAL_MATCH_TOL = 1e-9
 
@@ -39,7 +41,9 @@ def parse_mu_grid(text, *, flag: str = "--mu") -> np.ndarray:
     """The friction grid of ``LO:HI:STEP`` (or one value), ascending.
 
     Values are ``LO + k * STEP`` for k = 0, 1, ... up to HI (included when
-    the step lands on it), rounded to 12 decimals.
+    the step lands on it), computed in decimal arithmetic from the text as
+    written, then each made the float nearest to it: no step accumulates
+    float noise, and steps finer than 1e-12 stay distinct.
 
     Parameters
     ----------
@@ -62,8 +66,8 @@ def parse_mu_grid(text, *, flag: str = "--mu") -> np.ndarray:
     --------
     >>> parse_mu_grid("0:1:0.25").tolist()
     [0.0, 0.25, 0.5, 0.75, 1.0]
-    >>> parse_mu_grid("0:1:0.05")[10]
-    np.float64(0.5)
+    >>> parse_mu_grid("0:1:0.05")[[4, 10, 19]].tolist()
+    [0.2, 0.5, 0.95]
     >>> parse_mu_grid("0.3").tolist()
     [0.3]
     >>> parse_mu_grid("1:0:0.1")
@@ -79,29 +83,33 @@ def parse_mu_grid(text, *, flag: str = "--mu") -> np.ndarray:
     fields = s.split(":")
     try:
         vals = [float(f) for f in fields]
-    except ValueError:
+        exact = [Decimal(f.strip()) for f in fields]
+    except (ValueError, InvalidOperation):
         vals = None
     if vals is None or len(vals) not in (1, 3):
         raise ConfigError(f"{flag}: expected LO:HI:STEP (numbers, e.g. 0:1.5:0.01) or one number, got {s!r}")
     if not all(math.isfinite(v) for v in vals):
         raise ConfigError(f"{flag}: expected finite numbers, got {s!r}")
     if len(vals) == 1:
-        lo = hi = vals[0]
-        step = 1.0
+        lo = hi = exact[0]
+        step = Decimal(1)
     else:
-        lo, hi, step = vals
+        lo, hi, step = exact
     if lo < 0:
         raise ConfigError(f"{flag}: expected friction >= 0, got {s!r}")
     if lo > hi:
         raise ConfigError(f"{flag}: expected LO:HI:STEP with LO <= HI, got {s!r}")
     if step <= 0:
         raise ConfigError(f"{flag}: expected LO:HI:STEP with STEP > 0, got {s!r}")
-    ratio = (hi - lo) / step
-    if not ratio < MAX_GRID:
-        raise ConfigError(f"{flag}: expected at most {MAX_GRID} friction values, got "
-                          f"{'more' if not math.isfinite(ratio) else int(ratio) + 1} from {s!r}")
-    n = int(math.floor(ratio * (1 + 1e-12) + 1e-9)) + 1
-    return np.round(lo + step * np.arange(n), GRID_DECIMALS)
+    with localcontext() as ctx:   # exact decimal arithmetic: no float step accumulates
+        ctx.prec = GRID_PRECISION
+        ratio = (hi - lo) / step
+        if not ratio < MAX_GRID:
+            raise ConfigError(f"{flag}: expected at most {MAX_GRID} friction values, got "
+                              f"{int(ratio) + 1 if ratio < 10 * MAX_GRID else 'more'} from {s!r}")
+        n = int(ratio.to_integral_value(rounding=ROUND_FLOOR)) + 1
+        values = [float(lo + k * step) for k in range(n)]
+    return np.array(values, dtype=float)
 
 
 def _grid(mu, flag="--mu") -> np.ndarray:
