@@ -144,3 +144,52 @@ def test_grid_values_are_exact_and_distinct(text, n):
     g = parse_mu_grid(text)
     assert len(g) == n and len(set(g.tolist())) == n        # steps finer than 1e-12 stay distinct
     assert g.tolist() == [float(lo + k * step) for k in range(n)]
+
+
+# ------------------------------------------------------- no float noise in text
+
+CENTRED_RECT = "name: centred\nunits: cm\noutline:\n  polygon: [[-1, -0.5], [1, -0.5], [1, 0.5], [-1, 0.5]]\n"
+
+
+def _centre_line(out):
+    return next(line for line in out.splitlines() if line.startswith("centre of mass "))
+
+
+@pytest.mark.parametrize("part", ["centred", "hexagon"])
+def test_show_prints_a_centred_part_at_zero(tmp_path, capsys, part):
+    if part == "centred":
+        path = tmp_path / "centred.yaml"
+        path.write_text(CENTRED_RECT, encoding="utf-8")
+    else:
+        path = PARTS / "hexagon.yaml"           # hull centroid 1.459e-16 before
+    code, out, err = run(["show", path], capsys)
+    assert code == 0, err
+    assert _centre_line(out) == "centre of mass (0, 0) (area centroid); hull centroid (0, 0)"
+    assert "e-1" not in out and "-0," not in out and "-0)" not in out
+
+
+def test_show_keeps_what_the_input_resolves(tmp_path, capsys):
+    # an offset of 1e-4 of the part's size is a real offset, not noise
+    path = tmp_path / "off.yaml"
+    path.write_text(CENTRED_RECT + "com: [0.0002, -0.0001]\n", encoding="utf-8")
+    code, out, err = run(["show", path], capsys)
+    assert code == 0, err
+    assert _centre_line(out).startswith("centre of mass (0.0002, -0.0001) (given)")
+
+
+def test_show_text_is_otherwise_part_summary(capsys):
+    from feederplan.mechanics.vote import vote_curve
+    from feederplan.readwrite.config import load_part_file
+    from feederplan.readwrite.report import part_summary
+
+    part = load_part_file(str(PARTS / "trapezoid.yaml")).part
+    code, out, err = run(["show", PARTS / "trapezoid.yaml"], capsys)
+    assert code == 0 and out == part_summary(part, vote_curve(part)) + "\n"
+
+
+def test_resolve_lengths_drops_noise_and_negative_zero():
+    from feederplan.geometry.resolution import resolve_lengths
+
+    v = resolve_lengths([4.132e-16, -1.881e-16, -1e-12, 12.345678912], size=20.0)
+    assert v.tolist() == [0.0, 0.0, 0.0, 12.3457]
+    assert [f"{x:.4g}" for x in v[:3]] == ["0", "0", "0"]

@@ -17,6 +17,26 @@ from .common import PICTURE_SUFFIXES, add_part_command, check_output, load_part,
 __all__ = ["register"]
 
 
+class _ResolvedPart:
+    """A read-only view of a part for text: centre of mass and hull centroid without float noise.
+
+    Everything else is the part's own; the two computed points are rounded
+    by :func:`feederplan.geometry.resolution.resolve_lengths` to what the
+    part's size resolves, so a part centred at the origin reads ``(0, 0)``,
+    not ``(4.132e-16, -1.881e-16)``. JSON output does not use it.
+    """
+
+    def __init__(self, part):
+        from ..geometry.resolution import resolve_lengths
+
+        self._part = part
+        self.com = resolve_lengths(part.com, part.size)
+        self.hull_centroid = resolve_lengths(part.hull_centroid, part.size)
+
+    def __getattr__(self, name):
+        return getattr(self._part, name)
+
+
 def _cmd_show(args):
     from ..mechanics.vote import vote_curve
     from ..readwrite.report import part_summary
@@ -29,7 +49,7 @@ def _cmd_show(args):
         ax = drawing.plot_part(pf.part)
         save_picture(ax.figure, args.output)
         report_written(f"picture of {pf.part.name}", args.output)
-    print(part_summary(pf.part, vote))
+    print(part_summary(_ResolvedPart(pf.part), vote))
     if pf.note:
         print(f"read from {pf.note}")
     return 0

@@ -21,6 +21,8 @@ part
     (:func:`make_part`, :class:`Part`).
 radius
     The radius function: height of the centre of mass above the fence.
+resolution
+    Lengths rounded to what the part's size resolves, for human-readable text.
 
 Reading outlines from files (YAML segments, SVG path data, DXF and SVG
 drawings) is :mod:`feederplan.readwrite`'s job.
