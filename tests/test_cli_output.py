@@ -193,3 +193,81 @@ def test_resolve_lengths_drops_noise_and_negative_zero():
     v = resolve_lengths([4.132e-16, -1.881e-16, -1e-12, 12.345678912], size=20.0)
     assert v.tolist() == [0.0, 0.0, 0.0, 12.3457]
     assert [f"{x:.4g}" for x in v[:3]] == ["0", "0", "0"]
+
+
+# ------------------------------------------------------- psd: memory bounded by the picture
+
+def test_psd_finest_resolution_is_drawn_at_the_pictures_pixels(tmp_path, capsys, monkeypatch):
+    import feederplan.mechanics.psd as mpsd
+    from feederplan.drawing.psd import psd_pixel_limit
+
+    shapes = []
+    real = mpsd.push_stability_diagram
+
+    def spy(*a, **k):
+        d = real(*a, **k)
+        shapes.append(d.shape)
+        return d
+
+    monkeypatch.setattr(mpsd, "push_stability_diagram", spy)
+    target = tmp_path / "psd.png"
+    code, out, err = run(["psd", RECT, "--resolution", "0.01", "-o", target], capsys)
+    assert code == 0, err
+    assert target.is_file() and out == ""
+    phi, delta = psd_pixel_limit()
+    assert shapes == [(round(2 * 3.141592653589793 / phi), round(3.141592653589793 / delta))] == [(1350, 690)]
+    assert err == (f"PSD of rectangle-2x1 at mu = 0.3: 1350 x 690 pixels (0.267 x 0.261 deg, the finest "
+                   f"the picture shows; 0.01 deg asked) written to {target}\n")
+
+
+def test_psd_coarse_resolution_is_kept(tmp_path, capsys):
+    target = tmp_path / "psd.png"
+    code, out, err = run(["psd", RECT, "--resolution", "2", "-o", target], capsys)
+    assert code == 0
+    assert err == f"PSD of rectangle-2x1 at mu = 0.3: 180 x 90 pixels (2 deg) written to {target}\n"
+
+
+def test_psd_at_the_documented_minimum_stays_small(tmp_path):
+    # peak memory of the whole command (was killed: 4.8 GiB for one float array; 540 MB at 0.1 deg)
+    import subprocess
+    import sys
+
+    code = ("import resource, sys; from feederplan.cli.main import main; "
+            f"rc = main(['psd', {str(RECT)!r}, '--resolution', '0.01', '-o', {str(tmp_path / 'p.png')!r}]); "
+            "print(rc, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
+    rc, kb = r.stdout.split()
+    assert rc == "0", r.stderr
+    assert int(kb) < 400_000, f"peak {int(kb) // 1000} MB"
+
+
+def test_push_stability_diagram_refuses_what_cannot_fit():
+    import numpy as np
+
+    from feederplan.errors import FeederplanError
+    from feederplan.geometry.part import make_part
+    from feederplan.mechanics.psd import push_stability_diagram
+    from feederplan.mechanics.vote import vote_curve
+
+    vc = vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
+    with pytest.raises(FeederplanError, match=r"^resolution: expected at most 64000000 PSD pixels, "
+                                              r"got 36000 x 18000 \(0.01 x 0.01 deg pixels"):
+        push_stability_diagram(vc, 0.3, resolution=np.radians(0.01))
+
+
+def test_push_stability_diagram_in_blocks_is_the_whole_array(monkeypatch):
+    import numpy as np
+
+    import feederplan.mechanics.psd as mpsd
+    from feederplan.geometry.part import make_part
+    from feederplan.mechanics.funnels import TIE_TOL, effective_direction
+    from feederplan.mechanics.vote import vote_curve
+
+    vc = vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
+    monkeypatch.setattr(mpsd, "BLOCK_PIXELS", 1000)          # many blocks, a ragged last one
+    for mu in (0.0, 0.5, 1.3):
+        d = mpsd.push_stability_diagram(vc, mu, resolution=np.radians(0.7))
+        diff = d.psi[:, None] - effective_direction(d.delta, np.arctan(mu))[None, :]
+        whole = (diff > TIE_TOL).astype(np.int8) - (diff < -TIE_TOL)
+        assert d.values.dtype == np.int8 and np.array_equal(d.values, whole)
+        assert {-1, 1} <= set(np.unique(d.values).tolist())

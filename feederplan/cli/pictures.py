@@ -65,13 +65,24 @@ def _cmd_psd(args):
     pf, friction = load_part(args)
     if friction.is_range:
         raise ConfigError(f"--mu: a PSD is drawn for one friction value, got the range {friction}")
-    vote = vote_curve(pf.part)
-    psd = push_stability_diagram(vote, friction.mu_lo, resolution=np.radians(args.resolution))
     from .. import drawing
+    from ..drawing.psd import psd_pixel_limit
+
+    # pixels finer than the picture's own are never seen: compute at most those
+    asked = np.radians(args.resolution)
+    finest = psd_pixel_limit()
+    res_phi, res_delta = max(asked, finest[0]), max(asked, finest[1])
+    vote = vote_curve(pf.part)
+    psd = push_stability_diagram(vote, friction.mu_lo, resolution=res_phi, delta_resolution=res_delta)
     ax = drawing.plot_psd(psd, vote)
     save_picture(ax.figure, args.output)
+    if res_phi > asked or res_delta > asked:
+        pixels = (f"{np.degrees(res_phi):.3g} x {np.degrees(res_delta):.3g} deg, the finest the picture "
+                  f"shows; {args.resolution:g} deg asked")
+    else:
+        pixels = f"{args.resolution:g} deg"
     report_written(f"PSD of {pf.part.name} at mu = {friction.mu_lo:g}: {psd.shape[0]} x {psd.shape[1]} pixels "
-                   f"({args.resolution:g} deg)", args.output)
+                   f"({pixels})", args.output)
     return 0
 
 
@@ -135,7 +146,8 @@ def register(sub) -> None:
     s.add_argument("-o", "--output", help="picture file (.png, .svg, .pdf)")
     s = add_part_command(sub, "psd", "draw the push-stability diagram", _cmd_psd)
     s.add_argument("--mu", help="friction coefficient (overrides the file)")
-    s.add_argument("--resolution", type=float, default=0.5, help="pixel size in degrees (default 0.5)")
+    s.add_argument("--resolution", type=float, default=0.5, help="pixel size in degrees (default 0.5; pixels finer than the picture's, "
+                   "about 0.27 deg, are drawn at the picture's)")
     s.add_argument("-o", "--output", required=True, help="picture file (.png, .svg, .pdf)")
     s = add_part_command(sub, "vote", "draw the vote transition curve with the friction-cone lines", _cmd_vote)
     s.add_argument("--mu", help="friction coefficient (overrides the file)")

@@ -48,7 +48,12 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..mechanics.psd import PushStabilityDiagram
     from ..mechanics.vote import VoteCurve
 
-__all__ = ["plot_psd", "plot_epsd", "plot_epsd_slices"]
+__all__ = ["plot_psd", "plot_epsd", "plot_epsd_slices", "psd_pixel_limit", "PSD_FIGSIZE",
+           "PSD_FIGSIZE_BARE"]
+
+#: Size (inches) of the figure :func:`plot_psd` makes, with its legend and without.
+PSD_FIGSIZE = (9.0, 4.6)
+PSD_FIGSIZE_BARE = (7.0, 4.0)
 
 #: Row spacing along delta for the PSD's boundary lines (radians).
 BOUNDARY_STEP = np.radians(0.5)
@@ -160,6 +165,41 @@ def _psd_legend_handles(*, translation=True, boundaries=True):
 # the push-stability diagram
 
 
+def psd_pixel_limit(*, legend: bool = True, dpi: float | None = None) -> tuple[float, float]:
+    """The finest PSD pixels (phi, delta), radians, that a saved picture of :func:`plot_psd` shows.
+
+    The bitmap is resampled to the saved figure's pixels (PNG, and the
+    images embedded in SVG and PDF alike), and its axes are narrower than the
+    figure; so a PSD pixel smaller than 360 deg / (figure width in pixels)
+    along phi, or 180 deg / (figure height in pixels) along delta, is never
+    seen. Computing finer pixels only costs memory.
+
+    Parameters
+    ----------
+    legend : bool
+        The figure with the legend (:data:`PSD_FIGSIZE`) or without
+        (:data:`PSD_FIGSIZE_BARE`).
+    dpi : float, optional
+        Pixels per inch of the saved file; default
+        :data:`feederplan.drawing.save.SAVE_DPI`.
+
+    Returns
+    -------
+    (float, float)
+        Pixel sizes along phi and along delta (radians).
+
+    Examples
+    --------
+    >>> [round(float(np.degrees(r)), 3) for r in psd_pixel_limit()]     # 1350 x 690 pixels at 150 dpi
+    [0.267, 0.261]
+    """
+    from .save import SAVE_DPI
+
+    dpi = SAVE_DPI if dpi is None else dpi
+    w, h = PSD_FIGSIZE if legend else PSD_FIGSIZE_BARE
+    return 2 * np.pi / (w * dpi), np.pi / (h * dpi)
+
+
 def plot_psd(psd: "PushStabilityDiagram", vote: "VoteCurve | None" = None,
              ax: "Axes | None" = None, *, legend: bool = True, title: str | None = None,
              delta_step: float = BOUNDARY_STEP, link_tol: float = LINK_TOL) -> "Axes":
@@ -207,7 +247,7 @@ def plot_psd(psd: "PushStabilityDiagram", vote: "VoteCurve | None" = None,
     from matplotlib.colors import BoundaryNorm, ListedColormap
 
     if ax is None:
-        ax = _new_axes((9.0, 4.6) if legend else (7.0, 4.0))
+        ax = _new_axes(PSD_FIGSIZE if legend else PSD_FIGSIZE_BARE)
     cmap = ListedColormap([CLOCKWISE_COLOR, TRANSLATION_COLOR, ANTICLOCKWISE_COLOR])
     norm = BoundaryNorm([-1.5, -0.5, 0.5, 1.5], cmap.N)
     ax.imshow(np.asarray(psd.values).T, origin="lower", extent=(0.0, 360.0, 0.0, 180.0),

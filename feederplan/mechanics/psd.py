@@ -2,8 +2,9 @@
 
 The PSD over orientation phi and push direction delta is
 sign(psi(phi) - tau(delta)): +1 where the part turns anticlockwise, -1
-clockwise, 0 where it translates (a tie). Computed for all pixels at once
-with numpy.
+clockwise, 0 where it translates (a tie). Computed with numpy in blocks of
+rows, so memory is one byte per pixel (at most :data:`MAX_PSD_PIXELS`) plus
+one block's temporaries.
 
 References
 ----------
@@ -18,15 +19,22 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import FeederplanError
 from .funnels import TIE_TOL, effective_direction
 from .vote import TWO_PI, VoteCurve
 
 __all__ = ["PushStabilityDiagram", "push_stability_diagram", "CLOCKWISE",
-           "ANTICLOCKWISE", "TRANSLATION"]
+           "ANTICLOCKWISE", "TRANSLATION", "MAX_PSD_PIXELS"]
 
 CLOCKWISE = -1
 ANTICLOCKWISE = 1
 TRANSLATION = 0
+
+#: Most pixels a PSD may have (one byte each: 64 MB), e.g. 0.05 deg pixels
+#: (7200 x 3600) fit, 0.02 deg do not.
+MAX_PSD_PIXELS = 64_000_000
+#: Pixels computed at once: bounds the float temporaries (8 bytes a pixel) to 8 MB.
+BLOCK_PIXELS = 1_000_000
 
 
 @dataclass(frozen=True, eq=False)
@@ -90,6 +98,11 @@ def push_stability_diagram(vote: VoteCurve, mu: float, *, resolution: float = np
     -------
     PushStabilityDiagram
 
+    Raises
+    ------
+    FeederplanError
+        When the pixels would be more than :data:`MAX_PSD_PIXELS`.
+
     Examples
     --------
     >>> from feederplan.geometry.part import make_part
@@ -104,12 +117,20 @@ def push_stability_diagram(vote: VoteCurve, mu: float, *, resolution: float = np
     dres = resolution if delta_resolution is None else delta_resolution
     n_phi = max(1, int(round(TWO_PI / resolution)))
     n_delta = max(1, int(round(np.pi / dres)))
+    if n_phi * n_delta > MAX_PSD_PIXELS:
+        raise FeederplanError(
+            f"resolution: expected at most {MAX_PSD_PIXELS} PSD pixels, got {n_phi} x {n_delta} "
+            f"({np.degrees(resolution):g} x {np.degrees(dres):g} deg pixels; choose coarser ones)")
     phi = (np.arange(n_phi) + 0.5) * (TWO_PI / n_phi)
     delta = (np.arange(n_delta) + 0.5) * (np.pi / n_delta)
     theta = float(np.arctan(mu))
     psi = vote(phi)
     tau = effective_direction(delta, theta)
-    diff = psi[:, None] - tau[None, :]
-    values = (diff > TIE_TOL).astype(np.int8)
-    values -= (diff < -TIE_TOL)
+    values = np.empty((n_phi, n_delta), dtype=np.int8)
+    rows = max(1, BLOCK_PIXELS // n_delta)
+    for i in range(0, n_phi, rows):     # one block of rows at a time: bounded temporaries
+        diff = psi[i:i + rows, None] - tau[None, :]
+        block = values[i:i + rows]
+        np.greater(diff, TIE_TOL, out=block, casting="unsafe")
+        block -= diff < -TIE_TOL
     return PushStabilityDiagram(values=values, phi=phi, delta=delta, mu=float(mu), psi=psi)
