@@ -271,3 +271,59 @@ def test_push_stability_diagram_in_blocks_is_the_whole_array(monkeypatch):
         whole = (diff > TIE_TOL).astype(np.int8) - (diff < -TIE_TOL)
         assert d.values.dtype == np.int8 and np.array_equal(d.values, whole)
         assert {-1, 1} <= set(np.unique(d.values).tolist())
+
+
+# ------------------------------------------------------- the part picture
+
+def _annotation(ax, gid):
+    (a,) = [t for t in ax.texts if t.get_gid() == gid]
+    return a
+
+
+@pytest.mark.parametrize("name", ["l-bracket", "off-centre"])
+def test_com_and_hull_centroid_labels_sit_by_their_own_markers(name):
+    import numpy as np
+
+    from feederplan import drawing
+    from feederplan.readwrite.config import load_part_file
+
+    part = load_part_file(str(PARTS / f"{name}.yaml")).part
+    ax = drawing.plot_part(part)
+    away = part.com - part.hull_centroid                 # from the cross to the dot
+    c, hc = _annotation(ax, "com-label"), _annotation(ax, "hull-centroid-label")
+    assert c.get_text() == "c" and hc.get_text() == "hull centroid"
+    np.testing.assert_allclose(c.xy, part.com)
+    np.testing.assert_allclose(hc.xy, part.hull_centroid)
+    assert np.dot(c.xyann, away) > 0 and np.dot(hc.xyann, away) < 0
+    # drawn: each label's box is nearer its own marker than the other one
+    fig = ax.figure
+    fig.canvas.draw()
+    r = fig.canvas.get_renderer()
+    to_px = ax.transData.transform
+    for label, own, other in ((c, part.com, part.hull_centroid), (hc, part.hull_centroid, part.com)):
+        box = label.get_window_extent(r)
+        centre = np.array([(box.x0 + box.x1) / 2, (box.y0 + box.y1) / 2])
+        assert np.linalg.norm(centre - to_px(own)) < np.linalg.norm(centre - to_px(other))
+
+
+def test_curved_part_picture_has_no_vertex_numbers(tmp_path, capsys):
+    from feederplan import drawing
+    from feederplan.readwrite.config import load_part_file
+
+    part = load_part_file(str(PARTS / "rounded-rectangle.yaml")).part
+    assert part.curved and len(part.hull) > 1000      # numbers like 361, 722, 1083 before
+    ax = drawing.plot_part(part)
+    assert [t for t in ax.texts if t.get_gid() == "edge"] == []
+    assert [t.get_text() for t in ax.get_legend().get_texts()] == ["outline", "convex hull",
+                                                                   "centre of mass c"]
+    code, out, err = run(["show", PARTS / "rounded-rectangle.yaml", "-o", tmp_path / "p.png"], capsys)
+    assert code == 0 and (tmp_path / "p.png").is_file()
+
+
+def test_polygon_part_picture_numbers_every_hull_edge():
+    from feederplan import drawing
+    from feederplan.readwrite.config import load_part_file
+
+    part = load_part_file(str(PARTS / "l-bracket.yaml")).part
+    ax = drawing.plot_part(part)
+    assert sorted(t.get_text() for t in ax.texts if t.get_gid() == "edge") == [str(i) for i in range(5)]

@@ -135,13 +135,12 @@ def test_plot_part_concave_with_hole(ell):
     assert len(by_gid(ax.lines, "hull")[0].get_xydata()) == len(ell.hull) + 1
 
 
-def test_plot_part_labels_only_flat_edges(dee):
-    assert dee.hull_curved.sum() > 0
+def test_plot_part_numbers_no_edges_of_a_curved_part(dee):
+    # side indices of a sampled curve refer to nothing the user sees: none drawn
+    assert dee.hull_curved.sum() > 0 and np.sum(~dee.hull_curved) == 1
     ax = drawing.plot_part(dee)
-    labels = by_gid(ax.texts, "edge")
-    assert len(labels) == int(np.sum(~dee.hull_curved)) == 1
-    (flat,) = np.nonzero(~dee.hull_curved)[0]
-    assert labels[0].get_text() == str(flat)
+    assert by_gid(ax.texts, "edge") == []
+    assert all("side index" not in t.get_text() for t in ax.get_legend().get_texts())
 
 
 def test_plot_part_draws_on_given_axes(rect):

@@ -1,4 +1,4 @@
-"""The picture of a part: outline, holes, convex hull, centre of mass, edge numbers.
+"""The picture of a part: outline, holes, convex hull, centre of mass, edge numbers (polygons).
 
 Drawn to scale in the part's units; matplotlib is imported inside
 :func:`plot_part`, so importing this module stays cheap.
@@ -22,6 +22,15 @@ __all__ = ["plot_part"]
 #: Relative tolerance (of the part's size) below which the hull centroid is
 #: considered to coincide with the centre of mass.
 CENTROID_TOL = 1e-6
+#: Distance (points) of the "c" and "hull centroid" labels from their markers.
+LABEL_OFFSET = 7.0
+
+
+def _label_placement(u):
+    """Offset (points) and alignment of a label beside a marker, towards the unit vector ``u``."""
+    ha = "left" if u[0] > 0.3 else "right" if u[0] < -0.3 else "center"
+    va = "bottom" if u[1] > 0.3 else "top" if u[1] < -0.3 else "center"
+    return dict(xytext=(LABEL_OFFSET * u[0], LABEL_OFFSET * u[1]), ha=ha, va=va)
 
 
 def plot_part(part: "Part", ax: "Axes | None" = None) -> "Axes":
@@ -38,11 +47,14 @@ def plot_part(part: "Part", ax: "Axes | None" = None) -> "Axes":
     Axes
         The outline is the patch with gid ``"outline"``, holes ``"hole"``;
         the hull the line ``"hull"`` (closed, ``len(part.hull) + 1`` points),
-        the centre of mass the line ``"com"``, the hull centroid ``"hull
-        centroid"`` (drawn only when it differs from c). Texts with gid
-        ``"edge"`` number the hull's real flat edges (not chords of curves)
-        by their hull side index, as in ``Part.hull_edges()`` and
-        ``StableOrientation.side``.
+        the centre of mass the line ``"com"`` with the label ``"com-label"``,
+        the hull centroid ``"hull centroid"`` with ``"hull-centroid-label"``
+        (drawn only when it differs from c); the two labels sit on opposite
+        sides, each away from the other marker. Texts with gid ``"edge"``
+        number the hull's edges by their side index, as in
+        ``Part.hull_edges()`` and ``StableOrientation.side``, for polygon
+        parts only: the sides of a sampled curve (and their indices, in the
+        hundreds) refer to nothing a user sees, so curved parts get none.
 
     Examples
     --------
@@ -77,22 +89,28 @@ def plot_part(part: "Part", ax: "Axes | None" = None) -> "Axes":
     normal = np.column_stack([d[:, 1], -d[:, 0]])          # outward (hull is ccw)
     normal /= np.linalg.norm(normal, axis=1, keepdims=True)
     mid = 0.5 * (a + b) + 0.045 * size * normal
-    for i in np.nonzero(~np.asarray(part.hull_curved, bool))[0]:
+    numbered = [] if part.curved else range(len(a))
+    for i in numbered:
         ax.text(mid[i, 0], mid[i, 1], str(i), ha="center", va="center", fontsize=9,
                 color=PART_EDGE, zorder=5, gid="edge",
                 bbox=dict(boxstyle="round,pad=0.2", fc="white", ec=PART_EDGE, lw=0.6))
 
     c = part.com
+    hc = part.hull_centroid
+    apart = float(np.linalg.norm(hc - c))
+    # "c" beside its dot on the side away from the hull centroid, "hull
+    # centroid" beside its cross on the other side: neither label sits by the
+    # wrong marker (up and to the right when there is no cross)
+    u = (c - hc) / apart if apart > CENTROID_TOL * size else np.array([0.77, 0.64])
     ax.plot([c[0]], [c[1]], marker="o", ms=7, color=COM_COLOR, mec="white", mew=1.0,
             ls="none", zorder=6, gid="com", label="centre of mass c")
-    ax.annotate("c", xy=(c[0], c[1]), xytext=(6, 5), textcoords="offset points",
-                color=COM_COLOR, fontsize=11, fontweight="bold", zorder=6, gid="com-label")
-    hc = part.hull_centroid
-    if np.linalg.norm(hc - c) > CENTROID_TOL * size:
+    ax.annotate("c", xy=(c[0], c[1]), textcoords="offset points", color=COM_COLOR, fontsize=11,
+                fontweight="bold", zorder=6, gid="com-label", **_label_placement(u))
+    if apart > CENTROID_TOL * size:
         ax.plot([hc[0]], [hc[1]], marker="x", ms=6, mew=1.4, color="0.45", ls="none",
                 zorder=6, gid="hull centroid", label="hull centroid")
-        ax.annotate("hull centroid", xy=(hc[0], hc[1]), xytext=(6, -11),
-                    textcoords="offset points", color="0.4", fontsize=8, zorder=6)
+        ax.annotate("hull centroid", xy=(hc[0], hc[1]), textcoords="offset points", color="0.4",
+                    fontsize=8, zorder=6, gid="hull-centroid-label", **_label_placement(-u))
 
     ax.set_aspect("equal")
     pad = 0.1 * size
@@ -107,8 +125,9 @@ def plot_part(part: "Part", ax: "Axes | None" = None) -> "Axes":
         title += f"  ({part.symmetry}-fold symmetric)"
     ax.set_title(title)
     handles = [ax.patches[0]] + [ln for ln in ax.lines if ln.get_label()[:1] != "_"]
-    handles.insert(2, Line2D([], [], ls="none", marker="$0$", color=PART_EDGE,
-                             label="flat hull edge (side index)"))
+    if not part.curved:
+        handles.insert(2, Line2D([], [], ls="none", marker="$0$", color=PART_EDGE,
+                                 label="hull edge (side index)"))
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8,
               borderaxespad=0)
     return ax
