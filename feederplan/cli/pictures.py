@@ -2,7 +2,9 @@
 
 The six picture commands share one module: each reads the part, calls one
 function of :mod:`feederplan.mechanics` and one of :mod:`feederplan.drawing`,
-and writes the figure with -o.
+and writes the figure with -o, saying so on stderr
+(:func:`feederplan.cli.common.report_written`); ``show`` prints its
+description on stdout.
 """
 
 from __future__ import annotations
@@ -10,9 +12,29 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ConfigError
-from .common import PICTURE_SUFFIXES, add_part_command, check_output, load_part, save_picture
+from .common import PICTURE_SUFFIXES, add_part_command, check_output, load_part, report_written, save_picture
 
 __all__ = ["register"]
+
+
+class _ResolvedPart:
+    """A read-only view of a part for text: centre of mass and hull centroid without float noise.
+
+    Everything else is the part's own; the two computed points are rounded
+    by :func:`feederplan.geometry.resolution.resolve_lengths` to what the
+    part's size resolves, so a part centred at the origin reads ``(0, 0)``,
+    not ``(4.132e-16, -1.881e-16)``. JSON output does not use it.
+    """
+
+    def __init__(self, part):
+        from ..geometry.resolution import resolve_lengths
+
+        self._part = part
+        self.com = resolve_lengths(part.com, part.size)
+        self.hull_centroid = resolve_lengths(part.hull_centroid, part.size)
+
+    def __getattr__(self, name):
+        return getattr(self._part, name)
 
 
 def _cmd_show(args):
@@ -26,7 +48,8 @@ def _cmd_show(args):
         from .. import drawing
         ax = drawing.plot_part(pf.part)
         save_picture(ax.figure, args.output)
-    print(part_summary(pf.part, vote))
+        report_written(f"picture of {pf.part.name}", args.output)
+    print(part_summary(_ResolvedPart(pf.part), vote))
     if pf.note:
         print(f"read from {pf.note}")
     return 0
@@ -42,13 +65,24 @@ def _cmd_psd(args):
     pf, friction = load_part(args)
     if friction.is_range:
         raise ConfigError(f"--mu: a PSD is drawn for one friction value, got the range {friction}")
-    vote = vote_curve(pf.part)
-    psd = push_stability_diagram(vote, friction.mu_lo, resolution=np.radians(args.resolution))
     from .. import drawing
+    from ..drawing.psd import psd_pixel_limit
+
+    # pixels finer than the picture's own are never seen: compute at most those
+    asked = np.radians(args.resolution)
+    finest = psd_pixel_limit()
+    res_phi, res_delta = max(asked, finest[0]), max(asked, finest[1])
+    vote = vote_curve(pf.part)
+    psd = push_stability_diagram(vote, friction.mu_lo, resolution=res_phi, delta_resolution=res_delta)
     ax = drawing.plot_psd(psd, vote)
     save_picture(ax.figure, args.output)
-    print(f"PSD of {pf.part.name} at mu = {friction.mu_lo:g}: {psd.shape[0]} x {psd.shape[1]} pixels "
-          f"({args.resolution:g} deg) written to {args.output}")
+    if res_phi > asked or res_delta > asked:
+        pixels = (f"{np.degrees(res_phi):.3g} x {np.degrees(res_delta):.3g} deg, the finest the picture "
+                  f"shows; {args.resolution:g} deg asked")
+    else:
+        pixels = f"{args.resolution:g} deg"
+    report_written(f"PSD of {pf.part.name} at mu = {friction.mu_lo:g}: {psd.shape[0]} x {psd.shape[1]} pixels "
+                   f"({pixels})", args.output)
     return 0
 
 
@@ -60,7 +94,7 @@ def _cmd_vote(args):
     from .. import drawing
     ax = drawing.plot_vote_curve(vote_curve(pf.part), friction.mu_hi)
     save_picture(ax.figure, args.output)
-    print(f"vote transition curve of {pf.part.name} written to {args.output}")
+    report_written(f"vote transition curve of {pf.part.name}", args.output)
     return 0
 
 
@@ -71,7 +105,7 @@ def _part_picture(args, plot_name: str, what: str):
     from .. import drawing
     ax = getattr(drawing, plot_name)(pf.part)
     save_picture(ax.figure, args.output)
-    print(f"{what} of {pf.part.name} written to {args.output}")
+    report_written(f"{what} of {pf.part.name}", args.output)
     return 0
 
 
@@ -101,8 +135,8 @@ def _cmd_epsd(args):
         fig = drawing.plot_epsd(e).figure
     save_picture(fig, args.output)
     crit = ", ".join(f"{m:.6g}" for m in e.critical_mu) or "none"
-    print(f"extended PSD of {pf.part.name} for mu in [0, {args.mu_max:g}] (critical mu: {crit}) "
-          f"written to {args.output}")
+    report_written(f"extended PSD of {pf.part.name} for mu in [0, {args.mu_max:g}] (critical mu: {crit})",
+                   args.output)
     return 0
 
 
@@ -112,7 +146,9 @@ def register(sub) -> None:
     s.add_argument("-o", "--output", help="picture file (.png, .svg, .pdf)")
     s = add_part_command(sub, "psd", "draw the push-stability diagram", _cmd_psd)
     s.add_argument("--mu", help="friction coefficient (overrides the file)")
-    s.add_argument("--resolution", type=float, default=0.5, help="pixel size in degrees (default 0.5)")
+    s.add_argument("--resolution", type=float, default=0.5,
+                   help="pixel size in degrees (default 0.5; pixels finer than the picture's, "
+                   "about 0.27 deg, are drawn at the picture's)")
     s.add_argument("-o", "--output", required=True, help="picture file (.png, .svg, .pdf)")
     s = add_part_command(sub, "vote", "draw the vote transition curve with the friction-cone lines", _cmd_vote)
     s.add_argument("--mu", help="friction coefficient (overrides the file)")
