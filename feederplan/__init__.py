@@ -58,7 +58,7 @@ from .readwrite.plan_file import plan_from_dict
 __version__ = "0.1.0"
 
 # the friction study loads on first use: reading a part file or solving need none of it
-__getattr__, __dir__ = lazy_exports(__name__, {"sweep": "studies"})
+__getattr__, __dir__, _ = lazy_exports(__name__, {"sweep": "studies"})
 
 __all__ = [
     "ConfigError", "DiameterFunction", "ExtendedPSD", "FeederModel", "FeederSpec", "FeederplanError",

@@ -21,7 +21,7 @@ __all__ = ["lazy_exports"]
 
 
 def lazy_exports(package: str, exports: dict):
-    """The ``(__getattr__, __dir__)`` pair of a package whose names load on first use.
+    """``(__getattr__, __dir__, __all__)`` of a package whose names load on first use.
 
     Parameters
     ----------
@@ -41,4 +41,4 @@ def lazy_exports(package: str, exports: dict):
     def __dir__():
         return sorted(set(vars(sys.modules[package])) | set(exports))
 
-    return __getattr__, __dir__
+    return __getattr__, __dir__, sorted(exports)

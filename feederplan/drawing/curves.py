@@ -228,8 +228,7 @@ def plot_diameter(part: "Part", ax: "Axes | None" = None, *, step: float = CURVE
     step : float
         Sampling step along phi (radians); flush edges and extrema are added.
     annotate : int
-        Write the orientation next to each minimum when there are at most
-        this many.
+        Label the minima with their orientations, up to this many of them.
 
     Returns
     -------
@@ -246,11 +245,11 @@ def plot_diameter(part: "Part", ax: "Axes | None" = None, *, step: float = CURVE
 
     Examples
     --------
-    >>> from feederplan.geometry.part import make_part
-    >>> ax = plot_diameter(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
-    >>> minima = [ln for ln in ax.lines if ln.get_gid() == "minima"][0]
-    >>> np.round(minima.get_xdata(), 6).tolist()
-    [0.0, 90.0, 180.0, 270.0, 360.0]
+    >>> import feederplan as fp
+    >>> ax = plot_diameter(fp.make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
+    >>> d = [ln for ln in ax.lines if ln.get_gid() == "diameter"][0]
+    >>> round(float(d.get_ydata().min()), 9), round(float(d.get_ydata().max()), 6)   # width 1 to diagonal
+    (1.0, 2.236068)
     """
     from ..mechanics.squeeze import diameter_curve, squeeze_function
 

@@ -78,15 +78,12 @@ def plot_layout(plan: "Plan", ax: "Axes | None" = None, *,
 
     Examples
     --------
-    >>> from feederplan.geometry.part import make_part
-    >>> from feederplan import solve
-    >>> from feederplan.mechanics.friction import Friction
-    >>> from feederplan.planning.feeder import FeederSpec
-    >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
-    >>> ax = plot_layout(solve(rect, Friction(0.0), FeederSpec("conveyor"), n_starts=500))
+    >>> import feederplan as fp
+    >>> rect = fp.make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
+    >>> ax = plot_layout(fp.solve(rect, fp.Friction(0.0), fp.FeederSpec("conveyor"), n_starts=500))
     >>> len([ln for ln in ax.lines if ln.get_gid() == "fence"])
     2
-    >>> plot_layout(solve(rect, Friction(0.0), n_starts=500))  # doctest: +ELLIPSIS
+    >>> plot_layout(fp.solve(rect, fp.Friction(0.0), n_starts=500))  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
     feederplan.errors.FeederplanError: plot_layout: a fence layout ... got a 'push' plan

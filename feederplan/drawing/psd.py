@@ -235,11 +235,9 @@ def plot_psd(psd: "PushStabilityDiagram", vote: "VoteCurve | None" = None,
 
     Examples
     --------
-    >>> from feederplan.geometry.part import make_part
-    >>> from feederplan.mechanics.vote import vote_curve
-    >>> from feederplan.mechanics.psd import push_stability_diagram
-    >>> vc = vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
-    >>> ax = plot_psd(push_stability_diagram(vc, 0.5, resolution=np.radians(2)))
+    >>> import feederplan as fp
+    >>> vc = fp.vote_curve(fp.make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
+    >>> ax = plot_psd(fp.push_stability_diagram(vc, 0.5, resolution=np.radians(2)))
     >>> ax.images[0].get_array().shape, list(ax.images[0].get_extent())
     ((90, 180), [0.0, 360.0, 0.0, 180.0])
     """
@@ -420,11 +418,9 @@ def plot_epsd_slices(epsd: "ExtendedPSD", vote: "VoteCurve", mus, fig: "Figure |
 
     Examples
     --------
-    >>> from feederplan.geometry.part import make_part
-    >>> from feederplan.mechanics.vote import vote_curve
-    >>> from feederplan.mechanics.critical import extended_psd
-    >>> vc = vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
-    >>> fig = plot_epsd_slices(extended_psd(vc, 1.0, n_mu=3), vc, [0.2, 0.5])
+    >>> import feederplan as fp
+    >>> vc = fp.vote_curve(fp.make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
+    >>> fig = plot_epsd_slices(fp.extended_psd(vc, 1.0, n_mu=3), vc, [0.2, 0.5])
     >>> [a.get_title() for a in fig.axes]
     ['$\\\\mu$ = 0.2', '$\\\\mu$ = 0.5 (critical)']
     """

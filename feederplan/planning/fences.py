@@ -424,11 +424,9 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
 
     Examples
     --------
-    >>> from feederplan.geometry.part import make_part
-    >>> from feederplan.mechanics.vote import vote_curve
+    >>> import feederplan as fp
     >>> from feederplan.planning.conveyor import fence_sides
-    >>> from feederplan.mechanics.friction import Friction
-    >>> vc = vote_curve(make_part([[0, 0], [3, 0], [0, 4]]))
+    >>> vc, Friction = fp.vote_curve(fp.make_part([[0, 0], [3, 0], [0, 4]])), fp.Friction
     >>> fs = fence_sides(vc, 2 * np.pi, Friction(0.3), (np.radians(10), np.radians(70)))
     >>> fence_plan(fs).length
     4

@@ -10,9 +10,10 @@ period (:func:`~feederplan.mechanics.squeeze.jaw_period`; see docs/parallel-jaws
 
 References
 ----------
-.. [1] K. Y. Goldberg, "Orienting polygonal parts without sensors", 1993.
-.. [2] M. A. Peshkin and A. C. Sanderson, "Planning robotic manipulation
-   strategies for workpieces that slide", IEEE J. Robotics and Automation, 1988.
+.. [1] K. Y. Goldberg, "Orienting polygonal parts without sensors", Algorithmica 10,
+   1993 (squeeze plans and their O(n) bound).
+.. [2] R. C. Brost, "Automatic grasp planning in the presence of uncertainty",
+   Int. J. Robotics Research 7(1), 1988 (the push-grasp).
 """
 
 from __future__ import annotations
@@ -30,7 +31,7 @@ from ..mechanics.vote import VoteCurve, wrap
 from ..tolerances import FINAL_TOL
 from .arcs import free_length, free_plan, step_map
 from .model import Column, FeederModel, ModelPlan, NotProved, Setting, deg, number, orientations_from_dict
-from .push import check_direction, push_actions, push_taus
+from .push import PushStep, check_direction, push_actions, push_taus
 
 __all__ = ["JawAction", "SqueezeStep", "PushGraspStep", "SqueezeModel", "PushGraspModel", "jaw_period",
            "jaw_actions", "resting_jaws"]
@@ -75,36 +76,19 @@ class SqueezeStep:
 
     def to_dict(self) -> dict:
         """The step in a plan file (degrees)."""
-        return {"alpha_deg": deg(self.alpha), "action": self.action,
-                "orientations_deg": [deg(o) for o in self.orientations], "margin_deg": deg(self.margin)}
+        d = {"alpha_deg": deg(self.alpha), "action": self.action}
+        return {**d, "orientations_deg": [deg(o) for o in self.orientations], "margin_deg": deg(self.margin)}
 
 
 @dataclass(frozen=True)
-class PushGraspStep:
+class PushGraspStep(PushStep):
     """One push-grasp: turn the gripper by alpha, push with one jaw in direction delta, close both.
 
-    Attributes
-    ----------
-    alpha : float
-        Rotation (radians) of the gripper relative to the part before the step.
-    delta : float
-        The pushing jaw's direction (radians, as a fence's).
-    tau_range : (float, float)
-        Effective force directions of the push over the jaw friction range.
-    orientations : tuple of float
-        Orientations still possible after the step.
-    margin : float
-        Smallest distance from a possible orientation to a boundary (inf for the first step).
-    direction_margin : float
-        How far tau may move before a stable orientation appears or vanishes.
+    The fields are a free push's (:class:`~feederplan.planning.push.PushStep`):
+    ``alpha`` turns the gripper relative to the part, ``delta`` is the pushing
+    jaw's direction and ``tau_range`` its effective directions over the jaw
+    friction range.
     """
-
-    alpha: float
-    delta: float
-    tau_range: tuple
-    orientations: tuple = ()
-    margin: float = np.inf
-    direction_margin: float = np.inf
 
     action = "push-grasp"
 

@@ -15,12 +15,8 @@ angles in radians.
 
 Examples
 --------
->>> from feederplan.geometry.part import make_part
->>> from feederplan import solve
->>> from feederplan.mechanics.friction import Friction
->>> from feederplan.planning.feeder import FeederSpec
->>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
->>> plan = solve(rect, Friction(0.0), FeederSpec("conveyor"), n_starts=500)
+>>> import feederplan as fp
+>>> plan = fp.solve(fp.make_part([[0, 0], [2, 0], [2, 1], [0, 1]]), fp.Friction(0.0), fp.FeederSpec("conveyor"))
 >>> fences, path, ghosts, belt = layout_geometry(plan, START_ORIENTATION)
 >>> [st.side for st in plan.steps], [float(f["start"][1]) for f in fences]
 (['right', 'left'], [-4.0, 4.0])

@@ -128,11 +128,9 @@ def push_actions(vote: VoteCurve, period: float, friction: Friction, spec) -> li
 
     Examples
     --------
-    >>> from feederplan.geometry.part import make_part
-    >>> from feederplan.mechanics.vote import vote_curve
-    >>> from feederplan.planning.feeder import FeederSpec
-    >>> vc = vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
-    >>> [round(float(np.degrees(m.label.delta)), 2) for m in push_actions(vc, np.pi, Friction(0.6), FeederSpec())]
+    >>> import feederplan as fp
+    >>> vc = fp.vote_curve(fp.make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
+    >>> [round(float(np.degrees(m.label.delta)), 2) for m in push_actions(vc, np.pi, Friction(0.6), fp.FeederSpec())]
     [90.0, 61.24, 118.76]
     """
     dlo, dhi = spec.delta_range

@@ -242,10 +242,9 @@ def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
 
     Examples
     --------
-    >>> from feederplan.geometry.part import make_part
-    >>> from feederplan.mechanics.vote import vote_curve
+    >>> import feederplan as fp
     >>> from feederplan.planning.push import PushStep
-    >>> vc = vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
+    >>> vc = fp.vote_curve(fp.make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
     >>> plan = [PushStep(0.0, np.pi / 2, (np.pi / 2,) * 2), PushStep(np.pi / 4, np.pi / 2, (np.pi / 2,) * 2)]
     >>> prove_plan(vc, np.pi, "push", plan, 0.0, Friction(0.0)).ok
     True

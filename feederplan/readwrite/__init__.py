@@ -73,6 +73,4 @@ _EXPORTS = {
     "sweep_json": "sweep_report",
     "sweep_table": "sweep_report",
 }
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
-
-__all__ = sorted(_EXPORTS)
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

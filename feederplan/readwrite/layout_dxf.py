@@ -75,12 +75,9 @@ def layout_document(plan, *, start=None):
 
     Examples
     --------
-    >>> from feederplan.geometry.part import make_part
-    >>> from feederplan.planning.solver import solve
-    >>> from feederplan.mechanics.friction import Friction
-    >>> from feederplan.planning.feeder import FeederSpec
-    >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
-    >>> doc = layout_document(solve(rect, Friction(0.0), FeederSpec("conveyor"), n_starts=500))
+    >>> import feederplan as fp
+    >>> rect = fp.make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
+    >>> doc = layout_document(fp.solve(rect, fp.Friction(0.0), fp.FeederSpec("conveyor"), n_starts=500))
     >>> len(doc.modelspace().query('LINE[layer=="FENCES"]')), doc.header["$INSUNITS"]
     (2, 4)
     """

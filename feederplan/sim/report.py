@@ -8,11 +8,9 @@ simulator's settings, ready for JSON.
 
 Examples
 --------
->>> from feederplan.geometry.part import make_part
->>> from feederplan.planning import solve
->>> from feederplan.mechanics.friction import Friction
->>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
->>> plan = solve(rect, Friction(0.3), n_starts=1000)
+>>> import feederplan as fp
+>>> rect = fp.make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
+>>> plan = fp.solve(rect, fp.Friction(0.3), n_starts=1000)
 >>> simulate_plan(rect, plan, starts=4).success_fraction          # doctest: +SKIP
 1.0
 

@@ -9,11 +9,9 @@ The result is a :class:`PlanRun` of :class:`StepRun` s.
 
 Examples
 --------
->>> from feederplan.geometry.part import make_part
->>> from feederplan.planning import solve
->>> from feederplan.mechanics.friction import Friction
->>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
->>> plan = solve(rect, Friction(0.3), n_starts=1000)
+>>> import feederplan as fp
+>>> rect = fp.make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
+>>> plan = fp.solve(rect, fp.Friction(0.3), n_starts=1000)
 >>> run_plan(rect, plan, 0.3, np.radians(20.0)).matched          # doctest: +SKIP
 True
 

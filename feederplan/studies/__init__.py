@@ -52,6 +52,4 @@ _EXPORTS = {
     "SweepRow": "results",
     "DEFAULT_STARTS": "solving",
 }
-__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
-
-__all__ = sorted(_EXPORTS)
+__getattr__, __dir__, __all__ = lazy_exports(__name__, _EXPORTS)

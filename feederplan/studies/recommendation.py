@@ -27,11 +27,8 @@ critical friction values cut the runs where the topology of the PSD
 changes; a window is not left ending on a critical value, where the outcome
 may rest on a tie (psi = tau exactly).
 
-References
-----------
-.. [1] "Qualitative Transitions in Object Reorienting Behaviour, Part 1: The Effects of
-   Varying Friction", sections 3.2-3.3 (the extended PSD, critical friction).
-.. [2] K. Y. Goldberg, "Orienting polygonal parts without sensors", Algorithmica 10, 1993.
+The references are those of :mod:`feederplan.studies.friction_sweep` (the
+seed paper's extended PSD, Goldberg's plans).
 
 Examples
 --------
