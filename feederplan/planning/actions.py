@@ -186,25 +186,31 @@ def tau_map(vote: VoteCurve, period: float, ts: TauSet, label=None) -> StepMap |
     return step_map(ts.reps, period, blocked, label=label)
 
 
-def tau_functions(vote: VoteCurve, t0: float, t1: float, index: int) -> tuple:
+def tau_functions(vote: VoteCurve, t0: float, t1: float, index: int, bounds=None) -> tuple:
     """(push functions, blocked) of a push whose tau runs over [t0, t1], for the exact proof.
 
     The push functions are one per topology cell of tau (and its ends); the
     blocked intervals are the orientations the breakpoints sweep, with each
-    push function's breakpoints (see :func:`blocked_regions`).
+    push function's breakpoints (see :func:`blocked_regions`). For a
+    tolerance class (``bounds``, :class:`~feederplan.geometry.tolerance.ToleranceBounds`)
+    tau runs ``bounds.tau`` further on both sides and every blocked interval
+    grows by twice ``bounds.orientation`` (a stable orientation and a corner's
+    breakpoint each move that far).
 
     Raises
     ------
     NotProved
         When some tau of the range has no stable orientation (the part rolls).
     """
-    ts = tau_set(vote, t0, t1)
+    slack = 0.0 if bounds is None else bounds.tau
+    ts = tau_set(vote, t0 - slack, t1 + slack)
     if ts.rolls:
         raise NotProved(f"not proved: step {index + 1} has no stable orientation "
                         "for some friction value (the part rolls)")
     bl = blocked_regions(vote, ts.lo, ts.hi)
     b = np.concatenate([np.asarray(p.breakpoints) for p in ts.reps])
-    return ts.reps, (np.concatenate([bl[0], b]), np.concatenate([bl[1], b]))
+    grow = 0.0 if bounds is None else 2.0 * bounds.orientation
+    return ts.reps, (np.concatenate([bl[0], b]) - grow, np.concatenate([bl[1], b]) + grow)
 
 
 def resting_edge(vote: VoteCurve, period: float, final: float, tau_lo: float, tau_hi: float) -> tuple:

@@ -72,8 +72,11 @@ def fence_taus(side: str, friction: Friction) -> tuple:
     return 0.5 * np.pi + tl, 0.5 * np.pi + th
 
 
-def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: tuple) -> dict:
+def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: tuple, slack: float = 0.0) -> dict:
     """The left and right fences' step maps and offset intervals.
+
+    ``slack`` (radians) widens each side's tau interval, as for free pushes
+    (:func:`feederplan.planning.push.push_actions`).
 
     Examples
     --------
@@ -87,7 +90,8 @@ def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: 
     blo, bhi = beta_range
     out = {}
     for side, O in (("left", (np.pi - bhi, np.pi - blo)), ("right", (blo, bhi))):
-        ts = tau_set(vote, *fence_taus(side, friction))
+        t0, t1 = fence_taus(side, friction)
+        ts = tau_set(vote, t0 - slack, t1 + slack)
         out[side] = FenceSide(side, tau_map(vote, period, ts, label=side), (float(O[0]), float(O[1])),
                               ts.lo, ts.hi)
     return out
@@ -240,10 +244,10 @@ class ConveyorModel(FeederModel):
         belt = spec.belt_width or DEFAULT_BELT_FACTOR * part.size
         return replace(spec, beta_range=beta_range, belt_width=float(belt)), (() if note is None else (note,))
 
-    def search(self, part, vote, friction, spec, *, where="feeder"):
-        sides = fence_sides(vote, part.period, friction, spec.beta_range)
+    def search(self, part, vote, friction, spec, *, where="feeder", bounds=None):
+        sides = fence_sides(vote, part.period, friction, spec.beta_range, 0.0 if bounds is None else bounds.tau)
         try:
-            fp = fence_plan(sides, alternate=spec.alternate, min_margin=spec.min_margin,
+            fp = fence_plan(sides, alternate=spec.alternate, min_margin=max(spec.min_margin, self.margin_floor(bounds)),
                             max_length=spec.max_length)
         except NoPlanError as err:
             if friction.is_range and err.reason == "stuck":
@@ -262,9 +266,10 @@ class ConveyorModel(FeederModel):
                                            margin=st.margin))
         return ModelPlan(tuple(steps), part.period, float(steps[-1].orientations[0]))
 
-    def shortest(self, part, vote, friction, spec):
-        sides = fence_sides(vote, part.period, friction, spec.beta_range)
-        return fence_plan(sides, alternate=spec.alternate, min_margin=spec.min_margin, lengths_only=True).length
+    def shortest(self, part, vote, friction, spec, *, bounds=None):
+        sides = fence_sides(vote, part.period, friction, spec.beta_range, 0.0 if bounds is None else bounds.tau)
+        return fence_plan(sides, alternate=spec.alternate, min_margin=max(spec.min_margin, self.margin_floor(bounds)),
+                          lengths_only=True).length
 
     def bitmap_step(self, part, action, friction, spec):
         side, beta = action
@@ -279,11 +284,11 @@ class ConveyorModel(FeederModel):
             return None
         return cached_push_function(vote, 0.5 * np.pi - theta if step.side == "left" else 0.5 * np.pi + theta)
 
-    def step_functions(self, part, vote, step, friction, index=0):
+    def step_functions(self, part, vote, step, friction, index=0, bounds=None):
         if step.beta >= 0.5 * np.pi - friction.theta_hi:
             raise NotProved(f"not proved: fence {index + 1} at beta = {np.degrees(step.beta):.2f} deg "
                             f"jams the part at mu = {friction.mu_hi:g}")
-        return tau_functions(vote, *fence_taus(step.side, friction), index)
+        return tau_functions(vote, *fence_taus(step.side, friction), index, bounds)
 
     def resting(self, part, vote, period, final, step):
         return (*resting_edge(vote, period, final, *step.tau_range), None)

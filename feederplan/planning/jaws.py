@@ -29,6 +29,7 @@ from ..mechanics.funnels import effective_direction
 from ..mechanics.squeeze import jaw_period, push_grasp_function, squeeze_function
 from ..mechanics.vote import VoteCurve, wrap
 from ..tolerances import FINAL_TOL
+from .actions import blocked_regions, tau_cells, vote_extrema
 from .arcs import free_length, free_plan, step_map
 from .model import Column, FeederModel, ModelPlan, NotProved, Setting, deg, number, orientations_from_dict
 from .push import PushStep, check_direction, push_actions, push_taus
@@ -98,27 +99,56 @@ class PushGraspStep(PushStep):
                 "orientations_deg": [deg(o) for o in self.orientations], "margin_deg": deg(self.margin)}
 
 
-def jaw_actions(part, vote: VoteCurve, friction: Friction, spec, model: str) -> list:
+def _grasp_functions(part, vote, tau: float, sq, bounds) -> list:
+    """The push-grasp functions of a push at ``tau`` for the tolerance class ``bounds`` (one per
+    topology cell of the widened tau, as for a push), or [] when one of them rolls the part or a
+    push outcome lies so near a squeeze breakpoint that the class's squeezes may go either way."""
+    if bounds is None or bounds.exact:
+        taus = [tau]
+    else:
+        taus = tau_cells(tau - bounds.tau, tau + bounds.tau, vote_extrema(vote), include_ends=True)
+    fs = [push_grasp_function(part, float(t), vote, squeeze=sq) for t in taus]
+    if any(f.rolls or len(f.stable) == 0 for f in fs):
+        return []
+    if bounds is not None and not bounds.exact and len(sq.breakpoints):
+        reach = bounds.orientation + bounds.width
+        rests = np.concatenate([np.asarray(f.push.stable, dtype=float) for f in fs])
+        gap = np.abs(wrap(rests[:, None] - np.asarray(sq.breakpoints)[None, :] + np.pi) - np.pi)
+        if np.min(gap) <= reach:
+            return []
+    return fs
+
+
+def jaw_actions(part, vote: VoteCurve, friction: Friction, spec, model: str, bounds=None) -> list:
     """The step maps of a parallel-jaw model: the squeeze, or one push-grasp per push direction.
 
     A push-grasp's push is a push by one jaw (true centre of mass, jaw
     friction ``friction``), chosen as :func:`push_actions` chooses free
-    pushes: friction-proof directions, one per topology cell of tau.
+    pushes: friction-proof directions, one per topology cell of tau. For a
+    tolerance class (``bounds``) a push-grasp takes every tau within
+    ``bounds.tau`` (one function per topology cell), and a direction whose
+    push may leave the part near a squeeze breakpoint is not used.
     """
     sq = squeeze_function(part)
     if model == SQUEEZE_NAME:
         m = step_map([sq], jaw_period(part), label=JawAction("squeeze"))
         return [m] if m is not None else []
+    slack = 0.0 if bounds is None else bounds.tau
     out = []
     for m in push_actions(vote, part.period, friction, spec):
         a = m.label
         if a.tau_lo != a.tau_hi:
             continue                 # a push-grasp needs one push function (a friction-proof push)
-        f = push_grasp_function(part, a.tau_lo, vote, squeeze=sq)
-        if f.rolls or len(f.stable) == 0:
+        fs = _grasp_functions(part, vote, a.tau_lo, sq, bounds)
+        if not fs:
             continue
-        mm = step_map([f], part.period, label=JawAction("push-grasp", a.delta, a.tau_lo, a.tau_hi,
-                                                        a.direction_margin))
+        blocked = None
+        if len(fs) > 1:
+            sweep = blocked_regions(vote, a.tau_lo - slack, a.tau_hi + slack)
+            b = np.concatenate([np.asarray(f.breakpoints) for f in fs])
+            blocked = (np.concatenate([sweep[0], b]), np.concatenate([sweep[1], b]))
+        mm = step_map(fs, part.period, blocked,
+                      label=JawAction("push-grasp", a.delta, a.tau_lo, a.tau_hi, max(a.direction_margin - slack, 0.0)))
         if mm is not None:
             out.append(mm)
     return out
@@ -155,15 +185,24 @@ class _JawModel(FeederModel):
     legend = ("alpha: rotation of the gripper relative to the part before the step; a push-grasp's jaw "
               "pushes in direction delta, then both jaws close (frictionless jaws)")
 
-    def _maps(self, part, vote, friction, spec):
-        maps = jaw_actions(part, vote, friction, spec, self.name)
+    def _maps(self, part, vote, friction, spec, bounds=None):
+        maps = jaw_actions(part, vote, friction, spec, self.name, bounds)
         if not maps:
-            raise NoPlanError(f"no plan exists: every admissible {self.nouns[0]} rolls the part", reason="rolls")
+            why = (" (or, for the tolerance class, its push leaves the part where a squeeze may go either way)"
+                   if bounds is not None and self.name != SQUEEZE_NAME else "")
+            raise NoPlanError(f"no plan exists: every admissible {self.nouns[0]} rolls the part{why}", reason="rolls")
         return maps
 
-    def search(self, part, vote, friction, spec, *, where="feeder"):
-        maps = self._maps(part, vote, friction, spec)
-        fp = free_plan(maps, min_margin=spec.min_margin, max_length=spec.max_length)
+    def margin_floor(self, bounds):
+        """A squeeze's stable orientations move by the orientation bound, its breakpoints (maxima
+        of the opening) by the width bound; a push-grasp's push moves its rests as a push does."""
+        if bounds is None:
+            return 0.0
+        return bounds.orientation + max(bounds.orientation, bounds.width)
+
+    def search(self, part, vote, friction, spec, *, where="feeder", bounds=None):
+        maps = self._maps(part, vote, friction, spec, bounds)
+        fp = free_plan(maps, min_margin=max(spec.min_margin, self.margin_floor(bounds)), max_length=spec.max_length)
         steps = []
         for k, st in enumerate(fp.steps):
             a, margin = st.label, (st.margin if k else np.inf)
@@ -175,8 +214,9 @@ class _JawModel(FeederModel):
                                            orientations=orients, margin=margin, direction_margin=a.direction_margin))
         return ModelPlan(tuple(steps), maps[0].period, float(steps[-1].orientations[0]))
 
-    def shortest(self, part, vote, friction, spec):
-        return free_length(self._maps(part, vote, friction, spec), min_margin=spec.min_margin).length
+    def shortest(self, part, vote, friction, spec, *, bounds=None):
+        return free_length(self._maps(part, vote, friction, spec, bounds),
+                           min_margin=max(spec.min_margin, self.margin_floor(bounds))).length
 
     def shift(self, previous, step):
         return 0.0 if previous is None else float(step.alpha)
@@ -186,18 +226,27 @@ class _JawModel(FeederModel):
             return squeeze_function(part)
         return push_grasp_function(part, float(effective_direction(step.delta, math.atan(mu))), vote)
 
-    def step_functions(self, part, vote, step, friction, index=0):
+    def step_functions(self, part, vote, step, friction, index=0, bounds=None):
+        sq = squeeze_function(part)
         if step.action == "squeeze":
-            f = squeeze_function(part)
+            fs = [sq]
         else:
             t0, t1 = push_taus(step.delta, friction)
             if t0 != t1:
                 raise NotProved(f"not proved: push-grasp {index + 1} depends on friction")
-            f = push_grasp_function(part, t0, vote)
-        if len(f.stable) == 0:
+            fs = _grasp_functions(part, vote, t0, sq, bounds)
+            if not fs:
+                raise NotProved(f"not proved: push-grasp {index + 1} may roll the part, or leave it where a "
+                                "squeeze of the tolerance class goes either way")
+        if any(len(f.stable) == 0 for f in fs):
             raise NotProved(f"not proved: step {index + 1} has no stable orientation")
-        bp = np.asarray(f.breakpoints)
-        return (f,), (bp, bp)
+        bp = np.concatenate([np.asarray(f.breakpoints) for f in fs])
+        lo = hi = bp
+        if len(fs) > 1:
+            sweep = blocked_regions(vote, t0 - bounds.tau, t0 + bounds.tau)
+            lo, hi = np.concatenate([sweep[0], bp]), np.concatenate([sweep[1], bp])
+        grow = self.margin_floor(bounds)
+        return tuple(fs), (lo - grow, hi + grow)
 
     def final_period(self, part, steps):
         return jaw_period(part) if steps[-1].action == "squeeze" else part.period

@@ -151,12 +151,28 @@ class FeederModel(abc.ABC):
 
     # -- search -----------------------------------------------------------------------------
     @abc.abstractmethod
-    def search(self, part, vote, friction, spec, *, where: str = "feeder") -> ModelPlan:
-        """The shortest plan with the largest margin (raises NoPlanError when none exists)."""
+    def search(self, part, vote, friction, spec, *, where: str = "feeder", bounds=None) -> ModelPlan:
+        """The shortest plan with the largest margin (raises NoPlanError when none exists).
+
+        With ``bounds`` (:class:`~feederplan.geometry.tolerance.ToleranceBounds`)
+        the plan holds for every part of the tolerance class: each step's
+        tau interval is widened by ``bounds.tau`` and its margin is at least
+        :meth:`margin_floor`.
+        """
 
     @abc.abstractmethod
-    def shortest(self, part, vote, friction, spec) -> int:
+    def shortest(self, part, vote, friction, spec, *, bounds=None) -> int:
         """The length of the shortest plan (no margin search; raises NoPlanError)."""
+
+    def margin_floor(self, bounds) -> float:
+        """The smallest margin (radians) a step after the first needs for a tolerance class.
+
+        The orientations before a step are stable orientations of the step
+        before, which move by up to ``bounds.orientation``; the step's
+        breakpoints at corners move as far (those on a vertex's piece of psi
+        are covered by the wider tau): twice the orientation bound.
+        """
+        return 0.0 if bounds is None else 2.0 * bounds.orientation
 
     def bitmap_step(self, part, action, friction, spec):
         """A step of the bitmap planner's plan from its (shift, direction or side) pair."""
@@ -178,14 +194,16 @@ class FeederModel(abc.ABC):
         ``margin``, ``stable`` and ``breakpoints``), or None where the step jams the part."""
 
     @abc.abstractmethod
-    def step_functions(self, part, vote, step, friction, index: int = 0) -> tuple:
+    def step_functions(self, part, vote, step, friction, index: int = 0, bounds=None) -> tuple:
         """(functions, blocked) of the step over a friction range, for the exact proof.
 
         ``functions`` are one step function per topology cell (their union
         is every outcome), ``blocked`` the arrays (lo, hi) of orientations
         whose outcome may change inside the range. Raises :class:`NotProved`
         with the reason when the composition cannot take the step
-        (``index`` is the step's place in the plan, for that reason).
+        (``index`` is the step's place in the plan, for that reason). With
+        ``bounds`` the functions and blocked intervals cover the tolerance
+        class (:meth:`search`).
         """
 
     def final_period(self, part, steps) -> float:

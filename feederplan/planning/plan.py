@@ -78,6 +78,11 @@ class Plan:
     final_jaws : ndarray (2, 2) or None
         Parallel jaws: the (bottom, top) jaw contacts at the final
         orientation, in the part file's coordinates.
+    tolerance : TolerantPart or None
+        The tolerance class the plan holds for
+        (:func:`feederplan.geometry.tolerance.tolerant_part`); None for a
+        plan of the drawing taken as exact. ``part`` is then its planned
+        part (hull merged and symmetrised within the tolerance).
     """
 
     part: Part
@@ -94,6 +99,7 @@ class Plan:
     planner: str = "arcs"
     notes: tuple = ()
     final_jaws: Optional[np.ndarray] = None
+    tolerance: Optional[object] = None
 
     @property
     def feeder(self):
@@ -113,7 +119,7 @@ class Plan:
         """The period (radians) of the final orientation: the part's symmetry,
         and for a plan that ends with a squeeze also the half turn the jaws
         cannot tell apart."""
-        return self.feeder.final_period(self.part, self.steps)
+        return self.feeder.final_period(self.part, self.steps) if self.steps else self.part.period
 
     @property
     def jaw_ambiguity(self) -> tuple:
@@ -132,7 +138,7 @@ class Plan:
     def final_world(self) -> Optional[float]:
         """Conveyor plans: the part's world orientation after the last fence (None for other models)."""
         world = getattr(self.feeder, "world_orientation", None)
-        return None if world is None else world(self)
+        return None if world is None or not self.steps else world(self)
 
     def to_dict(self) -> dict:
         """A JSON-ready description (degrees).
@@ -161,7 +167,15 @@ class Plan:
             "final": final,
             "steps": [s.to_dict() for s in self.steps],
         }
-        out.update(model.plan_extras(self))
+        if self.steps:
+            out.update(model.plan_extras(self))
+        tp = self.tolerance
+        if tp is not None:
+            out["tolerance"] = tp.tolerance.to_dict()
+            out["tolerance"].update({"planned_outline": float(tp.outline), "planned_com": float(tp.com),
+                                     "merged_vertices": int(tp.merged), "drawn_symmetry": int(tp.drawn.symmetry)})
+        else:
+            out["tolerance"] = {"outline": 0.0, "com": 0.0}
         if self.notes:
             out["notes"] = list(self.notes)
         if self.part.outline_symmetry < self.part.symmetry:

@@ -123,8 +123,13 @@ class PushStep:
                    orientations=orientations_from_dict(data, where))
 
 
-def push_actions(vote: VoteCurve, period: float, friction: Friction, spec) -> list:
+def push_actions(vote: VoteCurve, period: float, friction: Friction, spec, slack: float = 0.0) -> list:
     """The step maps of the free pushes worth trying, largest direction margin first.
+
+    ``slack`` (radians) widens every push's tau interval on both sides: the
+    parts of a tolerance class push as if tau were that far off
+    (:class:`~feederplan.geometry.tolerance.ToleranceBounds`); it comes off
+    the direction margin.
 
     Examples
     --------
@@ -144,14 +149,14 @@ def push_actions(vote: VoteCurve, period: float, friction: Friction, spec) -> li
             n = int(np.ceil((fp_hi - fp_lo) / CURVED_TAU_STEP))
             taus = sorted(set(taus) | set(np.linspace(fp_lo, fp_hi, n + 1)[1:-1]))
         for t in taus:
-            dm = float(np.min(np.abs(ext - t))) if len(ext) else np.inf
-            ts = tau_set(vote, t, t)
+            dm = max(float(np.min(np.abs(ext - t))) - slack, 0.0) if len(ext) else np.inf
+            ts = tau_set(vote, t - slack, t + slack)
             out.append((dm, PushAction(float(t), ts.lo, ts.hi, dm), ts))
     else:
         d = dhi if dhi < 0.5 * np.pi - tl else dlo
         t_a = float(effective_direction(d, tl))
         t_b = float(effective_direction(d, th))
-        ts = tau_set(vote, min(t_a, t_b), max(t_a, t_b))
+        ts = tau_set(vote, min(t_a, t_b) - slack, max(t_a, t_b) + slack)
         dm = 0.0 if len(ext) else np.inf
         out.append((dm, PushAction(float(d), ts.lo, ts.hi, dm), ts))
     out.sort(key=lambda r: -r[0])
@@ -188,15 +193,15 @@ class PushModel(FeederModel):
     legend = ("alpha: rotation of the part relative to the fence before the push; "
               "delta: push direction (deg; see the README, Conventions)")
 
-    def _maps(self, part, vote, friction, spec):
-        maps = push_actions(vote, part.period, friction, spec)
+    def _maps(self, part, vote, friction, spec, bounds=None):
+        maps = push_actions(vote, part.period, friction, spec, slack=0.0 if bounds is None else bounds.tau)
         if not maps:
             raise NoPlanError(ROLLS, reason="rolls")
         return maps
 
-    def search(self, part, vote, friction, spec, *, where="feeder"):
-        fp = free_plan(self._maps(part, vote, friction, spec), min_margin=spec.min_margin,
-                       max_length=spec.max_length)
+    def search(self, part, vote, friction, spec, *, where="feeder", bounds=None):
+        fp = free_plan(self._maps(part, vote, friction, spec, bounds),
+                       min_margin=max(spec.min_margin, self.margin_floor(bounds)), max_length=spec.max_length)
         steps = tuple(PushStep(alpha=float(st.alpha), delta=float(st.label.delta),
                                tau_range=(st.label.tau_lo, st.label.tau_hi),
                                orientations=tuple(float(v) for v in st.orientations),
@@ -204,8 +209,9 @@ class PushModel(FeederModel):
                       for k, st in enumerate(fp.steps))
         return ModelPlan(steps, part.period, float(steps[-1].orientations[0]))
 
-    def shortest(self, part, vote, friction, spec):
-        return free_length(self._maps(part, vote, friction, spec), min_margin=spec.min_margin).length
+    def shortest(self, part, vote, friction, spec, *, bounds=None):
+        return free_length(self._maps(part, vote, friction, spec, bounds),
+                           min_margin=max(spec.min_margin, self.margin_floor(bounds))).length
 
     def bitmap_step(self, part, action, friction, spec):
         alpha, delta = action
@@ -217,8 +223,8 @@ class PushModel(FeederModel):
     def step_function(self, part, vote, step, mu):
         return cached_push_function(vote, float(effective_direction(step.delta, math.atan(mu))))
 
-    def step_functions(self, part, vote, step, friction, index=0):
-        return tau_functions(vote, *push_taus(step.delta, friction), index)
+    def step_functions(self, part, vote, step, friction, index=0, bounds=None):
+        return tau_functions(vote, *push_taus(step.delta, friction), index, bounds)
 
     def resting(self, part, vote, period, final, step):
         return (*resting_edge(vote, period, final, *step.tau_range), None)

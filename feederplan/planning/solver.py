@@ -33,11 +33,12 @@ from ..geometry.part import Part
 from ..mechanics.friction import Friction
 from ..mechanics.vote import vote_curve, wrap
 from . import registry  # noqa: F401  (the models register themselves there)
+from ..geometry.tolerance import Tolerance, tolerant_part
 from .feeder import FeederSpec
 from .plan import Plan
-from .verify import N_MU, N_STARTS, verify_plan
+from .verify import N_MU, N_STARTS, Proof, Verification, verify_plan
 
-__all__ = ["solve", "PLANNERS", "shortest_length", "shorter_friction", "FrictionHint"]
+__all__ = ["solve", "PLANNERS", "shortest_length", "shorter_friction", "FrictionHint", "largest_tolerance"]
 
 #: The planners :func:`solve` offers.
 PLANNERS = ("arcs", "bitmap")
@@ -54,9 +55,22 @@ def _plan_bitmap(model, part, friction, spec, resolution):
     return steps, float(wrap(bp.final, part.period))
 
 
+def _nothing_to_orient(tp, model, friction, n_starts: int) -> Plan:
+    """The plan of a part with nothing to orient: no step (every orientation is the same within the tolerance)."""
+    part = tp.part
+    why = (f"nothing to orient: every orientation of the part is the same within the tolerance "
+           f"({tp.describe()})")
+    ver = Verification(n_starts=n_starts, mu=(float(friction.mu_lo),), successes=n_starts, min_margin=np.inf,
+                       proof=Proof(True, (), why))
+    return Plan(part=part, model=model.name, friction=friction, steps=(), final=0.0, final_edge=None,
+                final_contact=np.asarray(part.com, dtype=float), margin=np.inf, direction_margin=np.inf,
+                verification=ver, notes=(why,), tolerance=tp)
+
+
 def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
           n_starts: int = N_STARTS, n_mu: int = N_MU, where: str = "feeder",
-          planner: str = "arcs", resolution: Optional[float] = None) -> Plan:
+          planner: str = "arcs", resolution: Optional[float] = None,
+          tolerance: Optional[Tolerance] = None) -> Plan:
     """The shortest, largest-margin, proved and verified plan for ``part``.
 
     The model (``spec.model``) searches (:meth:`FeederModel.search`); every
@@ -80,6 +94,14 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
     planner : {"arcs", "bitmap"}
         The exact arc planner, or the seed paper's bitmap planner (a grid of
         ``resolution`` radians) as an independent cross-check.
+    tolerance : Tolerance, optional
+        Plan for every part within this tolerance of ``part``
+        (:mod:`feederplan.geometry.tolerance`): the part's symmetry is taken
+        within the tolerance, hull vertices it cannot resolve are merged,
+        each step's margin covers how far the class's funnels may move, and
+        the proof says so. None (the default) or a zero tolerance takes the
+        drawing as exact. A part with nothing to orient within the
+        tolerance gets a plan of no step.
 
     Returns
     -------
@@ -110,6 +132,14 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
         raise ConfigError(f"planner: expected one of {', '.join(PLANNERS)}, got {planner!r}")
     spec = FeederSpec() if spec is None else spec
     model = spec.feeder
+    tp = tolerant_part(part, tolerance)
+    if tp.nothing_to_orient:
+        return _nothing_to_orient(tp, model, friction, n_starts)
+    part = tp.part
+    bounds = None if tp.bounds.exact else tp.bounds
+    if bounds is not None and planner == "bitmap":
+        raise ConfigError("planner: the bitmap planner plans the drawing as exact (give --tolerance 0 "
+                          "--com-tolerance 0), got a tolerance")
     vote = vote_curve(part)
     spec, notes = model.prepare(spec, friction, part, where=where)
     try:
@@ -117,14 +147,18 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
             steps, final = _plan_bitmap(model, part, friction, spec, resolution)
             period = model.final_period(part, steps)
         else:
-            found = model.search(part, vote, friction, spec, where=where)
+            found = model.search(part, vote, friction, spec, where=where, bounds=bounds)
             steps, final, period = found.steps, found.final, found.period
     except NoPlanError as err:
+        if bounds is not None and err.reason in ("stuck", "not found", "rolls"):
+            raise NoPlanError(f"{err} (for {tp.describe()}; {_largest_tolerance_hint(tp, friction, spec)})",
+                              reason=err.reason) from None
         if friction.is_range and err.reason == "stuck":
             raise NoPlanError(f"{err} (for every mu in {friction}; a narrower friction range may help)",
                               reason=err.reason) from None
         raise
-    ver = verify_plan(vote, period, model, steps, final, friction, n_starts=n_starts, n_mu=n_mu, part=part)
+    ver = verify_plan(vote, period, model, steps, final, friction, n_starts=n_starts, n_mu=n_mu, part=part,
+                      tolerant=tp if bounds is not None else None)
     if not ver.ok:
         what = (ver.proof.detail if ver.proof is not None and not ver.proof.ok
                 else f"{ver.success_fraction:.4%} of {ver.trials} trials succeeded")
@@ -142,7 +176,60 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
     return Plan(part=part, model=model.name, friction=friction, steps=tuple(steps), final=final,
                 final_edge=edge, final_contact=contact, margin=float(margin), direction_margin=dm,
                 verification=ver, belt_width=spec.belt_width if model.uses_belt else None,
-                planner=planner, notes=tuple(notes), final_jaws=jaws)
+                planner=planner, notes=tuple(notes), final_jaws=jaws,
+                tolerance=tp if not tp.tolerance.exact else None)
+
+
+#: Bisection steps for the largest tolerance that still has a plan.
+TOLERANCE_BISECTIONS = 12
+
+
+def largest_tolerance(part: Part, friction: Friction, spec: FeederSpec, tolerance: Tolerance) -> Optional[Tolerance]:
+    """The largest tolerance, as a fraction of ``tolerance`` (both discs scaled together), for which a
+    plan exists: bisection over the planner's length search on [0, 1]; None when even the drawing
+    taken as exact has none.
+
+    Examples
+    --------
+    >>> from feederplan.geometry.part import make_part
+    >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
+    >>> largest_tolerance(rect, Friction(0.0), FeederSpec(), Tolerance(0.002, 0.002))
+    Tolerance(outline=0.002, com=0.002)
+    """
+    model = spec.feeder
+
+    def has_plan(f: float) -> bool:
+        tp = tolerant_part(part, Tolerance(tolerance.outline * f, tolerance.com * f))
+        if tp.nothing_to_orient:
+            return True
+        s, _ = model.prepare(spec, friction, tp.part)
+        try:
+            model.shortest(tp.part, vote_curve(tp.part), friction, s, bounds=None if tp.bounds.exact else tp.bounds)
+            return True
+        except (NoPlanError, ConfigError):
+            return False
+
+    if has_plan(1.0):
+        return tolerance
+    if not has_plan(0.0):
+        return None
+    good, bad = 0.0, 1.0
+    for _ in range(TOLERANCE_BISECTIONS):
+        mid = 0.5 * (good + bad)
+        good, bad = (mid, bad) if has_plan(mid) else (good, mid)
+    return Tolerance(tolerance.outline * good, tolerance.com * good)
+
+
+def _largest_tolerance_hint(tp, friction, spec) -> str:
+    """The dead end's next step: the largest tolerance with a plan."""
+    best = largest_tolerance(tp.drawn, friction, spec, tp.tolerance)
+    if best is None:
+        return "not even the drawing taken as exact has one"
+    if best.outline <= 0 and best.com <= 0:
+        return "only the drawing taken as exact has one (--tolerance 0 --com-tolerance 0)"
+    u = tp.drawn.units
+    return (f"the largest tolerance with a plan is about --tolerance {best.outline:.3g} --com-tolerance "
+            f"{best.com:.3g} {u}")
 
 
 def shortest_length(part: Part, friction: Friction, spec: Optional[FeederSpec] = None) -> Optional[int]:

@@ -147,7 +147,7 @@ def simulate(vote: VoteCurve, model, steps, mu: float, start: np.ndarray, *, par
 
 def verify_plan(vote: VoteCurve, period: float, model, steps, final: float,
                 friction: Friction, *, n_starts: int = N_STARTS, n_mu: int = N_MU,
-                seed: int = 0, prove: bool = True, part=None) -> Verification:
+                seed: int = 0, prove: bool = True, part=None, tolerant=None) -> Verification:
     """Prove a plan (polygon hulls) and re-simulate it, counting the starts that end in ``final``.
 
     Parameters
@@ -169,6 +169,9 @@ def verify_plan(vote: VoteCurve, period: float, model, steps, final: float,
     prove : bool
         Also compose the exact step functions (:func:`prove_plan`) when the
         hull is a polygon.
+    tolerant : TolerantPart, optional
+        Prove the plan for the whole tolerance class (:func:`prove_plan`);
+        the re-simulation is of the planned part.
     """
     rng = np.random.default_rng(seed)
     start = (np.arange(n_starts) + rng.uniform(size=n_starts)) * (TWO_PI / n_starts)
@@ -180,14 +183,32 @@ def verify_plan(vote: VoteCurve, period: float, model, steps, final: float,
         margin = min(margin, m)
         d = np.abs(wrap(x - final + 0.5 * period, period) - 0.5 * period)
         ok += int(np.count_nonzero(d <= FINAL_TOL))
-    proof = (prove_plan(vote, period, model, steps, final, friction, part=part)
+    proof = (prove_plan(vote, period, model, steps, final, friction, part=part, tolerant=tolerant)
              if prove and vote.exact else None)
     return Verification(n_starts=n_starts, mu=tuple(float(m) for m in mus), successes=ok,
                         min_margin=margin, proof=proof)
 
 
-def _outcomes(vote: VoteCurve, period: float, reps, blocked, x: np.ndarray) -> np.ndarray:
-    """Every outcome (modulo period) of the orientations x under the union of ``reps``."""
+def _between(reps, a: float, b: float) -> list:
+    """The stable orientations of ``reps`` (lifted) between a and b."""
+    out = []
+    for p in reps:
+        st = np.asarray(p.stable)
+        for k in range(int(np.floor(a / TWO_PI)) - 1, int(np.ceil(b / TWO_PI)) + 2):
+            cand = st + k * TWO_PI
+            out.extend(cand[(cand >= a - ORIENT_TOL) & (cand <= b + ORIENT_TOL)].tolist())
+    return out
+
+
+def _outcomes(vote: VoteCurve, period: float, reps, blocked, x: np.ndarray, *, across: bool = False) -> np.ndarray:
+    """Every outcome (modulo period) of the orientations x under the union of ``reps``.
+
+    With ``across`` (a tolerance class, whose parts turn as if each contact
+    had its own tau) a point may end at any stable orientation of any
+    function between the lowest and the highest outcome of all of them
+    (every part's push function is monotone, and its outcome lies between
+    those of the extreme taus).
+    """
     from .arcs import free_gaps, lifted_outcome
 
     lo, hi = free_gaps(blocked[0], blocked[1], period, min_width=0.0)
@@ -198,25 +219,26 @@ def _outcomes(vote: VoteCurve, period: float, reps, blocked, x: np.ndarray) -> n
     for v in xs.tolist():
         c = int(np.searchsorted(lo3, v, side="right")) - 1
         if v < hi3[c]:                       # a free cell: the same outcome for every tau of a cell
-            out.extend(float(lifted_outcome(p, np.array([v]))[0]) for p in reps)
+            ends = [float(lifted_outcome(p, np.array([v]))[0]) for p in reps]
+            out.extend(_between(reps, min(ends), max(ends)) + ends if across else ends)
             continue
         # between cells c and c + 1: for each push function, any of its stable orientations
         # between its outcomes there (monotonicity)
         eps_a = min(1e-9, 0.5 * (hi3[c] - lo3[c]))
         eps_b = min(1e-9, 0.5 * (hi3[c + 1] - lo3[c + 1]))
-        for p in reps:
-            a = float(lifted_outcome(p, np.array([hi3[c] - eps_a]))[0])
-            b = float(lifted_outcome(p, np.array([lo3[c + 1] + eps_b]))[0])
-            st = np.asarray(p.stable)
-            for k in range(int(np.floor(a / TWO_PI)) - 1, int(np.ceil(b / TWO_PI)) + 2):
-                cand = st + k * TWO_PI
-                out.extend(cand[(cand >= a - ORIENT_TOL) & (cand <= b + ORIENT_TOL)].tolist())
+        a = [float(lifted_outcome(p, np.array([hi3[c] - eps_a]))[0]) for p in reps]
+        b = [float(lifted_outcome(p, np.array([lo3[c + 1] + eps_b]))[0]) for p in reps]
+        if across:
+            out.extend(_between(reps, min(a), max(b)))
+        else:
+            for p, ai, bi in zip(reps, a, b):
+                out.extend(_between([p], ai, bi))
     from .actions import unique_orientations
     return unique_orientations(np.array(out), period, tol=ORIENT_TOL)
 
 
 def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
-               friction: Friction, *, part=None) -> Proof:
+               friction: Friction, *, part=None, tolerant=None) -> Proof:
     """Compose a plan's exact step functions over the whole circle (polygon hulls).
 
     Parameters
@@ -235,6 +257,12 @@ def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
     friction : Friction
     part : Part, optional
         Needed for parallel-jaw plans (the squeeze function is the hull's).
+    tolerant : TolerantPart, optional
+        Prove the plan for every part of its tolerance class
+        (:func:`feederplan.geometry.tolerance.tolerant_part`): each step's
+        functions cover the class (:meth:`FeederModel.step_functions` with
+        its bounds) and an orientation may end at any stable orientation
+        between the extreme outcomes.
 
     Returns
     -------
@@ -256,23 +284,26 @@ def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
     if not vote.exact:
         raise ValueError("prove_plan: the proof needs a polygon hull (vote.exact)")
     model = feeder_model(model)
+    bounds = None if tolerant is None or tolerant.bounds.exact else tolerant.bounds
     sets = []
     X = None
     previous = None
     for k, st in enumerate(steps):
         try:
-            reps, blocked = model.step_functions(part, vote, st, friction, k)
+            reps, blocked = model.step_functions(part, vote, st, friction, k, bounds)
         except NotProved as why:
             return Proof(False, tuple(sets), str(why))
         if k == 0:     # from every orientation: the stable orientations of every function
             X = unique_orientations(np.concatenate([np.asarray(p.stable) for p in reps]), period, tol=ORIENT_TOL)
         else:
-            X = _outcomes(vote, period, reps, blocked, X + model.shift(previous, st))
+            X = _outcomes(vote, period, reps, blocked, X + model.shift(previous, st), across=bounds is not None)
         sets.append(X)
         previous = st
     d = np.abs(wrap(X - final + 0.5 * period, period) - 0.5 * period)
     if len(X) == 1 and d[0] <= FINAL_TOL:
         every = f" for every mu in {friction}" if model.uses_friction else ""
+        if bounds is not None:
+            every += f"{' and' if every else ''} for {tolerant.describe()}"
         return Proof(True, tuple(sets), f"proved: every orientation ends at {np.degrees(final):.6g} deg "
                      f"(modulo {np.degrees(period):g}){every}, by exact composition "
                      f"of the {len(steps)} step function{'s' if len(steps) != 1 else ''}")

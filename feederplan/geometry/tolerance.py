@@ -1,0 +1,352 @@
+"""Tolerance classes: every real part within a tolerance of the drawing.
+
+A real part is made to a tolerance, and a drawing carries rounding noise.
+A :class:`Tolerance` states how far each vertex (or control point) of the
+real part may lie from the drawn one (``outline``, a length in the part's
+units) and how far its centre of mass may lie from the drawn one (``com``:
+porosity, inserts, coatings). The *tolerance class* is every part whose
+vertices and centre of mass lie in those discs.
+
+:func:`tolerant_part` turns a drawing and a tolerance into the part the
+planner works on (:class:`TolerantPart`):
+
+* hull vertices that the tolerance cannot resolve (closer than ``outline``
+  to the chord of their neighbours: a tiny chamfer, a nearly straight
+  corner) are merged away, and the tolerance grows by how far they lay from
+  the merged hull;
+* the part's symmetry is taken *within the tolerance*: when rotating the
+  merged hull by 2*pi/k maps its vertices within twice the tolerance of
+  vertices, and the centre of mass lies within the tolerance of the
+  rotation centre, the hull and centre of mass are made exactly k-fold (the
+  average of the rotated copies) and the tolerance grows by how far that
+  moved them: no sensorless feeder can tell apart orientations that only
+  features smaller than the tolerance distinguish;
+* a part whose hull lies within the tolerance of a circle about its centre
+  of mass has nothing to orient.
+
+From the part and the grown tolerance, :func:`tolerance_bounds` bounds how
+far the real parts' funnels can lie from the drawing's (:class:`ToleranceBounds`):
+the direction from a contact to the centre of mass, an edge's direction
+and a diagonal's direction each turn by at most the angle a displacement of
+that size subtends. The planners use the bounds so that every step's
+margin covers the whole class.
+
+With a zero tolerance nothing changes: the part is the drawing and every
+bound is 0, so the exact results of the literature keep their meaning.
+
+Examples
+--------
+>>> from feederplan.geometry.part import make_part
+>>> plate = make_part([[0, 0], [20, 0], [20, 10], [0, 10.0001]])     # one corner 1e-4 off
+>>> plate.symmetry, tolerant_part(plate, Tolerance(0.02, 0.02)).part.symmetry
+(1, 2)
+>>> tolerant_part(plate, Tolerance()).part is plate
+True
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Optional
+
+import numpy as np
+
+from ..errors import ConfigError
+from .part import Part
+
+__all__ = ["Tolerance", "TolerantPart", "ToleranceBounds", "DEFAULT_RELATIVE_TOLERANCE", "default_tolerance",
+           "tolerant_part", "tolerance_bounds", "check_tolerance"]
+
+#: The default tolerance of part files and the CLI, relative to the part's size (for both the
+#: outline and the centre of mass). Rounding coordinates to 3 significant decimals of the size moves
+#: a vertex by up to 0.71e-3 of it, and float noise (1e-9) and drawing noise are far below: none of
+#: them changes an answer. Relative, so that scaling a part changes nothing.
+DEFAULT_RELATIVE_TOLERANCE = 1e-3
+
+
+@dataclass(frozen=True)
+class Tolerance:
+    """How far a real part may be from its drawing (lengths in the part's units).
+
+    Attributes
+    ----------
+    outline : float
+        Radius of the disc each vertex (or control point of a curve) of the
+        real part lies in, about the drawn one.
+    com : float
+        Radius of the disc the real centre of mass lies in, about the drawn one.
+
+    Examples
+    --------
+    >>> Tolerance().exact, Tolerance(0.02, 0.05).exact
+    (True, False)
+    """
+
+    outline: float = 0.0
+    com: float = 0.0
+
+    @property
+    def exact(self) -> bool:
+        """True for the drawing taken as exact (both tolerances zero)."""
+        return self.outline == 0.0 and self.com == 0.0
+
+    def to_dict(self) -> dict:
+        """The JSON form: ``{"outline": ..., "com": ...}`` (the part's units)."""
+        return {"outline": float(self.outline), "com": float(self.com)}
+
+
+def check_tolerance(value, where: str) -> float:
+    """A tolerance given as a number >= 0 (the part's units), else a one-line ConfigError.
+
+    Examples
+    --------
+    >>> check_tolerance(0.02, "part.yaml: tolerance")
+    0.02
+    >>> check_tolerance(-1, "--tolerance")
+    Traceback (most recent call last):
+    ...
+    feederplan.errors.ConfigError: --tolerance: expected a length >= 0 (the part's units), got -1
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value < 0:
+        raise ConfigError(f"{where}: expected a length >= 0 (the part's units), got {value!r:.40}")
+    return float(value)
+
+
+def default_tolerance(part: Part) -> Tolerance:
+    """The default tolerance class of a part: :data:`DEFAULT_RELATIVE_TOLERANCE` of its size, both discs.
+
+    Examples
+    --------
+    >>> from feederplan.geometry.part import make_part
+    >>> default_tolerance(make_part([[0, 0], [20, 0], [20, 10], [0, 10]]))
+    Tolerance(outline=0.02, com=0.02)
+    """
+    t = DEFAULT_RELATIVE_TOLERANCE * part.size
+    return Tolerance(t, t)
+
+
+@dataclass(frozen=True)
+class ToleranceBounds:
+    """How far the funnels of the parts of a class lie from the planned part's (radians).
+
+    Attributes
+    ----------
+    tau : float
+        How far the direction from a contact to the centre of mass may turn:
+        a push behaves as one with its effective direction up to this far
+        off, so its step map takes every tau this close.
+    orientation : float
+        How far an edge may turn: a stable orientation (an edge lying flat)
+        and the breakpoint at a corner move by at most this.
+    width : float
+        How far a diagonal may turn: the breakpoints of a squeeze (maxima
+        of the jaw opening) move by at most this.
+    """
+
+    tau: float = 0.0
+    orientation: float = 0.0
+    width: float = 0.0
+
+    @property
+    def exact(self) -> bool:
+        return self.tau == 0.0 and self.orientation == 0.0 and self.width == 0.0
+
+
+@dataclass(frozen=True)
+class TolerantPart:
+    """The part a planner works on for a tolerance class, and what the tolerance did to it.
+
+    Attributes
+    ----------
+    part : Part
+        The drawn part with the merged, symmetrised hull and centre of mass
+        (the drawing itself when the tolerance is zero or changed nothing).
+    drawn : Part
+        The part as drawn.
+    tolerance : Tolerance
+        The tolerance given.
+    outline, com : float
+        The tolerance grown by what merging and symmetrising moved: every
+        real part's hull vertices lie within ``outline`` of ``part``'s, its
+        centre of mass within ``com`` of ``part.com``.
+    merged : int
+        Hull vertices of the drawing merged away (closer than the tolerance
+        to the chord of their neighbours).
+    nothing_to_orient : bool
+        Every orientation of the part is the same within the tolerance (a
+        disc, a washer).
+    bounds : ToleranceBounds
+    """
+
+    part: Part
+    drawn: Part
+    tolerance: Tolerance
+    outline: float
+    com: float
+    merged: int
+    nothing_to_orient: bool
+    bounds: ToleranceBounds
+
+    @property
+    def symmetry_gained(self) -> bool:
+        """True when the part is more symmetric within the tolerance than as drawn."""
+        return self.part.symmetry > self.drawn.symmetry
+
+    def describe(self) -> str:
+        """One line: the tolerance class, as the proof line names it.
+
+        Examples
+        --------
+        >>> from feederplan.geometry.part import make_part
+        >>> tp = tolerant_part(make_part([[0, 0], [20, 0], [20, 10], [0, 10]]), Tolerance(0.02, 0.05))
+        >>> tp.describe()
+        'every part within 0.02 mm of the drawing and every centre of mass within 0.05 mm of (10, 5)'
+        """
+        u = self.drawn.units
+        c = self.drawn.com
+        return (f"every part within {_fmt(self.tolerance.outline)} {u} of the drawing and every centre of mass "
+                f"within {_fmt(self.tolerance.com)} {u} of ({_fmt(c[0])}, {_fmt(c[1])})")
+
+
+def _fmt(x: float) -> str:
+    return f"{float(x):.6g}".replace("-0", "0") if abs(x) >= 1e-12 else "0"
+
+
+def _merge_hull(hull: np.ndarray, eps: float) -> tuple:
+    """(hull, merged, deviation): hull vertices closer than ``eps`` to the chord of their
+    neighbours dropped one at a time, nearest first, and how far the dropped ones lie
+    from the merged hull's boundary."""
+    keep = list(range(len(hull)))
+    while len(keep) > 3:
+        pts = hull[keep]
+        prev, nxt = np.roll(pts, 1, axis=0), np.roll(pts, -1, axis=0)
+        chord = nxt - prev
+        length = np.hypot(chord[:, 0], chord[:, 1])
+        off = np.abs(chord[:, 0] * (pts[:, 1] - prev[:, 1]) - chord[:, 1] * (pts[:, 0] - prev[:, 0]))
+        dev = off / np.maximum(length, 1e-300)
+        i = int(np.argmin(dev))
+        if dev[i] > eps:
+            break
+        del keep[i]
+    merged = hull[keep]
+    dropped = np.delete(hull, keep, axis=0)
+    deviation = 0.0
+    if len(dropped):
+        from shapely.geometry import Point, Polygon
+
+        ring = Polygon(merged).exterior
+        deviation = max(ring.distance(Point(p)) for p in dropped)
+    return merged, len(hull) - len(merged), float(deviation)
+
+
+def _symmetry_within(hull: np.ndarray, com: np.ndarray, eps: float, eps_com: float, k_drawn: int) -> tuple:
+    """(k, hull, centre): the largest k-fold symmetry of the hull within ``eps`` (vertex i onto
+    vertex i + n/k about the vertices' mean, the centre of mass within ``eps_com`` of it), the
+    symmetrised hull and its centre; ``(k_drawn, hull, com)`` when there is none larger."""
+    n = len(hull)
+    centre = hull.mean(axis=0)
+    rel = hull - centre
+    best = (k_drawn, hull, com)
+    if np.hypot(*(com - centre)) > eps_com + eps:
+        return best
+    for k in range(k_drawn + 1, n + 1):
+        if n % k:
+            continue
+        shift = n // k
+        copies = []
+        for j in range(k):
+            a = -2.0 * np.pi * j / k
+            rot = np.array([[np.cos(a), -np.sin(a)], [np.sin(a), np.cos(a)]])
+            copies.append(np.roll(rel, -j * shift, axis=0) @ rot.T)
+        copies = np.stack(copies)
+        mean = copies.mean(axis=0)
+        if np.max(np.hypot(*(copies - mean).transpose(2, 0, 1))) <= 2.0 * eps:
+            best = (k, mean + centre, centre)
+    return best
+
+
+def tolerant_part(part: Part, tolerance: Optional[Tolerance]) -> TolerantPart:
+    """The part to plan for every part within ``tolerance`` of ``part`` (see the module docstring).
+
+    Curved outlines keep their hull (it samples the exact curves) and their
+    symmetry; only "nothing to orient" applies to them, and their plans are
+    checked on random parts of the class.
+
+    Examples
+    --------
+    >>> from feederplan.geometry.part import make_part
+    >>> hexagon = make_part([[round(8 * np.cos(a), 4), round(8 * np.sin(a), 4)] for a in np.arange(6) * np.pi / 3])
+    >>> hexagon.symmetry, tolerant_part(hexagon, Tolerance(0.016, 0.016)).part.symmetry
+    (2, 6)
+    """
+    tol = tolerance or Tolerance()
+    if tol.exact:
+        return TolerantPart(part, part, tol, 0.0, 0.0, 0, False, ToleranceBounds())
+    eps, eps_c = float(tol.outline), float(tol.com)
+    hull, com = part.hull, part.com
+    r = np.hypot(*(hull - com).T)
+    # the inradius about the centre of mass: the nearest point of the hull's boundary
+    edges = np.roll(hull, -1, axis=0) - hull
+    lengths = np.hypot(edges[:, 0], edges[:, 1])
+    t = np.clip(np.einsum("ij,ij->i", com - hull, edges) / np.maximum(lengths ** 2, 1e-300), 0.0, 1.0)
+    r_in = float(np.min(np.hypot(*(hull + t[:, None] * edges - com).T)))
+    nothing = float(r.max()) - r_in <= 2.0 * (eps + eps_c)
+    n_merged, grown, new = 0, eps, part
+    if not part.curved:
+        h2, n_merged, deviation = _merge_hull(hull, eps)
+        k, h3, c3 = _symmetry_within(h2, com, eps + deviation, eps_c, 1)
+        if k < part.symmetry:        # merging broke the drawing's exact symmetry: keep the drawn hull
+            h2, n_merged, deviation = hull, 0, 0.0
+            k, h3, c3 = part.symmetry, hull, com
+        if n_merged or k != part.symmetry:
+            grown = eps + deviation + float(np.max(np.hypot(*(h3 - h2).T)))
+            eps_c += float(np.hypot(*(np.asarray(c3) - com)))
+            new = replace(part, hull=h3, com=np.asarray(c3, dtype=float), symmetry=int(k),
+                          hull_curved=np.zeros(len(h3), bool), hull_segment=np.full(len(h3), -1),
+                          outline_symmetry=_outline_symmetry_within(part, c3, int(k), grown))
+    tp = TolerantPart(new, part, tol, grown, eps_c, n_merged, bool(nothing), ToleranceBounds())
+    return replace(tp, bounds=tolerance_bounds(tp))
+
+
+def _outline_symmetry_within(part: Part, centre, k: int, eps: float) -> int:
+    """The largest divisor of k for which the true outline, turned about ``centre``, lies within
+    a band of ``2 * eps`` about itself (its features that break the symmetry are smaller)."""
+    from shapely import affinity
+
+    poly = part.polygon()
+    band = 2.0 * eps * poly.length + 1e-9 * poly.area
+    for d in sorted((d for d in range(1, k + 1) if k % d == 0), reverse=True):
+        if d == 1:
+            return 1
+        turned = affinity.rotate(poly, 360.0 / d, origin=(float(centre[0]), float(centre[1])))
+        if poly.symmetric_difference(turned).area <= band:
+            return d
+    return 1
+
+
+def tolerance_bounds(tp: TolerantPart) -> ToleranceBounds:
+    """How far the funnels of the class's parts lie from ``tp.part``'s (radians).
+
+    With every hull vertex within e of the planned one and the centre of
+    mass within e_c: the direction from a contact v to the centre of mass
+    turns by at most asin((e + e_c) / |c - v|); an edge of length L by at
+    most asin(2 e / L); a diagonal of length D by at most asin(2 e / D),
+    and D is at least the part's smallest width. Curved hulls bound their
+    chords the same way, which is why they are checked on sampled parts
+    instead (their chords are short).
+    """
+    if tp.tolerance.exact:
+        return ToleranceBounds()
+    part = tp.part
+    e, ec = tp.outline, tp.com
+    hull = part.hull
+    r = np.hypot(*(hull - part.com).T)
+    tau = float(np.max(np.arcsin(np.minimum(1.0, (e + ec) / r))))
+    edges = np.roll(hull, -1, axis=0) - hull
+    lengths = np.hypot(edges[:, 0], edges[:, 1])
+    orientation = float(np.max(np.arcsin(np.minimum(1.0, 2.0 * e / lengths))))
+    normals = np.stack([-edges[:, 1], edges[:, 0]], axis=1) / lengths[:, None]
+    widths = [float(np.max((hull - hull[i]) @ normals[i])) for i in range(len(hull))]
+    width = float(np.arcsin(min(1.0, 2.0 * e / max(min(widths), 1e-300))))
+    return ToleranceBounds(tau=tau, orientation=orientation, width=width)
