@@ -7,15 +7,15 @@ against independent evaluations written here or in :mod:`bruteforce`
 feederplan's vote/funnels/psd modules).
 """
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 from bruteforce import DEFAULT_STEP, effective_tau, rest_orientation, simulate_plan
-from hypothesis import HealthCheck, given, settings
+from hypothesis import given, settings
 from hypothesis import strategies as st
 from polygons import random_convex_part, random_star_part
+from polygons import random_part as random_polygon
 from scipy.optimize import minimize_scalar
+from shared import RECT_VERTICES, SEEDED, TRIANGLE_VERTICES, bundled_part
 
 from feederplan.geometry.part import make_part
 from feederplan.geometry.radius import radius_function
@@ -29,13 +29,9 @@ from feederplan.mechanics.vote import vote_curve
 from feederplan.planning.feeder import FeederSpec
 from feederplan.planning.solver import solve
 from feederplan.planning.verify import simulate as library_simulate
-from feederplan.readwrite.config import load_part_file
 
 TWO_PI = 2.0 * np.pi
-PARTS_DIR = Path(__file__).resolve().parents[1] / "configs" / "parts"
 
-RECT_PTS = [[0, 0], [2, 0], [2, 1], [0, 1]]
-TRIANGLE_PTS = [[0, 0], [4, 0], [0, 3]]           # the 3-4-5 triangle
 TRAPEZOID_PTS = [[0, 0], [40, 0], [30, 15], [8, 15]]
 THIN_L_PTS = [[0, 0], [10, 0], [10, 1], [1, 1], [1, 10], [0, 10]]
 
@@ -44,9 +40,6 @@ BETA = np.arctan(0.5)
 ALPHA = np.arctan(2.0)
 #: Angles (radians) closer than this are the same orientation.
 ANGLE_TOL = 1e-9
-#: Seeded hypothesis settings for the property tests.
-SEEDED = dict(derandomize=True, deadline=None, database=None,
-              suppress_health_check=[HealthCheck.too_slow])
 
 
 # ---------------------------------------------------------------------------
@@ -119,25 +112,13 @@ def exterior_angles(hull):
     return np.mod(e - np.roll(e, 1), TWO_PI)
 
 
+# the seeded property tests' examples follow their source (hypothesis' derandomize): keep these names
 random_convex, random_star = random_convex_part, random_star_part
-
-
-def random_polygon(seed):
-    rng = np.random.default_rng(seed)
-    kind = rng.integers(2)
-    n = int(rng.integers(3, 13)) if kind == 0 else int(rng.integers(5, 13))
-    part = random_convex(rng, n) if kind == 0 else random_star(rng, n)
-    return part, rng
-
-
-@pytest.fixture(scope="module")
-def rect():
-    return make_part(RECT_PTS)
 
 
 @pytest.fixture(scope="module")
 def rounded():
-    return load_part_file(PARTS_DIR / "rounded-rectangle.yaml").part
+    return bundled_part("rounded-rectangle")
 
 
 # ---------------------------------------------------------------------------
@@ -248,7 +229,7 @@ def check_mu0_stable_equals_radius_minima(part):
     assert_same_angles(stable, radius_minima(part), tol=1e-7)
 
 
-@pytest.mark.parametrize("points", [RECT_PTS, TRIANGLE_PTS, TRAPEZOID_PTS, THIN_L_PTS],
+@pytest.mark.parametrize("points", [RECT_VERTICES, TRIANGLE_VERTICES, TRAPEZOID_PTS, THIN_L_PTS],
                          ids=["rectangle", "triangle", "trapezoid", "thin-l"])
 def test_mu0_stable_edges_are_radius_minima(points):
     check_mu0_stable_equals_radius_minima(make_part(points))
@@ -442,12 +423,12 @@ HEXAGON = [[np.cos(a), np.sin(a)] for a in np.arange(6) * np.pi / 3]
 
 
 @pytest.mark.parametrize("build, k", [
-    (lambda: make_part(RECT_PTS), 2),
+    (lambda: make_part(RECT_VERTICES), 2),
     (lambda: make_part([[0, 0], [1, 0], [1, 1], [0, 1]]), 4),
     (lambda: make_part(HEXAGON), 6),
-    (lambda: make_part(TRIANGLE_PTS), 1),
-    (lambda: load_part_file(PARTS_DIR / "rounded-rectangle.yaml").part, 2),
-    (lambda: make_part(RECT_PTS, com=[0.7, 0.5]), 1),
+    (lambda: make_part(TRIANGLE_VERTICES), 1),
+    (lambda: bundled_part("rounded-rectangle"), 2),
+    (lambda: make_part(RECT_VERTICES, com=[0.7, 0.5]), 1),
 ], ids=["rectangle", "square", "hexagon", "triangle", "rounded-rectangle", "off-centre-com"])
 def test_symmetry(build, k):
     part = build()
@@ -496,7 +477,7 @@ def test_rectangle_vote_curve_exact(rect):
     check_polygon_vote_curve(rect)
 
 
-@pytest.mark.parametrize("points", [TRIANGLE_PTS, TRAPEZOID_PTS, THIN_L_PTS, HEXAGON],
+@pytest.mark.parametrize("points", [TRIANGLE_VERTICES, TRAPEZOID_PTS, THIN_L_PTS, HEXAGON],
                          ids=["triangle", "trapezoid", "thin-l", "hexagon"])
 def test_polygon_vote_curve(points):
     check_polygon_vote_curve(make_part(points))
@@ -687,9 +668,9 @@ def test_simulate_plan_conveyor_conventions(rect):
 
 
 @pytest.mark.parametrize("points, model, mu", [
-    (RECT_PTS, "push", 0.3),
-    (TRIANGLE_PTS, "push", 0.3),
-    (TRIANGLE_PTS, "conveyor", 0.3),
+    (RECT_VERTICES, "push", 0.3),
+    (TRIANGLE_VERTICES, "push", 0.3),
+    (TRIANGLE_VERTICES, "conveyor", 0.3),
     (TRAPEZOID_PTS, "conveyor", 0.3),
     (THIN_L_PTS, "push", 0.3),
 ])
