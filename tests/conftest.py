@@ -37,7 +37,7 @@ def bundled_part():
 @pytest.fixture(scope="session")
 def bundled_part_file():
     """``bundled_part_file(name)``: the PartFile of a bundled part, read afresh each call."""
-    return shared.load_bundled
+    return shared.bundled_part_file
 
 
 @pytest.fixture

@@ -14,7 +14,7 @@ from hypothesis import HealthCheck
 
 __all__ = [
     "ROOT", "PARTS", "BUNDLED_YAML", "RECT_VERTICES", "RECT_YAML", "TRIANGLE_VERTICES", "SEEDED",
-    "bundled_path", "load_bundled", "bundled_part", "rect_part", "write_text_file",
+    "bundled_path", "bundled_part_file", "bundled_part", "rect_part", "write_text_file",
 ]
 
 #: The repository's root and its bundled parts (``configs/parts``).
@@ -41,7 +41,7 @@ def bundled_path(name: str) -> Path:
     return PARTS / (name if Path(name).suffix else f"{name}.yaml")
 
 
-def load_bundled(name: str):
+def bundled_part_file(name: str):
     """The :class:`~feederplan.readwrite.config.PartFile` of a bundled part, by name."""
     from feederplan.readwrite.config import load_part_file
 
@@ -50,7 +50,7 @@ def load_bundled(name: str):
 
 def bundled_part(name: str):
     """The :class:`~feederplan.geometry.part.Part` of a bundled part, by name."""
-    return load_bundled(name).part
+    return bundled_part_file(name).part
 
 
 def rect_part(**labels):

@@ -6,36 +6,28 @@ and walks downhill on the sampled width), then seeded hypothesis properties.
 """
 
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, given, settings
+from bruteforce import rest_orientation
+from hypothesis import given, settings
 from hypothesis import strategies as st
+from polygons import random_part
+from shared import SEEDED, bundled_part, rect_part
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))
-
-from bruteforce import rest_orientation  # noqa: E402
-from polygons import random_convex_part, random_star_part  # noqa: E402
-
-from feederplan.geometry.part import make_part  # noqa: E402
-from feederplan.mechanics.diameter import DiameterFunction, diameter_function  # noqa: E402
-from feederplan.mechanics.funnels import PushFunction, push_function  # noqa: E402
-from feederplan.mechanics.squeeze import (  # noqa: E402
+from feederplan.geometry.part import make_part
+from feederplan.mechanics.diameter import DiameterFunction, diameter_function
+from feederplan.mechanics.funnels import PushFunction, push_function
+from feederplan.mechanics.squeeze import (
     SqueezeFunction,
     diameter_curve,
     push_grasp_function,
     squeeze_function,
 )
-from feederplan.mechanics.vote import vote_curve  # noqa: E402
-from feederplan.readwrite.config import load_part_file, part_file_from_mapping  # noqa: E402
+from feederplan.mechanics.vote import vote_curve
+from feederplan.readwrite.config import part_file_from_mapping
 
 TWO_PI = 2 * np.pi
-PARTS = Path(__file__).resolve().parent.parent / "configs" / "parts"
-SEEDED = dict(derandomize=True, deadline=None, database=None,
-              suppress_health_check=[HealthCheck.too_slow])
-RECT = make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="rectangle")
 SQUARE = make_part([[0, 0], [1, 0], [1, 1], [0, 1]], name="square")
 TRI345 = make_part([[0, 0], [4, 0], [0, 3]], name="3-4-5")
 HEXAGON = make_part([[np.cos(a), np.sin(a)] for a in np.arange(6) * np.pi / 3], name="hexagon")
@@ -92,27 +84,17 @@ class BruteSqueeze:
         return self.phi[self.sink[k]]
 
 
-random_convex, random_star = random_convex_part, random_star_part
-
-
-def random_part(seed):
-    rng = np.random.default_rng(seed)
-    if rng.integers(2) == 0:
-        return random_convex(rng, int(rng.integers(3, 13))), rng
-    return random_star(rng, int(rng.integers(5, 13))), rng
-
-
 # --------------------------------------------------------------------------
 # worked examples
 
 
-def test_rectangle_by_hand():
+def test_rectangle_by_hand(rect):
     """2 x 1: d = 2 |sin phi| + |cos phi|; minima 1 (0, 180) and 2 (90, 270),
     maxima sqrt 5 at atan 2 = 63.43 deg and its mirror images."""
     phi = np.radians([0, 30, 90, 150, 200])
-    assert diameter_function(RECT, phi) == pytest.approx(
+    assert diameter_function(rect, phi) == pytest.approx(
         2 * np.abs(np.sin(phi)) + np.abs(np.cos(phi)), abs=1e-12)
-    s = squeeze_function(RECT)
+    s = squeeze_function(rect)
     a = np.arctan(2.0)
     assert s.breakpoints == pytest.approx([a, np.pi - a, np.pi + a, TWO_PI - a], abs=1e-12)
     assert s.stable == pytest.approx([np.pi / 2, np.pi, 1.5 * np.pi, 0.0], abs=1e-12)
@@ -130,17 +112,17 @@ def test_rectangle_by_hand():
     assert s.contacts[1] == pytest.approx(np.array([[1.0, 1.0], [1.0, 0.0]]))
 
 
-def test_rectangle_two_step_squeeze_plan():
+def test_rectangle_two_step_squeeze_plan(rect):
     """Squeeze, turn the gripper by 45 deg, squeeze: a long edge flush (0 or 180 deg)."""
-    s = squeeze_function(RECT)
+    s = squeeze_function(rect)
     start = np.linspace(0, TWO_PI, 3601)[:-1]
     start = start[s.margin(start) > 1e-6]
     first = s(start)
     assert set(np.round(deg(first), 9) % 360) == {0.0, 90.0, 180.0, 270.0}
     final = s(first + np.pi / 4)
-    assert np.all(circ(final, 0.0, RECT.period) < 1e-12)
+    assert np.all(circ(final, 0.0, rect.period) < 1e-12)
     # a single squeeze does not do it
-    assert np.ptp(np.mod(first, RECT.period)) > 1
+    assert np.ptp(np.mod(first, rect.period)) > 1
 
 
 def test_square_and_hexagon():
@@ -169,7 +151,7 @@ def test_right_triangle_ties_at_the_right_angle():
     assert diameter_function(TRI345, [0.0, np.pi / 2]) == pytest.approx([3.0, 4.0])
 
 
-def test_right_triangle_stalls_on_its_legs():
+def test_right_triangle_stalls_on_its_legs(rect):
     """Real jaws stall where d stops falling at first order: on a leg reached
     from its falling side. The base (0 deg) is reached from below 0: funnel
     (-53.13, 0]; the long leg (90 deg) from above: [90, 126.87)."""
@@ -183,13 +165,13 @@ def test_right_triangle_stalls_on_its_legs():
     assert s(np.radians([-20.0, 20.0, 100.0, 60.0])) == pytest.approx(np.radians([0.0, a, 90.0, a]))
     assert squeeze_function(TRI345, ties="goldberg")(np.radians([-20.0])) == pytest.approx(np.radians([a]))
     assert s.fragile.tolist() == [False, True, True, False, True, True]
-    assert not squeeze_function(TRI345, ties="goldberg").fragile.any() and not squeeze_function(RECT).fragile.any()
+    assert not squeeze_function(TRI345, ties="goldberg").fragile.any() and not squeeze_function(rect).fragile.any()
 
 
-def test_l_bracket_stalls_on_its_hull_diagonal():
+def test_l_bracket_stalls_on_its_hull_diagonal(bundled_part):
     """The L-bracket's hull edge (30, 10)-(10, 20) has the corner (0, 0) exactly
     above its end (10, 20): a tie at 206.57 deg (and 26.57)."""
-    part = load_part_file(PARTS / "l-bracket.yaml").part
+    part = bundled_part("l-bracket")
     t = np.mod(-np.arctan2(10, -20), TWO_PI)
     s, g = squeeze_function(part), squeeze_function(part, ties="goldberg")
     assert np.isin(np.round(np.mod([t, t - np.pi], TWO_PI), 9), np.round(s.stable, 9)).all()
@@ -205,9 +187,9 @@ def test_l_bracket_stalls_on_its_hull_diagonal():
     assert pg.fragile.sum() == 1
 
 
-def test_ties_must_be_named():
+def test_ties_must_be_named(rect):
     with pytest.raises(ValueError, match="ties: expected one of stall, goldberg, got 'sticky'"):
-        squeeze_function(RECT, ties="sticky")
+        squeeze_function(rect, ties="sticky")
 
 
 def test_acute_triangle_every_edge_is_stable():
@@ -242,10 +224,10 @@ def test_ellipse_refined_on_the_exact_curve():
         assert np.sort(np.abs(c[:, 1])) == pytest.approx([10, 10], abs=1e-6)
 
 
-def test_rounded_rectangle_maxima_across_the_corner_arcs():
+def test_rounded_rectangle_maxima_across_the_corner_arcs(bundled_part):
     """60 x 30 with radius-10 corners: the widest orientation puts the arc centres
     (10, 10) and (50, 20) on one vertical line: phi = 90 - atan(10/40) = 75.96 deg."""
-    part = load_part_file(PARTS / "rounded-rectangle.yaml").part
+    part = bundled_part("rounded-rectangle")
     s = squeeze_function(part)
     x = np.pi / 2 - np.arctan2(10, 40)
     assert np.sort(s.breakpoints) == pytest.approx(np.sort(np.mod([x, np.pi - x, np.pi + x, -x], TWO_PI)),
@@ -256,11 +238,12 @@ def test_rounded_rectangle_maxima_across_the_corner_arcs():
 
 
 def test_diameter_curve_for_pictures():
-    dc = diameter_curve(RECT)
+    rect = rect_part(name="rectangle")        # in mm, make_part's default units
+    dc = diameter_curve(rect)
     assert isinstance(dc, DiameterFunction) and dc.units == "mm" and dc.name == "rectangle"
     assert np.all(np.diff(dc.phi) > 0) and dc.phi[0] == 0.0 and dc.phi[-1] < TWO_PI
     assert np.isin(dc.maxima, dc.phi).all() and np.isin(dc.minima, dc.phi).all()
-    assert dc.d == pytest.approx(diameter_function(RECT, dc.phi))
+    assert dc.d == pytest.approx(diameter_function(rect, dc.phi))
     assert dc.at(np.arctan(2.0)) == pytest.approx(np.sqrt(5))
 
 
@@ -279,11 +262,11 @@ def check_against_brute_force(part, s, starts, stall=True):
                                    deg(want[np.argmax(err)]))
 
 
-@pytest.mark.parametrize("part", [RECT, SQUARE, TRI345, HEXAGON,
+@pytest.mark.parametrize("part", [rect_part(name="rectangle"), SQUARE, TRI345, HEXAGON,
                                   make_part([[0, 0], [4, 0], [1.5, 3]]),
-                                  load_part_file(PARTS / "thin-l.yaml").part,
-                                  load_part_file(PARTS / "l-bracket.yaml").part,
-                                  load_part_file(PARTS / "trapezoid.yaml").part],
+                                  bundled_part("thin-l"),
+                                  bundled_part("l-bracket"),
+                                  bundled_part("trapezoid")],
                          ids=lambda p: p.name)
 @pytest.mark.parametrize("ties", ["stall", "goldberg"])
 def test_squeeze_matches_brute_force(part, ties):
@@ -291,8 +274,8 @@ def test_squeeze_matches_brute_force(part, ties):
     check_against_brute_force(part, squeeze_function(part, ties=ties), starts, stall=ties == "stall")
 
 
-def test_curved_squeeze_matches_brute_force():
-    part = load_part_file(PARTS / "svg-cam.yaml").part
+def test_curved_squeeze_matches_brute_force(bundled_part):
+    part = bundled_part("svg-cam")
     starts = np.random.default_rng(2).uniform(0, TWO_PI, 2000)
     check_against_brute_force(part, squeeze_function(part), starts, stall=False)
 
@@ -387,29 +370,29 @@ def brute_push_grasp(part, com, tau, starts):
     return BruteSqueeze(part.outline)(pushed), pushed
 
 
-def test_push_grasp_rectangle_by_hand():
-    pg = push_grasp_function(RECT, np.pi / 2)
+def test_push_grasp_rectangle_by_hand(rect):
+    pg = push_grasp_function(rect, np.pi / 2)
     assert isinstance(pg, SqueezeFunction) and pg.action == "push-grasp" and pg.period == TWO_PI
     assert pg.tau == np.pi / 2 and isinstance(pg.push, PushFunction)
     # the normal push's funnels (breakpoints at the diagonals, from the centre of mass)
-    assert pg.breakpoints == pytest.approx(push_function(vote_curve(RECT), np.pi / 2).breakpoints)
+    assert pg.breakpoints == pytest.approx(push_function(vote_curve(rect), np.pi / 2).breakpoints)
     assert deg(pg.stable) == pytest.approx([90, 180, 270, 0], abs=1e-9)
     # pushed at 60 deg only the long edges are stable: the squeeze keeps them
-    pg60 = push_grasp_function(RECT, np.radians(60))
+    pg60 = push_grasp_function(rect, np.radians(60))
     assert np.sort(deg(pg60.stable)) == pytest.approx([0, 180], abs=1e-9)
     assert len(pg60.breakpoints) == 2
     assert pg60.contacts[pg60.stable == 0.0][0] == pytest.approx(np.array([[1, 0], [1, 1]]))
 
 
-def test_push_grasp_that_rolls():
-    pg = push_grasp_function(RECT, np.radians(20))
+def test_push_grasp_that_rolls(rect):
+    pg = push_grasp_function(rect, np.radians(20))
     assert pg.rolls and len(pg.stable) == 0 and np.isnan(pg(np.array([0.5]))).all()
 
 
 @pytest.mark.parametrize("tau_deg", [90.0, 70.0, 110.0])
 @pytest.mark.parametrize("name", ["thin-l", "l-bracket", "trapezoid", "right-triangle"])
-def test_push_grasp_matches_brute_force(name, tau_deg):
-    part = load_part_file(PARTS / f"{name}.yaml").part
+def test_push_grasp_matches_brute_force(bundled_part, name, tau_deg):
+    part = bundled_part(name)
     tau = np.radians(tau_deg)
     pg = push_grasp_function(part, tau)
     if pg.rolls:
@@ -439,11 +422,11 @@ def test_push_grasp_matches_brute_force_random(seed, tau):
 
 
 @pytest.mark.parametrize("name", ["thin-l", "l-bracket"])
-def test_push_grasp_uses_the_true_centre_of_mass(name):
+def test_push_grasp_uses_the_true_centre_of_mass(bundled_part, name):
     """A concave part's centre of mass is not its hull's centroid; a planner that
     used the hull's centroid would assume a different push-grasp. The brute force
     (true centre of mass) agrees with the true function, not the other."""
-    part = load_part_file(PARTS / f"{name}.yaml").part
+    part = bundled_part(name)
     hc = part.hull_centroid
     assert np.hypot(*(hc - part.com)) > 0.04 * part.size
     wrong_part = make_part(part.outline, com=hc)
@@ -459,9 +442,9 @@ def test_push_grasp_uses_the_true_centre_of_mass(name):
                 and np.allclose(true.breakpoints, wrong.breakpoints))
 
 
-def test_push_grasp_tells_phi_from_phi_plus_pi():
+def test_push_grasp_tells_phi_from_phi_plus_pi(bundled_part):
     """The thin L: a squeeze leaves pairs 180 deg apart, the push-grasp does not."""
-    part = load_part_file(PARTS / "thin-l.yaml").part
+    part = bundled_part("thin-l")
     s, pg = squeeze_function(part), push_grasp_function(part, np.pi / 2)
     x = np.random.default_rng(6).uniform(0, TWO_PI, 500)
     x = x[(pg.margin(x) > 1e-6) & (pg.margin(x + np.pi) > 1e-6)]
