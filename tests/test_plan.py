@@ -3,38 +3,30 @@ verified by an independent brute-force integrator (tests/bruteforce.py),
 invariance properties, optimality against an exhaustive grid search, and the
 error cases."""
 
-import os
-import sys
+import zlib
+from pathlib import Path
 
-sys.path.insert(0, os.path.dirname(__file__))
+import numpy as np
+import pytest
+from bruteforce import DEFAULT_STEP, simulate_plan
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from polygons import concave_star_polygon, strictly_convex_polygon
+from shared import BUNDLED_YAML, RECT_VERTICES, TRIANGLE_VERTICES
 
-import glob  # noqa: E402
-import zlib  # noqa: E402
-from pathlib import Path  # noqa: E402
+from feederplan.errors import ConfigError, FeederplanError, NoPlanError
+from feederplan.geometry.part import make_part
+from feederplan.geometry.sampling import sample_segments
+from feederplan.geometry.segments import Arc
+from feederplan.mechanics.friction import Friction
+from feederplan.mechanics.funnels import push_function
+from feederplan.mechanics.vote import vote_curve
+from feederplan.planning.feeder import FeederSpec
+from feederplan.planning.solver import solve
+from feederplan.readwrite.config import load_part_file
 
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-from bruteforce import DEFAULT_STEP, simulate_plan  # noqa: E402
-from hypothesis import given, settings  # noqa: E402
-from hypothesis import strategies as st  # noqa: E402
-from shapely.geometry import Polygon  # noqa: E402
+PART_FILES = [str(p) for p in BUNDLED_YAML]
 
-from feederplan.errors import ConfigError, FeederplanError, NoPlanError  # noqa: E402
-from feederplan.geometry.part import make_part  # noqa: E402
-from feederplan.geometry.sampling import sample_segments  # noqa: E402
-from feederplan.geometry.segments import Arc  # noqa: E402
-from feederplan.mechanics.friction import Friction  # noqa: E402
-from feederplan.mechanics.funnels import push_function  # noqa: E402
-from feederplan.mechanics.vote import vote_curve  # noqa: E402
-from feederplan.planning.feeder import FeederSpec  # noqa: E402
-from feederplan.planning.solver import solve  # noqa: E402
-from feederplan.readwrite.config import load_part_file  # noqa: E402
-
-ROOT = Path(__file__).resolve().parent.parent
-PART_FILES = sorted(glob.glob(str(ROOT / "configs" / "parts" / "*.yaml")))
-
-RECT = [[0, 0], [2, 0], [2, 1], [0, 1]]
-TRIANGLE = [[0, 0], [4, 0], [0, 3]]
 TRAPEZOID = [[0, 0], [40, 0], [30, 15], [8, 15]]
 HEXAGON = [[np.cos(a), np.sin(a)] for a in np.radians(np.arange(0, 360, 60))]
 
@@ -117,8 +109,7 @@ def mu_samples(friction):
 
 
 @pytest.mark.parametrize("mu, length", [(0.0, 2), (0.3, 2), (0.6, 1)])
-def test_rectangle_free_pushes(mu, length):
-    rect = make_part(RECT)
+def test_rectangle_free_pushes(rect, mu, length):
     plan = solve(rect, Friction(mu), n_starts=N_STARTS)
     assert plan.length == length
     assert plan.model == "push"
@@ -132,8 +123,8 @@ def test_rectangle_free_pushes(mu, length):
     check_brute_force(rect, plan, [mu], N_BRUTE, seed=1, where=f"rectangle mu={mu}")
 
 
-def test_rectangle_one_oblique_push_above_critical_friction():
-    plan = solve(make_part(RECT), Friction(0.6), n_starts=N_STARTS)
+def test_rectangle_one_oblique_push_above_critical_friction(rect):
+    plan = solve(rect, Friction(0.6), n_starts=N_STARTS)
     (step,) = plan.steps
     # outside 90 +- atan(0.5): the short edges are unstable and the part rolls onto a long edge
     assert abs(np.degrees(step.delta) - 90.0) > ATAN_HALF_DEG
@@ -142,8 +133,8 @@ def test_rectangle_one_oblique_push_above_critical_friction():
     assert plan.to_dict()["margin_deg"] is None
 
 
-def test_rectangle_margin_at_zero_friction():
-    plan = solve(make_part(RECT), Friction(0.0), n_starts=N_STARTS)
+def test_rectangle_margin_at_zero_friction(rect):
+    plan = solve(rect, Friction(0.0), n_starts=N_STARTS)
     assert np.degrees(plan.margin) == pytest.approx(45.0 - ATAN_HALF_DEG, abs=1e-6)
     assert plan.to_dict()["margin_deg"] == pytest.approx(45.0 - ATAN_HALF_DEG, abs=1e-6)
     # both pushes are normal pushes (mu = 0: nothing else exists)
@@ -275,8 +266,7 @@ def test_bundled_part_plan_verifies(path, model, fkey):
 # ---------------------------------------------------------------------------
 
 
-def test_rectangle_conveyor_friction_range():
-    rect = make_part(RECT)
+def test_rectangle_conveyor_friction_range(rect):
     plan = solve(rect, Friction(0.2, 0.4), FeederSpec("conveyor"), n_starts=N_STARTS)
     assert plan.verification.ok
     assert len(plan.verification.mu) == 21
@@ -301,32 +291,32 @@ def test_circle_has_no_plan(model):
     assert isinstance(info.value, ValueError)
 
 
-def test_rectangle_every_push_rolls():
+def test_rectangle_every_push_rolls(rect):
     spec = FeederSpec("push", delta_range=(np.radians(5), np.radians(20)))
     with pytest.raises(NoPlanError, match="rolls") as info:
-        solve(make_part(RECT), Friction(3.0), spec, n_starts=500)
+        solve(rect, Friction(3.0), spec, n_starts=500)
     assert info.value.reason == "rolls"
 
 
 def test_triangle_max_length_one():
     with pytest.raises(NoPlanError, match=r"at most 1 step") as info:
-        solve(make_part(TRIANGLE), Friction(0.3), FeederSpec("push", max_length=1), n_starts=500)
+        solve(make_part(TRIANGLE_VERTICES), Friction(0.3), FeederSpec("push", max_length=1), n_starts=500)
     assert info.value.reason == "length"
 
 
-def test_conveyor_beta_range_is_cut_below_jamming_angle():
+def test_conveyor_beta_range_is_cut_below_jamming_angle(rect):
     # the hardware allows [10, 80] deg; at mu = 0.3 the part slides only below 73.3 deg
     spec = FeederSpec("conveyor", beta_range=(np.radians(10), np.radians(80)))
-    plan = solve(make_part(RECT), Friction(0.3), spec, n_starts=500)
+    plan = solve(rect, Friction(0.3), spec, n_starts=500)
     assert plan.notes and "beta_deg cut to [10, 71.30]" in plan.notes[0] and "73.3" in plan.notes[0]
     assert all(np.degrees(s.beta) <= 71.3 + 1e-9 for s in plan.steps)
     assert plan.to_dict()["notes"] == list(plan.notes)
 
 
-def test_conveyor_beta_range_that_only_jams_is_refused():
+def test_conveyor_beta_range_that_only_jams_is_refused(rect):
     spec = FeederSpec("conveyor", beta_range=(np.radians(74), np.radians(80)))
     with pytest.raises(ConfigError, match=r"beta_deg.*73\.3.*every allowed fence jams") as info:
-        solve(make_part(RECT), Friction(0.3), spec, n_starts=500)
+        solve(rect, Friction(0.3), spec, n_starts=500)
     assert "\n" not in str(info.value)
     assert isinstance(info.value, FeederplanError) and isinstance(info.value, ValueError)
 
@@ -340,32 +330,6 @@ def test_unknown_model_did_you_mean():
 # ---------------------------------------------------------------------------
 # Property tests over random polygons
 # ---------------------------------------------------------------------------
-
-
-def _convex_polygon(rng, k):
-    """k points on a randomly stretched ellipse, with a little radial noise."""
-    while True:
-        gaps = rng.uniform(0.4, 1.0, k)
-        ang = np.cumsum(gaps / gaps.sum() * 2 * np.pi) + rng.uniform(0, 2 * np.pi)
-        b = rng.uniform(0.3, 1.0)
-        r = 1.0 + rng.uniform(-0.05, 0.05, k)
-        pts = np.column_stack([r * np.cos(ang), b * r * np.sin(ang)])
-        poly = Polygon(pts)
-        if poly.is_valid and len(poly.convex_hull.exterior.coords) - 1 == k \
-                and poly.area > 0.999999 * poly.convex_hull.area:
-            return pts
-
-
-def _star_polygon(rng, k):
-    """A concave polygon, star-shaped about the origin."""
-    while True:
-        gaps = rng.uniform(0.4, 1.0, k)
-        ang = np.cumsum(gaps / gaps.sum() * 2 * np.pi)
-        r = rng.uniform(0.3, 1.0, k)
-        pts = np.column_stack([r * np.cos(ang), r * np.sin(ang)])
-        poly = Polygon(pts)
-        if poly.is_valid and poly.area < 0.98 * poly.convex_hull.area:
-            return pts
 
 
 def _transform(pts, angle, shift, scale):
@@ -382,7 +346,7 @@ def _outcome(part, model):
         return f"NoPlanError({err.reason})"
 
 
-POLYGONS = {"convex": _convex_polygon, "star": _star_polygon}
+POLYGONS = {"convex": strictly_convex_polygon, "star": concave_star_polygon}
 
 
 @pytest.mark.parametrize("kind", sorted(POLYGONS))
@@ -596,9 +560,8 @@ def grid_arc_conveyor(part, mu, depth):
     return max(goals) if goals else None
 
 
-def test_exhaustive_search_sanity():
+def test_exhaustive_search_sanity(rect):
     # the test's own search on the worked example: 2 normal pushes, margin 45 - 26.57 deg
-    rect = make_part(RECT)
     n, m = exhaustive_push(rect, 0.0, 3)
     assert n == 2 and np.degrees(m) == pytest.approx(45.0 - ATAN_HALF_DEG, abs=1e-6)
     assert np.degrees(grid_arc_push(rect, 0.0, 2)) == pytest.approx(45.0 - ATAN_HALF_DEG, abs=1e-6)
@@ -607,7 +570,7 @@ def test_exhaustive_search_sanity():
 
 
 @pytest.mark.parametrize("mu", [0.0, 0.3])
-@pytest.mark.parametrize("name, pts", [("rectangle", RECT), ("triangle", TRIANGLE),
+@pytest.mark.parametrize("name, pts", [("rectangle", RECT_VERTICES), ("triangle", TRIANGLE_VERTICES),
                                         ("trapezoid", TRAPEZOID)])
 def test_push_plan_is_shortest_with_largest_margin(name, pts, mu):
     part = make_part(pts)
@@ -626,7 +589,7 @@ def test_push_plan_is_shortest_with_largest_margin(name, pts, mu):
         assert m >= plan.margin - GRID_MARGIN_SLACK
 
 
-@pytest.mark.parametrize("name, pts", [("rectangle", RECT), ("triangle", TRIANGLE)])
+@pytest.mark.parametrize("name, pts", [("rectangle", RECT_VERTICES), ("triangle", TRIANGLE_VERTICES)])
 def test_conveyor_plan_is_shortest(name, pts):
     part = make_part(pts)
     plan = solve(part, Friction(0.3), FeederSpec("conveyor"), n_starts=N_STARTS)
@@ -636,8 +599,8 @@ def test_conveyor_plan_is_shortest(name, pts):
 
 
 @pytest.mark.parametrize("name, pts", [
-    ("rectangle", RECT),
-    pytest.param("triangle", TRIANGLE),
+    ("rectangle", RECT_VERTICES),
+    pytest.param("triangle", TRIANGLE_VERTICES),
 ])
 def test_conveyor_plan_has_largest_margin(name, pts):
     part = make_part(pts)
@@ -655,8 +618,8 @@ def test_conveyor_plan_has_largest_margin(name, pts):
 # ---------------------------------------------------------------------------
 
 
-def test_min_margin_gives_a_safer_longer_plan():
-    thin_l = load_part_file(ROOT / "configs" / "parts" / "thin-l.yaml").part
+def test_min_margin_gives_a_safer_longer_plan(bundled_part):
+    thin_l = bundled_part("thin-l")
     short = solve(thin_l, Friction(0.3), FeederSpec("push"), n_starts=2000)
     safe = solve(thin_l, Friction(0.3), FeederSpec("push", min_margin=np.radians(3)), n_starts=2000)
     assert short.margin < np.radians(1)
@@ -666,15 +629,14 @@ def test_min_margin_gives_a_safer_longer_plan():
     assert safe.verification.ok
 
 
-def test_min_margin_too_large_says_so():
-    rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
+def test_min_margin_too_large_says_so(rect):
     with pytest.raises(NoPlanError, match="margins of at least 40 deg|keeping 40 deg"):
         solve(rect, Friction(0.0), FeederSpec("push", min_margin=np.radians(40), max_length=4),
               n_starts=1000)
 
 
-def test_min_margin_holds_for_conveyor_fences_too():
-    thin_l = load_part_file(ROOT / "configs" / "parts" / "thin-l.yaml").part
+def test_min_margin_holds_for_conveyor_fences_too(bundled_part):
+    thin_l = bundled_part("thin-l")
     safe = solve(thin_l, Friction(0.3), FeederSpec("conveyor", min_margin=np.radians(3)), n_starts=2000)
     assert safe.margin >= np.radians(3) - 1e-9
     assert safe.verification.ok and safe.verification.min_margin >= np.radians(3) - 1e-6
@@ -687,8 +649,8 @@ def test_min_margin_holds_for_conveyor_fences_too():
 
 @pytest.mark.parametrize("name", ["bracket.dxf", "cam.svg"])
 @pytest.mark.parametrize("model", ["push", "conveyor", "squeeze", "push-grasp"])
-def test_bundled_cad_parts_get_verified_plans(name, model):
-    pf = load_part_file(ROOT / "configs" / "parts" / name)
+def test_bundled_cad_parts_get_verified_plans(bundled_part_file, name, model):
+    pf = bundled_part_file(name)
     plan = solve(pf.part, Friction(0.3), FeederSpec(model), n_starts=N_STARTS)
     assert plan.verification.ok and plan.verification.success_fraction == 1.0
     # arcs stay arcs: both CAD parts have curved hulls, so they are re-simulated, not proved
