@@ -8,42 +8,33 @@ JSON and the CLI; and, with MuJoCo, a bundled squeeze plan at full size.
 """
 
 import json
-import os
-import sys
 
-sys.path.insert(0, os.path.dirname(__file__))
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from polygons import convex_polygon, star_polygon
+from shared import TRIANGLE_VERTICES
 
-from pathlib import Path  # noqa: E402
-
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-from hypothesis import HealthCheck, given, settings  # noqa: E402
-from hypothesis import strategies as st  # noqa: E402
-from polygons import convex_polygon, star_polygon  # noqa: E402
-
-from feederplan.cli.main import main  # noqa: E402
-from feederplan.errors import ConfigError  # noqa: E402
-from feederplan.geometry.part import make_part  # noqa: E402
-from feederplan.mechanics.friction import Friction  # noqa: E402
+from feederplan.cli.main import main
+from feederplan.errors import ConfigError
+from feederplan.geometry.part import make_part
+from feederplan.mechanics.friction import Friction
 from feederplan.mechanics.squeeze import (
-    jaw_period,  # noqa: E402
-    squeeze_function,  # noqa: E402
+    jaw_period,
+    squeeze_function,
 )
-from feederplan.mechanics.vote import vote_curve  # noqa: E402
-from feederplan.planning.feeder import FeederSpec  # noqa: E402
+from feederplan.mechanics.vote import vote_curve
+from feederplan.planning.feeder import FeederSpec
 from feederplan.planning.solver import solve
-from feederplan.planning.verify import prove_plan  # noqa: E402
-from feederplan.readwrite.config import load_part_file  # noqa: E402
-from feederplan.readwrite.plan_file import plan_from_dict  # noqa: E402
+from feederplan.planning.verify import prove_plan
+from feederplan.readwrite.plan_file import plan_from_dict
 
-ROOT = Path(__file__).resolve().parent.parent
-PARTS = ROOT / "configs" / "parts"
-RECT = make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="rectangle")
-TRIANGLE = make_part([[0, 0], [4, 0], [0, 3]], name="triangle")
+TRIANGLE = make_part(TRIANGLE_VERTICES, name="triangle")
 
 
-def test_rectangle_has_a_two_step_squeeze_plan():
-    plan = solve(RECT, Friction(0.3), FeederSpec("squeeze"), n_starts=2000)
+def test_rectangle_has_a_two_step_squeeze_plan(rect):
+    plan = solve(rect, Friction(0.3), FeederSpec("squeeze"), n_starts=2000)
     assert plan.length == 2 and plan.verification.proved
     assert [s.action for s in plan.steps] == ["squeeze", "squeeze"]
     # the long edges: orientation 0 modulo the half turn (symmetry and squeeze agree)
@@ -132,8 +123,8 @@ def test_squeeze_plans_are_at_most_2n_long(kind, n, seed):
 
 
 @pytest.mark.parametrize("name", ["thin-l", "l-bracket"])
-def test_push_grasp_plans_for_concave_parts_use_the_true_centre_of_mass(name):
-    pf = load_part_file(PARTS / f"{name}.yaml")
+def test_push_grasp_plans_for_concave_parts_use_the_true_centre_of_mass(bundled_part_file, name):
+    pf = bundled_part_file(name)
     part = pf.part
     plan = solve(part, pf.friction, FeederSpec("push-grasp"), n_starts=5000)
     assert plan.verification.proved and plan.verification.success_fraction == 1.0
@@ -141,11 +132,11 @@ def test_push_grasp_plans_for_concave_parts_use_the_true_centre_of_mass(name):
     assert np.linalg.norm(part.com - part.hull_centroid) > 0.5
 
 
-def test_a_hull_centroid_push_grasp_plan_fails_on_a_concave_part():
+def test_a_hull_centroid_push_grasp_plan_fails_on_a_concave_part(bundled_part_file):
     # the peer's mistake: plan about the hull's centroid, run on the real part
     failures = 0
     for name in ("thin-l", "l-bracket"):
-        pf = load_part_file(PARTS / f"{name}.yaml")
+        pf = bundled_part_file(name)
         real = pf.part
         wrong = make_part(real.outline, com=real.hull_centroid, name=name)
         plan = solve(wrong, pf.friction, FeederSpec("push-grasp"), n_starts=1000)
@@ -160,8 +151,8 @@ def test_a_hull_centroid_push_grasp_plan_fails_on_a_concave_part():
 # ---------------------------------------------------------------------------
 
 
-def test_jaw_plan_files_round_trip():
-    pf = load_part_file(PARTS / "l-bracket.yaml")
+def test_jaw_plan_files_round_trip(bundled_part_file):
+    pf = bundled_part_file("l-bracket")
     for model in ("squeeze", "push-grasp"):
         plan = solve(pf.part, pf.friction, FeederSpec(model), n_starts=1000)
         again = plan_from_dict(pf.part, json.loads(json.dumps(plan.to_dict())), n_starts=1000)
@@ -174,16 +165,16 @@ def test_jaw_plan_files_round_trip():
     ({"alpha_deg": 0.0, "action": "push-grasp"}, "steps[0].action: expected 'squeeze'"),
     ({"action": "squeeze"}, "steps[0].alpha_deg: expected a number, got nothing"),
 ])
-def test_bad_jaw_plan_files(step, msg):
+def test_bad_jaw_plan_files(rect, step, msg):
     data = {"model": "squeeze", "mu": 0.3, "steps": [step], "final": {"orientation_deg": 0.0}}
     with pytest.raises(ConfigError, match=msg.replace("[", r"\[").replace("]", r"\]")):
-        plan_from_dict(RECT, data, where="plan.yaml", n_starts=1000)
+        plan_from_dict(rect, data, where="plan.yaml", n_starts=1000)
 
 
 @pytest.mark.parametrize("model", ["squeeze", "push-grasp"])
-def test_cli_solves_jaw_models(model, capsys, tmp_path):
+def test_cli_solves_jaw_models(parts_dir, model, capsys, tmp_path):
     out_file = tmp_path / "plan.yaml"
-    code = main(["solve", str(PARTS / "l-bracket.yaml"), "--model", model, "--starts", "1000",
+    code = main(["solve", str(parts_dir / "l-bracket.yaml"), "--model", model, "--starts", "1000",
                  "-o", str(out_file)])
     out, err = capsys.readouterr()
     assert code == 0, err
@@ -192,12 +183,12 @@ def test_cli_solves_jaw_models(model, capsys, tmp_path):
     if model == "squeeze":
         assert "a squeeze cannot tell these apart" in out
     assert out_file.exists()
-    code = main(["solve", str(PARTS / "l-bracket.yaml"), "--model", model, "--json", "--starts", "1000"])
+    code = main(["solve", str(parts_dir / "l-bracket.yaml"), "--model", model, "--json", "--starts", "1000"])
     d = json.loads(capsys.readouterr()[0])
     assert d["model"] == model and {s["action"] for s in d["steps"]} == {model}
 
 
-def test_cli_rejects_the_bitmap_planner_for_jaws(capsys):
-    code = main(["solve", str(PARTS / "rectangle.yaml"), "--model", "squeeze", "--planner", "bitmap"])
+def test_cli_rejects_the_bitmap_planner_for_jaws(parts_dir, capsys):
+    code = main(["solve", str(parts_dir / "rectangle.yaml"), "--model", "squeeze", "--planner", "bitmap"])
     err = capsys.readouterr()[1]
     assert code == 2 and err.count("\n") == 1 and "bitmap planner plans pushes and fences" in err
