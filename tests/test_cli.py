@@ -17,15 +17,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
+from shared import RECT_YAML, ROOT, bundled_path
 
-from feederplan.cli.main import main
-
-ROOT = Path(__file__).resolve().parents[1]
-PARTS = ROOT / "configs" / "parts"
-RECT = PARTS / "rectangle.yaml"
+RECT = bundled_path("rectangle")
 STARTS = ["--starts", "1000"]
 
-SQUARE = "outline:\n  polygon: [[0, 0], [2, 0], [2, 1], [0, 1]]\n"
 # A D-shaped part: flat side on y = 0, half disc of radius 10 above. Its centre
 # of mass (0, 4.24) lies between the arc's centre and the arc, so at phi = 180
 # it rests stably on the top of the arc (a curved contact, not an edge).
@@ -36,16 +32,6 @@ outline:
     - arc: {center: [0, 0], radius: 10, start_deg: 0, end_deg: 180}
 """
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
-
-
-def run(argv, capsys):
-    """Call main(argv); return (exit code, stdout, stderr)."""
-    try:
-        code = main([str(a) for a in argv])
-    except SystemExit as exc:  # argparse's own errors and --help
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def assert_one_line_error(code, out, err, *names):
@@ -63,12 +49,6 @@ def listing(path):
     return sorted(p.name for p in Path(path).iterdir())
 
 
-def write(tmp_path, text, name="part.yaml"):
-    p = tmp_path / name
-    p.write_text(text, encoding="utf-8")
-    return p
-
-
 def good_part(tmp_path, name="rect.yaml"):
     p = tmp_path / name
     p.write_text(RECT.read_text(encoding="utf-8"), encoding="utf-8")
@@ -83,26 +63,26 @@ BAD_PARTS = {
     "syntax": ("outline:\n  polygon: [[0, 0], [2, 0]\n", "line 3, column 1"),
     "empty": ("", "empty file"),
     "not-a-mapping": ("- 1\n- 2\n", "expected a YAML mapping"),
-    "unknown-key": (SQUARE + "frction: {mu: 0.3}\n", "did you mean 'friction'?"),
+    "unknown-key": (RECT_YAML + "frction: {mu: 0.3}\n", "did you mean 'friction'?"),
     "no-outline": ("name: x\n", "outline"),
     "two-points": ("outline:\n  polygon: [[0, 0], [2, 0]]\n", "at least 3 distinct points"),
     "string-number": ("outline:\n  polygon: [[0, 0], [two, 0], [2, 1]]\n", "outline.polygon[1][0]"),
     "nan": ("outline:\n  polygon: [[0, 0], [.nan, 0], [2, 1]]\n", "finite"),
     "bow-tie": ("outline:\n  polygon: [[0, 0], [3, 2], [3, 0], [0, 1]]\n", "self-intersecting"),
     "collinear": ("outline:\n  polygon: [[0, 0], [1, 1], [2, 2]]\n", "positive area"),
-    "com-outside": (SQUARE + "com: [5, 5]\n", "com"),
+    "com-outside": (RECT_YAML + "com: [5, 5]\n", "com"),
     "svg-open": ("outline:\n  svg: 'M 0 0 L 10 0 L 10 10'\n", "outline.svg"),
     "svg-token": ("outline:\n  svg: 'M 0 0 L 10 0 X 10 10 Z'\n", "got 'X'"),
     "arc-radius": ("outline:\n  path:\n    - line: [[-10, 0], [10, 0]]\n"
                    "    - arc: {center: [0, 0], radius: -10, start_deg: 0, end_deg: 180}\n",
                    "outline.path[1].arc.radius"),
-    "hole-outside": (SQUARE + "holes: [[[5, 5], [6, 5], [6, 6]]]\n", "holes[0]"),
-    "mu-negative": (SQUARE + "friction: {mu: -1}\n", "friction.mu"),
-    "mu-inverted": (SQUARE + "friction: {mu: [0.4, 0.2]}\n", "min <= max"),
-    "units": (SQUARE + "units: furlong\n", "units"),
-    "model": (SQUARE + "feeder: {model: convayor}\n", "did you mean 'conveyor'?"),
-    "alternate": (SQUARE + 'feeder: {alternate: "yes"}\n', "feeder.alternate"),
-    "max-length": (SQUARE + "feeder: {max_length: 0}\n", "feeder.max_length"),
+    "hole-outside": (RECT_YAML + "holes: [[[5, 5], [6, 5], [6, 6]]]\n", "holes[0]"),
+    "mu-negative": (RECT_YAML + "friction: {mu: -1}\n", "friction.mu"),
+    "mu-inverted": (RECT_YAML + "friction: {mu: [0.4, 0.2]}\n", "min <= max"),
+    "units": (RECT_YAML + "units: furlong\n", "units"),
+    "model": (RECT_YAML + "feeder: {model: convayor}\n", "did you mean 'conveyor'?"),
+    "alternate": (RECT_YAML + 'feeder: {alternate: "yes"}\n', "feeder.alternate"),
+    "max-length": (RECT_YAML + "feeder: {max_length: 0}\n", "feeder.max_length"),
 }
 
 COMMANDS = {
@@ -119,47 +99,47 @@ def _argv(command, part):
 
 @pytest.mark.parametrize("command", COMMANDS)
 @pytest.mark.parametrize("case", BAD_PARTS)
-def test_bad_part_file(tmp_path, capsys, command, case):
+def test_bad_part_file(write_part, run_cli, tmp_path, command, case):
     text, fragment = BAD_PARTS[case]
-    part = write(tmp_path, text, f"{case}.yaml")
-    err = assert_one_line_error(*run(_argv(command, part), capsys), part, fragment)
+    part = write_part(text, f"{case}.yaml")
+    err = assert_one_line_error(*run_cli(_argv(command, part)), part, fragment)
     assert err.startswith(f"feederplan: error: {part}: ")
     assert listing(tmp_path) == [part.name]
 
 
 @pytest.mark.parametrize("command", COMMANDS)
-def test_missing_part_file(tmp_path, capsys, command):
+def test_missing_part_file(run_cli, tmp_path, command):
     part = tmp_path / "missing.yaml"
-    err = assert_one_line_error(*run(_argv(command, part), capsys), part)
+    err = assert_one_line_error(*run_cli(_argv(command, part)), part)
     assert err == f"feederplan: error: {part}: no such file\n"
 
 
 @pytest.mark.parametrize("command", COMMANDS)
-def test_part_file_is_a_directory(tmp_path, capsys, command):
-    assert_one_line_error(*run(_argv(command, tmp_path), capsys), tmp_path, "directory")
+def test_part_file_is_a_directory(run_cli, tmp_path, command):
+    assert_one_line_error(*run_cli(_argv(command, tmp_path)), tmp_path, "directory")
 
 
 @pytest.mark.parametrize("command", ["solve", "show"])
-def test_binary_part_file(tmp_path, capsys, command):
+def test_binary_part_file(run_cli, tmp_path, command):
     part = tmp_path / "binary.yaml"
     part.write_bytes(b"\x89PNG\r\n\x1a\n\x00\xff\xfe\x00")
-    assert_one_line_error(*run(_argv(command, part), capsys), part, "UTF-8")
+    assert_one_line_error(*run_cli(_argv(command, part)), part, "UTF-8")
 
 
-def test_part_file_too_large(tmp_path, capsys):
+def test_part_file_too_large(run_cli, tmp_path):
     part = tmp_path / "big.yaml"
-    part.write_text(SQUARE + "# " + "x" * (1 << 20) + "\n", encoding="utf-8")
-    assert_one_line_error(*run(["solve", part, *STARTS], capsys), part, "too large")
+    part.write_text(RECT_YAML + "# " + "x" * (1 << 20) + "\n", encoding="utf-8")
+    assert_one_line_error(*run_cli(["solve", part, *STARTS]), part, "too large")
 
 
-def test_bad_part_with_pictures_asked_for(tmp_path, capsys):
-    part = write(tmp_path, "outline:\n  polygon: [[0, 0], [2, 0]]\n", "bad.yaml")
+def test_bad_part_with_pictures_asked_for(write_part, run_cli, tmp_path):
+    part = write_part("outline:\n  polygon: [[0, 0], [2, 0]]\n", "bad.yaml")
     for command in (["show", part, "-o", tmp_path / "s.png"],
                     ["psd", part, "-o", tmp_path / "p.png"],
                     ["epsd", part, "-o", tmp_path / "e.png"],
                     ["vote", part, "-o", tmp_path / "v.png"],
                     ["radius", part, "-o", tmp_path / "r.png"]):
-        assert_one_line_error(*run(command, capsys), part)
+        assert_one_line_error(*run_cli(command), part)
     assert listing(tmp_path) == ["bad.yaml"]
 
 
@@ -167,46 +147,46 @@ def test_bad_part_with_pictures_asked_for(tmp_path, capsys):
 # Conveyor fences that jam the part: found only once the model is known
 # ---------------------------------------------------------------------------
 
-JAMS = SQUARE + "friction: {mu: 0.3}\nfeeder: {beta_deg: [10, 80]}\n"
+JAMS = RECT_YAML + "friction: {mu: 0.3}\nfeeder: {beta_deg: [10, 80]}\n"
 
 
-def test_jamming_fence_angles_are_cut_with_a_note(tmp_path, capsys):
+def test_jamming_fence_angles_are_cut_with_a_note(write_part, run_cli):
     # the hardware allows [10, 80] deg; the part slides only below 73.3 deg at mu = 0.3
-    part = write(tmp_path, JAMS)
-    code, out, err = run(["solve", part, "--model", "conveyor", *STARTS], capsys)
+    part = write_part(JAMS)
+    code, out, err = run_cli(["solve", part, "--model", "conveyor", *STARTS])
     assert code == 0, err
     notes = [ln for ln in out.splitlines() if ln.startswith("note: ")]
     assert notes == ["note: beta_deg cut to [10, 71.30]: steeper fences jam the part at mu = 0.3 "
                      "(it slides only below 73.3 deg)"]
-    code, out, err = run(["solve", part, "--model", "conveyor", "--json", *STARTS], capsys)
+    code, out, err = run_cli(["solve", part, "--model", "conveyor", "--json", *STARTS])
     assert all(s["beta_deg"] <= 71.3 for s in json.loads(out)["steps"])
 
 
-def test_fence_angles_that_all_jam_are_refused(tmp_path, capsys):
-    part = write(tmp_path, SQUARE + "friction: {mu: 0.3}\nfeeder: {beta_deg: [75, 80]}\n")
-    err = assert_one_line_error(*run(["solve", part, "--model", "conveyor", *STARTS], capsys),
+def test_fence_angles_that_all_jam_are_refused(write_part, run_cli):
+    part = write_part(RECT_YAML + "friction: {mu: 0.3}\nfeeder: {beta_deg: [75, 80]}\n")
+    err = assert_one_line_error(*run_cli(["solve", part, "--model", "conveyor", *STARTS]),
                                 part, "feeder.beta_deg", "90 - theta_max = 73.3 deg", "every allowed fence jams")
     assert err.startswith(f"feederplan: error: {part}: feeder.beta_deg: ")
 
 
-def test_jamming_fence_angle_ignored_by_the_push_model(tmp_path, capsys):
-    part = write(tmp_path, JAMS)
-    code, out, err = run(["solve", part, "--json", *STARTS], capsys)
+def test_jamming_fence_angle_ignored_by_the_push_model(write_part, run_cli):
+    part = write_part(JAMS)
+    code, out, err = run_cli(["solve", part, "--json", *STARTS])
     assert code == 0, err
     assert json.loads(out)["model"] == "push"
 
 
-def test_jamming_fence_angle_from_a_mu_override(tmp_path, capsys):
+def test_jamming_fence_angle_from_a_mu_override(write_part, run_cli):
     # beta up to 70 is fine at mu = 0.3 (73.3 deg) but not at mu = 0.5 (63.4 deg)
-    part = write(tmp_path, SQUARE + "friction: {mu: 0.3}\nfeeder: {model: conveyor, beta_deg: [10, 70]}\n")
-    code, out, err = run(["solve", part, *STARTS], capsys)
+    part = write_part(RECT_YAML + "friction: {mu: 0.3}\nfeeder: {model: conveyor, beta_deg: [10, 70]}\n")
+    code, out, err = run_cli(["solve", part, *STARTS])
     assert code == 0, err
     assert "note:" not in out
-    code, out, err = run(["solve", part, "--mu", "0.5", *STARTS], capsys)
+    code, out, err = run_cli(["solve", part, "--mu", "0.5", *STARTS])
     assert code == 0, err
     assert "note: beta_deg cut to [10, 61.43]" in out and "below 63.4 deg" in out
-    part = write(tmp_path, SQUARE + "friction: {mu: 0.3}\nfeeder: {model: conveyor, beta_deg: [65, 70]}\n")
-    assert_one_line_error(*run(["solve", part, "--mu", "0.5", *STARTS], capsys),
+    part = write_part(RECT_YAML + "friction: {mu: 0.3}\nfeeder: {model: conveyor, beta_deg: [65, 70]}\n")
+    assert_one_line_error(*run_cli(["solve", part, "--mu", "0.5", *STARTS]),
                           part, "feeder.beta_deg", "63.4 deg", "mu up to 0.5")
 
 
@@ -243,10 +223,10 @@ BAD_FLAGS = {
 
 
 @pytest.mark.parametrize("case", BAD_FLAGS)
-def test_bad_flag(tmp_path, capsys, case):
+def test_bad_flag(run_cli, tmp_path, case):
     argv, fragments = BAD_FLAGS[case]
     argv = [str(a).replace("{tmp}", str(tmp_path)) for a in argv]
-    assert_one_line_error(*run(argv, capsys), *fragments)
+    assert_one_line_error(*run_cli(argv), *fragments)
     assert listing(tmp_path) == []
 
 
@@ -257,9 +237,9 @@ def test_bad_flag(tmp_path, capsys, case):
     ["solve"],
     ["bogus", RECT],
 ], ids=["model-choice", "delta-not-float", "delta-missing", "part-missing", "unknown-command"])
-def test_argparse_errors(capsys, argv):
+def test_argparse_errors(run_cli, argv):
     # argparse's own errors: exit 2, one error line pointing to --help; no traceback
-    code, out, err = run(argv, capsys)
+    code, out, err = run_cli(argv)
     assert code == 2
     assert out == ""
     assert "Traceback" not in err
@@ -273,19 +253,19 @@ def test_argparse_errors(capsys, argv):
 # ---------------------------------------------------------------------------
 
 
-def test_bad_part_writes_nothing(tmp_path, capsys):
-    part = write(tmp_path, "outline:\n  polygon: [[0, 0], [two, 0], [2, 1]]\n", "bad.yaml")
+def test_bad_part_writes_nothing(write_part, run_cli, tmp_path):
+    part = write_part("outline:\n  polygon: [[0, 0], [two, 0], [2, 1]]\n", "bad.yaml")
     argv = ["solve", part, "-o", tmp_path / "out.yaml", "--plot", tmp_path / "p.png", *STARTS]
-    assert_one_line_error(*run(argv, capsys), part)
+    assert_one_line_error(*run_cli(argv), part)
     assert listing(tmp_path) == ["bad.yaml"]
 
 
-def test_no_plan_writes_nothing(tmp_path, capsys):
+def test_no_plan_writes_nothing(run_cli, tmp_path):
     # mu = 3: the part rolls along every admissible conveyor fence, so there is
     # no plan: exit 1 (not 2), one line, nothing written
     part = good_part(tmp_path)
-    code, out, err = run(["solve", part, "--model", "conveyor", "--mu", "3",
-                          "-o", tmp_path / "out.yaml", *STARTS], capsys)
+    code, out, err = run_cli(["solve", part, "--model", "conveyor", "--mu", "3",
+                              "-o", tmp_path / "out.yaml", *STARTS])
     assert code == 1
     assert err.startswith("feederplan: no plan: ") and err.count("\n") == 1
     assert "Traceback" not in out + err
@@ -293,27 +273,27 @@ def test_no_plan_writes_nothing(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("flag", ["-o", "--plot"])
-def test_output_in_a_missing_directory(tmp_path, capsys, flag):
+def test_output_in_a_missing_directory(run_cli, tmp_path, flag):
     part = good_part(tmp_path)
     target = tmp_path / "no-such-dir" / ("plan.yaml" if flag == "-o" else "plan.png")
     argv = ["solve", part, flag, target, *STARTS]
     if flag == "--plot":  # a good -o next to it must not be written either
         argv += ["-o", tmp_path / "plan.yaml"]
-    assert_one_line_error(*run(argv, capsys), flag, target, "does not exist")
+    assert_one_line_error(*run_cli(argv), flag, target, "does not exist")
     assert listing(tmp_path) == ["rect.yaml"]
 
 
 @pytest.mark.parametrize("command", ["show", "psd", "epsd", "vote", "radius"])
-def test_picture_in_a_missing_directory(tmp_path, capsys, command):
+def test_picture_in_a_missing_directory(run_cli, tmp_path, command):
     target = tmp_path / "no-such-dir" / "x.png"
-    assert_one_line_error(*run([command, RECT, "-o", target], capsys), target, "does not exist")
+    assert_one_line_error(*run_cli([command, RECT, "-o", target]), target, "does not exist")
     assert listing(tmp_path) == []
 
 
-def test_output_is_an_existing_directory(tmp_path, capsys):
+def test_output_is_an_existing_directory(run_cli, tmp_path):
     part = good_part(tmp_path)
     (tmp_path / "plan.yaml").mkdir()
-    assert_one_line_error(*run(["solve", part, "-o", tmp_path / "plan.yaml", *STARTS], capsys),
+    assert_one_line_error(*run_cli(["solve", part, "-o", tmp_path / "plan.yaml", *STARTS]),
                           tmp_path / "plan.yaml")
     assert listing(tmp_path) == ["plan.yaml", "rect.yaml"]
     assert listing(tmp_path / "plan.yaml") == []
@@ -321,13 +301,13 @@ def test_output_is_an_existing_directory(tmp_path, capsys):
 
 @pytest.mark.skipif(not hasattr(os, "geteuid") or os.geteuid() == 0,
                     reason="root can write into read-only directories")
-def test_output_in_a_read_only_directory(tmp_path, capsys):
+def test_output_in_a_read_only_directory(run_cli, tmp_path):
     part = good_part(tmp_path)
     locked = tmp_path / "locked"
     locked.mkdir()
     locked.chmod(0o500)
     try:
-        assert_one_line_error(*run(["solve", part, "-o", locked / "plan.yaml", *STARTS], capsys),
+        assert_one_line_error(*run_cli(["solve", part, "-o", locked / "plan.yaml", *STARTS]),
                               locked / "plan.yaml")
         assert listing(locked) == []
     finally:
@@ -339,8 +319,8 @@ def test_output_in_a_read_only_directory(tmp_path, capsys):
 # ---------------------------------------------------------------------------
 
 
-def test_critical_json_rectangle(capsys):
-    code, out, err = run(["critical", RECT, "--json"], capsys)
+def test_critical_json_rectangle(run_cli):
+    code, out, err = run_cli(["critical", RECT, "--json"])
     assert code == 0 and err == ""
     d = json.loads(out)
     assert d["part"] == "rectangle-2x1"
@@ -353,8 +333,8 @@ def test_critical_json_rectangle(capsys):
     assert ivs[-1]["mu_hi"] is None
 
 
-def test_critical_table(capsys):
-    code, out, _ = run(["critical", RECT], capsys)
+def test_critical_table(run_cli):
+    code, out, _ = run_cli(["critical", RECT])
     assert code == 0
     assert out.splitlines()[0] == "critical mu: 0.5, 2"
 
@@ -380,8 +360,8 @@ def _check_resting_edge(edge, orientation_deg, hull):
     assert e[0, 0] < e[1, 0]
 
 
-def test_stable_json_rectangle_frictionless_normal_push(capsys):
-    code, out, err = run(["stable", RECT, "--mu", "0", "--delta", "90", "--json"], capsys)
+def test_stable_json_rectangle_frictionless_normal_push(run_cli):
+    code, out, err = run_cli(["stable", RECT, "--mu", "0", "--delta", "90", "--json"])
     assert code == 0 and err == ""
     d = json.loads(out)
     assert d["rolls"] is False
@@ -406,25 +386,25 @@ def test_stable_json_rectangle_frictionless_normal_push(capsys):
     assert sum(s["funnel_deg"][1] - s["funnel_deg"][0] for s in stable) == pytest.approx(360)
 
 
-def test_stable_json_rolls(capsys):
-    code, out, _ = run(["stable", RECT, "--mu", "3", "--delta", "10", "--json"], capsys)
+def test_stable_json_rolls(run_cli):
+    code, out, _ = run_cli(["stable", RECT, "--mu", "3", "--delta", "10", "--json"])
     assert code == 0
     d = json.loads(out)
     assert d["rolls"] is True
     assert d["stable"] == []
 
 
-def test_stable_table(capsys):
-    code, out, _ = run(["stable", RECT, "--mu", "0", "--delta", "90"], capsys)
+def test_stable_table(run_cli):
+    code, out, _ = run_cli(["stable", RECT, "--mu", "0", "--delta", "90"])
     assert code == 0
     assert "edge (0, 0) - (2, 0)" in out
-    code, out, _ = run(["stable", RECT, "--mu", "3", "--delta", "10"], capsys)
+    code, out, _ = run_cli(["stable", RECT, "--mu", "3", "--delta", "10"])
     assert code == 0 and "rolls" in out
 
 
-def test_stable_curved_contact(tmp_path, capsys):
-    part = write(tmp_path, D_SHAPE, "d.yaml")
-    code, out, err = run(["stable", part, "--mu", "0", "--delta", "90", "--json"], capsys)
+def test_stable_curved_contact(write_part, run_cli):
+    part = write_part(D_SHAPE, "d.yaml")
+    code, out, err = run_cli(["stable", part, "--mu", "0", "--delta", "90", "--json"])
     assert code == 0, err
     stable = json.loads(out)["stable"]
     assert [s["orientation_deg"] for s in stable] == pytest.approx([0, 180])
@@ -437,12 +417,12 @@ def test_stable_curved_contact(tmp_path, capsys):
 
 @pytest.mark.parametrize("name", ["rounded-rectangle", "svg-cam"])
 @pytest.mark.parametrize("delta", ["30", "90", "150"])
-def test_stable_curved_bundled_parts_edge_or_contact(capsys, name, delta):
+def test_stable_curved_bundled_parts_edge_or_contact(parts_dir, run_cli, name, delta):
     from feederplan.readwrite.config import load_part_file
 
-    path = PARTS / f"{name}.yaml"
+    path = parts_dir / f"{name}.yaml"
     hull = load_part_file(path).part.hull
-    code, out, err = run(["stable", path, "--delta", delta, "--json"], capsys)
+    code, out, err = run_cli(["stable", path, "--delta", delta, "--json"])
     assert code == 0, err
     d = json.loads(out)
     assert d["stable"]
@@ -457,14 +437,14 @@ def test_stable_curved_bundled_parts_edge_or_contact(capsys, name, delta):
 # ---------------------------------------------------------------------------
 
 
-def _solve_json(capsys, *extra):
-    code, out, err = run(["solve", RECT, "--json", *STARTS, *extra], capsys)
+def _solve_json(run_cli, *extra):
+    code, out, err = run_cli(["solve", RECT, "--json", *STARTS, *extra])
     assert code == 0, err
     return json.loads(out)
 
 
-def test_solve_json_push(capsys):
-    d = _solve_json(capsys)
+def test_solve_json_push(run_cli):
+    d = _solve_json(run_cli)
     for key in ("model", "length", "symmetry", "margin_deg", "verified", "final", "steps"):
         assert key in d
     assert d["model"] == "push"
@@ -486,8 +466,8 @@ def test_solve_json_push(capsys):
         assert 5 <= s["delta_deg"] <= 175
 
 
-def test_solve_json_conveyor(capsys):
-    d = _solve_json(capsys, "--model", "conveyor")
+def test_solve_json_conveyor(run_cli):
+    d = _solve_json(run_cli, "--model", "conveyor")
     assert d["model"] == "conveyor"
     assert d["verified"]["success_fraction"] == 1.0
     jam = 90 - math.degrees(math.atan(0.3))
@@ -500,17 +480,17 @@ def test_solve_json_conveyor(capsys):
     assert d["belt_width"] > 0
 
 
-def test_solve_table(capsys):
-    code, out, _ = run(["solve", RECT, *STARTS], capsys)
+def test_solve_table(run_cli):
+    code, out, _ = run_cli(["solve", RECT, *STARTS])
     assert code == 0
     assert out.startswith("plan for rectangle-2x1: 2 pushes")
     assert "verified: 1000/1000 trials" in out
 
 
 @pytest.mark.parametrize("suffix", [".yaml", ".yml", ".json"])
-def test_solve_writes_the_plan(tmp_path, capsys, suffix):
+def test_solve_writes_the_plan(run_cli, tmp_path, suffix):
     target = tmp_path / f"plan{suffix}"
-    code, out, err = run(["solve", RECT, "--json", "-o", target, *STARTS], capsys)
+    code, out, err = run_cli(["solve", RECT, "--json", "-o", target, *STARTS])
     assert code == 0, err
     text = target.read_text(encoding="utf-8")
     written = json.loads(text) if suffix == ".json" else yaml.safe_load(text)
@@ -518,10 +498,10 @@ def test_solve_writes_the_plan(tmp_path, capsys, suffix):
     assert listing(tmp_path) == [target.name]  # no temporary file left behind
 
 
-def test_solve_output_overwrites(tmp_path, capsys):
+def test_solve_output_overwrites(run_cli, tmp_path):
     target = tmp_path / "plan.yaml"
     target.write_text("old\n")
-    code, _, _ = run(["solve", RECT, "-o", target, *STARTS], capsys)
+    code, _, _ = run_cli(["solve", RECT, "-o", target, *STARTS])
     assert code == 0
     assert yaml.safe_load(target.read_text())["model"] == "push"
 
@@ -531,8 +511,8 @@ def test_solve_output_overwrites(tmp_path, capsys):
 # ---------------------------------------------------------------------------
 
 
-def test_show(capsys):
-    code, out, err = run(["show", RECT], capsys)
+def test_show(run_cli):
+    code, out, err = run_cli(["show", RECT])
     assert code == 0 and err == ""
     assert out.startswith("part rectangle-2x1: area 2 cm^2")
     assert "centre of mass (1, 0.5) (area centroid)" in out
@@ -556,9 +536,9 @@ def test_main_module_exit_code_in_a_subprocess(tmp_path):
     assert r.stderr == f"feederplan: error: {tmp_path / 'none.yaml'}: no such file\n"
 
 
-def test_bad_geometry_in_a_subprocess(tmp_path):
+def test_bad_geometry_in_a_subprocess(write_part):
     # a fresh interpreter: no module imported by other tests can hide a missing import
-    part = write(tmp_path, "outline:\n  polygon: [[0, 0], [3, 2], [3, 0], [0, 1]]\n", "bow.yaml")
+    part = write_part("outline:\n  polygon: [[0, 0], [3, 2], [3, 0], [0, 1]]\n", "bow.yaml")
     r = subprocess.run([sys.executable, "-m", "feederplan", "solve", str(part), *STARTS],
                        cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert "Traceback" not in r.stderr
@@ -589,57 +569,57 @@ def _assert_png(path):
 
 @pytest.mark.parametrize("argv", [
     ["show", RECT],
-    ["show", PARTS / "rounded-rectangle.yaml"],
+    ["show", bundled_path("rounded-rectangle")],
     ["psd", RECT, "--resolution", "2"],
     ["epsd", RECT],
     ["epsd", RECT, "--slices"],
     ["vote", RECT],
     ["radius", RECT],
 ], ids=["show", "show-curved", "psd", "epsd", "epsd-slices", "vote", "radius"])
-def test_picture_commands_write_png(tmp_path, capsys, argv):
+def test_picture_commands_write_png(run_cli, tmp_path, argv):
     pytest.importorskip("matplotlib")
     target = tmp_path / "picture.png"
-    code, out, err = run([*argv, "-o", target], capsys)
+    code, out, err = run_cli([*argv, "-o", target])
     assert code == 0, err
     _assert_png(target)
     assert listing(tmp_path) == ["picture.png"]
 
 
-def test_solve_plot_writes_png(tmp_path, capsys):
+def test_solve_plot_writes_png(run_cli, tmp_path):
     pytest.importorskip("matplotlib")
-    code, _, err = run(["solve", RECT, *STARTS, "--plot", tmp_path / "plan.png",
-                        "-o", tmp_path / "plan.yaml"], capsys)
+    code, _, err = run_cli(["solve", RECT, *STARTS, "--plot", tmp_path / "plan.png",
+                            "-o", tmp_path / "plan.yaml"])
     assert code == 0, err
     _assert_png(tmp_path / "plan.png")
     assert listing(tmp_path) == ["plan.png", "plan.yaml"]
 
 
-def test_solve_layout_writes_png(tmp_path, capsys):
+def test_solve_layout_writes_png(run_cli, tmp_path):
     pytest.importorskip("matplotlib")
-    code, _, err = run(["solve", RECT, *STARTS, "--model", "conveyor",
-                        "--layout", tmp_path / "layout.png"], capsys)
+    code, _, err = run_cli(["solve", RECT, *STARTS, "--model", "conveyor",
+                            "--layout", tmp_path / "layout.png"])
     assert code == 0, err
     _assert_png(tmp_path / "layout.png")
 
 
-def test_min_margin_flag(capsys):
-    code, out, err = run(["solve", "configs/parts/thin-l.yaml", "--starts", "1000"], capsys)
+def test_min_margin_flag(parts_dir, run_cli):
+    code, out, err = run_cli(["solve", parts_dir / "thin-l.yaml", "--starts", "1000"])
     assert code == 0 and "warning: a margin below 1 deg" in out
-    code, out, err = run(["solve", "configs/parts/thin-l.yaml", "--starts", "1000", "--min-margin", "3",
-                          "--json"], capsys)
+    code, out, err = run_cli(["solve", parts_dir / "thin-l.yaml", "--starts", "1000", "--min-margin", "3",
+                              "--json"])
     assert code == 0 and json.loads(out)["margin_deg"] >= 3
-    assert_one_line_error(*run(["solve", str(RECT), "--min-margin", "-2"], capsys), "--min-margin")
+    assert_one_line_error(*run_cli(["solve", str(RECT), "--min-margin", "-2"]), "--min-margin")
 
 
 # ---------------------------------------------------------------------------
 # Planners, proofs, length limits
 # ---------------------------------------------------------------------------
 
-LBRACKET = str(ROOT / "configs" / "parts" / "l-bracket.yaml")
+LBRACKET = str(bundled_path("l-bracket"))
 
 
-def test_solve_json_says_the_plan_is_proved(capsys):
-    code, out, err = run(["solve", LBRACKET, "--json", *STARTS], capsys)
+def test_solve_json_says_the_plan_is_proved(run_cli):
+    code, out, err = run_cli(["solve", LBRACKET, "--json", *STARTS])
     assert code == 0, err
     d = json.loads(out)
     assert d["planner"] == "arcs"
@@ -648,16 +628,16 @@ def test_solve_json_says_the_plan_is_proved(capsys):
 
 
 @pytest.mark.parametrize("model", ["push", "conveyor"])
-def test_bitmap_planner_on_the_cli_agrees_with_the_arc_planner(capsys, model):
-    code, out, err = run(["solve", LBRACKET, "--model", model, "--json", *STARTS], capsys)
+def test_bitmap_planner_on_the_cli_agrees_with_the_arc_planner(run_cli, model):
+    code, out, err = run_cli(["solve", LBRACKET, "--model", model, "--json", *STARTS])
     exact = json.loads(out)
-    code, out, err = run(["solve", LBRACKET, "--model", model, "--planner", "bitmap", "--resolution", "0.25",
-                          "--json", *STARTS], capsys)
+    code, out, err = run_cli(["solve", LBRACKET, "--model", model, "--planner", "bitmap", "--resolution", "0.25",
+                              "--json", *STARTS])
     assert code == 0, err
     grid = json.loads(out)
     assert grid["planner"] == "bitmap" and grid["length"] == exact["length"]
     assert grid["verified"]["proved"] is True
-    code, out, err = run(["solve", LBRACKET, "--model", model, "--planner", "bitmap", *STARTS], capsys)
+    code, out, err = run_cli(["solve", LBRACKET, "--model", model, "--planner", "bitmap", *STARTS])
     assert "planner: bitmap" in out
 
 
@@ -667,22 +647,20 @@ def test_bitmap_planner_on_the_cli_agrees_with_the_arc_planner(capsys, model):
     (["--planner", "bitmap", "--resolution", "nan"], ["--resolution", "from 0.01 to 5"]),
     (["--planner", "grid"], ["--planner", "invalid choice"]),
 ])
-def test_bad_planner_flags(capsys, argv, words):
-    assert_one_line_error(*run(["solve", LBRACKET, *argv, *STARTS], capsys), *words)
+def test_bad_planner_flags(run_cli, argv, words):
+    assert_one_line_error(*run_cli(["solve", LBRACKET, *argv, *STARTS]), *words)
 
 
-def test_max_length_that_cuts_says_the_shortest(capsys):
-    code, out, err = run(["solve", LBRACKET, "--max-length", "2", *STARTS], capsys)
+def test_max_length_that_cuts_says_the_shortest(run_cli):
+    code, out, err = run_cli(["solve", LBRACKET, "--max-length", "2", *STARTS])
     assert code == 1 and out == ""
     assert err.strip() == "feederplan: no plan: no plan of at most 2 steps (the shortest has 3)"
 
 
-def test_long_plan_warns_and_points_at_a_friction(tmp_path, capsys):
-    sys.path.insert(0, str(ROOT / "tests"))
-    from polygons import star_polygon
-    pts = np.round(star_polygon(200, 1), 9).tolist()
-    part = write(tmp_path, f"outline: {{polygon: {pts}}}\nfriction: {{mu: 0.0}}\n")
-    code, out, err = run(["solve", part, *STARTS], capsys)
+def test_long_plan_warns_and_points_at_a_friction(random_polygon, write_part, run_cli):
+    pts = np.round(random_polygon(200, 1, "star"), 9).tolist()
+    part = write_part(f"outline: {{polygon: {pts}}}\nfriction: {{mu: 0.0}}\n")
+    code, out, err = run_cli(["solve", part, *STARTS])
     assert code == 0, err
     assert re.search(r"warning: \d+ pushes is a long plan", out)
     hint = [ln for ln in out.splitlines() if ln.startswith("hint:")]
