@@ -7,7 +7,6 @@ against :func:`feederplan.planning.plan.solve`; every plan re-run by the indepen
 integrator in ``tests/bruteforce.py``; seeded random polygons.
 """
 
-import glob
 import os
 
 import numpy as np
@@ -16,6 +15,7 @@ from bruteforce import simulate_plan
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from polygons import random_star_polygon
+from shared import BUNDLED_YAML
 
 from feederplan.errors import NoPlanError
 from feederplan.geometry.part import make_part
@@ -27,10 +27,8 @@ from feederplan.planning.feeder import FeederSpec
 from feederplan.planning.solver import solve
 from feederplan.readwrite.config import load_part_file
 
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-PARTS = sorted(glob.glob(os.path.join(ROOT, "configs", "parts", "*.yaml")))
+PARTS = [str(p) for p in BUNDLED_YAML]
 FRICTIONS = {"0": Friction(0.0), "0.3": Friction(0.3), "0.2-0.4": Friction(0.2, 0.4)}
-RECT = [[0, 0], [2, 0], [2, 1], [0, 1]]
 HEXAGON = [[np.cos(a), np.sin(a)] for a in np.radians(np.arange(0, 360, 60))]
 NO_CAP = dict(max_length=None)
 
@@ -103,15 +101,14 @@ def test_a_union_of_taus_covers_each_tau():
         assert np.all(u.first <= one.first) and np.all(u.last >= one.last)
 
 
-def test_a_push_that_rolls_has_no_target():
-    fb = funnel_bitmap(vote_curve(make_part(RECT)), np.radians(20), 36)
+def test_a_push_that_rolls_has_no_target(rect):
+    fb = funnel_bitmap(vote_curve(rect), np.radians(20), 36)
     assert (fb.target == -1).all() and (fb.first == -1).all()
 
 
 # ---------------------------------------------------------------- worked examples
 
-def test_rectangle_two_pushes_without_friction_one_with():
-    rect = make_part(RECT)
+def test_rectangle_two_pushes_without_friction_one_with(rect):
     p0 = bitmap_plan(rect, Friction(0.0))
     assert p0.length == 2 and p0.actions[0][0] == 0.0
     assert np.degrees(p0.final) % 180 in (0.0, 90.0)
@@ -132,8 +129,7 @@ def test_hexagon_one_push():
         brute_check(hexa, p, Friction(0.0))
 
 
-def test_a_cap_that_cuts_and_no_cap():
-    rect = make_part(RECT)
+def test_a_cap_that_cuts_and_no_cap(rect):
     with pytest.raises(NoPlanError, match="no plan of at most 1 pushes"):
         bitmap_plan(rect, Friction(0.0), FeederSpec(max_length=1))
     with pytest.raises(NoPlanError, match="no plan of at most 1 fences"):
@@ -150,8 +146,7 @@ def test_no_plan_is_a_proof_on_the_grid():
         bitmap_plan(part, Friction(0.0), spec)
 
 
-def test_every_push_rolls():
-    rect = make_part(RECT)
+def test_every_push_rolls(rect):
     spec = FeederSpec(delta_range=(np.radians(5), np.radians(20)))
     with pytest.raises(NoPlanError, match="friction-proof"):
         bitmap_plan(rect, Friction(0.0), spec)
@@ -245,8 +240,8 @@ def naive_conveyor(part, mu, n, betas_deg=(10, 75), depth_max=12):
 
 
 @pytest.mark.parametrize("name", ["trapezoid", "right-triangle", "l-bracket", "thin-l"])
-def test_the_fast_searches_match_naive_arc_searches_on_coarse_grids(name):
-    part = load_part_file(os.path.join(ROOT, "configs", "parts", f"{name}.yaml")).part
+def test_the_fast_searches_match_naive_arc_searches_on_coarse_grids(bundled_part, name):
+    part = bundled_part(name)
     assert part.symmetry == 1
     res = np.radians(10.0)
     n = 36
@@ -270,7 +265,7 @@ def test_bitmap_and_exact_planners_agree_on_bundled_parts(path, model, fr):
     brute_check(part, grid, FRICTIONS[fr], n_starts=1000)
 
 
-def test_fences_need_every_gap_of_the_first_stable_set():
+def test_fences_need_every_gap_of_the_first_stable_set(bundled_part):
     """The trapezoid's 4 fences collapse the arc that opens at a gap other than the largest.
 
     After the first fence the part is at one of 4 stable orientations; the
@@ -278,7 +273,7 @@ def test_fences_need_every_gap_of_the_first_stable_set():
     every second fence, but the arc that opens at another gap does not. The
     bitmap planner tries every gap (as the exact planner does) and finds 4.
     """
-    part = load_part_file(os.path.join(ROOT, "configs", "parts", "trapezoid.yaml")).part
+    part = bundled_part("trapezoid")
     exact = solve(part, Friction(0.0), FeederSpec("conveyor"), n_starts=1000)
     assert exact.length == 4 and exact.margin > np.radians(2.0)
     assert len(exact.steps[0].orientations) == 4
@@ -317,8 +312,8 @@ def test_a_200_vertex_polygon_gets_a_plan_without_a_cap():
 
 
 @pytest.mark.parametrize("name", ["l-bracket", "trapezoid"])
-def test_fences_on_any_side_are_never_longer_than_alternating_ones(name):
-    part = load_part_file(os.path.join(ROOT, "configs", "parts", f"{name}.yaml")).part
+def test_fences_on_any_side_are_never_longer_than_alternating_ones(bundled_part, name):
+    part = bundled_part(name)
     alt = bitmap_plan(part, Friction(0.3), FeederSpec("conveyor", **NO_CAP))
     free = bitmap_plan(part, Friction(0.3), FeederSpec("conveyor", alternate=False, **NO_CAP))
     sides = [s for s, _ in alt.actions]

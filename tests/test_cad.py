@@ -10,7 +10,6 @@ Every bad-input case: one line, naming the file, via ``load_part_file``.
 import importlib.util
 import json
 import math
-from pathlib import Path
 
 import ezdxf
 import numpy as np
@@ -18,8 +17,8 @@ import pytest
 import shapely
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from shared import PARTS, ROOT
 
-from feederplan.cli.main import main
 from feederplan.errors import ConfigError, FeederplanError, GeometryError
 from feederplan.geometry.segments import Arc, CubicBezier, EllipticalArc, Line, QuadraticBezier
 from feederplan.geometry.transform import reverse_segment, transform_segments
@@ -28,8 +27,6 @@ from feederplan.readwrite.cad_loops import CHAIN_TOL, _Piece, chain_loops
 from feederplan.readwrite.config import load_part_file
 from feederplan.readwrite.dxf import read_dxf
 
-ROOT = Path(__file__).resolve().parents[1]
-PARTS = ROOT / "configs" / "parts"
 BRACKET = PARTS / "bracket.dxf"
 CAM = PARTS / "cam.svg"
 
@@ -62,12 +59,6 @@ def _error(path, exc=FeederplanError, match=""):
     assert message.startswith(f"{path}: "), message
     assert isinstance(info.value, ValueError)
     return message
-
-
-def run(argv, capsys):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def polygon_area(points):
@@ -147,19 +138,19 @@ def test_bracket_does_not_depend_on_entity_order_or_direction(tmp_path_factory, 
     assert part.com.tolist() == pytest.approx(ref.com.tolist(), abs=1e-9)
 
 
-def test_solve_bracket_dxf_directly(capsys):
-    code, out, err = run(["solve", BRACKET, "--starts", "1000", "--mu", "0.3", "--json"], capsys)
+def test_solve_bracket_dxf_directly(run_cli):
+    code, out, err = run_cli(["solve", BRACKET, "--starts", "1000", "--mu", "0.3", "--json"])
     assert code == 0, err
     plan = json.loads(out)
     assert plan["part"] == "bracket" and plan["units"] == "mm" and plan["model"] == "push"
     assert plan["mu"] == 0.3
-    code, out, err = run(["solve", BRACKET, "--starts", "1000", "--model", "conveyor", "--json"], capsys)
+    code, out, err = run_cli(["solve", BRACKET, "--starts", "1000", "--model", "conveyor", "--json"])
     assert code == 0, err
     assert json.loads(out)["model"] == "conveyor"
 
 
-def test_show_says_what_was_read(capsys):
-    code, out, err = run(["show", BRACKET], capsys)
+def test_show_says_what_was_read(run_cli):
+    code, out, err = run_cli(["show", BRACKET])
     assert code == 0, err
     assert out.splitlines()[-1] == ("read from bracket.dxf: 13 entities in model space, units mm from "
                                     "$INSUNITS 4 (mm); outline of 8 segments, 2 holes")
@@ -608,9 +599,9 @@ def _same_part(a, b):
     assert [type(s) for s in a.segments] == [type(s) for s in b.segments]
 
 
-def test_import_writes_an_equivalent_part_file(tmp_path, capsys):
+def test_import_writes_an_equivalent_part_file(run_cli, tmp_path):
     out = tmp_path / "bracket.yaml"
-    code, text, err = run(["import", BRACKET, "-o", out], capsys)
+    code, text, err = run_cli(["import", BRACKET, "-o", out])
     assert code == 0, err
     written = out.read_text(encoding="utf-8")
     assert "- arc: {center: [22.0, 22.0], radius: 10.0, start_deg: 270.0, end_deg: 180.0}" in written
@@ -619,13 +610,13 @@ def test_import_writes_an_equivalent_part_file(tmp_path, capsys):
     assert load_part_file(out).part.name == "bracket"
 
 
-def test_import_ellipse_and_spline_to_stdout(tmp_path, capsys):
+def test_import_ellipse_and_spline_to_stdout(run_cli, tmp_path):
     doc = ezdxf.new(units=1)
     msp = doc.modelspace()
     msp.add_ellipse((0, 0), major_axis=(3, 3), ratio=0.5, start_param=0, end_param=math.pi)
     msp.add_spline([(-3, -3), (-1, -4), (1, -4), (3, 3)])
     path = _save(doc, tmp_path, "odd.dxf")
-    code, text, err = run(["import", path], capsys)
+    code, text, err = run_cli(["import", path])
     assert code == 0, err
     assert "ellipse_arc:" in text and "bezier:" in text and "units: in" in text
     yml = tmp_path / "odd.yaml"
@@ -633,12 +624,12 @@ def test_import_ellipse_and_spline_to_stdout(tmp_path, capsys):
     _same_part(load_part_file(yml).part, load_part_file(path).part)
 
 
-def test_import_bad_input(tmp_path, capsys):
-    code, out, err = run(["import", PARTS / "rectangle.yaml"], capsys)
+def test_import_bad_input(run_cli, tmp_path):
+    code, out, err = run_cli(["import", PARTS / "rectangle.yaml"])
     assert code == 2 and err.count("\n") == 1 and "expected a DXF or SVG drawing (.dxf, .svg), got '.yaml'" in err
-    code, out, err = run(["import", BRACKET, "-o", tmp_path / "b.json"], capsys)
+    code, out, err = run_cli(["import", BRACKET, "-o", tmp_path / "b.json"])
     assert code == 2 and "-o" in err and list(tmp_path.iterdir()) == []
-    code, out, err = run(["import", tmp_path / "none.dxf", "-o", tmp_path / "b.yaml"], capsys)
+    code, out, err = run_cli(["import", tmp_path / "none.dxf", "-o", tmp_path / "b.yaml"])
     assert code == 2 and "no such file" in err and list(tmp_path.iterdir()) == []
 
 
@@ -647,10 +638,10 @@ def test_import_bad_input(tmp_path, capsys):
 # ---------------------------------------------------------------------------
 
 
-def test_layout_dxf_matches_the_plan(tmp_path, capsys):
+def test_layout_dxf_matches_the_plan(run_cli, tmp_path):
     target = tmp_path / "fences.dxf"
-    code, out, err = run(["solve", CAM, "--model", "conveyor", "--mu", "0.3", "--starts", "1000",
-                          "--layout", target, "--json"], capsys)
+    code, out, err = run_cli(["solve", CAM, "--model", "conveyor", "--mu", "0.3", "--starts", "1000",
+                              "--layout", target, "--json"])
     assert code == 0, err
     plan = json.loads(out)
     doc = ezdxf.readfile(target)
@@ -680,8 +671,8 @@ def test_layout_dxf_matches_the_plan(tmp_path, capsys):
         assert len(rings) == 2 and all(r.closed for r in rings)          # the cam and its bore
 
 
-def test_layout_dxf_bad_input(tmp_path, capsys):
-    code, out, err = run(["solve", CAM, "--layout", tmp_path / "f.dxf"], capsys)
+def test_layout_dxf_bad_input(run_cli, tmp_path):
+    code, out, err = run_cli(["solve", CAM, "--layout", tmp_path / "f.dxf"])
     assert code == 2 and "--layout" in err and "conveyor" in err and list(tmp_path.iterdir()) == []
-    code, out, err = run(["solve", CAM, "--model", "conveyor", "--layout", tmp_path / "f.dwg"], capsys)
+    code, out, err = run_cli(["solve", CAM, "--model", "conveyor", "--layout", tmp_path / "f.dwg"])
     assert code == 2 and ".png, .svg, .pdf, .dxf" in err

@@ -5,17 +5,10 @@ import sys
 
 import pytest
 import yaml
+from shared import bundled_path
 
-from feederplan.cli.main import main
-
-RECT = "configs/parts/rectangle.yaml"
-TRI = "configs/parts/right-triangle.yaml"
-
-
-def run(argv, capsys):
-    code = main(argv)
-    out, err = capsys.readouterr()
-    return code, out, err
+RECT = str(bundled_path("rectangle"))
+TRI = str(bundled_path("right-triangle"))
 
 
 def one_line_error(code, out, err, *fragments):
@@ -27,14 +20,14 @@ def one_line_error(code, out, err, *fragments):
         assert f in lines[0]
 
 
-def test_without_mujoco_says_how_to_install(monkeypatch, capsys):
+def test_without_mujoco_says_how_to_install(run_cli, monkeypatch):
     monkeypatch.setitem(sys.modules, "mujoco", None)
-    one_line_error(*run(["simulate", RECT, "--starts", "1"], capsys), "pip install 'feederplan[sim]'")
+    one_line_error(*run_cli(["simulate", RECT, "--starts", "1"]), "pip install 'feederplan[sim]'")
 
 
-def test_missing_plan_file(tmp_path, capsys):
+def test_missing_plan_file(run_cli, tmp_path):
     pytest.importorskip("mujoco")
-    one_line_error(*run(["simulate", RECT, "--plan", str(tmp_path / "nope.yaml")], capsys),
+    one_line_error(*run_cli(["simulate", RECT, "--plan", str(tmp_path / "nope.yaml")]),
                    "nope.yaml", "no such plan file")
 
 
@@ -51,27 +44,26 @@ def test_missing_plan_file(tmp_path, capsys):
      ("steps[0].alpha_deg", "finite number")),
     ("model: [unclosed\n", ("expected a plan file",)),
 ])
-def test_bad_plan_files(tmp_path, capsys, text, fragments):
+def test_bad_plan_files(run_cli, tmp_path, text, fragments):
     pytest.importorskip("mujoco")
     path = tmp_path / "plan.yaml"
     path.write_text(text)
-    one_line_error(*run(["simulate", RECT, "--plan", str(path), "--starts", "1"], capsys),
+    one_line_error(*run_cli(["simulate", RECT, "--plan", str(path), "--starts", "1"]),
                    str(path), *fragments)
 
 
-def test_bad_flags(tmp_path, capsys):
-    one_line_error(*run(["simulate", RECT, "--starts", "0"], capsys), "--starts")
-    one_line_error(*run(["simulate", RECT, "--jobs", "0"], capsys), "--jobs")
-    one_line_error(*run(["simulate", RECT, "--movie", str(tmp_path / "m.png")], capsys), "--movie")
+def test_bad_flags(run_cli, tmp_path):
+    one_line_error(*run_cli(["simulate", RECT, "--starts", "0"]), "--starts")
+    one_line_error(*run_cli(["simulate", RECT, "--jobs", "0"]), "--jobs")
+    one_line_error(*run_cli(["simulate", RECT, "--movie", str(tmp_path / "m.png")]), "--movie")
     assert list(tmp_path.iterdir()) == []
 
 
-def test_plan_file_round_trip_and_a_broken_plan(tmp_path, capsys):
+def test_plan_file_round_trip_and_a_broken_plan(run_cli, tmp_path):
     pytest.importorskip("mujoco")
     good = tmp_path / "tri.yaml"
-    assert main(["solve", TRI, "--model", "conveyor", "--starts", "1000", "-o", str(good)]) == 0
-    capsys.readouterr()
-    code, out, _ = run(["simulate", TRI, "--plan", str(good), "--starts", "3", "--json"], capsys)
+    assert run_cli(["solve", TRI, "--model", "conveyor", "--starts", "1000", "-o", str(good)])[0] == 0
+    code, out, _ = run_cli(["simulate", TRI, "--plan", str(good), "--starts", "3", "--json"])
     assert code == 0
     d = json.loads(out)
     assert d["starts"] == 3 and len(d["runs"]) == 3 and d["success_fraction"] == 1.0
@@ -81,8 +73,8 @@ def test_plan_file_round_trip_and_a_broken_plan(tmp_path, capsys):
     plan["steps"] = plan["steps"][1:]
     bad = tmp_path / "tri-bad.yaml"
     bad.write_text(yaml.safe_dump(plan))
-    code, out, _ = run(["simulate", TRI, "--plan", str(bad), "--starts", "8", "--json",
-                        "--movie", str(tmp_path / "run.gif")], capsys)
+    code, out, _ = run_cli(["simulate", TRI, "--plan", str(bad), "--starts", "8", "--json",
+                            "--movie", str(tmp_path / "run.gif")])
     assert code == 0
     d = json.loads(out)
     assert d["plan"]["verified"]["success_fraction"] < 1.0

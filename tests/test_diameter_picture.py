@@ -3,7 +3,6 @@
 Artist data, not pixels.
 """
 
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,21 +13,15 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 
 from feederplan import drawing  # noqa: E402
-from feederplan.cli.main import main  # noqa: E402
-from feederplan.geometry.part import make_part  # noqa: E402
 from feederplan.mechanics.squeeze import diameter_function, squeeze_function  # noqa: E402
-from feederplan.readwrite.config import load_part_file  # noqa: E402
-
-PARTS = Path(__file__).resolve().parent.parent / "configs" / "parts"
-RECT = make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="rectangle", units="cm")
 
 
 def by_gid(artists, gid):
     return [a for a in artists if a.get_gid() == gid]
 
 
-def test_plot_diameter_of_the_rectangle():
-    ax = drawing.plot_diameter(RECT)
+def test_plot_diameter_of_the_rectangle(rect):
+    ax = drawing.plot_diameter(rect)
     (line,) = by_gid(ax.lines, "diameter")
     x, y = np.asarray(line.get_xdata()), np.asarray(line.get_ydata())
     assert x[0] == 0.0 and x[-1] == 360.0
@@ -51,11 +44,11 @@ def test_plot_diameter_of_the_rectangle():
         assert len(i) and sy[i[0]] % 360 == pytest.approx(level % 360), (probe, sy[i])
 
 
-def test_plot_diameter_on_given_axes_of_a_curved_part():
+def test_plot_diameter_on_given_axes_of_a_curved_part(bundled_part):
     fig = Figure()
     FigureCanvasAgg(fig)
     ax = fig.add_subplot()
-    part = load_part_file(PARTS / "svg-cam.yaml").part
+    part = bundled_part("svg-cam")
     assert drawing.plot_diameter(part, ax) is ax
     (line,) = by_gid(ax.lines, "diameter")
     x, y = np.asarray(line.get_xdata()), np.asarray(line.get_ydata())
@@ -66,18 +59,9 @@ def test_plot_diameter_on_given_axes_of_a_curved_part():
     np.testing.assert_allclose(got[got < 360 - 1e-9], want, atol=1e-6)
 
 
-def run(argv, capsys):
-    try:
-        code = main([str(a) for a in argv])
-    except SystemExit as exc:
-        code = exc.code
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def test_cli_diameter_writes_png(tmp_path, capsys):
+def test_cli_diameter_writes_png(run_cli, parts_dir, tmp_path):
     target = tmp_path / "d.png"
-    code, out, err = run(["diameter", PARTS / "thin-l.yaml", "-o", target], capsys)
+    code, out, err = run_cli(["diameter", parts_dir / "thin-l.yaml", "-o", target])
     assert code == 0, err
     assert target.read_bytes().startswith(b"\x89PNG\r\n\x1a\n") and target.stat().st_size > 1000
     assert out == f"diameter function of thin-l written to {target}\n"
@@ -86,18 +70,18 @@ def test_cli_diameter_writes_png(tmp_path, capsys):
 
 @pytest.mark.parametrize("name, what", [("d.jpg", "expected a file ending in .png, .svg, .pdf, got '.jpg'"),
                                         ("no-such-dir/d.png", "does not exist")])
-def test_cli_diameter_bad_output(tmp_path, capsys, name, what):
+def test_cli_diameter_bad_output(run_cli, parts_dir, tmp_path, name, what):
     target = tmp_path / name
-    code, out, err = run(["diameter", PARTS / "thin-l.yaml", "-o", target], capsys)
+    code, out, err = run_cli(["diameter", parts_dir / "thin-l.yaml", "-o", target])
     assert code == 2 and out == "" and "Traceback" not in err
     assert err.count("\n") == 1 and err.startswith(f"feederplan: error: -o {target}: ")
     assert what in err
     assert list(tmp_path.iterdir()) == []
 
 
-def test_cli_diameter_bad_part(tmp_path, capsys):
+def test_cli_diameter_bad_part(run_cli, tmp_path):
     part = tmp_path / "bad.yaml"
     part.write_text("outline:\n  polygon: [[0, 0], [2, 0]]\n", encoding="utf-8")
-    code, out, err = run(["diameter", part, "-o", tmp_path / "d.png"], capsys)
+    code, out, err = run_cli(["diameter", part, "-o", tmp_path / "d.png"])
     assert code == 2 and err.count("\n") == 1 and str(part) in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.yaml"]

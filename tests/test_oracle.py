@@ -2,21 +2,16 @@
 hand-built models), the gaps of interval unions (feederplan.planning.arcs.free_gaps,
 through the oracle's free_cells) and feederplan.planning.actions.unique_orientations."""
 
-import os
-import sys
 from dataclasses import dataclass
 
 import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from oracle import SearchNode, free_cells, shortest_plan
 
-sys.path.insert(0, os.path.dirname(__file__))
-
-from oracle import SearchNode, free_cells, shortest_plan  # noqa: E402
-
-from feederplan.errors import FeederplanError, NoPlanError  # noqa: E402
-from feederplan.planning.actions import ORIENT_TOL, unique_orientations  # noqa: E402
+from feederplan.errors import FeederplanError, NoPlanError
+from feederplan.planning.actions import ORIENT_TOL, unique_orientations
 
 # ---------------------------------------------------------------------------
 # A toy model: states are names, each with a set of "orientations"; the

@@ -7,6 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from shared import RECT_VERTICES
 
 pytest.importorskip("matplotlib")
 
@@ -25,14 +26,8 @@ from feederplan.mechanics.psd import push_stability_diagram  # noqa: E402
 from feederplan.mechanics.vote import vote_curve, wrap  # noqa: E402
 from feederplan.planning.layout import START_ORIENTATION  # noqa: E402
 
-RECT = [[0, 0], [2, 0], [2, 1], [0, 1]]
 ELL = [[0, 0], [10, 0], [10, 1], [1, 1], [1, 10], [0, 10]]
 LOW_RES = np.radians(4.0)
-
-
-@pytest.fixture(scope="module")
-def rect():
-    return make_part(RECT, name="rectangle", units="cm")
 
 
 @pytest.fixture(scope="module")
@@ -86,7 +81,7 @@ def test_drawing_needs_no_pyplot(tmp_path):
         "from feederplan.mechanics.vote import vote_curve\n"
         "from feederplan.mechanics.psd import push_stability_diagram\n"
         "from feederplan import drawing as P\n"
-        f"p = make_part({RECT!r}); v = vote_curve(p)\n"
+        f"p = make_part({RECT_VERTICES!r}); v = vote_curve(p)\n"
         "ax = P.plot_psd(push_stability_diagram(v, 0.3, resolution=np.radians(4)), v)\n"
         f"P.save_figure(ax.figure, {str(tmp_path / 'x.png')!r})\n"
         "print('matplotlib.pyplot' in sys.modules)\n"

@@ -8,7 +8,6 @@ and 5 otherwise.
 
 import math
 import os
-from pathlib import Path
 from types import SimpleNamespace
 
 import numpy as np
@@ -21,10 +20,7 @@ from feederplan.errors import FeederplanError  # noqa: E402
 from feederplan.geometry.part import make_part  # noqa: E402
 from feederplan.mechanics.friction import Friction  # noqa: E402
 from feederplan.mechanics.squeeze import push_grasp_function, squeeze_function  # noqa: E402
-from feederplan.readwrite.config import load_part_file  # noqa: E402
 
-RECT = make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="rectangle", units="cm")
-PARTS = Path(__file__).resolve().parent.parent / "configs" / "parts"
 FULL = os.environ.get("FEEDERPLAN_SIM_FULL") == "1"
 #: Measured orientations within this of the rules' count as agreeing (soft contacts tilt an edge).
 AGREE = math.radians(1.0)
@@ -35,8 +31,8 @@ def circ(a, b, period=2 * np.pi):
     return min(d, period - d)
 
 
-def test_jaw_rig_follows_simulation_md():
-    rig = sim.make_jaw_rig(RECT)
+def test_jaw_rig_follows_simulation_md(rect):
+    rig = sim.make_jaw_rig(rect)
     m = rig.model
     assert m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
     assert m.opt.timestep == pytest.approx(1e-3) and m.opt.noslip_iterations == 20
@@ -49,11 +45,11 @@ def test_jaw_rig_follows_simulation_md():
 
 
 @pytest.mark.parametrize("phi0", [10.0, 40.0, 62.9, 64.0, 100.0, 116.0, 117.1, 200.0, 300.0])
-def test_squeeze_matches_the_squeeze_function(phi0):
+def test_squeeze_matches_the_squeeze_function(rect, phi0):
     """Both sides of the rectangle's breakpoints at 63.43 and 116.57 deg."""
     phi0 = math.radians(phi0)
-    want = float(squeeze_function(RECT)(np.array([phi0]))[0])
-    r = sim.squeeze_once(RECT, phi0)
+    want = float(squeeze_function(rect)(np.array([phi0]))[0])
+    r = sim.squeeze_once(rect, phi0)
     assert r.settled and not r.rolled and math.isnan(r.pushed)
     assert circ(r.phi, want) < AGREE
     # the jaws hold it across the width d(want): 1 on the long edges, 2 on the short ones
@@ -63,11 +59,11 @@ def test_squeeze_matches_the_squeeze_function(phi0):
     assert r.cpu_time > 0
 
 
-def test_squeeze_stalls_at_a_tie():
+def test_squeeze_stalls_at_a_tie(bundled_part):
     """The L-bracket from 230 deg: d falls towards 206.57 deg, where its hull's
     diagonal is flush and d stops falling at first order; the part stalls
     there (feederplan.mechanics.squeeze, ties='stall'), not at 180 deg (Goldberg)."""
-    part = load_part_file(PARTS / "l-bracket.yaml").part
+    part = bundled_part("l-bracket")
     tie = math.degrees(math.atan2(10, 20)) + 180.0
     s, g = squeeze_function(part), squeeze_function(part, ties="goldberg")
     x = np.radians([230.0])
@@ -78,8 +74,8 @@ def test_squeeze_stalls_at_a_tie():
 
 @pytest.mark.parametrize("name, phi0", [("rectangle", 30.0), ("rectangle", 70.0), ("thin-l", 100.0),
                                         ("thin-l", 200.0), ("l-bracket", 300.0)])
-def test_push_grasp_matches_the_push_grasp_function(name, phi0):
-    part = RECT if name == "rectangle" else load_part_file(PARTS / f"{name}.yaml").part
+def test_push_grasp_matches_the_push_grasp_function(bundled_part, rect, name, phi0):
+    part = rect if name == "rectangle" else bundled_part(name)
     phi0 = math.radians(phi0)
     pg = push_grasp_function(part, math.pi / 2)
     assert pg.margin(np.array([phi0]))[0] > math.radians(5)
@@ -94,49 +90,49 @@ def test_push_grasp_matches_the_push_grasp_function(name, phi0):
     (dict(mu=-0.1), "mu: expected a finite friction coefficient >= 0, got -0.1"),
     (dict(squeeze_mu=float("nan")), "squeeze_mu: expected a finite friction coefficient >= 0, got nan"),
 ])
-def test_squeeze_once_rejects_bad_input(kw, msg):
+def test_squeeze_once_rejects_bad_input(rect, kw, msg):
     with pytest.raises(FeederplanError, match=msg):
-        sim.squeeze_once(RECT, 0.3, **kw)
+        sim.squeeze_once(rect, 0.3, **kw)
 
 
-def test_squeeze_once_rejects_another_parts_rig():
+def test_squeeze_once_rejects_another_parts_rig(rect):
     other = make_part([[0, 0], [3, 0], [3, 1], [0, 1]], name="other")
     with pytest.raises(FeederplanError, match="rig: expected a rig built for part 'rectangle', got one for 'other'"):
-        sim.squeeze_once(RECT, 0.3, rig=sim.make_jaw_rig(other))
+        sim.squeeze_once(rect, 0.3, rig=sim.make_jaw_rig(other))
 
 
 # --------------------------------------------------------------------------
 # plans
 
 
-def rectangle_plan():
+def rectangle_plan(rect):
     """Squeeze, turn the gripper by 45 deg, squeeze: checked on the squeeze function first."""
-    s = squeeze_function(RECT)
+    s = squeeze_function(rect)
     alphas = [0.0, math.radians(45.0)]
     x = np.linspace(0, 2 * np.pi, 7201)[:-1]
     for a in alphas:
         x = s(x + a)
     assert max(circ(v, 0.0, np.pi) for v in x) < 1e-12          # 0 deg modulo 180 (and the symmetry)
     steps = [SimpleNamespace(alpha=a, action="squeeze") for a in alphas]
-    return SimpleNamespace(model="squeeze", part=RECT, friction=Friction(0.3), final=0.0, steps=steps)
+    return SimpleNamespace(model="squeeze", part=rect, friction=Friction(0.3), final=0.0, steps=steps)
 
 
-def test_jaw_plan_period():
-    plan = rectangle_plan()
-    assert sim.jaw_plan_period(RECT, plan) == pytest.approx(np.pi)
+def test_jaw_plan_period(bundled_part, rect):
+    plan = rectangle_plan(rect)
+    assert sim.jaw_plan_period(rect, plan) == pytest.approx(np.pi)
     tri = make_part([[0, 0], [4, 0], [0, 3]])
     assert sim.jaw_plan_period(tri, plan) == pytest.approx(np.pi)
-    hexagon = load_part_file(PARTS / "hexagon.yaml").part
+    hexagon = bundled_part("hexagon")
     assert sim.jaw_plan_period(hexagon, plan) == pytest.approx(np.pi / 3)
     plan.final_period = 0.5
-    assert sim.jaw_plan_period(RECT, plan) == 0.5
+    assert sim.jaw_plan_period(rect, plan) == 0.5
 
 
-def test_rectangle_squeeze_plan_orients_it():
+def test_rectangle_squeeze_plan_orients_it(rect):
     """The issue's 2-step squeeze plan: 20 starts with FEEDERPLAN_SIM_FULL=1, 5 otherwise, >= 90 %."""
-    plan = rectangle_plan()
+    plan = rectangle_plan(rect)
     starts = 20 if FULL else 5
-    rep = sim.simulate_plan(RECT, plan, starts=starts, jobs=2 if FULL else 1)
+    rep = sim.simulate_plan(rect, plan, starts=starts, jobs=2 if FULL else 1)
     assert rep.model == "squeeze" and len(rep.runs) == starts
     assert rep.success_fraction >= 0.9, [r.to_dict() for r in rep.runs if not r.matched]
     run = rep.runs[0]
@@ -149,46 +145,46 @@ def test_rectangle_squeeze_plan_orients_it():
     assert rep.disagreements == 0
 
 
-def test_one_squeeze_does_not_orient_the_rectangle():
-    plan = rectangle_plan()
+def test_one_squeeze_does_not_orient_the_rectangle(rect):
+    plan = rectangle_plan(rect)
     plan.steps = plan.steps[:1]
-    rep = sim.simulate_plan(RECT, plan, starts=6, seed=2)
+    rep = sim.simulate_plan(rect, plan, starts=6, seed=2)
     assert rep.success_fraction < 0.9
     for r in rep.runs:               # the rules foresee every failure
         assert r.matched == (circ(r.predicted, 0.0, np.pi) < sim.MATCH_TOL)
 
 
-def test_push_grasp_plan_step_runs_the_push_first():
-    plan = rectangle_plan()
+def test_push_grasp_plan_step_runs_the_push_first(rect):
+    plan = rectangle_plan(rect)
     plan.model = "push-grasp"
     plan.steps[0].action = "push-grasp"
-    run = sim.run_plan(RECT, plan, 0.3, math.radians(35.0))
+    run = sim.run_plan(rect, plan, 0.3, math.radians(35.0))
     assert run.steps[0].action == "push-grasp" and run.steps[0].squeeze.push_first
     assert not math.isnan(run.steps[0].squeeze.pushed) and run.steps[0].delta == pytest.approx(np.pi / 2)
     assert run.matched
 
 
-def test_jaw_plan_with_an_unknown_action():
-    plan = rectangle_plan()
+def test_jaw_plan_with_an_unknown_action(rect):
+    plan = rectangle_plan(rect)
     plan.steps[1].action = "pinch"
     with pytest.raises(FeederplanError, match=r"plan.steps\[1\].action: expected 'squeeze' or 'push-grasp', got 'pinch'"):
-        sim.run_plan(RECT, plan, 0.3, 0.2)
+        sim.run_plan(rect, plan, 0.3, 0.2)
 
 
-def test_unknown_plan_model():
-    plan = rectangle_plan()
+def test_unknown_plan_model(rect):
+    plan = rectangle_plan(rect)
     plan.model = "grasp"
     with pytest.raises(FeederplanError, match="plan.model: expected 'push', 'conveyor', 'squeeze' or 'push-grasp'"):
-        sim.run_plan(RECT, plan, 0.3, 0.2)
+        sim.run_plan(rect, plan, 0.3, 0.2)
 
 
 @pytest.mark.parametrize("name", ["l-bracket", "trapezoid"])
-def test_bundled_squeeze_plan_from_solve_orients_the_part(name):
+def test_bundled_squeeze_plan_from_solve_orients_the_part(bundled_part_file, name):
     """A bundled part's squeeze plan from ``solve``: 20 starts with FEEDERPLAN_SIM_FULL=1, >= 90 %."""
     from feederplan.planning import solve
     from feederplan.planning.feeder import FeederSpec
 
-    pf = load_part_file(PARTS / f"{name}.yaml")
+    pf = bundled_part_file(name)
     plan = solve(pf.part, pf.friction, FeederSpec("squeeze"), n_starts=2000)
     assert plan.verification.proved
     starts = 20 if FULL else 5

@@ -17,6 +17,7 @@ from pathlib import Path
 from types import SimpleNamespace
 
 import pytest
+from shared import RECT_VERTICES, bundled_path, rect_part
 
 from feederplan import studies as sw
 from feederplan.cli import sweep as cli_sweep
@@ -27,11 +28,9 @@ from feederplan.readwrite.config import load_part_file
 from feederplan.readwrite.sweep_report import sweep_csv, sweep_json, sweep_table
 from feederplan.studies import backends, recommendation
 
-ROOT = Path(__file__).resolve().parents[1]
-PARTS = ROOT / "configs" / "parts"
-RECT = str(PARTS / "rectangle.yaml")
-TRIANGLE = str(PARTS / "right-triangle.yaml")
-SVG_CAM = str(PARTS / "svg-cam.yaml")
+RECT = str(bundled_path("rectangle"))
+TRIANGLE = str(bundled_path("right-triangle"))
+SVG_CAM = str(bundled_path("svg-cam"))
 GRID = "0:1.0:0.05"
 STARTS = 1000
 
@@ -44,7 +43,7 @@ def parse(argv):
 
 
 @pytest.fixture(scope="module")
-def rect():
+def rect_sweep():
     return sw.sweep([load_part_file(RECT)], GRID, models="both", n_starts=STARTS)
 
 
@@ -52,28 +51,28 @@ def rect():
 # the worked example
 
 
-def test_rectangle_push_length_jumps_at_the_critical_value(rect):
+def test_rectangle_push_length_jumps_at_the_critical_value(rect_sweep):
     grid = sw.parse_mu_grid(GRID)
-    push = [(r.mu, r.length("push")) for r in rect.rows]
+    push = [(r.mu, r.length("push")) for r in rect_sweep.rows]
     assert [m for m, _ in push] == grid.tolist()
     assert all(n == 2 for m, n in push if m <= 0.5)
     assert all(n == 1 for m, n in push if m > 0.5)
     first_one = min(m for m, n in push if n == 1)
     assert first_one == min(g for g in grid if g > 0.5) == 0.55
-    ps = rect.parts[0]
+    ps = rect_sweep.parts[0]
     assert ps.critical_mu.tolist() == pytest.approx([0.5, 2.0], abs=1e-12)
-    by_mu = {r.mu: r for r in rect.rows}
+    by_mu = {r.mu: r for r in rect_sweep.rows}
     assert by_mu[0.5].at_critical and by_mu[0.5].critical_interval == pytest.approx((0.5, 0.5))
     assert by_mu[0.3].critical_interval == pytest.approx((0.0, 0.5)) and not by_mu[0.3].at_critical
     assert by_mu[0.7].critical_interval == pytest.approx((0.5, 2.0))
     # normal push: all 4 edges; cone-line pushes lose the short edges above mu = 0.5
-    assert {r.stable_normal for r in rect.rows} == {4}
-    assert all(r.stable_right_line == 4 and r.stable_left_line == 4 for r in rect.rows if r.mu < 0.5)
-    assert all(r.stable_right_line == 2 and r.stable_left_line == 2 for r in rect.rows if r.mu > 0.5)
-    assert not any(r.rolls for r in rect.rows)
+    assert {r.stable_normal for r in rect_sweep.rows} == {4}
+    assert all(r.stable_right_line == 4 and r.stable_left_line == 4 for r in rect_sweep.rows if r.mu < 0.5)
+    assert all(r.stable_right_line == 2 and r.stable_left_line == 2 for r in rect_sweep.rows if r.mu > 0.5)
+    assert not any(r.rolls for r in rect_sweep.rows)
     # margins: the 2-push plan keeps 18.43 deg = 45 deg - atan(1/2); a one-push plan has
     # none (JSON null)
-    d = {r["mu"]: r for r in rect.to_dict()["rows"]}
+    d = {r["mu"]: r for r in rect_sweep.to_dict()["rows"]}
     assert d[0.3]["push_margin_deg"] == pytest.approx(18.434948823, abs=1e-6)
     assert d[0.7]["push_length"] == 1 and d[0.7]["push_margin_deg"] is None
 
@@ -87,10 +86,10 @@ def test_rectangle_rolls_above_mu_2():
     assert res.to_dict()["rows"][0]["critical_interval"][1] is None
 
 
-def test_recommendation_is_reverified_at_every_grid_mu_of_its_interval(rect):
+def test_recommendation_is_reverified_at_every_grid_mu_of_its_interval(rect_sweep):
     grid = sw.parse_mu_grid(GRID)
     for model in ("push", "conveyor"):
-        rec = rect.recommendation("rectangle-2x1", model)
+        rec = rect_sweep.recommendation("rectangle-2x1", model)
         assert rec.length == 1
         # the widest interval of one-step plans, not ending on the critical value 0.5
         assert rec.interval == (0.55, 1.0)
@@ -107,10 +106,9 @@ def test_recommendation_is_reverified_at_every_grid_mu_of_its_interval(rect):
 
 
 def test_recommendation_prefers_short_then_wide():
-    from feederplan.geometry.part import make_part
     from feederplan.planning.feeder import FeederSpec
 
-    rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="r")
+    rect = rect_part(name="r")
     mu = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
     rec = sw.recommend(rect, FeederSpec(), "push", mu, [2, 2, 2, 1, 1, 1], n_starts=STARTS)
     assert rec.interval == (0.6, 1.0) and rec.length == 1
@@ -134,8 +132,8 @@ def test_search_helpers():
 # outputs
 
 
-def test_json_rows_and_recommendation_keys(rect):
-    d = json.loads(sweep_json(rect))
+def test_json_rows_and_recommendation_keys(rect_sweep):
+    d = json.loads(sweep_json(rect_sweep))
     assert set(d) >= {"rows", "recommendation", "parts", "mu_grid", "models"}
     row = d["rows"][0]
     for key in ("part", "mu", "push_length", "conveyor_length", "push_margin_deg", "conveyor_margin_deg",
@@ -148,9 +146,9 @@ def test_json_rows_and_recommendation_keys(rect):
     assert rec["push"]["interval"] == [0.55, 1.0] and rec["push"]["length"] == 1
 
 
-def test_no_plan_gives_null_length_and_the_reason():
+def test_no_plan_gives_null_length_and_the_reason(bundled_part_file):
     # a hexagon on a conveyor above its critical mu = tan(30 deg): both fences roll it
-    res = sw.sweep([load_part_file(PARTS / "hexagon.yaml")], "1.0", models="conveyor", n_starts=STARTS)
+    res = sw.sweep([bundled_part_file("hexagon")], "1.0", models="conveyor", n_starts=STARTS)
     (r,) = res.to_dict()["rows"]
     assert r["conveyor_length"] is None and r["conveyor_margin_deg"] is None
     assert "rolls" in r["conveyor_reason"] and r["rolls"] is True
@@ -168,7 +166,7 @@ def test_fences_that_would_jam_are_cut():
 def test_no_plan_row_from_the_jamming_rule():
     from feederplan.readwrite.config import part_file_from_mapping
 
-    pf = part_file_from_mapping({"outline": {"polygon": [[0, 0], [2, 0], [2, 1], [0, 1]]},
+    pf = part_file_from_mapping({"outline": {"polygon": RECT_VERTICES},
                                  "feeder": {"model": "conveyor", "beta_deg": [40, 60]}}, where="r.yaml")
     res = sw.sweep([pf], "0:1.2:1.2", models="conveyor", n_starts=STARTS)
     lo, hi = res.to_dict()["rows"]
@@ -176,7 +174,7 @@ def test_no_plan_row_from_the_jamming_rule():
     assert hi["conveyor_length"] is None and "jams" in hi["conveyor_reason"]
 
 
-def test_catalogue_table_csv(rect, tmp_path):
+def test_catalogue_table_csv(rect_sweep, tmp_path):
     res = sw.sweep([load_part_file(RECT), load_part_file(TRIANGLE)], "0:1:0.5", models="push", n_starts=STARTS)
     table = sweep_table(res)
     lines = table.splitlines()
@@ -211,8 +209,8 @@ def test_run_writes_every_output(tmp_path, capsys):
     assert "plan for rectangle-2x1" in page
 
 
-def test_report_for_conveyors_has_the_layout(rect):
-    pages = htmlreport.render_report(rect)
+def test_report_for_conveyors_has_the_layout(rect_sweep):
+    pages = htmlreport.render_report(rect_sweep)
     page = pages["rectangle-2x1.html"]
     assert "Recommended conveyor plan" in page and "fence layout" in page
     # every image is embedded: no relative picture to go missing
@@ -239,19 +237,19 @@ def test_write_pages_into_an_existing_directory(tmp_path):
     assert not [p for p in tmp_path.parent.iterdir() if p.name.startswith(".feederplan-report-")]
 
 
-def test_plots_carry_the_data(rect):
-    ps = rect.parts[0]
-    ax = sweep_pictures.plot_lengths(ps, rect.mu, rect.models)
+def test_plots_carry_the_data(rect_sweep):
+    ps = rect_sweep.parts[0]
+    ax = sweep_pictures.plot_lengths(ps, rect_sweep.mu, rect_sweep.models)
     (steps,) = [ln for ln in ax.lines if ln.get_gid() == "steps push"]
     x, y = steps.get_xdata(), steps.get_ydata()
     jump = [x[k] for k in range(1, len(y)) if y[k] != y[k - 1]]
     assert jump == [pytest.approx(0.5)]          # drawn at the exact critical value
     assert [ln.get_xdata()[0] for ln in ax.lines if ln.get_gid() == "critical"] == [pytest.approx(0.5)]
     assert len([p for p in ax.patches if p.get_gid() == "recommended push"]) == 1
-    ax3 = sweep_pictures.plot_epsd_interval(ps, 1.0, rect.models)
+    ax3 = sweep_pictures.plot_epsd_interval(ps, 1.0, rect_sweep.models)
     slabs = [c for c in ax3.collections if c.get_gid() == "recommended push"]
     assert len(slabs) == 1
-    fig = sweep_pictures.plot_sweep(rect)
+    fig = sweep_pictures.plot_sweep(rect_sweep)
     assert len(fig.axes) == 2
 
 
@@ -368,12 +366,12 @@ def _browser_count(chromium, page: Path, profile: Path):
     return int(m.group(1)), int(m.group(2))
 
 
-def test_report_opens_in_a_browser_with_no_missing_image(rect, tmp_path):
+def test_report_opens_in_a_browser_with_no_missing_image(rect_sweep, tmp_path):
     chromium = shutil.which("chromium") or shutil.which("chromium-browser")
     if chromium is None:
         pytest.skip("no chromium (apt-get install -y chromium)")
     out = tmp_path / "report"
-    htmlreport.write_html_report(rect, out)
+    htmlreport.write_html_report(rect_sweep, out)
     profile = tmp_path / "profile"
     # the probe sees a missing picture (a control for the check itself)
     control = tmp_path / "control.html"
