@@ -8,10 +8,10 @@ expected.
 
 import math
 import re
-from pathlib import Path
 
 import numpy as np
 import pytest
+from shared import BUNDLED_YAML, PARTS, RECT_YAML, write_text_file
 
 from feederplan.errors import ConfigError, FeederplanError, GeometryError
 from feederplan.geometry.part import Part
@@ -19,11 +19,7 @@ from feederplan.mechanics.friction import Friction
 from feederplan.planning.feeder import FeederSpec
 from feederplan.readwrite.config import MAX_FILE_BYTES, PartFile, load_part_file
 
-ROOT = Path(__file__).resolve().parents[1]
-PARTS = ROOT / "configs" / "parts"
-BUNDLED = sorted(PARTS.glob("*.yaml"))
-
-SQUARE = "outline:\n  polygon: [[0, 0], [2, 0], [2, 1], [0, 1]]\n"
+BUNDLED = BUNDLED_YAML
 
 # A 40 x 20 plate whose bottom-right corner is rounded (radius 10, centre (30, 10)),
 # written once as a YAML path and once as an SVG path.
@@ -39,10 +35,7 @@ outline:
 ROUNDED_CORNER_SVG = 'outline:\n  svg: "M 0 0 H 30 A 10 10 0 0 1 40 10 V 20 H 0 Z"\n'
 
 
-def _write(tmp_path, text, name="part.yaml"):
-    path = tmp_path / name
-    path.write_text(text, encoding="utf-8")
-    return path
+_write = write_text_file
 
 
 def _error(path, exc, key, expected):
@@ -79,7 +72,7 @@ def test_directory(tmp_path):
 
 
 def test_accepts_a_pathlib_path_and_a_string(tmp_path):
-    path = _write(tmp_path, SQUARE)
+    path = _write(tmp_path, RECT_YAML)
     assert isinstance(load_part_file(path), PartFile)
     assert isinstance(load_part_file(str(path)), PartFile)
 
@@ -113,7 +106,7 @@ def test_top_level_not_a_mapping(tmp_path, text, got):
 
 def test_file_too_large(tmp_path):
     path = tmp_path / "big.yaml"
-    path.write_text(SQUARE + "# " + "x" * MAX_FILE_BYTES + "\n", encoding="utf-8")
+    path.write_text(RECT_YAML + "# " + "x" * MAX_FILE_BYTES + "\n", encoding="utf-8")
     assert path.stat().st_size > 1 << 20
     _error(path, ConfigError, "file too large to be a part", f"expected at most {MAX_FILE_BYTES}")
 
@@ -126,13 +119,13 @@ def test_binary_file(tmp_path):
 
 def test_latin1_file_is_not_utf8(tmp_path):
     path = tmp_path / "latin1.yaml"
-    path.write_bytes(("name: pi\xe8ce\n" + SQUARE).encode("latin-1"))
+    path.write_bytes(("name: pi\xe8ce\n" + RECT_YAML).encode("latin-1"))
     _error(path, ConfigError, "expected a UTF-8 YAML text file", "binary data")
 
 
 def test_utf8_byte_order_mark_is_accepted(tmp_path):
     path = tmp_path / "bom.yaml"
-    path.write_bytes(b"\xef\xbb\xbf" + SQUARE.encode())
+    path.write_bytes(b"\xef\xbb\xbf" + RECT_YAML.encode())
     assert load_part_file(path).part.area == pytest.approx(2.0)
 
 
@@ -142,7 +135,7 @@ def test_utf8_byte_order_mark_is_accepted(tmp_path):
 
 
 def test_unknown_top_level_key(tmp_path):
-    message = _bad(tmp_path, SQUARE + "frction: {mu: 0.3}\n", ConfigError,
+    message = _bad(tmp_path, RECT_YAML + "frction: {mu: 0.3}\n", ConfigError,
                    "unknown key 'frction'", "(did you mean 'friction'?)")
     assert "expected one of 'name', 'units', 'outline', 'holes', 'com', 'friction', 'feeder'" in message
 
@@ -154,18 +147,18 @@ def test_unknown_outline_key(tmp_path):
 
 
 def test_unknown_friction_key(tmp_path):
-    _bad(tmp_path, SQUARE + "friction: {muu: 0.3}\n", ConfigError,
+    _bad(tmp_path, RECT_YAML + "friction: {muu: 0.3}\n", ConfigError,
          "friction: unknown key 'muu'", "(did you mean 'mu'?)")
 
 
 def test_unknown_feeder_key(tmp_path):
-    message = _bad(tmp_path, SQUARE + "feeder: {modle: push}\n", ConfigError,
+    message = _bad(tmp_path, RECT_YAML + "feeder: {modle: push}\n", ConfigError,
                    "feeder: unknown key 'modle'", "(did you mean 'model'?)")
     assert "'delta_deg'" in message and "'max_length'" in message
 
 
 def test_unknown_key_without_a_close_match(tmp_path):
-    message = _bad(tmp_path, SQUARE + "colour: red\n", ConfigError, "unknown key 'colour'",
+    message = _bad(tmp_path, RECT_YAML + "colour: red\n", ConfigError, "unknown key 'colour'",
                    "expected one of")
     assert "did you mean" not in message
 
@@ -248,9 +241,9 @@ ARC_WITH_RADIUS = ("outline:\n  path:\n    - line: [[-10, 0], [10, 0]]\n"
 
 @pytest.mark.parametrize("text, key", [
     (f"outline:\n  polygon: [[0, 0], [{BIG}, 0], [2, 1]]\n", "outline.polygon[1][0]"),
-    (SQUARE + f"com: [{BIG}, 0]\n", "com[0]"),
-    (SQUARE + f"friction: {{mu: {BIG}}}\n", "friction.mu"),
-    (SQUARE + f"feeder: {{belt_width: {BIG}}}\n", "feeder.belt_width"),
+    (RECT_YAML + f"com: [{BIG}, 0]\n", "com[0]"),
+    (RECT_YAML + f"friction: {{mu: {BIG}}}\n", "friction.mu"),
+    (RECT_YAML + f"feeder: {{belt_width: {BIG}}}\n", "feeder.belt_width"),
     (ARC_WITH_RADIUS.format(r=BIG), "outline.path[1].arc.radius"),
 ], ids=["polygon", "com", "mu", "belt_width", "arc-radius"])
 def test_integer_too_large_for_a_float(tmp_path, text, key):
@@ -347,17 +340,17 @@ def test_path_not_a_list(tmp_path):
 
 
 def test_hole_outside_the_outline(tmp_path):
-    _bad(tmp_path, SQUARE + "holes: [[[5, 5], [6, 5], [6, 6]]]\n", GeometryError,
+    _bad(tmp_path, RECT_YAML + "holes: [[[5, 5], [6, 5], [6, 6]]]\n", GeometryError,
          "holes[0]", "expected a hole strictly inside the outline")
 
 
 def test_hole_crossing_the_outline(tmp_path):
-    _bad(tmp_path, SQUARE + "holes: [[[1, 0.5], [3, 0.5], [3, 0.8]]]\n", GeometryError,
+    _bad(tmp_path, RECT_YAML + "holes: [[[1, 0.5], [3, 0.5], [3, 0.8]]]\n", GeometryError,
          "holes[0]", "expected a hole strictly inside the outline")
 
 
 def test_hole_with_too_few_points(tmp_path):
-    _bad(tmp_path, SQUARE + "holes: [[[0.5, 0.5], [1, 0.5]]]\n", GeometryError,
+    _bad(tmp_path, RECT_YAML + "holes: [[[0.5, 0.5], [1, 0.5]]]\n", GeometryError,
          "holes[0]", "expected at least 3 distinct points")
 
 
@@ -368,17 +361,17 @@ def test_overlapping_holes(tmp_path):
 
 
 def test_holes_not_a_list(tmp_path):
-    _bad(tmp_path, SQUARE + "holes: 3\n", ConfigError, "holes", "expected a list of polygons")
+    _bad(tmp_path, RECT_YAML + "holes: 3\n", ConfigError, "holes", "expected a list of polygons")
 
 
 def test_com_outside_the_hull(tmp_path):
-    _bad(tmp_path, SQUARE + "com: [5, 5]\n", GeometryError, "com",
+    _bad(tmp_path, RECT_YAML + "com: [5, 5]\n", GeometryError, "com",
          "expected a centre of mass strictly inside the convex hull (physically possible), got [5, 5]")
 
 
 @pytest.mark.parametrize("com", ["[2, 0.5]", "[0, 0]", "[1, 0]"], ids=["side", "corner", "bottom"])
 def test_com_on_the_hull_boundary(tmp_path, com):
-    _bad(tmp_path, SQUARE + f"com: {com}\n", GeometryError, "com",
+    _bad(tmp_path, RECT_YAML + f"com: {com}\n", GeometryError, "com",
          "expected a centre of mass strictly inside the convex hull")
 
 
@@ -390,11 +383,11 @@ def test_com_outside_a_concave_hull(tmp_path):
 
 @pytest.mark.parametrize("com", ["[1, 0.5, 0]", "1", "[1]", "{x: 1, y: 0.5}"])
 def test_com_not_a_pair(tmp_path, com):
-    _bad(tmp_path, SQUARE + f"com: {com}\n", ConfigError, "com", "expected a point [x, y]")
+    _bad(tmp_path, RECT_YAML + f"com: {com}\n", ConfigError, "com", "expected a point [x, y]")
 
 
 def test_com_not_finite(tmp_path):
-    _bad(tmp_path, SQUARE + "com: [.nan, 0.5]\n", ConfigError, "com[0]", "expected a finite number")
+    _bad(tmp_path, RECT_YAML + "com: [.nan, 0.5]\n", ConfigError, "com[0]", "expected a finite number")
 
 
 # ---------------------------------------------------------------------------
@@ -403,23 +396,23 @@ def test_com_not_finite(tmp_path):
 
 
 def test_negative_mu(tmp_path):
-    _bad(tmp_path, SQUARE + "friction: {mu: -0.1}\n", ConfigError,
+    _bad(tmp_path, RECT_YAML + "friction: {mu: -0.1}\n", ConfigError,
          "friction.mu", "expected a number >= 0, got -0.1")
 
 
 def test_mu_range_min_above_max(tmp_path):
-    _bad(tmp_path, SQUARE + "friction: {mu: [0.4, 0.2]}\n", ConfigError, "friction.mu",
+    _bad(tmp_path, RECT_YAML + "friction: {mu: [0.4, 0.2]}\n", ConfigError, "friction.mu",
          "expected a range [min, max] with min <= max, got [0.4, 0.2]")
 
 
 @pytest.mark.parametrize("mu", ["[0.1, 0.2, 0.3]", "[0.1]", "[]"])
 def test_mu_range_of_the_wrong_length(tmp_path, mu):
-    _bad(tmp_path, SQUARE + f"friction: {{mu: {mu}}}\n", ConfigError,
+    _bad(tmp_path, RECT_YAML + f"friction: {{mu: {mu}}}\n", ConfigError,
          "friction.mu", "expected a range [min, max]")
 
 
 def test_mu_range_below_zero(tmp_path):
-    _bad(tmp_path, SQUARE + "friction: {mu: [-0.1, 0.2]}\n", ConfigError,
+    _bad(tmp_path, RECT_YAML + "friction: {mu: [-0.1, 0.2]}\n", ConfigError,
          "friction.mu", "expected friction >= 0")
 
 
@@ -429,15 +422,15 @@ def test_mu_range_below_zero(tmp_path):
     (".nan", "expected a finite number, got nan"),
 ])
 def test_mu_not_a_number(tmp_path, mu, expected):
-    _bad(tmp_path, SQUARE + f"friction: {{mu: {mu}}}\n", ConfigError, "friction.mu", expected)
+    _bad(tmp_path, RECT_YAML + f"friction: {{mu: {mu}}}\n", ConfigError, "friction.mu", expected)
 
 
 def test_friction_not_a_mapping(tmp_path):
-    _bad(tmp_path, SQUARE + "friction: 0.3\n", ConfigError, "friction", "expected a mapping with key 'mu'")
+    _bad(tmp_path, RECT_YAML + "friction: 0.3\n", ConfigError, "friction", "expected a mapping with key 'mu'")
 
 
 def test_friction_without_mu(tmp_path):
-    _bad(tmp_path, SQUARE + "friction: {}\n", ConfigError, "friction.mu", "got nothing")
+    _bad(tmp_path, RECT_YAML + "friction: {}\n", ConfigError, "friction.mu", "got nothing")
 
 
 # ---------------------------------------------------------------------------
@@ -446,17 +439,17 @@ def test_friction_without_mu(tmp_path):
 
 
 def test_bad_units(tmp_path):
-    message = _bad(tmp_path, SQUARE + "units: furlong\n", ConfigError, "units",
+    message = _bad(tmp_path, RECT_YAML + "units: furlong\n", ConfigError, "units",
                    "expected one of 'mm', 'cm', 'm', 'in', 'um', got 'furlong'")
     assert message.startswith(f"{tmp_path / 'part.yaml'}: units: ")
 
 
 def test_units_with_a_suggestion(tmp_path):
-    _bad(tmp_path, SQUARE + "units: inch\n", ConfigError, "units", "got 'inch' (did you mean 'in'?)")
+    _bad(tmp_path, RECT_YAML + "units: inch\n", ConfigError, "units", "got 'inch' (did you mean 'in'?)")
 
 
 def test_name_not_a_string(tmp_path):
-    _bad(tmp_path, SQUARE + "name: [a, b]\n", ConfigError, "name", "expected a string")
+    _bad(tmp_path, RECT_YAML + "name: [a, b]\n", ConfigError, "name", "expected a string")
 
 
 # ---------------------------------------------------------------------------
@@ -465,15 +458,15 @@ def test_name_not_a_string(tmp_path):
 
 
 def test_feeder_unknown_model(tmp_path):
-    _bad(tmp_path, SQUARE + "feeder: {model: convayor}\n", ConfigError, "feeder.model",
+    _bad(tmp_path, RECT_YAML + "feeder: {model: convayor}\n", ConfigError, "feeder.model",
          "expected one of 'push', 'conveyor', 'squeeze', 'push-grasp', got 'convayor' (did you mean 'conveyor'?)")
 
 
 def test_feeder_not_a_mapping(tmp_path):
-    _bad(tmp_path, SQUARE + "feeder: [push]\n", ConfigError, "feeder", "expected a mapping")
+    _bad(tmp_path, RECT_YAML + "feeder: [push]\n", ConfigError, "feeder", "expected a mapping")
 
 
-JAMS = SQUARE + "friction: {mu: 0.3}\nfeeder: {model: conveyor, beta_deg: [10, 80]}\n"
+JAMS = RECT_YAML + "friction: {mu: 0.3}\nfeeder: {model: conveyor, beta_deg: [10, 80]}\n"
 
 
 def test_beta_above_the_jamming_angle_is_cut(tmp_path):
@@ -489,7 +482,7 @@ def test_beta_above_the_jamming_angle_is_cut(tmp_path):
 def test_beta_entirely_above_the_jamming_angle_is_refused(tmp_path):
     from feederplan.planning.solver import solve
 
-    path = _write(tmp_path, SQUARE + "friction: {mu: 0.3}\nfeeder: {model: conveyor, beta_deg: [72, 80]}\n")
+    path = _write(tmp_path, RECT_YAML + "friction: {mu: 0.3}\nfeeder: {model: conveyor, beta_deg: [72, 80]}\n")
     pf = load_part_file(path)
     expected = (f"{path}: feeder.beta_deg: expected fence angles below "
                 "90 - theta_max = 73.3 deg (mu up to 0.3), got [72, 80]: every allowed fence jams the part")
@@ -499,7 +492,7 @@ def test_beta_entirely_above_the_jamming_angle_is_refused(tmp_path):
 
 def test_beta_jamming_uses_the_top_of_a_mu_range(tmp_path):
     # 90 - atan(0.4) = 68.2 deg; the lower end (0.2: 78.7 deg) would allow 70
-    path = _write(tmp_path, SQUARE + "friction: {mu: [0.2, 0.4]}\n"
+    path = _write(tmp_path, RECT_YAML + "friction: {mu: [0.2, 0.4]}\n"
                             "feeder: {model: conveyor, beta_deg: [10, 70]}\n")
     pf = load_part_file(path)
     (lo, hi), note = pf.feeder.usable_beta_range(pf.friction, where=f"{path}: feeder")
@@ -508,7 +501,7 @@ def test_beta_jamming_uses_the_top_of_a_mu_range(tmp_path):
 
 
 def test_beta_below_the_jamming_angle_is_accepted(tmp_path):
-    pf = load_part_file(_write(tmp_path, SQUARE + "friction: {mu: 0.3}\n"
+    pf = load_part_file(_write(tmp_path, RECT_YAML + "friction: {mu: 0.3}\n"
                                          "feeder: {model: conveyor, beta_deg: [10, 70]}\n"))
     lo, hi = pf.feeder.checked_beta_range(pf.friction)
     assert (lo, hi) == pytest.approx((math.radians(10), math.radians(70)))
@@ -521,46 +514,46 @@ def test_default_beta_with_no_sliding_fence_angle():
 
 
 def test_feeder_inverted_delta_range(tmp_path):
-    _bad(tmp_path, SQUARE + "feeder: {delta_deg: [100, 50]}\n", ConfigError, "feeder.delta_deg",
+    _bad(tmp_path, RECT_YAML + "feeder: {delta_deg: [100, 50]}\n", ConfigError, "feeder.delta_deg",
          "expected a range [min, max] with min <= max, got [100, 50]")
 
 
 @pytest.mark.parametrize("delta", ["[0, 90]", "[10, 180]", "[-5, 90]"])
 def test_feeder_delta_range_not_inside_0_180(tmp_path, delta):
-    _bad(tmp_path, SQUARE + f"feeder: {{delta_deg: {delta}}}\n", ConfigError, "feeder.delta_deg",
+    _bad(tmp_path, RECT_YAML + f"feeder: {{delta_deg: {delta}}}\n", ConfigError, "feeder.delta_deg",
          "expected values strictly between 0 and 180 deg")
 
 
 @pytest.mark.parametrize("beta", ["[0, 30]", "[10, 90]", "[10, 120]"])
 def test_feeder_beta_range_not_inside_0_90(tmp_path, beta):
-    _bad(tmp_path, SQUARE + f"feeder: {{model: conveyor, beta_deg: {beta}}}\n", ConfigError,
+    _bad(tmp_path, RECT_YAML + f"feeder: {{model: conveyor, beta_deg: {beta}}}\n", ConfigError,
          "feeder.beta_deg", "expected values strictly between 0 and 90 deg")
 
 
 @pytest.mark.parametrize("value", ["[5]", "5", "[5, 10, 20]", "[a, 10]"])
 def test_feeder_delta_not_a_range(tmp_path, value):
-    _bad(tmp_path, SQUARE + f"feeder: {{delta_deg: {value}}}\n", ConfigError, "feeder.delta_deg", "expected")
+    _bad(tmp_path, RECT_YAML + f"feeder: {{delta_deg: {value}}}\n", ConfigError, "feeder.delta_deg", "expected")
 
 
 @pytest.mark.parametrize("n", ["0", "1001", "2.5", "true", "ten"])
 def test_feeder_bad_max_length(tmp_path, n):
-    _bad(tmp_path, SQUARE + f"feeder: {{max_length: {n}}}\n", ConfigError, "feeder.max_length",
+    _bad(tmp_path, RECT_YAML + f"feeder: {{max_length: {n}}}\n", ConfigError, "feeder.max_length",
          "expected a whole number from 1 to 1000")
 
 
 def test_feeder_alternate_not_a_bool(tmp_path):
-    _bad(tmp_path, SQUARE + 'feeder: {alternate: "yes"}\n', ConfigError, "feeder.alternate",
+    _bad(tmp_path, RECT_YAML + 'feeder: {alternate: "yes"}\n', ConfigError, "feeder.alternate",
          "expected true or false, got 'yes'")
 
 
 @pytest.mark.parametrize("width", ["-1", "0", ".inf"])
 def test_feeder_bad_belt_width(tmp_path, width):
-    _bad(tmp_path, SQUARE + f"feeder: {{belt_width: {width}}}\n", ConfigError,
+    _bad(tmp_path, RECT_YAML + f"feeder: {{belt_width: {width}}}\n", ConfigError,
          "feeder.belt_width", "expected")
 
 
 def test_feeder_settings_are_read(tmp_path):
-    pf = load_part_file(_write(tmp_path, SQUARE + "feeder: {model: conveyor, delta_deg: [20, 160], "
+    pf = load_part_file(_write(tmp_path, RECT_YAML + "feeder: {model: conveyor, delta_deg: [20, 160], "
                                          "beta_deg: [15, 60], alternate: false, belt_width: 50, "
                                          "max_length: 5}\n"))
     f = pf.feeder
@@ -573,7 +566,7 @@ def test_feeder_settings_are_read(tmp_path):
 
 
 def test_feeder_defaults(tmp_path):
-    pf = load_part_file(_write(tmp_path, SQUARE))
+    pf = load_part_file(_write(tmp_path, RECT_YAML))
     assert pf.feeder == FeederSpec()
     assert pf.friction_given is False
     assert pf.friction.mu_lo == 0.0
@@ -654,27 +647,27 @@ def test_default_com_is_the_centroid_of_outline_minus_holes(tmp_path):
 
 
 def test_given_com_is_used(tmp_path):
-    part = load_part_file(_write(tmp_path, SQUARE + "com: [0.5, 0.25]\n")).part
+    part = load_part_file(_write(tmp_path, RECT_YAML + "com: [0.5, 0.25]\n")).part
     assert part.com.tolist() == [0.5, 0.25]
     assert part.com_given
     assert part.symmetry == 1  # the com breaks the rectangle's 2-fold symmetry
 
 
 def test_single_mu(tmp_path):
-    f = load_part_file(_write(tmp_path, SQUARE + "friction: {mu: 0.3}\n")).friction
+    f = load_part_file(_write(tmp_path, RECT_YAML + "friction: {mu: 0.3}\n")).friction
     assert not f.is_range
     assert f.mu_lo == f.mu_hi == 0.3
 
 
 def test_mu_range(tmp_path):
-    pf = load_part_file(_write(tmp_path, SQUARE + "friction: {mu: [0.2, 0.4]}\n"))
+    pf = load_part_file(_write(tmp_path, RECT_YAML + "friction: {mu: [0.2, 0.4]}\n"))
     assert pf.friction_given
     assert pf.friction.is_range
     assert (pf.friction.mu_lo, pf.friction.mu_hi) == (0.2, 0.4)
 
 
 def test_name_defaults_to_the_file_stem(tmp_path):
-    assert load_part_file(_write(tmp_path, SQUARE, "my-part.yaml")).part.name == "my-part"
+    assert load_part_file(_write(tmp_path, RECT_YAML, "my-part.yaml")).part.name == "my-part"
 
 
 def _rounded_corner_expected():
@@ -715,9 +708,9 @@ def test_bundled_rounded_rectangle_as_svg(tmp_path):
 
 def test_min_margin_deg_is_read_and_checked(tmp_path):
     p = tmp_path / "part.yaml"
-    p.write_text(SQUARE + "feeder: {min_margin_deg: 2}\n")
+    p.write_text(RECT_YAML + "feeder: {min_margin_deg: 2}\n")
     assert load_part_file(p).feeder.min_margin == pytest.approx(math.radians(2))
-    _bad(tmp_path, SQUARE + "feeder: {min_margin_deg: -1}\n", ConfigError,
+    _bad(tmp_path, RECT_YAML + "feeder: {min_margin_deg: -1}\n", ConfigError,
          "feeder.min_margin_deg", "expected a number >= 0")
-    _bad(tmp_path, SQUARE + "feeder: {min_margin_deg: 50}\n", ConfigError,
+    _bad(tmp_path, RECT_YAML + "feeder: {min_margin_deg: 50}\n", ConfigError,
          "feeder.min_margin_deg", "expected degrees from 0 to 45")

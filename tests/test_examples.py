@@ -3,11 +3,9 @@
 import os
 import subprocess
 import sys
-from pathlib import Path
 
 import pytest
-
-ROOT = Path(__file__).resolve().parent.parent
+from shared import ROOT, bundled_path
 
 
 def run(script, *args):
@@ -37,6 +35,6 @@ def test_centre_of_mass_example_shows_the_hull_centroid_plan_failing():
 
 
 def test_friction_study_recommends_a_surface():
-    out = run("friction_study.py", ROOT / "configs" / "parts" / "rectangle.yaml")
+    out = run("friction_study.py", bundled_path("rectangle"))
     assert "critical mu of rectangle-2x1: 0.5, 2" in out
     assert "rectangle-2x1 push: 1 push for mu in [0.55" in out
