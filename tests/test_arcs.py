@@ -4,37 +4,33 @@ length cap, and seeded random polygons against the set-based oracle
 (tests/oracle.py, feederplan 0.1's planner) with every plan proved."""
 
 import os
-import sys
 
-sys.path.insert(0, os.path.dirname(__file__))
+import numpy as np
+import polygons
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from oracle import oracle_length
+from shared import TRIANGLE_VERTICES, rect_part
 
-import numpy as np  # noqa: E402
-import pytest  # noqa: E402
-from hypothesis import HealthCheck, given, settings  # noqa: E402
-from hypothesis import strategies as st  # noqa: E402
-from oracle import oracle_length  # noqa: E402
-from polygons import convex_polygon, star_polygon  # noqa: E402
-
-from feederplan.errors import NoPlanError  # noqa: E402
-from feederplan.geometry.part import make_part  # noqa: E402
-from feederplan.mechanics.friction import Friction  # noqa: E402
-from feederplan.mechanics.funnels import push_function  # noqa: E402
-from feederplan.mechanics.vote import vote_curve  # noqa: E402
-from feederplan.planning.arcs import cover, free_plan, span_of, step_map  # noqa: E402
+from feederplan.errors import NoPlanError
+from feederplan.geometry.part import make_part
+from feederplan.mechanics.friction import Friction
+from feederplan.mechanics.funnels import push_function
+from feederplan.mechanics.vote import vote_curve
+from feederplan.planning.arcs import cover, free_plan, span_of, step_map
 from feederplan.planning.conveyor import fence_sides
-from feederplan.planning.feeder import FeederSpec  # noqa: E402
-from feederplan.planning.fences import fence_plan  # noqa: E402
-from feederplan.planning.push import push_actions  # noqa: E402
-from feederplan.planning.solver import shortest_length, solve  # noqa: E402
-from feederplan.planning.verify import prove_plan  # noqa: E402
+from feederplan.planning.feeder import FeederSpec
+from feederplan.planning.fences import fence_plan
+from feederplan.planning.push import push_actions
+from feederplan.planning.solver import shortest_length, solve
+from feederplan.planning.verify import prove_plan
 
-RECT = [[0, 0], [2, 0], [2, 1], [0, 1]]
-TRIANGLE = [[0, 0], [4, 0], [0, 3]]
 ATAN_HALF = np.arctan(0.5)
 
 
 def rect_map():
-    return step_map([push_function(vote_curve(make_part(RECT)), np.pi / 2)], np.pi)
+    return step_map([push_function(vote_curve(rect_part()), np.pi / 2)], np.pi)
 
 
 # ---------------------------------------------------------------------------
@@ -92,7 +88,7 @@ def test_cover_of_arcs_on_the_circle():
 
 
 def test_triangle_fences_at_mu_03():
-    vc = vote_curve(make_part(TRIANGLE))
+    vc = vote_curve(make_part(TRIANGLE_VERTICES))
     fs = fence_sides(vc, 2 * np.pi, Friction(0.3), (np.radians(10), np.radians(70)))
     plan = fence_plan({k: (v.map, v.offsets) for k, v in fs.items()})
     assert plan.length == 4
@@ -101,9 +97,9 @@ def test_triangle_fences_at_mu_03():
     assert plan.margin > np.radians(1)
 
 
-def test_fences_that_cannot_alternate_have_no_plan():
+def test_fences_that_cannot_alternate_have_no_plan(rect):
     # at mu = 3 every left fence rolls the rectangle; alternating fences cannot be built
-    vc = vote_curve(make_part(RECT))
+    vc = vote_curve(rect)
     fs = fence_sides(vc, np.pi, Friction(3.0), (np.radians(5), np.radians(15)))
     sides = {k: (v.map, v.offsets) for k, v in fs.items()}
     assert sides["left"][0] is None or sides["right"][0] is None
@@ -118,7 +114,7 @@ def test_fences_that_cannot_alternate_have_no_plan():
 
 
 def test_proof_rejects_a_broken_plan():
-    part = make_part(TRIANGLE)
+    part = make_part(TRIANGLE_VERTICES)
     plan = solve(part, Friction(0.3), FeederSpec("conveyor"), n_starts=1000)
     assert plan.verification.proved and plan.verification.method == "proof"
     broken = list(plan.steps)
@@ -137,7 +133,7 @@ def test_proof_refuses_curved_outlines():
 
 
 def test_proof_says_when_a_fence_jams():
-    part = make_part(TRIANGLE)
+    part = make_part(TRIANGLE_VERTICES)
     plan = solve(part, Friction(0.3), FeederSpec("conveyor"), n_starts=1000)
     from dataclasses import replace
     steep = [replace(plan.steps[0], beta=np.radians(80))] + list(plan.steps[1:])
@@ -151,8 +147,8 @@ def test_proof_says_when_a_fence_jams():
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
-def test_200_vertex_polygons_get_their_shortest_push_plan(seed):
-    part = make_part(star_polygon(200, seed))
+def test_200_vertex_polygons_get_their_shortest_push_plan(random_polygon, seed):
+    part = make_part(random_polygon(200, seed, "star"))
     plan = solve(part, Friction(0.0), n_starts=2000)
     assert plan.length >= 9            # long plans are normal at mu = 0
     assert plan.verification.proved
@@ -161,8 +157,8 @@ def test_200_vertex_polygons_get_their_shortest_push_plan(seed):
         solve(part, Friction(0.0), FeederSpec(max_length=plan.length - 1), n_starts=1000)
 
 
-def test_a_1000_vertex_polygon_plans_and_proves():
-    part = make_part(star_polygon(1000, 5))
+def test_a_1000_vertex_polygon_plans_and_proves(random_polygon):
+    part = make_part(random_polygon(1000, 5, "star"))
     plan = solve(part, Friction(0.0), n_starts=1000)
     assert plan.verification.proved and plan.length > 10
 
@@ -178,7 +174,7 @@ ORACLE_STATES = 200
 
 
 def _polygon(kind, n, seed):
-    return (convex_polygon if kind == "convex" else star_polygon)(n, seed)
+    return polygons.random_polygon(n, seed, kind)
 
 
 #: Conveyor designs at mu = 0 of parts with more hull vertices than this are long
@@ -232,8 +228,8 @@ def test_conveyor_ranges_are_sound(kind, n, seed):
     assert want is None or plan.length <= want
 
 
-def test_push_actions_are_friction_proof_when_they_can_be():
-    vc = vote_curve(make_part(RECT))
+def test_push_actions_are_friction_proof_when_they_can_be(rect):
+    vc = vote_curve(rect)
     maps = push_actions(vc, np.pi, Friction(0.2, 0.4), FeederSpec())
     assert maps and all(m.label.tau_lo == m.label.tau_hi for m in maps)
     th = np.arctan(0.2)

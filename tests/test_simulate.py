@@ -12,12 +12,13 @@ import math
 import os
 import sys
 from dataclasses import replace
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 mujoco = pytest.importorskip("mujoco")
+
+from shared import BUNDLED_YAML, TRIANGLE_VERTICES  # noqa: E402
 
 from feederplan import sim  # noqa: E402
 from feederplan.errors import FeederplanError  # noqa: E402
@@ -28,11 +29,8 @@ from feederplan.mechanics.vote import vote_curve  # noqa: E402
 from feederplan.planning import solve  # noqa: E402
 from feederplan.planning.feeder import FeederSpec  # noqa: E402
 from feederplan.planning.verify import simulate as rules  # noqa: E402
-from feederplan.readwrite.config import load_part_file  # noqa: E402
 
-RECT = make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="rectangle", units="cm")
-TRI = make_part([[0, 0], [4, 0], [0, 3]], name="triangle-3-4-5", units="cm")
-PARTS = Path(__file__).resolve().parent.parent / "configs" / "parts"
+TRI = make_part(TRIANGLE_VERTICES, name="triangle-3-4-5", units="cm")
 FULL = os.environ.get("FEEDERPLAN_SIM_FULL") == "1"
 #: Cases kept this far (radians) from every voting and funnel boundary.
 CLEAR = np.radians(5.0)
@@ -77,8 +75,8 @@ def test_require_mujoco_with_mujoco():
 # The model
 # --------------------------------------------------------------------------
 
-def test_rig_follows_simulation_md():
-    rig = sim.make_rig(RECT)
+def test_rig_follows_simulation_md(rect):
+    rig = sim.make_rig(rect)
     m = rig.model
     assert rig.scale == pytest.approx(sim.PART_SIZE / 2.0)
     assert m.opt.cone == mujoco.mjtCone.mjCONE_ELLIPTIC
@@ -94,11 +92,11 @@ def test_rig_follows_simulation_md():
     assert rig.fence_half_length > sim.MAX_PUSH + sim.PART_SIZE
 
 
-def test_fence_friction_acts_along_the_fence_only():
+def test_fence_friction_acts_along_the_fence_only(rect):
     """MuJoCo's contact frame for the fence: first tangent vertical, second along x."""
-    r = sim.push_once(RECT, math.radians(30), math.radians(70), 0.3, max_push=0.01,
+    r = sim.push_once(rect, math.radians(30), math.radians(70), 0.3, max_push=0.01,
                       settle_distance=1.0)
-    rig = sim.make_rig(RECT)
+    rig = sim.make_rig(rect)
     d = rig.data
     frames = [c.frame.reshape(3, 3) for c in d.contact
               if {int(c.geom[0]), int(c.geom[1])} == {rig.fence_geom, rig.hull_geom}]
@@ -111,9 +109,9 @@ def test_fence_friction_acts_along_the_fence_only():
     assert fr[0] <= 1e-3 and fr[1] == pytest.approx(0.3)
 
 
-def test_slab_inertia_of_a_rectangle():
+def test_slab_inertia_of_a_rectangle(rect):
     m = 0.05
-    i = sim._slab_inertia(RECT, 0.05, m, 0.004)        # a 0.1 x 0.05 m plate
+    i = sim._slab_inertia(rect, 0.05, m, 0.004)        # a 0.1 x 0.05 m plate
     assert i[2] == pytest.approx(m * (0.1 ** 2 + 0.05 ** 2) / 12)
     assert i[0] == pytest.approx(m * (0.05 ** 2 + 0.004 ** 2) / 12)
     assert i[3] == pytest.approx(0.0, abs=1e-12)
@@ -138,62 +136,62 @@ SENSE_CASES = [
 
 
 @pytest.mark.parametrize("phi0, delta, mu", SENSE_CASES)
-def test_single_push_matches_voting_rule(phi0, delta, mu):
+def test_single_push_matches_voting_rule(rect, phi0, delta, mu):
     phi0, delta = rad(phi0, delta)
-    sense, final, p, gap = rules_for_push(RECT, phi0, delta, mu)
+    sense, final, p, gap = rules_for_push(rect, phi0, delta, mu)
     assert abs(gap) > CLEAR and p.margin(np.array([phi0]))[0] > CLEAR    # a clear case
-    r = sim.push_once(RECT, phi0, delta, mu)
+    r = sim.push_once(rect, phi0, delta, mu)
     assert not r.rolled
     assert r.sense == sense
     assert mod_distance(r.phi, final) < math.radians(1.0)
 
 
 @pytest.mark.parametrize("phi0", [62.0, 62.9, 64.0, 64.9])
-def test_orientation_threshold_of_the_rectangle(phi0):
+def test_orientation_threshold_of_the_rectangle(rect, phi0):
     """docs/mechanics.md: under a normal push (mu = 0) the rectangle turns onto
     a long edge below phi = atan(2) = 63.43 deg and onto a short edge above."""
     phi0 = math.radians(phi0)
-    sense, final, _, _ = rules_for_push(RECT, phi0, math.pi / 2, 0.0)
+    sense, final, _, _ = rules_for_push(rect, phi0, math.pi / 2, 0.0)
     assert final == pytest.approx(0.0 if phi0 < math.atan(2.0) else math.pi / 2)
-    r = sim.push_once(RECT, phi0, math.pi / 2, 0.0)
+    r = sim.push_once(rect, phi0, math.pi / 2, 0.0)
     assert (r.sense, r.rolled) == (sense, False)
     assert mod_distance(r.phi, final) < math.radians(1.0)
 
 
 @pytest.mark.parametrize("delta", [55.6, 57.6])
-def test_direction_threshold_with_sticking_contact(delta):
+def test_direction_threshold_with_sticking_contact(rect, delta):
     """phi0 = 30 deg, mu = 1 (the contact sticks): psi = 56.57 deg, so a
     push below it turns the part anticlockwise, above it clockwise."""
     phi0, delta = rad(30.0, delta)
-    sense, final, _, _ = rules_for_push(RECT, phi0, delta, 1.0)
-    r = sim.push_once(RECT, phi0, delta, 1.0)
+    sense, final, _, _ = rules_for_push(rect, phi0, delta, 1.0)
+    r = sim.push_once(rect, phi0, delta, 1.0)
     assert (r.sense, r.rolled) == (sense, False)
     assert mod_distance(r.phi, final) < math.radians(1.0)
 
 
 @pytest.mark.parametrize("mu", [0.62, 0.70])
-def test_friction_threshold_with_sliding_contact(mu):
+def test_friction_threshold_with_sliding_contact(rect, mu):
     """phi0 = 30 deg, delta = 30 deg (the contact slides on the cone's edge,
     tau = 90 - theta): the sense changes at theta = 33.43 deg, mu = 0.660."""
     phi0, delta = rad(30.0, 30.0)
-    sense, final, _, _ = rules_for_push(RECT, phi0, delta, mu)
-    r = sim.push_once(RECT, phi0, delta, mu)
+    sense, final, _, _ = rules_for_push(rect, phi0, delta, mu)
+    r = sim.push_once(rect, phi0, delta, mu)
     assert (r.sense, r.rolled) == (sense, False)
     assert mod_distance(r.phi, final) < math.radians(1.0)
 
 
-def test_push_without_a_sink_keeps_rolling():
+def test_push_without_a_sink_keeps_rolling(rect):
     """mu = 3 > 2 and delta = 10 deg < 90 - theta: no edge of the rectangle is stable."""
     phi0, delta = rad(20.0, 10.0)
-    _, _, p, _ = rules_for_push(RECT, phi0, delta, 3.0)
+    _, _, p, _ = rules_for_push(rect, phi0, delta, 3.0)
     assert p.rolls
-    r = sim.push_once(RECT, phi0, delta, 3.0, max_push=0.4)
+    r = sim.push_once(rect, phi0, delta, 3.0, max_push=0.4)
     assert r.rolled and r.sense == p.sense
     assert r.turned * p.sense > math.radians(100)        # past an edge without stopping
 
 
-def test_push_result_records_poses():
-    r = sim.push_once(RECT, math.radians(10), math.radians(90), 0.3)
+def test_push_result_records_poses(rect):
+    r = sim.push_once(rect, math.radians(10), math.radians(90), 0.3)
     assert r.poses.shape[1] == 4 and r.fence.shape == (len(r.poses), 2)
     t, x, y, a = r.poses.T
     assert np.all(np.diff(t) > 0) and a[0] == pytest.approx(math.radians(10))
@@ -206,11 +204,11 @@ def test_push_result_records_poses():
     (dict(delta=0.0), r"delta: expected a push direction in \(0, 180\) deg, got 0 deg"),
     (dict(mu=-0.1), "mu: expected a finite friction coefficient >= 0, got -0.1"),
 ])
-def test_push_once_rejects_bad_input(kw, msg):
+def test_push_once_rejects_bad_input(rect, kw, msg):
     args = dict(phi0=0.2, delta=1.0, mu=0.3)
     args.update(kw)
     with pytest.raises(FeederplanError, match=msg):
-        sim.push_once(RECT, **args)
+        sim.push_once(rect, **args)
 
 
 # --------------------------------------------------------------------------
@@ -221,18 +219,14 @@ def _plan(part, model, mu=0.3):
     return solve(part, Friction(mu), FeederSpec(model), n_starts=2000)
 
 
-def _bundled(name):
-    return load_part_file(PARTS / name).part
-
-
-def test_run_plan_records_steps():
-    plan = _plan(RECT, "push")
-    run = sim.run_plan(RECT, plan, 0.3, math.radians(40.0))
+def test_run_plan_records_steps(rect):
+    plan = _plan(rect, "push")
+    run = sim.run_plan(rect, plan, 0.3, math.radians(40.0))
     assert len(run.steps) == plan.length and run.matched
     for k, s in enumerate(run.steps):
-        pred = rules(vote_curve(RECT), "push", plan.steps[:k + 1], 0.3, np.array([run.phi0]))[0][0]
+        pred = rules(vote_curve(rect), "push", plan.steps[:k + 1], 0.3, np.array([run.phi0]))[0][0]
         assert s.predicted == pytest.approx(float(pred))
-        assert min(mod_distance(s.measured, o, RECT.period) for o in s.possible) < sim.MATCH_TOL
+        assert min(mod_distance(s.measured, o, rect.period) for o in s.possible) < sim.MATCH_TOL
     # the second push starts where the first ended, turned by alpha
     assert run.steps[1].phi_in == pytest.approx((run.steps[0].measured + plan.steps[1].alpha)
                                                 % (2 * np.pi))
@@ -260,14 +254,14 @@ def test_conveyor_fence_that_jams_is_reported():
     assert math.isnan(run.final)
 
 
-ALL_PLANS = [(p.name, m) for p in sorted(PARTS.glob("*.yaml")) for m in ("push", "conveyor")]
+ALL_PLANS = [(p.name, m) for p in BUNDLED_YAML for m in ("push", "conveyor")]
 
 
 @pytest.mark.parametrize("name, model", ALL_PLANS)
-def test_bundled_plans_orient_the_part(name, model):
+def test_bundled_plans_orient_the_part(bundled_part, name, model):
     """Every bundled part, both models: 5 random starts by default, the
     issue's 20 with FEEDERPLAN_SIM_FULL=1."""
-    part = _bundled(name)
+    part = bundled_part(name)
     plan = _plan(part, model)
     starts = 20 if FULL else 5
     rep = sim.simulate_plan(part, plan, starts=starts, jobs=2)
@@ -287,8 +281,8 @@ def test_plan_without_its_first_fence_fails():
             assert mod_distance(r.predicted, r.target, TRI.period) > sim.MATCH_TOL
 
 
-def test_report_is_json_and_reproducible():
-    hexagon = _bundled("hexagon.yaml")
+def test_report_is_json_and_reproducible(bundled_part):
+    hexagon = bundled_part("hexagon.yaml")
     plan = _plan(hexagon, "push")
     a = sim.simulate_plan(hexagon, plan, starts=2, seed=3)
     b = sim.simulate_plan(hexagon, plan, starts=2, seed=3, jobs=2)
@@ -300,9 +294,9 @@ def test_report_is_json_and_reproducible():
         list(np.random.default_rng(3).uniform(0, 2 * np.pi, 2)))
 
 
-def test_friction_range_cycles_through_samples():
-    plan = solve(RECT, Friction(0.2, 0.4), FeederSpec("push"), n_starts=1000)
-    rep = sim.simulate_plan(RECT, plan, starts=3, jobs=2)
+def test_friction_range_cycles_through_samples(rect):
+    plan = solve(rect, Friction(0.2, 0.4), FeederSpec("push"), n_starts=1000)
+    rep = sim.simulate_plan(rect, plan, starts=3, jobs=2)
     assert [r.mu for r in rep.runs] == pytest.approx([0.2, 0.3, 0.4])
     assert rep.mu == pytest.approx((0.2, 0.3, 0.4))
 
@@ -310,33 +304,33 @@ def test_friction_range_cycles_through_samples():
 @pytest.mark.parametrize("kw, msg", [(dict(starts=0), "starts: expected a whole number >= 1, got 0"),
                                      (dict(jobs=0), "jobs: expected a whole number >= 1, got 0"),
                                      (dict(mu=-1.0), "mu: expected friction values >= 0")])
-def test_simulate_plan_rejects_bad_input(kw, msg):
+def test_simulate_plan_rejects_bad_input(rect, kw, msg):
     with pytest.raises(FeederplanError, match=msg):
-        sim.simulate_plan(RECT, _plan(RECT, "push"), **kw)
+        sim.simulate_plan(rect, _plan(rect, "push"), **kw)
 
 
 # --------------------------------------------------------------------------
 # Movies
 # --------------------------------------------------------------------------
 
-def test_write_movie_gif(tmp_path):
+def test_write_movie_gif(rect, tmp_path):
     from PIL import Image
 
-    plan = _plan(RECT, "push")
-    run = sim.run_plan(RECT, plan, 0.3, math.radians(40.0))
-    out = sim.write_movie(RECT, run, tmp_path / "run.gif", frames_per_step=3)
+    plan = _plan(rect, "push")
+    run = sim.run_plan(rect, plan, 0.3, math.radians(40.0))
+    out = sim.write_movie(rect, run, tmp_path / "run.gif", frames_per_step=3)
     assert out.stat().st_size > 0
     with Image.open(out) as im:
         assert im.n_frames == 3 * plan.length
 
 
-def test_write_movie_of_one_push(tmp_path):
-    r = sim.push_once(RECT, math.radians(20), math.radians(90), 0.0)
-    out = sim.write_movie(RECT, r, tmp_path / "push.gif", frames_per_step=2)
+def test_write_movie_of_one_push(rect, tmp_path):
+    r = sim.push_once(rect, math.radians(20), math.radians(90), 0.0)
+    out = sim.write_movie(rect, r, tmp_path / "push.gif", frames_per_step=2)
     assert out.stat().st_size > 0
 
 
-def test_write_movie_rejects_unknown_suffix(tmp_path):
-    r = sim.push_once(RECT, math.radians(20), math.radians(90), 0.0)
+def test_write_movie_rejects_unknown_suffix(rect, tmp_path):
+    r = sim.push_once(rect, math.radians(20), math.radians(90), 0.0)
     with pytest.raises(FeederplanError, match=r"expected a \.gif or \.mp4 file name, got '.*run\.avi'"):
-        sim.write_movie(RECT, r, tmp_path / "run.avi")
+        sim.write_movie(rect, r, tmp_path / "run.avi")
