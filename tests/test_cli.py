@@ -360,7 +360,7 @@ def _check_resting_edge(edge, orientation_deg, hull):
     assert e[0, 0] < e[1, 0]
 
 
-def test_stable_json_rectangle_frictionless_normal_push(run_cli):
+def test_stable_json_rectangle_frictionless_normal_push(rect_vertices, run_cli):
     code, out, err = run_cli(["stable", RECT, "--mu", "0", "--delta", "90", "--json"])
     assert code == 0 and err == ""
     d = json.loads(out)
@@ -369,7 +369,7 @@ def test_stable_json_rectangle_frictionless_normal_push(run_cli):
     stable = d["stable"]
     assert len(stable) == 4
     assert [s["orientation_deg"] for s in stable] == pytest.approx([0, 90, 180, 270])
-    hull = [[0, 0], [2, 0], [2, 1], [0, 1]]
+    hull = rect_vertices
     # funnels: +- atan(2) about resting on a long side, +- atan(1/2) on a short one
     half = {0: math.degrees(math.atan(2)), 90: math.degrees(math.atan(0.5))}
     for s in stable:
@@ -443,7 +443,7 @@ def _solve_json(run_cli, *extra):
     return json.loads(out)
 
 
-def test_solve_json_push(run_cli):
+def test_solve_json_push(rect_vertices, run_cli):
     d = _solve_json(run_cli)
     for key in ("model", "length", "symmetry", "margin_deg", "verified", "final", "steps"):
         assert key in d
@@ -456,7 +456,7 @@ def test_solve_json_push(run_cli):
     final = d["final"]
     assert {"orientation_deg", "edge"} <= set(final)
     # the final edge rests on the fence, modulo the part's symmetry
-    hull = [[0, 0], [2, 0], [2, 1], [0, 1]]
+    hull = rect_vertices
     period = 360 / d["symmetry"]
     turned = [final["orientation_deg"] + k * period for k in range(d["symmetry"])]
     lows = [_rotate(hull, phi)[:, 1].min() for phi in turned]
