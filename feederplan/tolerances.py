@@ -44,6 +44,10 @@ MARGIN_TOL = 2e-4
 #: Fence offsets closer than this are one offset.
 OFFSET_TOL = 1e-9
 
+#: The proof for a tolerance class grows each blocked interval by the margin the planner keeps, less
+#: this fraction of it: a start exactly at the margin is the planner's own boundary case.
+CLASS_MARGIN_SLACK = 1e-6
+
 #: Grid step of the extra push directions tried on curved parts.
 CURVED_TAU_STEP = math.radians(2.0)
 

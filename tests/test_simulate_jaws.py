@@ -185,7 +185,7 @@ def test_one_squeeze_does_not_orient_the_rectangle(rect):
 def test_push_grasp_plan_step_runs_the_push_first(rect):
     plan = rectangle_plan(rect)
     plan.model = "push-grasp"
-    plan.steps[0].action = "push-grasp"
+    plan.steps[0].action, plan.steps[0].delta = "push-grasp", np.pi / 2     # a plan file's default delta
     run = sim.run_plan(rect, plan, 0.3, math.radians(35.0))
     assert run.steps[0].action == "push-grasp" and run.steps[0].squeeze.push_first
     assert not math.isnan(run.steps[0].squeeze.pushed) and run.steps[0].delta == pytest.approx(np.pi / 2)
@@ -202,7 +202,8 @@ def test_jaw_plan_with_an_unknown_action(rect):
 def test_unknown_plan_model(rect):
     plan = rectangle_plan(rect)
     plan.model = "grasp"
-    with pytest.raises(FeederplanError, match="plan.model: expected 'push', 'conveyor', 'squeeze' or 'push-grasp'"):
+    with pytest.raises(FeederplanError, match="plan.model: expected one of 'push', 'conveyor', 'squeeze', "
+                       "'push-grasp', got 'grasp' \\(did you mean 'push-grasp'\\?\\)"):
         sim.run_plan(rect, plan, 0.3, 0.2)
 
 

@@ -14,8 +14,8 @@ import numpy as np
 
 from ..errors import ConfigError
 
-__all__ = ["PICTURE_SUFFIXES", "add_part_command", "check_output", "load_part", "parse_mu", "report_written",
-           "save_picture"]
+__all__ = ["PICTURE_SUFFIXES", "add_part_command", "add_tolerance_options", "check_output", "load_part", "parse_mu",
+           "report_written", "save_picture", "tolerance_for"]
 
 PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
 
@@ -93,6 +93,26 @@ def load_part(args):
     pf = load_part_file(args.part)
     friction = parse_mu(args.mu) if getattr(args, "mu", None) is not None else pf.friction
     return pf, friction
+
+
+def add_tolerance_options(parser) -> None:
+    """``--tolerance`` and ``--com-tolerance``: the tolerance class a plan holds for."""
+    parser.add_argument("--tolerance", type=float, metavar="LENGTH",
+                        help="how far each vertex of a real part may lie from the drawing, in the part's units "
+                        "(overrides the file; default 1e-3 of the part's size; 0 takes the drawing as exact)")
+    parser.add_argument("--com-tolerance", type=float, metavar="LENGTH",
+                        help="how far the real centre of mass may lie from the drawn one (overrides the file; "
+                        "default 1e-3 of the part's size)")
+
+
+def tolerance_for(args, pf):
+    """The tolerance class of a command: ``--tolerance``/``--com-tolerance``, else the part file's, else the default."""
+    from ..geometry.tolerance import check_tolerance
+
+    o, c = getattr(args, "tolerance", None), getattr(args, "com_tolerance", None)
+    o = None if o is None else check_tolerance(o, "--tolerance")
+    c = None if c is None else check_tolerance(c, "--com-tolerance")
+    return pf.tolerance_class(o, c)
 
 
 def add_part_command(sub, name: str, help: str, func):

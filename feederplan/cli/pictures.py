@@ -12,7 +12,16 @@ from __future__ import annotations
 import numpy as np
 
 from ..errors import ConfigError
-from .common import PICTURE_SUFFIXES, add_part_command, check_output, load_part, report_written, save_picture
+from .common import (
+    PICTURE_SUFFIXES,
+    add_part_command,
+    add_tolerance_options,
+    check_output,
+    load_part,
+    report_written,
+    save_picture,
+    tolerance_for,
+)
 
 __all__ = ["register"]
 
@@ -43,13 +52,16 @@ def _cmd_show(args):
 
     check_output(args.output, PICTURE_SUFFIXES, "-o")
     pf, _ = load_part(args)
-    vote = vote_curve(pf.part)
+    from ..geometry.tolerance import tolerant_part
+
+    tp = tolerant_part(pf.part, tolerance_for(args, pf))
+    vote = vote_curve(tp.part)
     if args.output:
         from .. import drawing
         ax = drawing.plot_part(pf.part)
         save_picture(ax.figure, args.output)
         report_written(f"picture of {pf.part.name}", args.output)
-    print(part_summary(_ResolvedPart(pf.part), vote))
+    print(part_summary(_ResolvedPart(pf.part), vote, tp))
     if pf.note:
         print(f"read from {pf.note}")
     return 0
@@ -144,6 +156,7 @@ def register(sub) -> None:
     """Add the picture commands to the subparsers ``sub``."""
     s = add_part_command(sub, "show", "describe a part; draw it with -o", _cmd_show)
     s.add_argument("-o", "--output", help="picture file (.png, .svg, .pdf)")
+    add_tolerance_options(s)
     s = add_part_command(sub, "psd", "draw the push-stability diagram", _cmd_psd)
     s.add_argument("--mu", help="friction coefficient (overrides the file)")
     s.add_argument("--resolution", type=float, default=0.5,

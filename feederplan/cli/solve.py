@@ -7,13 +7,23 @@ none (exit code 1), :func:`no_plan_json`'s object saying why.
 from __future__ import annotations
 
 import json
+import sys
 
 import numpy as np
 
 from ..errors import ConfigError, NoPlanError
 from ..planning.feeder import check_max_length, check_min_margin
 from ..planning.model import model_names
-from .common import PICTURE_SUFFIXES, add_part_command, check_output, load_part, report_written, save_picture
+from .common import (
+    PICTURE_SUFFIXES,
+    add_part_command,
+    add_tolerance_options,
+    check_output,
+    load_part,
+    report_written,
+    save_picture,
+    tolerance_for,
+)
 
 __all__ = ["no_plan_json", "register"]
 
@@ -88,9 +98,16 @@ def _cmd_solve(args):
     if args.layout and not spec.feeder.uses_belt:
         raise ConfigError(f"--layout: a fence layout is drawn for conveyor plans, got model {spec.model!r} "
                           "(add --model conveyor)")
+    tolerance = tolerance_for(args, pf)
+    if args.planner == "bitmap":    # a cross-check of the exact planner on the drawing as drawn
+        if (args.tolerance or 0) > 0 or (args.com_tolerance or 0) > 0:
+            raise ConfigError("--planner bitmap: the bitmap planner plans the drawing as exact, got a tolerance "
+                              "(drop --tolerance and --com-tolerance)")
+        from ..geometry.tolerance import Tolerance
+        tolerance = Tolerance()
     try:
         plan = solve(pf.part, friction, spec, n_starts=args.starts, where=f"{args.part}: feeder",
-                     planner=args.planner, resolution=resolution)
+                     planner=args.planner, resolution=resolution, tolerance=tolerance)
     except NoPlanError as err:
         if args.json:   # stdout stays JSON; main still says why on stderr and exits 1
             print(no_plan_json(pf.part.name, spec.model, friction, err))
@@ -102,6 +119,10 @@ def _cmd_solve(args):
         if plan.length >= LONG_PLAN or plan.margin < SMALL_MARGIN:
             hint = shorter_friction(plan)
     figures = []
+    if plan.length == 0 and (args.plot or args.layout):
+        print(f"feederplan: note: {plan.part.name} has nothing to orient: no plan trace or fence layout is drawn",
+              file=sys.stderr)
+        args.plot = args.layout = None
     layout_dxf = args.layout if args.layout and args.layout.lower().endswith(".dxf") else None
     if layout_dxf:  # ezdxf only when a drawing is asked for; built before anything is written
         from ..readwrite.layout_dxf import layout_dxf_text
@@ -139,6 +160,7 @@ def register(sub) -> None:
                    help="grid cell of the bitmap planner in degrees (default 0.5)")
     s.add_argument("--min-margin", type=float, metavar="DEG",
                    help="keep every step at least DEG from a funnel boundary (may lengthen the plan)")
+    add_tolerance_options(s)
     s.add_argument("--starts", type=int, default=10_000, help="initial orientations verified (default 10000)")
     s.add_argument("--json", action="store_true", help="print the plan as JSON")
     s.add_argument("-o", "--output", help="write the plan (.yaml or .json)")

@@ -240,17 +240,16 @@ def _merge_hull(hull: np.ndarray, eps: float) -> tuple:
     return merged, len(hull) - len(merged), float(deviation)
 
 
-def _symmetry_within(hull: np.ndarray, com: np.ndarray, eps: float, eps_com: float, k_drawn: int) -> tuple:
-    """(k, hull, centre): the largest k-fold symmetry of the hull within ``eps`` (vertex i onto
-    vertex i + n/k about the vertices' mean, the centre of mass within ``eps_com`` of it), the
-    symmetrised hull and its centre; ``(k_drawn, hull, com)`` when there is none larger."""
+def _symmetry_within(hull: np.ndarray, com: np.ndarray, eps: float, eps_com: float) -> tuple:
+    """(k_hull, hull, k, centre of mass): the largest k-fold symmetry of the hull alone within
+    ``eps`` (vertex i onto vertex i + n/k about the vertices' mean) and the hull made exactly
+    k-fold (the mean of its rotated copies); k is that of hull and centre of mass together (the
+    centre of mass within ``eps_com`` of the rotation centre, which it then becomes), else 1."""
     n = len(hull)
     centre = hull.mean(axis=0)
     rel = hull - centre
-    best = (k_drawn, hull, com)
-    if np.hypot(*(com - centre)) > eps_com + eps:
-        return best
-    for k in range(k_drawn + 1, n + 1):
+    best = (1, hull)
+    for k in range(2, n + 1):
         if n % k:
             continue
         shift = n // k
@@ -262,8 +261,11 @@ def _symmetry_within(hull: np.ndarray, com: np.ndarray, eps: float, eps_com: flo
         copies = np.stack(copies)
         mean = copies.mean(axis=0)
         if np.max(np.hypot(*(copies - mean).transpose(2, 0, 1))) <= 2.0 * eps:
-            best = (k, mean + centre, centre)
-    return best
+            best = (k, mean + centre)
+    k_hull, sym = best
+    if k_hull > 1 and np.hypot(*(com - centre)) <= eps_com + eps:
+        return k_hull, sym, k_hull, centre
+    return k_hull, sym, 1, com
 
 
 def tolerant_part(part: Part, tolerance: Optional[Tolerance]) -> TolerantPart:
@@ -295,11 +297,11 @@ def tolerant_part(part: Part, tolerance: Optional[Tolerance]) -> TolerantPart:
     n_merged, grown, new = 0, eps, part
     if not part.curved:
         h2, n_merged, deviation = _merge_hull(hull, eps)
-        k, h3, c3 = _symmetry_within(h2, com, eps + deviation, eps_c, 1)
+        k_hull, h3, k, c3 = _symmetry_within(h2, com, eps + deviation, eps_c)
         if k < part.symmetry:        # merging broke the drawing's exact symmetry: keep the drawn hull
             h2, n_merged, deviation = hull, 0, 0.0
-            k, h3, c3 = part.symmetry, hull, com
-        if n_merged or k != part.symmetry:
+            k_hull, h3, k, c3 = part.symmetry, hull, part.symmetry, com
+        if n_merged or k != part.symmetry or k_hull > 1 and not np.array_equal(h3, h2):
             grown = eps + deviation + float(np.max(np.hypot(*(h3 - h2).T)))
             eps_c += float(np.hypot(*(np.asarray(c3) - com)))
             new = replace(part, hull=h3, com=np.asarray(c3, dtype=float), symmetry=int(k),

@@ -24,7 +24,7 @@ References
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 
 import numpy as np
@@ -32,7 +32,7 @@ import numpy as np
 from ..errors import InternalError
 from ..mechanics.funnels import PushFunction, push_function
 from ..mechanics.vote import VoteCurve, wrap
-from ..tolerances import CRITICAL_TAU_TOL, CURVED_TAU_STEP, FINAL_TOL, ORIENT_TOL
+from ..tolerances import CLASS_MARGIN_SLACK, CRITICAL_TAU_TOL, CURVED_TAU_STEP, FINAL_TOL, ORIENT_TOL
 from .arcs import StepMap, step_map
 from .model import NotProved
 
@@ -174,16 +174,23 @@ def blocked_regions(vote: VoteCurve, t0: float, t1: float):
     return (np.concatenate([r0, vote.phi[j]]), np.concatenate([r1, vote.phi[j]]))
 
 
-def tau_map(vote: VoteCurve, period: float, ts: TauSet, label=None) -> StepMap | None:
-    """The step map of an action whose tau runs over ``ts`` (None if it may roll the part)."""
+def tau_map(vote: VoteCurve, period: float, ts: TauSet, label=None, grow: float = 0.0) -> StepMap | None:
+    """The step map of an action whose tau runs over ``ts`` (None if it may roll the part).
+
+    ``grow`` (radians) widens every blocked interval on both sides: for a
+    tolerance class, how far its stable orientations and corner breakpoints
+    may move together (:meth:`FeederModel.margin_floor`); the map is then
+    one of the class (``across``).
+    """
     if ts.rolls:
         return None
     blocked = None
-    if ts.hi > ts.lo or len(ts.reps) > 1:
+    if ts.hi > ts.lo or len(ts.reps) > 1 or grow > 0:
         blocked = blocked_regions(vote, ts.lo, ts.hi)
         b = np.concatenate([np.asarray(p.breakpoints) for p in ts.reps])
-        blocked = (np.concatenate([blocked[0], b]), np.concatenate([blocked[1], b]))
-    return step_map(ts.reps, period, blocked, label=label)
+        blocked = (np.concatenate([blocked[0], b]) - grow, np.concatenate([blocked[1], b]) + grow)
+    m = step_map(ts.reps, period, blocked, label=label)
+    return m if m is None or grow == 0 else replace(m, across=True)
 
 
 def tau_functions(vote: VoteCurve, t0: float, t1: float, index: int, bounds=None) -> tuple:
@@ -209,7 +216,7 @@ def tau_functions(vote: VoteCurve, t0: float, t1: float, index: int, bounds=None
                         "for some friction value (the part rolls)")
     bl = blocked_regions(vote, ts.lo, ts.hi)
     b = np.concatenate([np.asarray(p.breakpoints) for p in ts.reps])
-    grow = 0.0 if bounds is None else 2.0 * bounds.orientation
+    grow = 0.0 if bounds is None else 2.0 * bounds.orientation * (1.0 - CLASS_MARGIN_SLACK)
     return ts.reps, (np.concatenate([bl[0], b]) - grow, np.concatenate([bl[1], b]) + grow)
 
 

@@ -153,6 +153,11 @@ class StepMap:
         Every outcome modulo ``period``, sorted and distinct.
     label : object
         What the action is (its parameters), for the caller.
+    across : bool
+        The action of a tolerance class, whose parts turn as if each
+        contact had its own representative: a point may end at any outcome
+        between the lowest and the highest of its cell's (the runs' spans
+        are that already).
     """
 
     period: float
@@ -161,6 +166,7 @@ class StepMap:
     outcomes: np.ndarray
     values: np.ndarray
     label: Any = None
+    across: bool = False
 
     @property
     def n_cells(self) -> int:
@@ -212,11 +218,17 @@ class StepMap:
         c = np.searchsorted(lo2, xs, side="right") - 1
         inside = xs < hi2[c]
         ci = np.mod(c, K)
-        out = [self.outcomes[ci[inside]].ravel()]
         v = self.values
+        out = [self.outcomes[ci[inside]].ravel()]
+        if self.across:
+            for row in self.outcomes[ci[inside]]:
+                a, b = float(row.min()), float(row.max())
+                lifts = np.concatenate([v + P * r for r in range(int(np.floor(a / P)) - 1, int(np.ceil(b / P)) + 2)])
+                out.append(lifts[(lifts >= a - SPAN_TOL) & (lifts <= b + SPAN_TOL)])
         for t in (c[~inside] - K).tolist():     # lifted index of the cell before the point
             before, after = self.lifted(t), self.lifted(t + 1)
-            for a, b in zip(before.tolist(), after.tolist()):
+            pairs = [(min(before), max(after))] if self.across else zip(before.tolist(), after.tolist())
+            for a, b in pairs:
                 lifts = np.concatenate([v + P * r for r in range(int(np.floor(a / P)) - 1,
                                                                 int(np.ceil(b / P)) + 2)])
                 out.append(lifts[(lifts >= a - SPAN_TOL) & (lifts <= b + SPAN_TOL)])

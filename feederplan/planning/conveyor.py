@@ -72,7 +72,8 @@ def fence_taus(side: str, friction: Friction) -> tuple:
     return 0.5 * np.pi + tl, 0.5 * np.pi + th
 
 
-def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: tuple, slack: float = 0.0) -> dict:
+def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: tuple, slack: float = 0.0,
+                grow: float = 0.0) -> dict:
     """The left and right fences' step maps and offset intervals.
 
     ``slack`` (radians) widens each side's tau interval, as for free pushes
@@ -92,8 +93,8 @@ def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: 
     for side, O in (("left", (np.pi - bhi, np.pi - blo)), ("right", (blo, bhi))):
         t0, t1 = fence_taus(side, friction)
         ts = tau_set(vote, t0 - slack, t1 + slack)
-        out[side] = FenceSide(side, tau_map(vote, period, ts, label=side), (float(O[0]), float(O[1])),
-                              ts.lo, ts.hi)
+        m = tau_map(vote, period, ts, label=side, grow=grow)
+        out[side] = FenceSide(side, m, (float(O[0]), float(O[1])), ts.lo, ts.hi)
     return out
 
 
@@ -245,10 +246,9 @@ class ConveyorModel(FeederModel):
         return replace(spec, beta_range=beta_range, belt_width=float(belt)), (() if note is None else (note,))
 
     def search(self, part, vote, friction, spec, *, where="feeder", bounds=None):
-        sides = fence_sides(vote, part.period, friction, spec.beta_range, 0.0 if bounds is None else bounds.tau)
+        sides = self._sides(part, vote, friction, spec, bounds)
         try:
-            fp = fence_plan(sides, alternate=spec.alternate, min_margin=max(spec.min_margin, self.margin_floor(bounds)),
-                            max_length=spec.max_length)
+            fp = fence_plan(sides, alternate=spec.alternate, min_margin=spec.min_margin, max_length=spec.max_length)
         except NoPlanError as err:
             if friction.is_range and err.reason == "stuck":
                 # the union over the range may hold orientations no single mu reaches: arcs are
@@ -267,9 +267,12 @@ class ConveyorModel(FeederModel):
         return ModelPlan(tuple(steps), part.period, float(steps[-1].orientations[0]))
 
     def shortest(self, part, vote, friction, spec, *, bounds=None):
-        sides = fence_sides(vote, part.period, friction, spec.beta_range, 0.0 if bounds is None else bounds.tau)
-        return fence_plan(sides, alternate=spec.alternate, min_margin=max(spec.min_margin, self.margin_floor(bounds)),
-                          lengths_only=True).length
+        sides = self._sides(part, vote, friction, spec, bounds)
+        return fence_plan(sides, alternate=spec.alternate, min_margin=spec.min_margin, lengths_only=True).length
+
+    def _sides(self, part, vote, friction, spec, bounds):
+        return fence_sides(vote, part.period, friction, spec.beta_range, 0.0 if bounds is None else bounds.tau,
+                           self.margin_floor(bounds))
 
     def bitmap_step(self, part, action, friction, spec):
         side, beta = action

@@ -19,16 +19,16 @@ References
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from ..errors import ConfigError, InternalError, NoPlanError
 from ..mechanics.friction import Friction
 from ..mechanics.funnels import effective_direction
-from ..mechanics.squeeze import jaw_period, push_grasp_function, squeeze_function
+from ..mechanics.squeeze import TIE_TOL, jaw_period, push_grasp_function, squeeze_function
 from ..mechanics.vote import VoteCurve, wrap
-from ..tolerances import FINAL_TOL
+from ..tolerances import CLASS_MARGIN_SLACK, FINAL_TOL
 from .actions import blocked_regions, tau_cells, vote_extrema
 from .arcs import free_length, free_plan, step_map
 from .model import Column, FeederModel, ModelPlan, NotProved, Setting, deg, number, orientations_from_dict
@@ -99,7 +99,20 @@ class PushGraspStep(PushStep):
                 "orientations_deg": [deg(o) for o in self.orientations], "margin_deg": deg(self.margin)}
 
 
-def _grasp_functions(part, vote, tau: float, sq, bounds) -> list:
+def _squeezes(part, bounds) -> list:
+    """The squeeze functions of a part; for a tolerance class, a stationary point of the opening as
+    near a flush edge as the class's stationary points may move is a tie both ways: a real part of
+    the class may stall there or pass on (``ties="stall"`` and ``"goldberg"``)."""
+    if bounds is None or bounds.exact:
+        return [squeeze_function(part)]
+    tol = max(TIE_TOL, bounds.orientation + bounds.width)
+    fs = [squeeze_function(part, tie_tol=tol, ties=t) for t in ("stall", "goldberg")]
+    same = (len(fs[0].stable) == len(fs[1].stable) and np.allclose(fs[0].stable, fs[1].stable)
+            and np.allclose(fs[0].breakpoints, fs[1].breakpoints))
+    return fs[:1] if same else fs
+
+
+def _grasp_functions(part, vote, tau: float, sqs, bounds) -> list:
     """The push-grasp functions of a push at ``tau`` for the tolerance class ``bounds`` (one per
     topology cell of the widened tau, as for a push), or [] when one of them rolls the part or a
     push outcome lies so near a squeeze breakpoint that the class's squeezes may go either way."""
@@ -107,13 +120,20 @@ def _grasp_functions(part, vote, tau: float, sq, bounds) -> list:
         taus = [tau]
     else:
         taus = tau_cells(tau - bounds.tau, tau + bounds.tau, vote_extrema(vote), include_ends=True)
-    fs = [push_grasp_function(part, float(t), vote, squeeze=sq) for t in taus]
+    fs = [push_grasp_function(part, float(t), vote, squeeze=sq) for t in taus for sq in sqs]
     if any(f.rolls or len(f.stable) == 0 for f in fs):
         return []
-    if bounds is not None and not bounds.exact and len(sq.breakpoints):
+    breaks = np.concatenate([np.asarray(sq.breakpoints, dtype=float) for sq in sqs])
+    if bounds is not None and not bounds.exact and len(breaks):
         reach = bounds.orientation + bounds.width
+        # a breakpoint at a tie is covered by the squeezes that stall and pass there; only a
+        # maximum of the opening sends real parts of the class to two different minima
+        ties = np.asarray(sqs[0].stable, dtype=float)
+        near_tie = np.min(np.abs(wrap(breaks[:, None] - ties[None, :] + np.pi) - np.pi), axis=1) <= reach
+        breaks = breaks[~near_tie]
+    if bounds is not None and not bounds.exact and len(breaks):
         rests = np.concatenate([np.asarray(f.push.stable, dtype=float) for f in fs])
-        gap = np.abs(wrap(rests[:, None] - np.asarray(sq.breakpoints)[None, :] + np.pi) - np.pi)
+        gap = np.abs(wrap(rests[:, None] - breaks[None, :] + np.pi) - np.pi)
         if np.min(gap) <= reach:
             return []
     return fs
@@ -129,28 +149,34 @@ def jaw_actions(part, vote: VoteCurve, friction: Friction, spec, model: str, bou
     ``bounds.tau`` (one function per topology cell), and a direction whose
     push may leave the part near a squeeze breakpoint is not used.
     """
-    sq = squeeze_function(part)
+    sqs = _squeezes(part, bounds)
     if model == SQUEEZE_NAME:
-        m = step_map([sq], jaw_period(part), label=JawAction("squeeze"))
-        return [m] if m is not None else []
+        grow = _JawModel.margin_floor(None, bounds)
+        blocked = None
+        if grow > 0:
+            b = np.concatenate([np.asarray(sq.breakpoints) for sq in sqs])
+            blocked = (b - grow, b + grow)
+        m = step_map(sqs, jaw_period(part), blocked, label=JawAction("squeeze"))
+        return [] if m is None else [replace(m, across=True) if bounds is not None else m]
     slack = 0.0 if bounds is None else bounds.tau
     out = []
     for m in push_actions(vote, part.period, friction, spec):
         a = m.label
         if a.tau_lo != a.tau_hi:
             continue                 # a push-grasp needs one push function (a friction-proof push)
-        fs = _grasp_functions(part, vote, a.tau_lo, sq, bounds)
+        fs = _grasp_functions(part, vote, a.tau_lo, sqs, bounds)
         if not fs:
             continue
         blocked = None
-        if len(fs) > 1:
+        grow = _JawModel.margin_floor(None, bounds)
+        if len(fs) > 1 or grow > 0:
             sweep = blocked_regions(vote, a.tau_lo - slack, a.tau_hi + slack)
             b = np.concatenate([np.asarray(f.breakpoints) for f in fs])
-            blocked = (np.concatenate([sweep[0], b]), np.concatenate([sweep[1], b]))
+            blocked = (np.concatenate([sweep[0], b]) - grow, np.concatenate([sweep[1], b]) + grow)
         mm = step_map(fs, part.period, blocked,
                       label=JawAction("push-grasp", a.delta, a.tau_lo, a.tau_hi, max(a.direction_margin - slack, 0.0)))
         if mm is not None:
-            out.append(mm)
+            out.append(replace(mm, across=True) if bounds is not None else mm)
     return out
 
 
@@ -202,7 +228,7 @@ class _JawModel(FeederModel):
 
     def search(self, part, vote, friction, spec, *, where="feeder", bounds=None):
         maps = self._maps(part, vote, friction, spec, bounds)
-        fp = free_plan(maps, min_margin=max(spec.min_margin, self.margin_floor(bounds)), max_length=spec.max_length)
+        fp = free_plan(maps, min_margin=spec.min_margin, max_length=spec.max_length)
         steps = []
         for k, st in enumerate(fp.steps):
             a, margin = st.label, (st.margin if k else np.inf)
@@ -215,8 +241,7 @@ class _JawModel(FeederModel):
         return ModelPlan(tuple(steps), maps[0].period, float(steps[-1].orientations[0]))
 
     def shortest(self, part, vote, friction, spec, *, bounds=None):
-        return free_length(self._maps(part, vote, friction, spec, bounds),
-                           min_margin=max(spec.min_margin, self.margin_floor(bounds))).length
+        return free_length(self._maps(part, vote, friction, spec, bounds), min_margin=spec.min_margin).length
 
     def shift(self, previous, step):
         return 0.0 if previous is None else float(step.alpha)
@@ -227,14 +252,14 @@ class _JawModel(FeederModel):
         return push_grasp_function(part, float(effective_direction(step.delta, math.atan(mu))), vote)
 
     def step_functions(self, part, vote, step, friction, index=0, bounds=None):
-        sq = squeeze_function(part)
+        sqs = _squeezes(part, bounds)
         if step.action == "squeeze":
-            fs = [sq]
+            fs = sqs
         else:
             t0, t1 = push_taus(step.delta, friction)
             if t0 != t1:
                 raise NotProved(f"not proved: push-grasp {index + 1} depends on friction")
-            fs = _grasp_functions(part, vote, t0, sq, bounds)
+            fs = _grasp_functions(part, vote, t0, sqs, bounds)
             if not fs:
                 raise NotProved(f"not proved: push-grasp {index + 1} may roll the part, or leave it where a "
                                 "squeeze of the tolerance class goes either way")
@@ -242,10 +267,10 @@ class _JawModel(FeederModel):
             raise NotProved(f"not proved: step {index + 1} has no stable orientation")
         bp = np.concatenate([np.asarray(f.breakpoints) for f in fs])
         lo = hi = bp
-        if len(fs) > 1:
+        if step.action != "squeeze" and len(fs) > 1:
             sweep = blocked_regions(vote, t0 - bounds.tau, t0 + bounds.tau)
             lo, hi = np.concatenate([sweep[0], bp]), np.concatenate([sweep[1], bp])
-        grow = self.margin_floor(bounds)
+        grow = self.margin_floor(bounds) * (1.0 - CLASS_MARGIN_SLACK)
         return tuple(fs), (lo - grow, hi + grow)
 
     def final_period(self, part, steps):

@@ -165,12 +165,14 @@ class FeederModel(abc.ABC):
         """The length of the shortest plan (no margin search; raises NoPlanError)."""
 
     def margin_floor(self, bounds) -> float:
-        """The smallest margin (radians) a step after the first needs for a tolerance class.
+        """How far (radians) a tolerance class's funnel boundaries may lie from a step's own.
 
         The orientations before a step are stable orientations of the step
         before, which move by up to ``bounds.orientation``; the step's
         breakpoints at corners move as far (those on a vertex's piece of psi
-        are covered by the wider tau): twice the orientation bound.
+        are covered by the wider tau): twice the orientation bound. Every
+        blocked interval of the step's map grows by it, so a plan's margins
+        are what is left beyond the class.
         """
         return 0.0 if bounds is None else 2.0 * bounds.orientation
 

@@ -182,4 +182,6 @@ class Plan:
             out["outline_symmetry"] = self.part.outline_symmetry
         from ..mechanics.critical import critical_mu
         out["critical_mu"] = [float(m) for m in critical_mu(vote_curve(self.part))]
+        if self.length == 0:
+            out["nothing_to_orient"] = True
         return out

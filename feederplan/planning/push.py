@@ -123,13 +123,15 @@ class PushStep:
                    orientations=orientations_from_dict(data, where))
 
 
-def push_actions(vote: VoteCurve, period: float, friction: Friction, spec, slack: float = 0.0) -> list:
+def push_actions(vote: VoteCurve, period: float, friction: Friction, spec, slack: float = 0.0,
+                 grow: float = 0.0) -> list:
     """The step maps of the free pushes worth trying, largest direction margin first.
 
     ``slack`` (radians) widens every push's tau interval on both sides: the
     parts of a tolerance class push as if tau were that far off
     (:class:`~feederplan.geometry.tolerance.ToleranceBounds`); it comes off
-    the direction margin.
+    the direction margin. ``grow`` widens every blocked interval
+    (:func:`~feederplan.planning.actions.tau_map`).
 
     Examples
     --------
@@ -160,7 +162,7 @@ def push_actions(vote: VoteCurve, period: float, friction: Friction, spec, slack
         dm = 0.0 if len(ext) else np.inf
         out.append((dm, PushAction(float(d), ts.lo, ts.hi, dm), ts))
     out.sort(key=lambda r: -r[0])
-    maps = [tau_map(vote, period, ts, label=a) for _, a, ts in out]
+    maps = [tau_map(vote, period, ts, label=a, grow=grow) for _, a, ts in out]
     return [m for m in maps if m is not None]
 
 
@@ -194,24 +196,25 @@ class PushModel(FeederModel):
               "delta: push direction (deg; see the README, Conventions)")
 
     def _maps(self, part, vote, friction, spec, bounds=None):
-        maps = push_actions(vote, part.period, friction, spec, slack=0.0 if bounds is None else bounds.tau)
+        maps = push_actions(vote, part.period, friction, spec, slack=0.0 if bounds is None else bounds.tau,
+                            grow=self.margin_floor(bounds))
         if not maps:
             raise NoPlanError(ROLLS, reason="rolls")
         return maps
 
     def search(self, part, vote, friction, spec, *, where="feeder", bounds=None):
-        fp = free_plan(self._maps(part, vote, friction, spec, bounds),
-                       min_margin=max(spec.min_margin, self.margin_floor(bounds)), max_length=spec.max_length)
+        fp = free_plan(self._maps(part, vote, friction, spec, bounds), min_margin=spec.min_margin,
+                       max_length=spec.max_length)
         steps = tuple(PushStep(alpha=float(st.alpha), delta=float(st.label.delta),
-                               tau_range=(st.label.tau_lo, st.label.tau_hi),
+                               tau_range=(st.label.tau_lo, st.label.tau_hi) if bounds is None
+                               else push_taus(st.label.delta, friction),
                                orientations=tuple(float(v) for v in st.orientations),
                                margin=st.margin if k else np.inf, direction_margin=st.label.direction_margin)
                       for k, st in enumerate(fp.steps))
         return ModelPlan(steps, part.period, float(steps[-1].orientations[0]))
 
     def shortest(self, part, vote, friction, spec, *, bounds=None):
-        return free_length(self._maps(part, vote, friction, spec, bounds),
-                           min_margin=max(spec.min_margin, self.margin_floor(bounds))).length
+        return free_length(self._maps(part, vote, friction, spec, bounds), min_margin=spec.min_margin).length
 
     def bitmap_step(self, part, action, friction, spec):
         alpha, delta = action

@@ -30,10 +30,10 @@ import numpy as np
 
 from ..errors import ConfigError, InternalError, NoPlanError
 from ..geometry.part import Part
+from ..geometry.tolerance import Tolerance, tolerant_part
 from ..mechanics.friction import Friction
 from ..mechanics.vote import vote_curve, wrap
 from . import registry  # noqa: F401  (the models register themselves there)
-from ..geometry.tolerance import Tolerance, tolerant_part
 from .feeder import FeederSpec
 from .plan import Plan
 from .verify import N_MU, N_STARTS, Proof, Verification, verify_plan

@@ -60,7 +60,7 @@ MAX_FILE_BYTES = 1 << 20
 MAX_POINTS = 200_000
 DEFAULT_MU = 0.0
 
-TOP_KEYS = ("name", "units", "outline", "holes", "com", "friction", "feeder")
+TOP_KEYS = ("name", "units", "outline", "holes", "com", "tolerance", "com_tolerance", "friction", "feeder")
 OUTLINE_KEYS = ("polygon", "path", "svg", "dxf", "svg_file")
 #: Keys that go with a CAD outline.
 CAD_OPTIONS = {"dxf": ("layer", "block", "handle", "tolerance"), "svg_file": ("id", "tolerance")}
@@ -75,7 +75,10 @@ class PartFile:
     """A loaded part file: the part, its friction and its feeder settings.
 
     ``note`` says, for an outline read from a CAD file, what was read from it
-    (entities, loops, units); it is empty otherwise.
+    (entities, loops, units); it is empty otherwise. ``tolerance`` is the
+    file's ``tolerance:`` and ``com_tolerance:`` (lengths in the part's units;
+    None for a key not given: the default relative to the part's size,
+    :func:`feederplan.geometry.tolerance.default_tolerance`).
     """
 
     part: Part
@@ -84,6 +87,17 @@ class PartFile:
     path: str = ""
     friction_given: bool = False
     note: str = ""
+    tolerance: tuple = (None, None)
+
+    def tolerance_class(self, outline=None, com=None):
+        """The :class:`~feederplan.geometry.tolerance.Tolerance` to plan for: ``outline`` and ``com``
+        (the CLI's) if given, else the file's, else the default relative to the part's size."""
+        from ..geometry.tolerance import Tolerance, default_tolerance
+
+        default = default_tolerance(self.part)
+        o = outline if outline is not None else self.tolerance[0]
+        c = com if com is not None else self.tolerance[1]
+        return Tolerance(default.outline if o is None else float(o), default.com if c is None else float(c))
 
 
 def _unknown(mapping, allowed, where):
@@ -336,8 +350,11 @@ def part_file_from_mapping(data, where: str = "part", *, base_dir: str | None = 
     friction_given = "friction" in data
     friction = _friction(data["friction"], f"{where}: friction") if friction_given else Friction(DEFAULT_MU)
     feeder = _feeder(data["feeder"], f"{where}: feeder") if "feeder" in data else FeederSpec()
+    from ..geometry.tolerance import check_tolerance  # noqa: PLC0415
+    tolerance = tuple(check_tolerance(data[k], f"{where}: {k}") if k in data else None
+                      for k in ("tolerance", "com_tolerance"))
     return PartFile(part=part, friction=friction, feeder=feeder, path=where,
-                    friction_given=friction_given, note=cad.note if cad is not None else "")
+                    friction_given=friction_given, note=cad.note if cad is not None else "", tolerance=tolerance)
 
 
 def strict_loader():

@@ -29,8 +29,43 @@ def _pt(p):
     return f"({p[0]:.4g}, {p[1]:.4g})"
 
 
-def part_summary(part: Part, vote: VoteCurve) -> str:
-    """A few lines describing the part as the fence sees it."""
+def tolerance_lines(tp) -> list:
+    """What a tolerance class does to a part, in a few lines (nothing for the drawing taken as exact)."""
+    if tp is None or tp.tolerance.exact:
+        return ["tolerance: none (the drawing is taken as exact)"] if tp is not None else []
+    lines = [f"tolerance: {tp.describe()}"]
+    if tp.nothing_to_orient:
+        lines.append("nothing to orient: every orientation of the part is the same within the tolerance "
+                     "(its hull lies within it of a circle about the centre of mass)")
+    if tp.symmetry_gained:
+        lines.append(f"symmetry: {tp.part.symmetry}-fold within the tolerance ({tp.drawn.symmetry}-fold as drawn): "
+                     f"the features that break it are smaller than the tolerance, so no sensorless feeder can tell "
+                     f"orientations {360 / tp.part.symmetry:g} deg apart; the plan orients the part modulo "
+                     f"{360 / tp.part.symmetry:g} deg")
+    if tp.merged:
+        lines.append(f"merged: {tp.merged} hull vertex{'es' if tp.merged != 1 else ''} closer than the tolerance "
+                     "to the chord of the neighbouring ones (an edge the tolerance cannot resolve)")
+    return lines
+
+
+def critical_within(mus, tp) -> np.ndarray:
+    """Critical friction values, those closer than the tolerance can resolve merged (their mean).
+
+    Two critical values whose friction angles lie within twice the class's
+    tau bound of each other are one for a real part of the class.
+    """
+    mus = np.asarray(mus, dtype=float)
+    if tp is None or tp.bounds.exact or len(mus) < 2:
+        return mus
+    theta = np.arctan(mus)
+    groups = [[theta[0]]]
+    for t in theta[1:]:
+        (groups[-1].append(t) if t - groups[-1][-1] <= 2.0 * tp.bounds.tau else groups.append([t]))
+    return np.tan([np.mean(g) for g in groups])
+
+
+def part_summary(part: Part, vote: VoteCurve, tolerant=None) -> str:
+    """A few lines describing the part as the fence sees it (``tolerant``: within its tolerance class)."""
     lines = [
         f"part {part.name}: area {part.area:.6g} {part.units}^2, "
         f"{len(part.outline)} outline points, {len(part.hull)} hull vertices"
@@ -42,9 +77,9 @@ def part_summary(part: Part, vote: VoteCurve) -> str:
     if part.outline_symmetry < part.symmetry:
         lines.append(f"warning: the outline itself is only {part.outline_symmetry}-fold symmetric: "
                      f"the fence cannot tell apart orientations {360 / part.symmetry:g} deg apart")
-    mus = critical_mu(vote)
+    mus = critical_within(critical_mu(vote), tolerant)
     lines.append("critical mu: " + (", ".join(f"{m:.6g}" for m in mus) if len(mus) else "none"))
-    return "\n".join(lines)
+    return "\n".join(lines + tolerance_lines(tolerant))
 
 
 def stable_dict(part: Part, p: PushFunction, mu: float, delta: float) -> dict:
@@ -129,6 +164,9 @@ def plan_table(plan: Plan, hint=None) -> str:
     part = plan.part
     ver = plan.verification
     model = plan.feeder
+    if plan.length == 0:
+        return "\n".join([f"plan for {part.name}: nothing to orient (0 {model.nouns[1]})"]
+                         + tolerance_lines(plan.tolerance))
     noun = model.noun(plan.length)
     head = f"plan for {part.name}: {plan.length} {noun}"
     if model.uses_friction:
@@ -159,6 +197,8 @@ def plan_table(plan: Plan, hint=None) -> str:
     lines.append(f"margin: {mtxt}" + (
         f"; push directions may be off by {_d(plan.direction_margin, 3)} deg"
         if np.isfinite(plan.direction_margin) else ""))
+    lines += tolerance_lines(plan.tolerance) if plan.tolerance is not None else [
+        "tolerance: none (the drawing is taken as exact)"]
     if ver.proof is not None:
         lines.append(ver.proof.detail)
     lines.append(f"verified: {ver.successes}/{ver.trials} trials ({ver.n_starts} starts x "
@@ -180,7 +220,7 @@ def plan_table(plan: Plan, hint=None) -> str:
         lines.append(f"hint: a fence friction of mu = {hint.mu:.3g} (anywhere in ({hint.interval[0]:.4g}, "
                      f"{hint.interval[1]:.4g}), between critical values) gives a {hint.length}-{unit} plan; "
                      "'feederplan sweep' compares fence surfaces")
-    crit = critical_mu(vote_curve(part)) if model.uses_friction else ()
+    crit = critical_within(critical_mu(vote_curve(part)), plan.tolerance) if model.uses_friction else ()
     if len(crit):
         lo, hi = plan.friction.mu_lo, plan.friction.mu_hi
         near = crit[np.argmin(np.minimum(np.abs(crit - lo), np.abs(crit - hi)))]

@@ -167,6 +167,9 @@ class PlanRun:
 class _PushRigSteps:
     """How the push rig runs the steps of a push or conveyor plan (one fresh push per step)."""
 
+    def check(self, k, st):
+        """A plan's steps are the model's typed steps: nothing to check."""
+
     def __init__(self, direction, fence_lengths: bool):
         self.direction = direction              # the push direction of a step (radians)
         self.fence_lengths = fence_lengths      # the step's fence ends its push
@@ -199,13 +202,16 @@ class _JawRigSteps:
     def direction(self, st):
         return float(st.delta) if st.action == "push-grasp" else math.nan
 
+    def check(self, k, st):
+        """A step of a hand-made plan names an action of the jaws."""
+        if getattr(st, "action", None) not in JAW_ACTIONS:
+            raise FeederplanError(f"plan.steps[{k}].action: expected 'squeeze' or 'push-grasp', "
+                                  f"got {getattr(st, 'action', None)!r}")
+
     def start(self, part, plan, fence_length_limit, options):
         rig = make_jaw_rig(part)
 
         def run(k, st, phi_in, mu, predicted, possible):
-            if st.action not in JAW_ACTIONS:
-                raise FeederplanError(f"plan.steps[{k}].action: expected 'squeeze' or 'push-grasp', "
-                                      f"got {st.action!r}")
             pg = st.action == "push-grasp"
             r = squeeze_once(part, phi_in, push_first=pg, delta=float(st.delta) if pg else 0.5 * math.pi, mu=mu,
                              rig=rig, **options)
@@ -284,6 +290,7 @@ def run_plan(part: Part, plan, mu: float, phi0: float, *, tol: float = MATCH_TOL
     previous = None
     jammed = rolled = False
     for k, st in enumerate(plan.steps):
+        rig_steps.check(k, st)
         shift = model.shift(previous, st)
         phi_in = float(wrap(x + shift))
         f = model.step_function(part, vote, st, mu)

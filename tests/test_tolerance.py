@@ -1,0 +1,263 @@
+"""Tolerance classes: plans that hold for every part within a tolerance of the drawing.
+
+Worked cases from the issue (a plate with a corner off by 5e-6 of its size, a hexagonal nut with
+rounded coordinates, a washer), rounding and perturbation of every bundled part, plans never shorter
+for a larger tolerance, the exact mode, bad input, and the independent check: random parts of the
+class re-simulated by the brute force (tests/bruteforce.py and the squeeze's), which shares no code
+with the planner.
+"""
+
+import json
+import math
+import os
+
+import numpy as np
+import pytest
+from bruteforce import rest_orientation, simulate_plan
+from shared import BUNDLED_YAML
+from test_squeeze import BruteSqueeze
+
+import feederplan as fp
+from feederplan.geometry.tolerance import DEFAULT_RELATIVE_TOLERANCE, Tolerance, default_tolerance, tolerant_part
+from feederplan.planning.model import model_names
+
+TWO_PI = 2 * np.pi
+POLYGONS = [p for p in BUNDLED_YAML if not fp.load_part_file(p).part.curved]
+#: The independent check's size: random parts of the class and starts on each (the issue's 50 x 2000
+#: with FEEDERPLAN_TOLERANCE_FULL=1; CI's everyday run is smaller).
+FULL = os.environ.get("FEEDERPLAN_TOLERANCE_FULL") == "1"
+N_PARTS, N_STARTS = (50, 2000) if FULL else (8, 400)
+#: The brute force's rotation step, and how far a real part may end from the plan's orientation.
+BRUTE_STEP = np.radians(0.1)
+END_TOL = np.radians(3.0)
+
+
+def _circ(a, b, period):
+    d = np.mod(np.asarray(a) - np.asarray(b), period)
+    return np.minimum(d, period - d)
+
+
+def _solve(part, model="push", mu=0.3, tol="default", **kw):
+    tolerance = default_tolerance(part) if tol == "default" else tol
+    return fp.solve(part, fp.Friction(mu), fp.FeederSpec(model), tolerance=tolerance, n_starts=1000, **kw)
+
+
+# --------------------------------------------------------------------------------------------
+# worked cases
+
+
+def test_a_plate_with_a_corner_off_is_a_plate():
+    plate = fp.make_part([[0, 0], [20, 0], [20, 10], [0, 10.0001]], name="plate")
+    exact = _solve(plate, tol=Tolerance())
+    assert plate.symmetry == 1 and exact.length == 4 and np.degrees(exact.margin) < 0.01
+    plan = _solve(plate)
+    assert plan.length == 2 and plan.part.symmetry == 2 and plan.verification.proved
+    assert np.degrees(plan.margin) == pytest.approx(18.43, abs=1.0)
+    assert "for every part within 0.02 mm of the drawing" in plan.verification.proof.detail
+    assert plan.to_dict()["tolerance"]["outline"] == pytest.approx(0.02)
+
+
+@pytest.mark.parametrize("decimals", [2, 3, 4])
+def test_a_rounded_hexagonal_nut_is_six_fold(decimals):
+    pts = [[round(8 * math.cos(a), decimals), round(8 * math.sin(a), decimals)] for a in np.arange(6) * np.pi / 3]
+    nut = fp.make_part(pts, name="nut")
+    assert nut.symmetry < 6
+    plan = _solve(nut)
+    assert plan.part.symmetry == 6 and plan.length == 1 and plan.verification.proved
+    crit = plan.to_dict()["critical_mu"]
+    from feederplan.readwrite.report import critical_within, plan_table
+    assert len(critical_within(crit, plan.tolerance)) == 1           # 0.577345 and 0.577353 are one
+    assert "6-fold within the tolerance" in plan_table(plan)
+
+
+def test_a_washer_has_nothing_to_orient(run_cli, write_part):
+    path = write_part("name: washer\noutline:\n  path: [{arc: {center: [0, 0], radius: 5, start_deg: 0, "
+                      "end_deg: 360}}]\nholes: [[[1, 0], [0, 1], [-1, 0], [0, -1]]]\nfriction: {mu: 0.3}\n")
+    code, out, err = run_cli(["solve", path])
+    assert code == 0 and "nothing to orient" in out.splitlines()[0]
+    code, out, _ = run_cli(["solve", path, "--json"])
+    d = json.loads(out)
+    assert code == 0 and d["length"] == 0 and d["nothing_to_orient"] is True and d["steps"] == []
+
+
+def test_the_drawing_taken_as_exact_gives_the_exact_answers(run_cli):
+    for path in POLYGONS:
+        pf = fp.load_part_file(path)
+        a = fp.solve(pf.part, pf.friction, n_starts=1000)
+        b = fp.solve(pf.part, pf.friction, n_starts=1000, tolerance=Tolerance(0.0, 0.0))
+        assert b.length == a.length and b.margin == a.margin and b.tolerance is None
+        assert [s.to_dict() for s in a.steps] == [s.to_dict() for s in b.steps]
+    code, out, _ = run_cli(["solve", POLYGONS[0], "--tolerance", "0", "--com-tolerance", "0", "--json",
+                            "--starts", "1000"])
+    assert code == 0 and json.loads(out)["tolerance"] == {"outline": 0.0, "com": 0.0}
+
+
+def test_show_and_solve_state_the_tolerance(run_cli):
+    path = [p for p in POLYGONS if p.name == "l-bracket.yaml"][0]
+    code, out, _ = run_cli(["show", path])
+    assert code == 0 and "tolerance: every part within 0.03 mm of the drawing" in out
+    code, out, _ = run_cli(["solve", path, "--tolerance", "0.05", "--com-tolerance", "0.1", "--starts", "1000"])
+    assert code == 0 and "within 0.05 mm of the drawing and every centre of mass within 0.1 mm" in out
+    code, out, _ = run_cli(["solve", path, "--json", "--starts", "1000"])
+    assert json.loads(out)["tolerance"]["outline"] == pytest.approx(0.03)
+
+
+@pytest.mark.parametrize("argv, msg", [
+    (["--tolerance", "-1"], "--tolerance: expected a length >= 0 (the part's units), got -1.0"),
+    (["--com-tolerance", "nan"], "--com-tolerance: expected a length >= 0 (the part's units), got nan"),
+    (["--planner", "bitmap", "--tolerance", "0.1"], "--planner bitmap: the bitmap planner plans the drawing"),
+])
+def test_bad_tolerances_on_the_command_line(run_cli, argv, msg):
+    code, out, err = run_cli(["solve", POLYGONS[0], *argv])
+    assert code == 2 and msg in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("text, msg", [
+    ("tolerance: -0.1\n", "part.yaml: tolerance: expected a length >= 0 (the part's units), got -0.1"),
+    ("com_tolerance: [1]\n", "part.yaml: com_tolerance: expected a length >= 0 (the part's units), got [1]"),
+])
+def test_bad_tolerances_in_a_part_file(run_cli, write_part, text, msg):
+    path = write_part("outline:\n  polygon: [[0, 0], [2, 0], [2, 1], [0, 1]]\n" + text)
+    code, out, err = run_cli(["solve", path])
+    assert code == 2 and msg in err and out == ""
+
+
+def test_a_part_file_gives_its_tolerance(write_part):
+    path = write_part("outline:\n  polygon: [[0, 0], [20, 0], [20, 10], [0, 10]]\ntolerance: 0.05\n"
+                      "com_tolerance: 0.2\n")
+    pf = fp.load_part_file(path)
+    assert pf.tolerance_class() == Tolerance(0.05, 0.2)
+    assert pf.tolerance_class(outline=0.0) == Tolerance(0.0, 0.2)
+    pf = fp.load_part_file(write_part("outline:\n  polygon: [[0, 0], [20, 0], [20, 10], [0, 10]]\n"))
+    assert pf.tolerance_class() == Tolerance(0.02, 0.02) == default_tolerance(pf.part)
+
+
+# --------------------------------------------------------------------------------------------
+# rounding and noise never change an answer
+
+
+def _noisy(part, rng, amount):
+    """The part with every outline vertex moved by up to ``amount`` (a disc)."""
+    r = amount * np.sqrt(rng.uniform(size=len(part.outline)))
+    a = rng.uniform(0, TWO_PI, len(part.outline))
+    return fp.make_part(part.outline + np.column_stack([r * np.cos(a), r * np.sin(a)]),
+                        holes=part.holes, name=part.name, com=part.com if part.com_given else None)
+
+
+@pytest.mark.parametrize("path", POLYGONS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("model", model_names())
+def test_rounded_and_perturbed_copies_plan_alike(path, model):
+    """Pushes and fences: the same symmetry, length and margin (within a degree). The jaws: a proved
+    plan for every copy, at most one step apart: a squeeze's exact tie (a stationary opening at a
+    flush edge) and the near-tie of a rounded copy are not yet planned alike (docs/tolerance.md)."""
+    jaws = model in ("squeeze", "push-grasp")
+    pf = fp.load_part_file(path)
+    part = pf.part
+    tol = default_tolerance(part)
+    try:
+        want = fp.solve(part, pf.friction, fp.FeederSpec(model), tolerance=tol, n_starts=1000)
+    except fp.NoPlanError:
+        want = None
+    rng = np.random.default_rng(11)
+    copies = [_noisy(part, rng, 1e-4 * part.size) for _ in range(2)]
+    copies += [fp.make_part(np.round(part.outline, d), holes=[np.round(h, d) for h in part.holes], name=part.name,
+                            com=np.round(part.com, d) if part.com_given else None) for d in (3, 4)]
+    for c in copies:
+        try:
+            got = fp.solve(c, pf.friction, fp.FeederSpec(model), tolerance=tol, n_starts=1000)
+        except fp.NoPlanError:
+            assert want is None
+            continue
+        assert want is not None
+        assert got.part.symmetry == want.part.symmetry and got.verification.proved
+        if jaws:
+            assert abs(got.length - want.length) <= 1
+            continue
+        assert got.length == want.length
+        if np.isfinite(want.margin):
+            assert abs(np.degrees(got.margin - want.margin)) < 1.0
+
+
+@pytest.mark.parametrize("path", POLYGONS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("model", model_names())
+def test_plans_for_a_larger_tolerance_are_never_shorter(path, model):
+    pf = fp.load_part_file(path)
+    last, symmetry = 0, None
+    for f in (0.0, 1e-4, 1e-3, 3e-3, 1e-2):
+        t = Tolerance(f * pf.part.size, f * pf.part.size)
+        tp = tolerant_part(pf.part, t)
+        if symmetry is not None and tp.part.symmetry != symmetry:
+            break           # another symmetry within the tolerance: orienting modulo it is another task
+        symmetry = tp.part.symmetry
+        try:
+            n = fp.solve(pf.part, pf.friction, fp.FeederSpec(model), tolerance=t, n_starts=1000).length
+        except fp.NoPlanError:
+            n = math.inf
+        assert n >= last
+        last = n
+
+
+def test_no_plan_for_the_class_names_the_largest_tolerance_with_one(run_cli):
+    path = [p for p in POLYGONS if p.name == "l-bracket.yaml"][0]
+    code, out, err = run_cli(["solve", path, "--tolerance", "1", "--com-tolerance", "1"])
+    assert code == 1 and "for every part within 1 mm of the drawing" in err
+    assert "the largest tolerance with a plan is about --tolerance" in err
+    best = float(err.split("--tolerance ")[1].split()[0])
+    assert 0.03 < best < 1
+    code, out, err = run_cli(["solve", path, "--tolerance", f"{0.9 * best:g}", "--com-tolerance", f"{0.9 * best:g}"])
+    assert code == 0, err
+
+
+# --------------------------------------------------------------------------------------------
+# the independent check: random parts of the class, by brute force
+
+
+def _random_member(drawn, tol, rng):
+    """A random part of the class: each outline vertex in its disc, the centre of mass in its own."""
+    def disc(n, radius):
+        r = radius * np.sqrt(rng.uniform(size=n))
+        a = rng.uniform(0, TWO_PI, n)
+        return np.column_stack([r * np.cos(a), r * np.sin(a)])
+    outline = drawn.outline + disc(len(drawn.outline), tol.outline)
+    com = drawn.com + disc(1, tol.com)[0]
+    return fp.make_part(outline, holes=drawn.holes, com=com)
+
+
+def _brute_final(member, plan, mu, starts):
+    steps = [s.to_dict() for s in plan.steps]
+    if plan.model in ("push", "conveyor"):
+        phi, ok = simulate_plan(member.hull, member.com, plan.model, steps, mu, starts, step=BRUTE_STEP)
+        return np.where(ok, phi, np.nan)
+    squeeze = BruteSqueeze(member.outline, step=BRUTE_STEP / 4)
+    x = np.asarray(starts, dtype=float)
+    for k, s in enumerate(steps):
+        x = np.mod(x + (math.radians(s["alpha_deg"]) if k else 0.0), TWO_PI)
+        if s["action"] == "push-grasp":
+            tau = np.clip(math.radians(s["delta_deg"]), 0.5 * np.pi - math.atan(mu), 0.5 * np.pi + math.atan(mu))
+            x, rolled = rest_orientation(member.hull, member.com, x, tau, step=BRUTE_STEP)
+            x = np.where(rolled, np.nan, x)
+        x = squeeze(x)
+    return x
+
+
+@pytest.mark.parametrize("path", POLYGONS, ids=lambda p: p.stem)
+@pytest.mark.parametrize("model", model_names())
+@pytest.mark.parametrize("relative", [DEFAULT_RELATIVE_TOLERANCE, 3 * DEFAULT_RELATIVE_TOLERANCE])
+def test_every_part_of_the_class_ends_where_the_plan_says(path, model, relative):
+    pf = fp.load_part_file(path)
+    t = relative * pf.part.size
+    tol = Tolerance(t, t)
+    try:
+        plan = fp.solve(pf.part, pf.friction, fp.FeederSpec(model), tolerance=tol, n_starts=1000)
+    except fp.NoPlanError:
+        pytest.skip("no plan for this class")
+    if plan.length == 0:
+        return
+    rng = np.random.default_rng(int(relative * 1e6) + len(path.name))
+    for _ in range(N_PARTS):
+        member = _random_member(pf.part, tol, rng)
+        starts = rng.uniform(0, TWO_PI, N_STARTS)
+        for mu in sorted({pf.friction.mu_lo, pf.friction.mu_hi}):
+            final = _brute_final(member, plan, mu, starts)
+            assert np.all(np.isfinite(final))
+            assert np.all(_circ(final, plan.final, plan.period) <= END_TOL)
