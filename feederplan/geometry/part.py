@@ -39,6 +39,7 @@ __all__ = [
     "make_part",
     "SYMMETRY_TOL",
     "COLLINEAR_TOL",
+    "self_crossing",
 ]
 
 #: Largest k tried for k-fold symmetry of a curved hull.
@@ -128,6 +129,60 @@ class Part:
     def polygon(self) -> Polygon:
         """The part as a shapely polygon with its holes."""
         return Polygon(self.outline, [h for h in self.holes])
+
+
+def _point_text(p) -> str:
+    return f"({p[0]:.6g}, {p[1]:.6g})"
+
+
+def self_crossing(points):
+    """Where a closed polygon first crosses itself, in words; None for a simple polygon.
+
+    Two edges that are not neighbours and meet (cross, touch or overlap), or
+    two neighbours that overlap beyond their shared vertex. Candidate pairs
+    come from shapely's STRtree, so that large sampled outlines stay fast;
+    the first pair (in the order of the vertices) is reported.
+
+    Parameters
+    ----------
+    points : array_like, shape (n, 2)
+        The vertices in order, first point not repeated.
+
+    Returns
+    -------
+    str or None
+        ``"the edges (0, 0)-(10, 10) and (10, 0)-(0, 10) cross at (5, 5)"``.
+
+    Examples
+    --------
+    >>> self_crossing([[0, 0], [10, 10], [10, 0], [0, 10]])
+    'the edges (0, 0)-(10, 10) and (10, 0)-(0, 10) cross at (5, 5)'
+    >>> self_crossing([[0, 0], [1, 0], [0, 1]]) is None
+    True
+    """
+    pts = np.asarray(points, dtype=float)
+    n = len(pts)
+    if n < 3:
+        return None
+    ends = np.roll(pts, -1, axis=0)
+    edges = shapely.linestrings(np.stack([pts, ends], axis=1))
+    i, j = shapely.STRtree(edges).query(edges, predicate="intersects")
+    keep = i < j
+    i, j = i[keep], j[keep]
+    adjacent = (j - i == 1) | ((i == 0) & (j == n - 1))
+    if adjacent.any():     # neighbours meet at their shared vertex; they cross only by overlapping
+        overlap = shapely.length(shapely.intersection(edges[i], edges[j])) > 0
+        keep = ~adjacent | overlap
+        i, j = i[keep], j[keep]
+    if not len(i):
+        return None
+    k = int(np.lexsort((j, i))[0])
+    a, b = int(i[k]), int(j[k])
+    meet = shapely.intersection(edges[a], edges[b])
+    where = np.asarray(shapely.get_coordinates(meet))[0]
+    verb = "cross at" if shapely.get_type_id(meet) == 0 else "overlap from"
+    return (f"the edges {_point_text(pts[a])}-{_point_text(ends[a])} and {_point_text(pts[b])}-"
+            f"{_point_text(ends[b])} {verb} {_point_text(where)}")
 
 
 def _ccw(points: np.ndarray, curved: np.ndarray, segment: np.ndarray):
@@ -250,6 +305,7 @@ def make_part(outline, *, outline_curved=None, holes=(), com=None, name="part",
     distinct = len(np.unique(pts, axis=0))
     if distinct < 3:
         raise GeometryError(f"{where}: expected at least 3 distinct points, got {distinct}")
+    given_pts = pts
     pts, flags, seg_index = _ccw(pts, flags, seg_index)
     hole_list = []
     for i, h in enumerate(holes):
@@ -270,15 +326,18 @@ def make_part(outline, *, outline_curved=None, holes=(), com=None, name="part",
         raise GeometryError(f"{where}: expected an outline with positive area, got area 0 "
                             "(all points on one line)")
     if not shell.is_valid:
-        why = explain_validity(shell)
-        raise GeometryError(f"{where}: expected a simple (not self-intersecting) outline, got {why}")
+        crossing = self_crossing(given_pts)
+        why = f": {crossing}" if crossing else f", got {explain_validity(shell)}"
+        raise GeometryError(f"{where}: expected a simple (not self-intersecting) outline{why}")
     if shell.area <= 1e-12 * size * size:
         raise GeometryError(f"{where}: expected an outline with positive area, got area {shell.area:.3g}")
     for i, h in enumerate(hole_list):
         hp = Polygon(h)
         hw = f"{where.rsplit(':', 1)[0]}: holes[{i}]" if ":" in where else f"holes[{i}]"
         if not hp.is_valid or hp.area <= 0:
-            raise GeometryError(f"{hw}: expected a simple hole polygon with positive area")
+            crossing = self_crossing(h + origin) if not hp.is_valid else None
+            raise GeometryError(f"{hw}: expected a simple hole polygon with positive area"
+                                + (f": {crossing}" if crossing else ""))
         if not shell.contains(hp):
             raise GeometryError(f"{hw}: expected a hole strictly inside the outline, got one that crosses or leaves it")
     poly = Polygon(pts, hole_list)

@@ -27,6 +27,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ConfigError, GeometryError
+from ..geometry.part import self_crossing
 from ..geometry.sampling import SampledOutline, sample_segments
 from ..geometry.segments import Line
 from ..geometry.transform import movable, reverse_segment, transform_segments, with_ends
@@ -232,7 +233,7 @@ def _classify(loops, where, close_tol_rel, *, pick=None, pick_hint=""):
             continue  # a loop without area (a line drawn there and back) bounds nothing
         poly = Polygon(sampled.points)
         if not poly.is_valid:
-            why = shapely.validation.explain_validity(poly)
+            why = self_crossing(sampled.points) or shapely.validation.explain_validity(poly)
             raise GeometryError(f"{where}: expected simple loops, got a self-intersecting loop of "
                                 f"{srcs[0]} ({why})")
         if poly.area <= 0:
