@@ -427,7 +427,7 @@ def test_dxf_binary_dwg_and_corrupt_files(tmp_path):
     _error(binary, ConfigError, r"expected a DXF file \(text or binary DXF\), got binary data$")
     dwg = tmp_path / "drawing.dxf"
     dwg.write_bytes(b"AC1032\x00\x00\x00\x00\x00\x00" + bytes(100))
-    _error(dwg, ConfigError, "got a DWG drawing")
+    assert _error(dwg, ConfigError) == f"{dwg}: this is a DWG drawing: export it as DXF (R12 or later) and give that"
     good = BRACKET.read_text(encoding="utf-8")
     corrupt = tmp_path / "corrupt.dxf"
     corrupt.write_text(good[: len(good) // 2], encoding="utf-8")
@@ -635,7 +635,8 @@ def test_import_ellipse_and_spline_to_stdout(tmp_path, capsys):
 
 def test_import_bad_input(tmp_path, capsys):
     code, out, err = run(["import", PARTS / "rectangle.yaml"], capsys)
-    assert code == 2 and err.count("\n") == 1 and "expected a DXF or SVG drawing (.dxf, .svg), got '.yaml'" in err
+    assert code == 2 and err.count("\n") == 1
+    assert "expected a DXF or SVG drawing, got a text file (a part file is YAML already)" in err
     code, out, err = run(["import", BRACKET, "-o", tmp_path / "b.json"], capsys)
     assert code == 2 and "-o" in err and list(tmp_path.iterdir()) == []
     code, out, err = run(["import", tmp_path / "none.dxf", "-o", tmp_path / "b.yaml"], capsys)

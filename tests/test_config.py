@@ -105,10 +105,10 @@ def test_empty_file(tmp_path, text):
     _bad(tmp_path, text, ConfigError, "expected a part description", "got an empty file")
 
 
-@pytest.mark.parametrize("text, got", [("- 1\n- 2\n", "got list"), ("hello\n", "got str"),
-                                       ("42\n", "got int")])
+@pytest.mark.parametrize("text, got", [("- 1\n- 2\n", "got a YAML list of 2 items"),
+                                       ("hello\n", "got a text ('hello')"), ("42\n", "got a YAML int (42)")])
 def test_top_level_not_a_mapping(tmp_path, text, got):
-    _bad(tmp_path, text, ConfigError, "expected a YAML mapping with at least the key 'outline'", got)
+    _bad(tmp_path, text, ConfigError, "expected a YAML mapping with outline: ... (a part file)", got)
 
 
 def test_file_too_large(tmp_path):

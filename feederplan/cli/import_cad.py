@@ -12,13 +12,19 @@ __all__ = ["register"]
 
 
 def _cmd_import(args):
-    from ..readwrite.cad import CAD_SUFFIXES
+    from ..readwrite.cad_checks import describe_kind, dwg_error, sniff_file
     from ..readwrite.part_yaml import part_file_yaml
     from ..readwrite.report import write_atomic
 
-    if os.path.splitext(args.part)[1].lower() not in CAD_SUFFIXES:
-        raise ConfigError(f"{args.part}: expected a DXF or SVG drawing (.dxf, .svg), "
-                          f"got {os.path.splitext(args.part)[1] or 'no suffix'!r}")
+    if not os.path.isfile(args.part):
+        raise ConfigError(f"{args.part}: no such file" if not os.path.exists(args.part)
+                          else f"{args.part}: expected a DXF or SVG drawing, got a directory")
+    found = sniff_file(args.part)        # recognised by content, whatever the name
+    if found == "dwg":
+        raise dwg_error(args.part)
+    if found not in ("dxf", "svg"):
+        what = "a text file (a part file is YAML already)" if found == "text" else describe_kind(found)
+        raise ConfigError(f"{args.part}: expected a DXF or SVG drawing, got {what}")
     check_output(args.output, (".yaml", ".yml"), "-o")
     pf, _ = load_part(args)
     text = part_file_yaml(pf)

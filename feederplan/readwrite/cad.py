@@ -85,6 +85,7 @@ from __future__ import annotations
 import os
 
 from ..errors import ConfigError
+from .cad_checks import _check_file, describe_kind, dwg_error, sniff_file
 from .cad_loops import CadOutline
 from .dxf import read_dxf
 from .svg import read_svg_file
@@ -94,23 +95,48 @@ __all__ = [
     "read_cad",
 ]
 
-#: File suffixes read as CAD files.
+#: The usual file suffixes of CAD files (files are recognised by their content, whatever the name).
 CAD_SUFFIXES = (".dxf", ".svg")
 
 
-def read_cad(path, *, units=None, where=None, **options) -> CadOutline:
-    """Read a DXF or SVG file, chosen by the suffix.
+#: The part-file key of each kind of drawing.
+_KEYS = {"dxf": "dxf", "svg": "svg_file"}
+
+
+def read_cad(path, *, units=None, where=None, kind=None, **options) -> CadOutline:
+    """Read a DXF or SVG file, recognised by its content (not its name).
 
     See :func:`~feederplan.readwrite.dxf.read_dxf` and :func:`~feederplan.readwrite.svg.read_svg_file`.
+
+    Parameters
+    ----------
+    path : str
+    units, where, **options
+        As the readers take them.
+    kind : {"dxf", "svg"}, optional
+        The kind of drawing expected (a part file's ``dxf:`` or
+        ``svg_file:``); default: either.
 
     Raises
     ------
     ConfigError
-        A suffix other than ``.dxf`` or ``.svg``, and everything the readers raise.
+        A DWG file (export it as DXF), a file that is neither DXF nor SVG, a
+        drawing of the other kind than `kind`, and everything the readers raise.
     """
+    where = where or os.fspath(path)
+    _check_file(path, where)
+    found = sniff_file(path)
+    if found == "dwg":
+        raise dwg_error(where)
     suffix = os.path.splitext(os.fspath(path))[1].lower()
-    if suffix == ".dxf":
+    if found not in _KEYS:
+        # not a drawing: the reader of the kind asked for (or named) says what is wrong in its words
+        found = kind or {".dxf": "dxf", ".svg": "svg"}.get(suffix)
+        if found is None:
+            raise ConfigError(f"{where}: expected a DXF or SVG drawing, got {describe_kind(sniff_file(path))}")
+    elif kind is not None and found != kind:
+        raise ConfigError(f"{where}: expected {describe_kind(kind)}, got {describe_kind(found)} "
+                          f"(give it as {_KEYS[found]}:)")
+    if found == "dxf":
         return read_dxf(path, units=units, where=where, **options)
-    if suffix == ".svg":
-        return read_svg_file(path, units=units, where=where, **options)
-    raise ConfigError(f"{where or path}: expected a CAD file ending in .dxf or .svg, got {suffix or 'no suffix'!r}")
+    return read_svg_file(path, units=units, where=where, **options)

@@ -50,6 +50,7 @@ from ..geometry.part import Part, make_part
 from ..mechanics.friction import Friction
 from ..planning.feeder import FeederSpec, check_max_length, check_min_margin, feeder_keys
 from ..planning.model import check_model_name, registered_models
+from .cad_checks import describe_kind, dwg_error, sniff_file
 
 __all__ = ["PartFile", "load_part_file", "part_file_from_mapping", "strict_loader", "MAX_FILE_BYTES",
            "MAX_POINTS", "DEFAULT_MU"]
@@ -189,7 +190,7 @@ def _cad_outline(data, kind, where, *, base_dir, units, cad_where):
     suffix = ".dxf" if kind == "dxf" else ".svg"
     if not isinstance(name, str) or not name.strip():
         raise ConfigError(f"{where}.{kind}: expected a file name ending in {suffix}, got {name!r:.60}")
-    if not name.lower().endswith(suffix):
+    if cad_where is None and not name.lower().endswith(suffix):   # a drawing given itself is known by content
         raise ConfigError(f"{where}.{kind}: expected a file name ending in {suffix}, got {name!r}")
     options = {}
     for k in CAD_OPTIONS[kind]:
@@ -204,7 +205,7 @@ def _cad_outline(data, kind, where, *, base_dir, units, cad_where):
             options[k] = str(v)
     path = name if os.path.isabs(name) else os.path.join(base_dir, name)
     key = cad_where or f"{where}.{kind}: {name}"
-    cad = read_cad(path, units=units, where=key, **options)
+    cad = read_cad(path, units=units, where=key, kind="dxf" if kind == "dxf" else "svg", **options)
     sampled = cad.outline.sampled
     n = len(sampled.points) + sum(len(h.sampled.points) for h in cad.holes)
     if n > MAX_POINTS:
@@ -367,8 +368,27 @@ def strict_loader():
     return Loader
 
 
+#: Suffixes of part files: a YAML syntax error in one is reported as such.
+YAML_SUFFIXES = (".yaml", ".yml")
+_PART_FILE = "a YAML mapping with outline: ... (a part file)"
+
+
+def _yaml_value_words(data) -> str:
+    """What a YAML document that is not a mapping holds, in a few words."""
+    if isinstance(data, str):
+        words = " ".join(data.split())
+        return f"a text ({words[:40]!r}{'...' if len(words) > 40 else ''})"
+    if isinstance(data, list):
+        return f"a YAML list of {len(data)} item{'s' * (len(data) != 1)}"
+    return f"a YAML {type(data).__name__} ({data!r:.40})"
+
+
 def load_part_file(path) -> PartFile:
     """Read and validate a part file (YAML), or a DXF or SVG drawing with a part file's defaults.
+
+    The file is recognised by its content (:func:`~feederplan.readwrite.cad_checks.sniff_file`),
+    whatever its name: a DXF named ``part.txt`` is read as DXF, a DWG gets
+    the one line "export it as DXF", anything else is read as YAML.
 
     Raises
     ------
@@ -386,10 +406,18 @@ def load_part_file(path) -> PartFile:
     if os.path.isdir(path):
         raise ConfigError(f"{path}: expected a part file, got a directory")
     suffix = os.path.splitext(path)[1].lower()
-    if suffix in (".dxf", ".svg"):
-        kind = "dxf" if suffix == ".dxf" else "svg_file"
+    found = sniff_file(path)
+    if found == "dwg":
+        raise dwg_error(path)
+    if found in ("dxf", "svg") or (found not in ("text", "empty") and suffix in (".dxf", ".svg")):
+        kind = "dxf" if (found == "dxf" or (found != "svg" and suffix == ".dxf")) else "svg_file"
         return part_file_from_mapping({"outline": {kind: os.path.basename(path)}}, where=path,
                                       base_dir=os.path.dirname(path), cad_where=path)
+    if found == "binary":
+        raise ConfigError(f"{path}: expected a UTF-8 YAML text file (a part file) or a DXF or SVG drawing, "
+                          "got binary data")
+    if found == "xml":
+        raise ConfigError(f"{path}: expected a part file (YAML) or a DXF or SVG drawing, got {describe_kind(found)}")
     size = os.path.getsize(path)
     if size > MAX_FILE_BYTES:
         raise ConfigError(f"{path}: file too large to be a part ({size} bytes; expected at most {MAX_FILE_BYTES})")
@@ -406,11 +434,16 @@ def load_part_file(path) -> PartFile:
     except yaml.MarkedYAMLError as err:
         mark = err.problem_mark
         loc = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
+        if suffix not in YAML_SUFFIXES:     # a README, a note: not meant as YAML at all
+            raise ConfigError(f"{path}: expected {_PART_FILE}, got a text that is not YAML "
+                              f"({loc}{err.problem})") from None
         raise ConfigError(f"{path}: {loc}YAML syntax error: {err.problem}") from None
     except yaml.YAMLError as err:
         raise ConfigError(f"{path}: YAML syntax error: {str(err).splitlines()[0]}") from None
     if data is None:
         raise ConfigError(f"{path}: expected a part description, got an empty file")
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected {_PART_FILE}, got {_yaml_value_words(data)}")
     try:
         return part_file_from_mapping(data, where=path)
     except FeederplanError:

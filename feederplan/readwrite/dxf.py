@@ -50,6 +50,8 @@ from .cad_loops import CadOutline, _finish, _Piece
 
 __all__ = ["read_dxf"]
 
+_BOM = b"\xef\xbb\xbf"
+
 # $INSUNITS code -> (name, millimetres per unit, the part unit it becomes when none is asked for)
 _INSUNITS = {
     1: ("in", 25.4, "in"), 2: ("ft", 304.8, "in"), 4: ("mm", 1.0, "mm"), 5: ("cm", 10.0, "cm"),
@@ -344,10 +346,16 @@ def _read_dxf_doc(path, where):
     if not head.startswith(b"AutoCAD Binary DXF") and b"\x00" in head:
         raise ConfigError(f"{where}: expected a DXF file (text or binary DXF), got binary data")
     try:
+        if head.startswith(_BOM):     # ezdxf takes the byte-order mark for part of the first group code
+            with open(path, encoding="utf-8-sig", errors="surrogateescape") as fh:
+                return ezdxf.read(fh)
         return ezdxf.readfile(path)
     except ezdxf.DXFStructureError as err:
         raise ConfigError(f"{where}: expected a DXF file, got a corrupt one ({_first_line(err)})") from None
     except (UnicodeDecodeError, ValueError, IndexError, KeyError, TypeError) as err:
         raise ConfigError(f"{where}: expected a DXF file, got unreadable data ({_first_line(err)})") from None
     except OSError as err:
+        if err.errno is None:         # ezdxf's "is not a DXF file": no 0 / SECTION group at the start
+            raise ConfigError(f"{where}: expected a DXF file (text starting with the groups 0 and SECTION), "
+                              "got a text that is not DXF") from None
         raise ConfigError(f"{where}: cannot read file ({err.strerror or err})") from None
