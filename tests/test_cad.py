@@ -314,11 +314,13 @@ def test_choose_by_handle_layer_or_block(tmp_path):
     assert load_part_file(yml).part.area == pytest.approx(200 - sampled_circle_area(2), rel=1e-12)
 
 
-def test_handle_of_a_hole_says_whose_hole(tmp_path):
+def test_handle_of_a_hole_picks_that_loop(tmp_path):
+    # a handle names the outline itself: the circle, a hole of the rectangle, is then the part
     path, ha, hb = _sheet(tmp_path)
     circle = [e for e in ezdxf.readfile(path).modelspace() if e.dxftype() == "CIRCLE"][0].dxf.handle
-    with pytest.raises(ConfigError, match=f"got CIRCLE {circle}, a hole of the loop of LWPOLYLINE {hb}$"):
-        read_dxf(path, handle=circle)
+    cad = read_dxf(path, handle=circle)
+    assert cad.outline.label == f"CIRCLE {circle}" and cad.holes == ()
+    assert cad.outline.area == pytest.approx(sampled_circle_area(2), rel=1e-12)
 
 
 # ---------------------------------------------------------------------------
@@ -465,9 +467,16 @@ def test_bundled_cam_is_svg_cam_moved(tmp_path):
     yml.write_text("outline: {svg_file: cam.svg, id: cam-outline}\n", encoding="utf-8")
     moved = load_part_file(yml).part
     ref = load_part_file(PARTS / "svg-cam.yaml").part
-    # the group's transform flips y back: the cam lies as svg-cam.yaml draws it, shifted by (5, 5)
-    assert moved.area == pytest.approx(ref.area, rel=1e-12)
-    assert moved.com.tolist() == pytest.approx((ref.com + 5).tolist(), abs=1e-9)
+    # the group's transform flips y back: the cam lies as svg-cam.yaml draws it, shifted by (5, 5);
+    # the id names the outline, and the bore inside it is its hole
+    assert len(moved.holes) == 1
+    assert moved.area == pytest.approx(ref.area - sampled_circle_area(4), rel=1e-12)
+    bore = tmp_path / "bore.yaml"
+    bore.write_text("outline: {svg_file: cam.svg, id: bore}\n", encoding="utf-8")
+    assert load_part_file(bore).part.area == pytest.approx(sampled_circle_area(4), rel=1e-12)
+    a_bore = sampled_circle_area(4)
+    com = (ref.area * (ref.com + 5) - a_bore * np.array([17.0, 15.0])) / (ref.area - a_bore)
+    assert moved.com.tolist() == pytest.approx(com.tolist(), abs=1e-9)
     (nose,) = [s for s in moved.segments if isinstance(s, Arc)]
     (ref_nose,) = [s for s in ref.segments if isinstance(s, Arc)]
     assert nose.radius == pytest.approx(ref_nose.radius, rel=1e-14)

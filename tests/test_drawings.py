@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from feederplan.cli.main import main
-from feederplan.errors import ConfigError, GeometryError
+from feederplan.errors import ConfigError, FeederplanError, GeometryError
 from feederplan.geometry.part import make_part, self_crossing
 from feederplan.readwrite.cad_checks import sniff_file
 from feederplan.readwrite.config import load_part_file
@@ -199,3 +199,99 @@ def test_import_reads_by_content(tmp_path, capsys):
     path.write_bytes(BRACKET_DXF.read_bytes())
     assert main(["import", str(path)]) == 0
     assert "outline:" in capsys.readouterr().out
+
+
+# ---------------------------------------------------------------------------
+# A handle or id names the outline itself: one part from a nesting sheet or a frame
+# ---------------------------------------------------------------------------
+
+
+def _rect(msp, x0, y0, x1, y1, **attribs):
+    return msp.add_lwpolyline([(x0, y0), (x1, y0), (x1, y1), (x0, y1)], close=True, dxfattribs=attribs)
+
+
+def _nesting_sheet(tmp_path):
+    """Two bins side by side; in the first a plate with two round holes, in the second a plate with a slot."""
+    doc = ezdxf.new(units=4)
+    msp = doc.modelspace()
+    bins = [_rect(msp, 0, 0, 50, 40), _rect(msp, 60, 0, 110, 40)]
+    plate = _rect(msp, 5, 5, 45, 35)
+    holes = [msp.add_circle((15, 20), 3), msp.add_circle((35, 20), 3)]
+    other = _rect(msp, 65, 5, 105, 25)
+    slot = _rect(msp, 70, 10, 90, 15)
+    path = tmp_path / "sheet.dxf"
+    doc.saveas(path)
+    return path, [b.dxf.handle for b in bins], plate.dxf.handle, [h.dxf.handle for h in holes], other.dxf.handle, \
+        slot.dxf.handle
+
+
+def test_handle_picks_a_part_inside_its_bin(tmp_path):
+    path, bins, plate, holes, other, slot = _nesting_sheet(tmp_path)
+    yml = tmp_path / "plate.yaml"
+    yml.write_text(f"outline: {{dxf: sheet.dxf, handle: '{plate}'}}\nfriction: {{mu: 0.3}}\n", encoding="utf-8")
+    part = load_part_file(yml).part
+    assert len(part.holes) == 2
+    circle = load_part_file(_circle_dxf(tmp_path, 3)).part.area
+    assert part.area == pytest.approx(40 * 30 - 2 * circle, rel=1e-12)
+    assert part.com.tolist() == pytest.approx([25, 20], abs=1e-9)
+    yml.write_text(f"outline: {{dxf: sheet.dxf, handle: '{other.lower()}'}}\n", encoding="utf-8")
+    part = load_part_file(yml).part
+    assert part.area == pytest.approx(40 * 20 - 20 * 5, rel=1e-12) and len(part.holes) == 1
+
+
+def test_handle_of_a_hole_is_that_loop_alone(tmp_path):
+    path, bins, plate, holes, other, slot = _nesting_sheet(tmp_path)
+    from feederplan.readwrite.dxf import read_dxf
+
+    cad = read_dxf(path, handle=slot)
+    assert cad.outline.area == 100 and cad.holes == ()
+
+
+def test_handle_of_a_bin_holds_parts_with_holes(tmp_path):
+    path, bins, plate, holes, other, slot = _nesting_sheet(tmp_path)
+    from feederplan.readwrite.dxf import read_dxf
+
+    with pytest.raises(FeederplanError, match="inside a hole") as info:
+        read_dxf(path, handle=bins[0])
+    assert "\n" not in str(info.value)
+
+
+def test_the_whole_sheet_names_its_outer_loops(tmp_path):
+    path, bins, *_ = _nesting_sheet(tmp_path)
+    message = _one_line_error(path, ConfigError, "expected one outer loop, got 2")
+    assert f"LWPOLYLINE {bins[0]}" in message and f"LWPOLYLINE {bins[1]}" in message and "'handle:'" in message
+
+
+def _circle_dxf(tmp_path, r):
+    doc = ezdxf.new(units=4)
+    doc.modelspace().add_circle((0, 0), r)
+    path = tmp_path / f"circle-{r}.dxf"
+    doc.saveas(path)
+    return path
+
+
+def _svg_sheet(tmp_path):
+    path = tmp_path / "sheet.svg"
+    path.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg" width="120mm" height="50mm" viewBox="0 0 120 50">'
+        '<rect id="bin-a" x="0" y="0" width="50" height="40"/><rect id="bin-b" x="60" y="0" width="50" height="40"/>'
+        '<g id="plate-group"><rect id="plate" x="5" y="5" width="40" height="30"/>'
+        '<rect id="square-hole" x="20" y="15" width="10" height="10"/></g>'
+        '<path id="washer" d="M 65 5 H 105 V 35 H 65 Z M 80 15 h 10 v 10 h -10 z"/></svg>', encoding="utf-8")
+    return path
+
+
+def test_svg_id_picks_a_part_inside_its_bin(tmp_path):
+    path = _svg_sheet(tmp_path)
+    yml = tmp_path / "p.yaml"
+    yml.write_text("outline: {svg_file: sheet.svg, id: plate}\n", encoding="utf-8")
+    part = load_part_file(yml).part
+    assert part.area == 40 * 30 - 100 and len(part.holes) == 1
+    # a path whose subpaths are outline and hole: its id picks the outer subpath, the inner is its hole
+    yml.write_text("outline: {svg_file: sheet.svg, id: washer}\n", encoding="utf-8")
+    assert load_part_file(yml).part.area == 40 * 30 - 100
+    # a group's id still reads that group's shapes alone
+    yml.write_text("outline: {svg_file: sheet.svg, id: plate-group}\n", encoding="utf-8")
+    assert load_part_file(yml).part.area == 40 * 30 - 100
+    yml.write_text("outline: {svg_file: sheet.svg, id: square-hole}\n", encoding="utf-8")
+    assert load_part_file(yml).part.area == 100

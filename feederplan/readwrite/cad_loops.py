@@ -219,8 +219,14 @@ def chain_loops(pieces, where: str, *, tol: float):
     return loops
 
 
-def _classify(loops, where, close_tol_rel, *, pick=None, pick_hint=""):
-    """Sample the loops, find the outer one and the holes inside it."""
+def _classify(loops, where, close_tol_rel, *, pick=None, pick_hint="", pick_key="handle"):
+    """Sample the loops, find the outline and the holes directly inside it.
+
+    The outline is the one outer loop, or the loop through the entity
+    labelled `pick` (a DXF handle's or an SVG id's label), which may lie
+    inside other loops (a part on a nesting sheet, in a bin, in a drawing
+    frame): the loops outside it are then ignored.
+    """
     import shapely
     from shapely.geometry import Polygon
 
@@ -242,29 +248,26 @@ def _classify(loops, where, close_tol_rel, *, pick=None, pick_hint=""):
     if not built:
         raise ConfigError(f"{where}: expected a closed outline, got no closed loop with an area")
     inside = [[j for j, (_, q) in enumerate(built) if j != i and q.contains(p)] for i, (_, p) in enumerate(built)]
+    depth = [len(c) for c in inside]
     roots = [i for i, c in enumerate(inside) if not c]
     if pick is not None:
+        # the loop through the picked entity is the outline (the outermost, when it makes several)
         chosen = [i for i, (lp, _) in enumerate(built) if pick in lp.sources]
         if not chosen:
-            raise ConfigError(f"{where}: expected the handle to lie on a closed loop, got {pick} on none")
-        i = chosen[0]
-        if inside[i]:
-            outer = built[inside[i][0]][0].label
-            raise ConfigError(f"{where}: expected the handle of an outer loop, got {pick}, a hole of the loop "
-                              f"of {outer}")
-        root = i
+            raise ConfigError(f"{where}: expected the {pick_key} to lie on a closed loop, got {pick} on none")
+        root = min(chosen, key=lambda i: depth[i])
     elif len(roots) > 1:
         labels = ", ".join(built[i][0].label for i in roots[:8]) + (", ..." if len(roots) > 8 else "")
         raise ConfigError(f"{where}: expected one outer loop, got {len(roots)} ({labels}){pick_hint}")
     else:
         root = roots[0]
-    holes = []
-    for i, c in enumerate(inside):
-        if root in c:
-            if len(c) > 1:
-                raise GeometryError(f"{where}: expected holes in the outline, got a loop of {built[i][0].label} "
-                                    "inside a hole (a part inside a part)")
-            holes.append(built[i][0])
+    # its holes: the loops directly inside it; a loop inside one of those is a part inside a part
+    within = [i for i, c in enumerate(inside) if root in c]
+    holes = [built[i][0] for i in within if depth[i] == depth[root] + 1]
+    deeper = [i for i in within if depth[i] > depth[root] + 1]
+    if deeper:
+        raise GeometryError(f"{where}: expected holes in the outline, got a loop of {built[deeper[0]][0].label} "
+                            "inside a hole (a part inside a part)")
     return built[root][0], tuple(holes)
 
 
@@ -273,7 +276,8 @@ def _classify(loops, where, close_tol_rel, *, pick=None, pick_hint=""):
 # ---------------------------------------------------------------------------
 
 
-def _finish(pieces, where, tolerance, scale, units, note, *, pick=None, pick_hint="", matrix=None):
+def _finish(pieces, where, tolerance, scale, units, note, *, pick=None, pick_hint="", pick_key="handle",
+            matrix=None):
     """Scale the pieces to the part's units, chain, classify; the CadOutline."""
     m = np.diag([scale, scale]) if matrix is None else matrix
     if not np.allclose(m, np.eye(2), rtol=0, atol=0):
@@ -286,7 +290,7 @@ def _finish(pieces, where, tolerance, scale, units, note, *, pick=None, pick_hin
         tol = float(tolerance) * abs(np.linalg.det(m)) ** 0.5
     loops = chain_loops(pieces, where, tol=tol)
     rel = max(tol / max(1.0, extent), 1e-12)
-    outer, holes = _classify(loops, where, rel, pick=pick, pick_hint=pick_hint)
+    outer, holes = _classify(loops, where, rel, pick=pick, pick_hint=pick_hint, pick_key=pick_key)
     note += f"; outline of {len(outer.segments)} segments" + (f", {len(holes)} hole{'s' * (len(holes) != 1)}"
                                                                if holes else ", no holes")
     return CadOutline(outer, holes, units, note, rel)

@@ -250,8 +250,9 @@ def read_dxf(path, *, layer=None, block=None, handle=None, tolerance=None, units
         The DXF file (ASCII or binary).
     layer, block, handle : str, optional
         Read only the entities on one layer, or those of one block
-        definition; take the outer loop through the entity with this handle
-        (for a sheet of several parts).
+        definition; take the loop through the entity with this handle as the
+        outline, the loops inside it as its holes (one part of a nesting
+        sheet, or inside a drawing frame).
     tolerance : float, optional
         Distance within which ends meet, in the file's units (default
         :data:`~feederplan.readwrite.cad_loops.CHAIN_TOL` times ``max(1, extent)``).

@@ -149,8 +149,9 @@ def read_svg_file(path, *, id=None, tolerance=None, units=None, where=None) -> C
     ----------
     path : str
     id : str, optional
-        Read only the element with this id (a shape, or a group whose shapes
-        are read).
+        The id of the outline's shape (its holes are the loops inside it, so
+        one part may be picked from a sheet or a drawing frame), or of a
+        group whose shapes alone are read.
     tolerance : float, optional
         Distance within which ends meet, in the part's units.
     units : str, optional
@@ -187,6 +188,7 @@ def read_svg_file(path, *, id=None, tolerance=None, units=None, where=None) -> C
     if not isinstance(svg, se.SVG):
         raise ConfigError(f"{where}: expected an SVG file (an <svg> root element), got none")
     shapes = [e for e in svg.elements() if isinstance(e, se.Shape)]
+    pick = None
     if id is not None:
         target = svg.get_element_by_id(id)
         if target is None:
@@ -194,7 +196,7 @@ def read_svg_file(path, *, id=None, tolerance=None, units=None, where=None) -> C
             known = ", ".join(map(repr, ids[:10])) or "none"
             raise ConfigError(f"{where}: id: expected the id of an element ({known}), got {id!r}")
         if isinstance(target, se.Shape):
-            shapes = [target]
+            pick = f"{target.values.get('tag', type(target).__name__.lower())}#{target.id}"
         else:
             shapes = [e for e in target.select() if isinstance(e, se.Shape)] if hasattr(target, "select") else []
     scale, part_units, unit_note = _svg_units(svg, units, where)
@@ -222,5 +224,5 @@ def read_svg_file(path, *, id=None, tolerance=None, units=None, where=None) -> C
         raise ConfigError(f"{where}: expected a path, rect, circle, ellipse, polygon, polyline or line"
                           f"{' in element ' + repr(id) if id else ''}, got none")
     note = (f"{os.path.basename(os.fspath(path))}: {len(pieces)} shapes"
-            + (f" in {id!r}" if id else "") + f", units {part_units} ({unit_note})")
-    return _finish(pieces, where, tolerance, 1.0, part_units, note, pick_hint=hint)
+            + (f" in {id!r}" if id and pick is None else "") + f", units {part_units} ({unit_note})")
+    return _finish(pieces, where, tolerance, 1.0, part_units, note, pick=pick, pick_hint=hint, pick_key="id")
