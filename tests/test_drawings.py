@@ -251,7 +251,9 @@ def test_handle_of_a_bin_holds_parts_with_holes(tmp_path):
     path, bins, plate, holes, other, slot = _nesting_sheet(tmp_path)
     from feederplan.readwrite.dxf import read_dxf
 
-    with pytest.raises(FeederplanError, match="inside a hole") as info:
+    with pytest.raises(ConfigError, match=rf"expected one part, got the outline LWPOLYLINE {bins[0]} that looks like "
+                                          rf"a drawing frame or a bin: it holds the closed loops {plate} \(each with "
+                                          rf"holes of its own\); give `handle: {plate}` to pick one part$") as info:
         read_dxf(path, handle=bins[0])
     assert "\n" not in str(info.value)
 
@@ -295,3 +297,85 @@ def test_svg_id_picks_a_part_inside_its_bin(tmp_path):
     assert load_part_file(yml).part.area == 40 * 30 - 100
     yml.write_text("outline: {svg_file: sheet.svg, id: square-hole}\n", encoding="utf-8")
     assert load_part_file(yml).part.area == 100
+
+
+# ---------------------------------------------------------------------------
+# Drawing frames
+# ---------------------------------------------------------------------------
+
+
+def _framed(tmp_path, *, title_block=True, holes=True):
+    """A frame (200 x 150) around a plate (with a hole) and a disc (with a hole), or around one L part
+    and a title block in the frame's corner."""
+    doc = ezdxf.new(units=4)
+    msp = doc.modelspace()
+    frame = _rect(msp, 0, 0, 200, 150)
+    handles = {"frame": frame.dxf.handle}
+    if holes:
+        handles["plate"] = _rect(msp, 10, 40, 70, 100).dxf.handle
+        msp.add_circle((40, 70), 5)
+        handles["disc"] = msp.add_circle((130, 90), 25).dxf.handle
+        msp.add_circle((130, 90), 5)
+    else:
+        handles["part"] = msp.add_lwpolyline([(20, 50), (80, 50), (80, 70), (40, 70), (40, 120), (20, 120)],
+                                             close=True).dxf.handle
+    if title_block:
+        handles["title"] = _rect(msp, 140, 1, 199, 25).dxf.handle     # 1 mm inside the frame's corner
+        msp.add_text("BRACKET  1:1", dxfattribs={"insert": (145, 10)})
+    path = tmp_path / "drawing.dxf"
+    doc.saveas(path)
+    return path, handles
+
+
+def test_frame_around_parts_with_holes_names_them(tmp_path):
+    path, h = _framed(tmp_path, title_block=False)
+    message = _one_line_error(path, ConfigError, "looks like a drawing frame")
+    assert message == (f"{path}: expected one part, got the outline LWPOLYLINE {h['frame']} that looks like a drawing "
+                       f"frame or a bin: it holds the closed loops {h['plate']}, {h['disc']} (each with holes of its "
+                       f"own); give `handle: {h['plate']}` to pick one part")
+    yml = tmp_path / "disc.yaml"
+    yml.write_text(f"outline: {{dxf: drawing.dxf, handle: '{h['disc']}'}}\n", encoding="utf-8")
+    pf = load_part_file(yml)
+    assert len(pf.part.holes) == 1 and pf.warnings == ()
+
+
+def test_frame_with_a_title_block_warns(tmp_path, capsys):
+    path, h = _framed(tmp_path, holes=False)
+    pf = load_part_file(path)
+    (warning,) = pf.warnings
+    assert warning == (f"{path}: the outline LWPOLYLINE {h['frame']} looks like a drawing frame: it holds the closed "
+                       f"loops {h['part']}, {h['title']}, not all holes of one part (the rectangle LWPOLYLINE "
+                       f"{h['title']} at its edge looks like a title block); give `handle: {h['part']}` to pick "
+                       "one part")
+    assert main(["solve", str(path), "--mu", "0.3"]) in (0, 1)
+    err = capsys.readouterr().err
+    assert err.splitlines()[0] == f"warning: {warning}"
+    yml = tmp_path / "part.yaml"
+    yml.write_text(f"outline: {{dxf: drawing.dxf, handle: '{h['part']}'}}\nfriction: {{mu: 0.3}}\n",
+                   encoding="utf-8")
+    pf = load_part_file(yml)
+    assert pf.warnings == () and pf.part.holes == () and pf.part.area == 60 * 20 + 20 * 50
+
+
+def test_plate_with_holes_is_no_frame(tmp_path):
+    doc = ezdxf.new(units=4)
+    msp = doc.modelspace()
+    _rect(msp, 0, 0, 100, 60)
+    _rect(msp, 20, 20, 40, 40)
+    msp.add_circle((70, 30), 8)
+    path = tmp_path / "plate.dxf"
+    doc.saveas(path)
+    pf = load_part_file(path)
+    assert pf.warnings == () and len(pf.part.holes) == 2
+
+
+def test_svg_frame_says_id(tmp_path):
+    path = tmp_path / "drawing.svg"
+    path.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg" width="200mm" height="150mm" viewBox="0 0 200 150">'
+        '<rect id="frame" width="200" height="150"/><rect id="title" x="140" y="125" width="60" height="25"/>'
+        '<rect id="part" x="20" y="20" width="60" height="40"/></svg>', encoding="utf-8")
+    # the title block shares the frame's edges: the frame is no valid part, and the error says why
+    message = _one_line_error(path, GeometryError, "expected holes that do not touch each other")
+    assert message.endswith("at its edge looks like a title block); give `id: part` to pick one part)")
+    assert "(the outline rect#frame looks like a drawing frame: it holds the closed loops title, part," in message

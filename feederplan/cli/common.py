@@ -87,10 +87,16 @@ def save_picture(fig, path):
 
 
 def load_part(args):
-    """The part file of ``args.part``, and the friction: ``--mu`` if given, else the file's."""
+    """The part file of ``args.part``, and the friction: ``--mu`` if given, else the file's.
+
+    The part file's warnings (a drawing frame read as the outline, ...) go to
+    stderr, one ``warning: ...`` line each.
+    """
     from ..readwrite.config import load_part_file
 
     pf = load_part_file(args.part)
+    for line in pf.warnings:
+        print(f"warning: {line}", file=sys.stderr)
     friction = parse_mu(args.mu) if getattr(args, "mu", None) is not None else pf.friction
     return pf, friction
 

@@ -86,6 +86,9 @@ class CadOutline:
         they came from.
     close_tol : float
         The relative closing tolerance the loops were sampled with.
+    warnings : tuple of str
+        One line each, starting with the file: what in the drawing looks
+        wrong for a part (an outline that looks like a drawing frame).
     """
 
     outline: Loop
@@ -93,6 +96,7 @@ class CadOutline:
     units: str
     note: str
     close_tol: float
+    warnings: tuple = ()
 
 
 # ---------------------------------------------------------------------------
@@ -263,12 +267,64 @@ def _classify(loops, where, close_tol_rel, *, pick=None, pick_hint="", pick_key=
         root = roots[0]
     # its holes: the loops directly inside it; a loop inside one of those is a part inside a part
     within = [i for i, c in enumerate(inside) if root in c]
-    holes = [built[i][0] for i in within if depth[i] == depth[root] + 1]
+    children = [i for i in within if depth[i] == depth[root] + 1]
     deeper = [i for i in within if depth[i] > depth[root] + 1]
+    outline = built[root][0]
+    warnings = ()
     if deeper:
+        parents = [i for i in children if any(i in inside[j] for j in deeper)]
+        names = _pick_names(built, parents, pick_key)
+        if _is_rectangle(outline):
+            raise ConfigError(f"{where}: expected one part, got the outline {outline.label} that looks like a drawing "
+                              f"frame or a bin: it holds the closed loops {names} (each with holes of its own); "
+                              f"give `{pick_key}: {_pick_name(built[parents[0]][0], pick_key)}` to pick one part")
         raise GeometryError(f"{where}: expected holes in the outline, got a loop of {built[deeper[0]][0].label} "
-                            "inside a hole (a part inside a part)")
-    return built[root][0], tuple(holes)
+                            f"inside a hole (a part inside a part); give `{pick_key}: "
+                            f"{_pick_name(built[parents[0]][0], pick_key)}` to pick the part it is a hole of")
+    if pick is None and len(children) > 1 and _is_rectangle(outline):
+        block = [i for i in children if _is_rectangle(built[i][0]) and _near_edge(built[i][1], built[root][1])]
+        if block:
+            rest = sorted((i for i in children if i not in block), key=lambda i: -built[i][0].area) or block
+            warnings = (f"{where}: the outline {outline.label} looks like a drawing frame: it holds the closed loops "
+                        f"{_pick_names(built, children, pick_key)}, not all holes of one part (the rectangle "
+                        f"{built[block[0]][0].label} at its edge looks like a title block); give `{pick_key}: "
+                        f"{_pick_name(built[rest[0]][0], pick_key)}` to pick one part",)
+    return outline, tuple(built[i][0] for i in children), warnings
+
+
+#: A loop within this fraction of the frame's shorter side from the frame's edge touches it (a title block).
+TITLE_BLOCK_GAP = 0.02
+#: Relative area within which a loop of lines is the rectangle it fits in.
+RECTANGLE_TOL = 1e-9
+
+
+def _is_rectangle(loop) -> bool:
+    """True for a loop of straight lines that fills its smallest enclosing rectangle."""
+    import shapely
+
+    if not all(isinstance(s, Line) for s in loop.segments):
+        return False
+    box = shapely.Polygon(loop.sampled.points).minimum_rotated_rectangle
+    return abs(box.area - loop.area) <= RECTANGLE_TOL * box.area
+
+
+def _near_edge(inner, frame) -> bool:
+    """True when the polygon `inner` comes within TITLE_BLOCK_GAP of the frame's edge."""
+    x0, y0, x1, y1 = frame.bounds
+    return frame.exterior.distance(inner) <= TITLE_BLOCK_GAP * min(x1 - x0, y1 - y0)
+
+
+def _pick_name(loop, key) -> str:
+    """What to give as `key` (``handle`` or ``id``) to pick `loop`: ``"2B"`` of ``"LWPOLYLINE 2B"``."""
+    label = loop.label
+    if key == "id":
+        return label.split("#", 1)[1] if "#" in label else f"<an id for {label}>"
+    return label.rsplit(" ", 1)[-1]
+
+
+def _pick_names(built, indices, key, most=8) -> str:
+    names = [_pick_name(built[i][0], key) for i in indices[:most]]
+    return ", ".join(names) + (", ..." if len(indices) > most else "")
 
 
 # ---------------------------------------------------------------------------
@@ -290,7 +346,7 @@ def _finish(pieces, where, tolerance, scale, units, note, *, pick=None, pick_hin
         tol = float(tolerance) * abs(np.linalg.det(m)) ** 0.5
     loops = chain_loops(pieces, where, tol=tol)
     rel = max(tol / max(1.0, extent), 1e-12)
-    outer, holes = _classify(loops, where, rel, pick=pick, pick_hint=pick_hint, pick_key=pick_key)
+    outer, holes, warnings = _classify(loops, where, rel, pick=pick, pick_hint=pick_hint, pick_key=pick_key)
     note += f"; outline of {len(outer.segments)} segments" + (f", {len(holes)} hole{'s' * (len(holes) != 1)}"
                                                                if holes else ", no holes")
-    return CadOutline(outer, holes, units, note, rel)
+    return CadOutline(outer, holes, units, note, rel, warnings)

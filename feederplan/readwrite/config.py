@@ -76,7 +76,10 @@ class PartFile:
     """A loaded part file: the part, its friction and its feeder settings.
 
     ``note`` says, for an outline read from a CAD file, what was read from it
-    (entities, loops, units); it is empty otherwise.
+    (entities, loops, units); it is empty otherwise. ``warnings`` are lines
+    (each starting with the file) about what looks wrong for a part, e.g.
+    an outline that looks like a drawing frame; the CLI prints them on
+    stderr.
     """
 
     part: Part
@@ -85,6 +88,7 @@ class PartFile:
     path: str = ""
     friction_given: bool = False
     note: str = ""
+    warnings: tuple = ()
 
 
 def _unknown(mapping, allowed, where):
@@ -332,13 +336,21 @@ def part_file_from_mapping(data, where: str = "part", *, base_dir: str | None = 
         if not isinstance(c, (list, tuple)) or len(c) != 2:
             raise ConfigError(f"{where}: com: expected a point [x, y], got {c!r:.60}")
         com = [_number(c[0], f"{where}: com[0]"), _number(c[1], f"{where}: com[1]")]
-    part = make_part(pts, outline_curved=curved, holes=holes, com=com, name=str(name),
-                     units=units, where=key, source=where, segments=segs, outline_segment=seg_index)
+    try:
+        part = make_part(pts, outline_curved=curved, holes=holes, com=com, name=str(name),
+                         units=units, where=key, source=where, segments=segs, outline_segment=seg_index)
+    except GeometryError as err:
+        if cad is None or not cad.warnings:
+            raise
+        # a frame read as the outline is rarely a valid part: say why it failed and what it looks like
+        hint = "; ".join(w.split(": ", 1)[-1] if w.startswith(key) else w for w in cad.warnings)
+        raise GeometryError(f"{err} ({hint})") from None
     friction_given = "friction" in data
     friction = _friction(data["friction"], f"{where}: friction") if friction_given else Friction(DEFAULT_MU)
     feeder = _feeder(data["feeder"], f"{where}: feeder") if "feeder" in data else FeederSpec()
     return PartFile(part=part, friction=friction, feeder=feeder, path=where,
-                    friction_given=friction_given, note=cad.note if cad is not None else "")
+                    friction_given=friction_given, note=cad.note if cad is not None else "",
+                    warnings=cad.warnings if cad is not None else ())
 
 
 def strict_loader():
