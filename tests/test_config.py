@@ -368,7 +368,7 @@ def test_overlapping_holes(tmp_path):
 
 
 def test_holes_not_a_list(tmp_path):
-    _bad(tmp_path, SQUARE + "holes: 3\n", ConfigError, "holes", "expected a list of polygons")
+    _bad(tmp_path, SQUARE + "holes: 3\n", ConfigError, "holes", "expected a list of holes (polygons, or {path: ...} or {svg: ...})")
 
 
 def test_com_outside_the_hull(tmp_path):

@@ -379,3 +379,39 @@ def test_svg_frame_says_id(tmp_path):
     message = _one_line_error(path, GeometryError, "expected holes that do not touch each other")
     assert message.endswith("at its edge looks like a title block); give `id: part` to pick one part)")
     assert "(the outline rect#frame looks like a drawing frame: it holds the closed loops title, part," in message
+
+
+# ---------------------------------------------------------------------------
+# Holes given as paths
+# ---------------------------------------------------------------------------
+
+PLATE = "outline:\n  polygon: [[0, 0], [40, 0], [40, 20], [0, 20]]\nfriction: {mu: 0.3}\n"
+
+
+def test_holes_as_path_svg_and_polygon(tmp_path):
+    path = tmp_path / "plate.yaml"
+    path.write_text(PLATE + "holes:\n"
+                    "  - path: [{arc: {center: [10, 10], radius: 4, start_deg: 0, end_deg: 360}}]\n"
+                    "  - svg: 'M 25 5 h 10 v 10 h -10 Z'\n"
+                    "  - polygon: [[20, 16], [22, 16], [21, 18]]\n"
+                    "  - [[36, 16], [38, 16], [37, 18]]\n", encoding="utf-8")
+    part = load_part_file(path).part
+    circle = load_part_file(_circle_dxf(tmp_path, 4)).part.area
+    assert len(part.holes) == 4
+    assert part.area == pytest.approx(800 - circle - 100 - 2 - 2, rel=1e-12)
+
+
+@pytest.mark.parametrize("hole, key, expected", [
+    ("  - path: [{arc: {center: [10, 10], radius: 4, start_deg: 0, end_deg: 180}}]\n", "holes[0].path",
+     "expected a closed"),
+    ("  - pth: []\n", "holes[0]", "unknown key 'pth' (did you mean 'path'?)"),
+    ("  - {path: [], svg: 'M 0 0'}\n", "holes[0]", "expected exactly one of 'polygon', 'path', 'svg', got 'path', 'svg'"),
+    ("  - dxf: hole.dxf\n", "holes[0]", "unknown key 'dxf'"),
+    ("  - path: [{arc: {center: [40, 10], radius: 4, start_deg: 0, end_deg: 360}}]\n", "holes[0]",
+     "expected a hole strictly inside the outline"),
+])
+def test_bad_path_holes(tmp_path, hole, key, expected):
+    path = tmp_path / "plate.yaml"
+    path.write_text(PLATE + "holes:\n" + hole, encoding="utf-8")
+    message = _one_line_error(path, FeederplanError, "")
+    assert f"{path}: {key}" in message and expected in message, message

@@ -12,7 +12,10 @@ Schema (every key but ``outline`` optional; unknown keys are rejected)::
       # or  dxf: bracket.dxf          (a DXF drawing, beside this file)
       #       layer: PARTS  block: BRACKET  handle: 2A  tolerance: 0.001
       # or  svg_file: cam.svg     (an SVG file; id: one element; tolerance:)
-    holes: [[[x, y], ...], ...]
+    holes:                 # each a polygon, or a path or svg as the outline takes them
+      - [[x, y], ...]
+      - path: [{arc: {center: [x, y], radius: r, start_deg: 0, end_deg: 360}}]
+      - svg: "M 5 5 h 2 v 2 h -2 Z"
     com: [x, y]
     friction:
       mu: 0.3            # or [0.2, 0.4]
@@ -187,6 +190,22 @@ def _outline(data, where, *, base_dir="", units=None, cad_where=None):
     return sampled.points, sampled.curved, key, tuple(segs), sampled.segment_index, None
 
 
+#: The keys a hole may be given with, as a mapping (a bare list of points is a polygon).
+HOLE_KEYS = ("polygon", "path", "svg")
+
+
+def _hole(data, where):
+    """One hole: a list of points, or a mapping with ``polygon:``, ``path:`` or ``svg:`` as an outline takes."""
+    if not isinstance(data, dict):
+        return _points(data, where)
+    _unknown(data, HOLE_KEYS, where)
+    if len(data) != 1:
+        raise ConfigError(f"{where}: expected exactly one of 'polygon', 'path', 'svg', got "
+                          + (", ".join(repr(k) for k in data) if data else "none"))
+    pts, *_ = _outline(data, where)
+    return pts
+
+
 def _cad_outline(data, kind, where, *, base_dir, units, cad_where):
     from .cad import read_cad  # noqa: PLC0415  (ezdxf and svgelements only when a CAD file is read)
 
@@ -327,9 +346,10 @@ def part_file_from_mapping(data, where: str = "part", *, base_dir: str | None = 
     if "holes" in data:
         hs = data["holes"]
         if not isinstance(hs, (list, tuple)):
-            raise ConfigError(f"{where}: holes: expected a list of polygons, got {hs!r:.60}")
+            raise ConfigError(f"{where}: holes: expected a list of holes (polygons, or {{path: ...}} or "
+                              f"{{svg: ...}}), got {hs!r:.60}")
         for i, h in enumerate(hs):
-            holes.append(_points(h, f"{where}: holes[{i}]"))
+            holes.append(_hole(h, f"{where}: holes[{i}]"))
     com = None
     if "com" in data:
         c = data["com"]
