@@ -252,6 +252,11 @@ def _classify(loops, where, close_tol_rel, *, pick=None, pick_hint="", pick_key=
     if not built:
         raise ConfigError(f"{where}: expected a closed outline, got no closed loop with an area")
     inside = [[j for j, (_, q) in enumerate(built) if j != i and q.contains(p)] for i, (_, p) in enumerate(built)]
+    for i, c in enumerate(inside):
+        twin = next((j for j in c if i in inside[j]), None)
+        if twin is not None:     # each inside the other: the same loop drawn twice
+            raise ConfigError(f"{where}: expected each loop drawn once, got the loops of {built[i][0].label} and "
+                              f"{built[twin][0].label} on top of each other (a doubled entity)")
     depth = [len(c) for c in inside]
     roots = [i for i, c in enumerate(inside) if not c]
     if pick is not None:

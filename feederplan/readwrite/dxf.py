@@ -36,12 +36,13 @@ Examples
 
 from __future__ import annotations
 
+import logging
 import math
 import os
 
 import numpy as np
 
-from ..errors import ConfigError
+from ..errors import ConfigError, FeederplanError
 from ..geometry.segments import Arc, CubicBezier, EllipticalArc, Line, QuadraticBezier
 from ..geometry.transform import transform_segments
 from ..tolerances import FLAT_TOL, PLANE_TOL
@@ -216,6 +217,21 @@ def _dxf_piece(e, where):
     return _Piece(segs, label, closed=closed)
 
 
+def _guarded_piece(e, where):
+    """:func:`_dxf_piece`, with ezdxf's own errors on a damaged entity turned into one line."""
+    try:
+        return _dxf_piece(e, where)
+    except FeederplanError:
+        raise
+    except Exception as err:  # noqa: BLE001 - a damaged entity: missing groups, bad numbers, ...
+        try:
+            label = f"{e.dxftype()} {e.dxf.handle}"
+        except Exception:  # noqa: BLE001
+            label = "an entity"
+        raise ConfigError(f"{where}: expected a readable {label}, got a damaged one "
+                          f"({type(err).__name__}: {_first_line(err)})") from None
+
+
 def _dxf_entities(doc, where, *, layer=None, block=None, handle=None):
     if block is not None:
         blk = doc.blocks.get(block)
@@ -298,7 +314,7 @@ def read_dxf(path, *, layer=None, block=None, handle=None, tolerance=None, units
     entities, space_name = _dxf_entities(doc, where, layer=layer, block=block, handle=handle)
     pieces = []
     for e in entities:
-        p = _dxf_piece(e, where)
+        p = _guarded_piece(e, where)
         if p is not None:
             pieces.append(p)
         if len(pieces) > MAX_ENTITIES:
@@ -346,6 +362,9 @@ def _read_dxf_doc(path, where):
                           "export it as DXF")
     if not head.startswith(b"AutoCAD Binary DXF") and b"\x00" in head:
         raise ConfigError(f"{where}: expected a DXF file (text or binary DXF), got binary data")
+    quiet = logging.getLogger("ezdxf")     # its notes on a damaged file ("Ignored invalid ...") are no part's
+    level = quiet.level
+    quiet.setLevel(logging.ERROR)
     try:
         if head.startswith(_BOM):     # ezdxf takes the byte-order mark for part of the first group code
             with open(path, encoding="utf-8-sig", errors="surrogateescape") as fh:
@@ -353,10 +372,13 @@ def _read_dxf_doc(path, where):
         return ezdxf.readfile(path)
     except ezdxf.DXFStructureError as err:
         raise ConfigError(f"{where}: expected a DXF file, got a corrupt one ({_first_line(err)})") from None
-    except (UnicodeDecodeError, ValueError, IndexError, KeyError, TypeError) as err:
-        raise ConfigError(f"{where}: expected a DXF file, got unreadable data ({_first_line(err)})") from None
     except OSError as err:
         if err.errno is None:         # ezdxf's "is not a DXF file": no 0 / SECTION group at the start
             raise ConfigError(f"{where}: expected a DXF file (text starting with the groups 0 and SECTION), "
                               "got a text that is not DXF") from None
         raise ConfigError(f"{where}: cannot read file ({err.strerror or err})") from None
+    except Exception as err:  # noqa: BLE001 - ezdxf on a damaged file: StopIteration, ValueError, ... never a traceback
+        raise ConfigError(f"{where}: expected a DXF file, got unreadable data "
+                          f"({type(err).__name__}: {_first_line(err)})") from None
+    finally:
+        quiet.setLevel(level)

@@ -183,8 +183,11 @@ def read_svg_file(path, *, id=None, tolerance=None, units=None, where=None) -> C
         svg = se.SVG.parse(path, reify=False)
     except ET.ParseError as err:
         raise ConfigError(f"{where}: expected an SVG file, got malformed XML ({_first_line(err)})") from None
-    except (ValueError, TypeError, AttributeError, IndexError, KeyError) as err:
-        raise ConfigError(f"{where}: expected an SVG file, got unreadable data ({_first_line(err)})") from None
+    except OSError as err:
+        raise ConfigError(f"{where}: cannot read file ({err.strerror or err})") from None
+    except Exception as err:  # noqa: BLE001 - svgelements on a damaged file: an unknown encoding, ... never a traceback
+        raise ConfigError(f"{where}: expected an SVG file, got unreadable data "
+                          f"({type(err).__name__}: {_first_line(err)})") from None
     if not isinstance(svg, se.SVG):
         raise ConfigError(f"{where}: expected an SVG file (an <svg> root element), got none")
     shapes = [e for e in svg.elements() if isinstance(e, se.Shape)]
