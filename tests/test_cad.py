@@ -623,7 +623,8 @@ def test_import_writes_an_equivalent_part_file(tmp_path, capsys):
     assert code == 0, err
     written = out.read_text(encoding="utf-8")
     assert "- arc: {center: [22.0, 22.0], radius: 10.0, start_deg: 270.0, end_deg: 180.0}" in written
-    assert "# com: [" in written and "friction:\n  mu: 0.0" in written
+    assert "# com: [" in written and "\n# friction: {mu: 0.3}   # the fence friction: give it" in written
+    assert "mu: 0.0" not in written
     _same_part(load_part_file(out).part, load_part_file(BRACKET).part)
     assert load_part_file(out).part.name == "bracket"
 

@@ -415,3 +415,41 @@ def test_bad_path_holes(tmp_path, hole, key, expected):
     path.write_text(PLATE + "holes:\n" + hole, encoding="utf-8")
     message = _one_line_error(path, FeederplanError, "")
     assert f"{path}: {key}" in message and expected in message, message
+
+
+# ---------------------------------------------------------------------------
+# Friction is never silently zero
+# ---------------------------------------------------------------------------
+
+NOTE = ("note: {path} has no friction: planning for mu = 0 (frictionless fences); give friction: {{mu: 0.3}} "
+        "in the file or --mu")
+
+
+@pytest.mark.parametrize("source", ["yaml", "dxf", "svg"])
+def test_no_friction_gets_a_note(tmp_path, capsys, source):
+    if source == "yaml":
+        path = tmp_path / "part.yaml"
+        path.write_text("outline:\n  polygon: [[0, 0], [3, 0], [3, 1], [0, 1]]\n", encoding="utf-8")
+    else:
+        path = BRACKET_DXF if source == "dxf" else CAM_SVG
+    assert main(["stable", str(path), "--delta", "90"]) == 0
+    err = capsys.readouterr().err
+    assert err == NOTE.format(path=path) + "\n"
+    assert main(["stable", str(path), "--delta", "90", "--mu", "0.2"]) == 0
+    assert capsys.readouterr().err == ""
+
+
+def test_friction_in_the_file_gets_no_note(tmp_path, capsys):
+    path = tmp_path / "part.yaml"
+    path.write_text("outline:\n  polygon: [[0, 0], [3, 0], [3, 1], [0, 1]]\nfriction: {mu: 0}\n", encoding="utf-8")
+    assert main(["stable", str(path), "--delta", "90"]) == 0
+    assert capsys.readouterr().err == ""
+
+
+def test_import_writes_a_commented_friction_line(tmp_path, capsys):
+    assert main(["import", str(BRACKET_DXF)]) == 0
+    out, err = capsys.readouterr()
+    assert "# friction: {mu: 0.3}   # the fence friction: give it" in out and "mu: 0.0" not in out and err == ""
+    written = tmp_path / "b.yaml"
+    written.write_text(out, encoding="utf-8")
+    assert load_part_file(written).friction_given is False

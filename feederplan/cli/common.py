@@ -89,6 +89,9 @@ def save_picture(fig, path):
 def load_part(args):
     """The part file of ``args.part``, and the friction: ``--mu`` if given, else the file's.
 
+    A command with ``--mu`` run on a part file without friction says so on
+    stderr (:func:`friction_note`): friction is never silently zero.
+
     The part file's warnings (a drawing frame read as the outline, ...) go to
     stderr, one ``warning: ...`` line each.
     """
@@ -97,8 +100,25 @@ def load_part(args):
     pf = load_part_file(args.part)
     for line in pf.warnings:
         print(f"warning: {line}", file=sys.stderr)
-    friction = parse_mu(args.mu) if getattr(args, "mu", None) is not None else pf.friction
-    return pf, friction
+    if getattr(args, "mu", None) is not None:
+        return pf, parse_mu(args.mu)
+    if hasattr(args, "mu") and not pf.friction_given:     # a command that plans with friction, none given
+        print(friction_note(pf.path), file=sys.stderr)
+    return pf, pf.friction
+
+
+def friction_note(path) -> str:
+    """The note for a part file without friction: the mu planned for, and how to give one.
+
+    Examples
+    --------
+    >>> friction_note("part.yaml")
+    'note: part.yaml has no friction: planning for mu = 0 (frictionless fences); give friction: {mu: 0.3} in the file or --mu'
+    """
+    from ..readwrite.config import DEFAULT_MU
+
+    return (f"note: {os.fspath(path)} has no friction: planning for mu = {DEFAULT_MU:g} (frictionless fences); "
+            "give friction: {mu: 0.3} in the file or --mu")
 
 
 def add_part_command(sub, name: str, help: str, func):

@@ -62,6 +62,7 @@ __all__ = ["PartFile", "load_part_file", "part_file_from_mapping", "strict_loade
 MAX_FILE_BYTES = 1 << 20
 #: Most outline points a part may have after sampling its curves.
 MAX_POINTS = 200_000
+#: The friction planned for when a part file gives none (the CLI then says so on stderr).
 DEFAULT_MU = 0.0
 
 TOP_KEYS = ("name", "units", "outline", "holes", "com", "friction", "feeder")

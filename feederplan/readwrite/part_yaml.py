@@ -69,8 +69,9 @@ def part_file_yaml(part_file) -> str:
     c = part.com
     out += [f"# com: {json.dumps([float(c[0]), float(c[1])])}   # the area centroid with the holes; "
             "uncomment and edit for a part that is not uniform",
-            "friction:",
-            f"  mu: {pf.friction.to_json()!r}    # fence friction: a value, or a range [min, max]",
+            *(["friction:", f"  mu: {pf.friction.to_json()!r}    # fence friction: a value, or a range [min, max]"]
+              if pf.friction_given else
+              ["# friction: {mu: 0.3}   # the fence friction: give it (a value, or a range [min, max])"]),
             "# feeder:",
             "#   model: push          # or conveyor",
             "#   delta_deg: [5, 175]  # push directions (push model)",
