@@ -453,3 +453,33 @@ def test_import_writes_a_commented_friction_line(tmp_path, capsys):
     written = tmp_path / "b.yaml"
     written.write_text(out, encoding="utf-8")
     assert load_part_file(written).friction_given is False
+
+
+# ---------------------------------------------------------------------------
+# import: circles and arcs as arc: segments, numbers at the drawing's precision
+# ---------------------------------------------------------------------------
+
+
+@pytest.mark.parametrize("drawing", [BRACKET_DXF, CAM_SVG], ids=["bracket.dxf", "cam.svg"])
+def test_import_round_trip(tmp_path, capsys, drawing):
+    target = tmp_path / "part.yaml"
+    assert main(["import", str(drawing), "-o", str(target)]) == 0
+    capsys.readouterr()
+    text = target.read_text(encoding="utf-8")
+    assert "99999" not in text and "00000" not in text and len(text) < 3000
+    holes = text[text.index("holes:"):]
+    assert "arc: {center:" in holes and "[[" not in holes.split("# com")[0].replace("line: [[", "")
+    back, ref = load_part_file(target).part, load_part_file(drawing).part
+    assert back.area == pytest.approx(ref.area, rel=1e-6)
+    assert back.com == pytest.approx(ref.com, rel=1e-6)
+    assert len(back.holes) == len(ref.holes)
+    hull = [min(np.hypot(*(ref.hull - p).T)) for p in back.hull]
+    assert max(hull) <= 1e-6 * ref.size
+
+
+def test_bracket_numbers_are_the_drawings():
+    from feederplan.readwrite.part_yaml import part_file_yaml
+
+    text = part_file_yaml(load_part_file(BRACKET_DXF))
+    assert "- line: [[0, 40], [0, 8]]" in text and "- line: [[8, 0], [60, 0]]" in text
+    assert "- arc: {center: [6, 40], radius: 3, start_deg: 0, end_deg: 360}" in text

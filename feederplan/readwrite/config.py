@@ -93,6 +93,7 @@ class PartFile:
     friction_given: bool = False
     note: str = ""
     warnings: tuple = ()
+    hole_segments: tuple = ()
 
 
 def _unknown(mapping, allowed, where):
@@ -371,7 +372,8 @@ def part_file_from_mapping(data, where: str = "part", *, base_dir: str | None = 
     feeder = _feeder(data["feeder"], f"{where}: feeder") if "feeder" in data else FeederSpec()
     return PartFile(part=part, friction=friction, feeder=feeder, path=where,
                     friction_given=friction_given, note=cad.note if cad is not None else "",
-                    warnings=cad.warnings if cad is not None else ())
+                    warnings=cad.warnings if cad is not None else (),
+                    hole_segments=tuple(h.segments for h in cad.holes) if cad is not None else ())
 
 
 def strict_loader():

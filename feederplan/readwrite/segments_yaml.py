@@ -215,19 +215,21 @@ def segments_from_yaml(items, where: str) -> list[Segment]:
 # ---------------------------------------------------------------------------
 
 
-def _segment_yaml(s) -> str:
-    import json
+def _segment_yaml(s, num=None) -> str:
+    """One segment in the YAML form; `num` writes a length (default ``repr(float)``), and angles in degrees."""
+    num = num or (lambda v: repr(float(v)))
+    ang = getattr(num, "angle", num)
 
     def pt(p):
-        return json.dumps([float(p[0]), float(p[1])])
+        return f"[{num(p[0])}, {num(p[1])}]"
 
     if isinstance(s, Line):
         return f"line: [{pt(s.start)}, {pt(s.end)}]"
     if isinstance(s, Arc):
-        return (f"arc: {{center: {pt(s.center)}, radius: {float(s.radius)!r}, "
-                f"start_deg: {math.degrees(s.start)!r}, end_deg: {math.degrees(s.end)!r}}}")
+        return (f"arc: {{center: {pt(s.center)}, radius: {num(s.radius)}, "
+                f"start_deg: {ang(math.degrees(s.start))}, end_deg: {ang(math.degrees(s.end))}}}")
     if isinstance(s, EllipticalArc):
-        return (f"ellipse_arc: {{center: {pt(s.center)}, rx: {float(s.rx)!r}, ry: {float(s.ry)!r}, "
-                f"rotation_deg: {math.degrees(s.rotation)!r}, start_deg: {math.degrees(s.start)!r}, "
-                f"end_deg: {math.degrees(s.end)!r}}}")
+        return (f"ellipse_arc: {{center: {pt(s.center)}, rx: {num(s.rx)}, ry: {num(s.ry)}, "
+                f"rotation_deg: {ang(math.degrees(s.rotation))}, start_deg: {ang(math.degrees(s.start))}, "
+                f"end_deg: {ang(math.degrees(s.end))}}}")
     return "bezier: [" + ", ".join(pt(p) for p in s._control) + "]"
