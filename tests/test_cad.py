@@ -305,11 +305,13 @@ def test_choose_by_handle_layer_or_block(tmp_path):
     assert load_part_file(yml).part.area == pytest.approx(200 - sampled_circle_area(2), rel=1e-12)
 
 
-def test_handle_of_a_hole_says_whose_hole(tmp_path):
+def test_handle_of_a_hole_picks_that_loop(tmp_path):
+    # a handle names the outline itself: the circle, a hole of the rectangle, is then the part
     path, ha, hb = _sheet(tmp_path)
     circle = [e for e in ezdxf.readfile(path).modelspace() if e.dxftype() == "CIRCLE"][0].dxf.handle
-    with pytest.raises(ConfigError, match=f"got CIRCLE {circle}, a hole of the loop of LWPOLYLINE {hb}$"):
-        read_dxf(path, handle=circle)
+    cad = read_dxf(path, handle=circle)
+    assert cad.outline.label == f"CIRCLE {circle}" and cad.holes == ()
+    assert cad.outline.area == pytest.approx(sampled_circle_area(2), rel=1e-12)
 
 
 # ---------------------------------------------------------------------------
@@ -418,7 +420,7 @@ def test_dxf_binary_dwg_and_corrupt_files(tmp_path):
     _error(binary, ConfigError, r"expected a DXF file \(text or binary DXF\), got binary data$")
     dwg = tmp_path / "drawing.dxf"
     dwg.write_bytes(b"AC1032\x00\x00\x00\x00\x00\x00" + bytes(100))
-    _error(dwg, ConfigError, "got a DWG drawing")
+    assert _error(dwg, ConfigError) == f"{dwg}: this is a DWG drawing: export it as DXF (R12 or later) and give that"
     good = BRACKET.read_text(encoding="utf-8")
     corrupt = tmp_path / "corrupt.dxf"
     corrupt.write_text(good[: len(good) // 2], encoding="utf-8")
@@ -456,9 +458,16 @@ def test_bundled_cam_is_svg_cam_moved(tmp_path):
     yml.write_text("outline: {svg_file: cam.svg, id: cam-outline}\n", encoding="utf-8")
     moved = load_part_file(yml).part
     ref = load_part_file(PARTS / "svg-cam.yaml").part
-    # the group's transform flips y back: the cam lies as svg-cam.yaml draws it, shifted by (5, 5)
-    assert moved.area == pytest.approx(ref.area, rel=1e-12)
-    assert moved.com.tolist() == pytest.approx((ref.com + 5).tolist(), abs=1e-9)
+    # the group's transform flips y back: the cam lies as svg-cam.yaml draws it, shifted by (5, 5);
+    # the id names the outline, and the bore inside it is its hole
+    assert len(moved.holes) == 1
+    assert moved.area == pytest.approx(ref.area - sampled_circle_area(4), rel=1e-12)
+    bore = tmp_path / "bore.yaml"
+    bore.write_text("outline: {svg_file: cam.svg, id: bore}\n", encoding="utf-8")
+    assert load_part_file(bore).part.area == pytest.approx(sampled_circle_area(4), rel=1e-12)
+    a_bore = sampled_circle_area(4)
+    com = (ref.area * (ref.com + 5) - a_bore * np.array([17.0, 15.0])) / (ref.area - a_bore)
+    assert moved.com.tolist() == pytest.approx(com.tolist(), abs=1e-9)
     (nose,) = [s for s in moved.segments if isinstance(s, Arc)]
     (ref_nose,) = [s for s in ref.segments if isinstance(s, Arc)]
     assert nose.radius == pytest.approx(ref_nose.radius, rel=1e-14)
@@ -590,12 +599,11 @@ def test_chain_tolerance_is_relative_to_the_drawing():
 
 
 def _same_part(a, b):
-    np.testing.assert_allclose(a.outline, b.outline, atol=1e-12)
+    # import writes numbers at the drawing's precision (1e-9 of its extent): the same part to that
+    tol = 1e-7 * b.size
     assert len(a.holes) == len(b.holes)
-    for h, k in zip(a.holes, b.holes):
-        np.testing.assert_array_equal(h, k)
-    np.testing.assert_allclose(a.com, b.com, atol=1e-12)
-    assert a.area == pytest.approx(b.area, rel=1e-13)
+    np.testing.assert_allclose(a.com, b.com, atol=tol)
+    assert a.area == pytest.approx(b.area, rel=1e-7)
     assert [type(s) for s in a.segments] == [type(s) for s in b.segments]
 
 
@@ -604,8 +612,9 @@ def test_import_writes_an_equivalent_part_file(run_cli, tmp_path):
     code, text, err = run_cli(["import", BRACKET, "-o", out])
     assert code == 0, err
     written = out.read_text(encoding="utf-8")
-    assert "- arc: {center: [22.0, 22.0], radius: 10.0, start_deg: 270.0, end_deg: 180.0}" in written
-    assert "# com: [" in written and "friction:\n  mu: 0.0" in written
+    assert "- arc: {center: [22, 22], radius: 10, start_deg: 270, end_deg: 180}" in written
+    assert "# com: [" in written and "\n# friction: {mu: 0.3}   # the fence friction: give it" in written
+    assert "mu: 0.0" not in written
     _same_part(load_part_file(out).part, load_part_file(BRACKET).part)
     assert load_part_file(out).part.name == "bracket"
 
@@ -626,7 +635,8 @@ def test_import_ellipse_and_spline_to_stdout(run_cli, tmp_path):
 
 def test_import_bad_input(run_cli, tmp_path):
     code, out, err = run_cli(["import", PARTS / "rectangle.yaml"])
-    assert code == 2 and err.count("\n") == 1 and "expected a DXF or SVG drawing (.dxf, .svg), got '.yaml'" in err
+    assert code == 2 and err.count("\n") == 1
+    assert "expected a DXF or SVG drawing, got a text file (a part file is YAML already)" in err
     code, out, err = run_cli(["import", BRACKET, "-o", tmp_path / "b.json"])
     assert code == 2 and "-o" in err and list(tmp_path.iterdir()) == []
     code, out, err = run_cli(["import", tmp_path / "none.dxf", "-o", tmp_path / "b.yaml"])

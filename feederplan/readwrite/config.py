@@ -12,7 +12,10 @@ Schema (every key but ``outline`` optional; unknown keys are rejected)::
       # or  dxf: bracket.dxf          (a DXF drawing, beside this file)
       #       layer: PARTS  block: BRACKET  handle: 2A  tolerance: 0.001
       # or  svg_file: cam.svg     (an SVG file; id: one element; tolerance:)
-    holes: [[[x, y], ...], ...]
+    holes:                 # each a polygon, or a path or svg as the outline takes them
+      - [[x, y], ...]
+      - path: [{arc: {center: [x, y], radius: r, start_deg: 0, end_deg: 360}}]
+      - svg: "M 5 5 h 2 v 2 h -2 Z"
     com: [x, y]
     friction:
       mu: 0.3            # or [0.2, 0.4]
@@ -50,6 +53,7 @@ from ..geometry.part import Part, make_part
 from ..mechanics.friction import Friction
 from ..planning.feeder import FeederSpec, check_max_length, check_min_margin, feeder_keys
 from ..planning.model import check_model_name, registered_models
+from .cad_checks import describe_kind, dwg_error, sniff_file
 
 __all__ = ["PartFile", "load_part_file", "part_file_from_mapping", "strict_loader", "MAX_FILE_BYTES",
            "MAX_POINTS", "DEFAULT_MU"]
@@ -58,6 +62,7 @@ __all__ = ["PartFile", "load_part_file", "part_file_from_mapping", "strict_loade
 MAX_FILE_BYTES = 1 << 20
 #: Most outline points a part may have after sampling its curves.
 MAX_POINTS = 200_000
+#: The friction planned for when a part file gives none (the CLI then says so on stderr).
 DEFAULT_MU = 0.0
 
 TOP_KEYS = ("name", "units", "outline", "holes", "com", "tolerance", "com_tolerance", "friction", "feeder")
@@ -78,7 +83,10 @@ class PartFile:
     (entities, loops, units); it is empty otherwise. ``tolerance`` is the
     file's ``tolerance:`` and ``com_tolerance:`` (lengths in the part's units;
     None for a key not given: the default relative to the part's size,
-    :func:`feederplan.geometry.tolerance.default_tolerance`).
+    :func:`feederplan.geometry.tolerance.default_tolerance`). ``warnings``
+    are lines (each starting with the file) about what looks wrong for a
+    part, e.g. an outline that looks like a drawing frame; the CLI prints
+    them on stderr.
     """
 
     part: Part
@@ -87,6 +95,8 @@ class PartFile:
     path: str = ""
     friction_given: bool = False
     note: str = ""
+    warnings: tuple = ()
+    hole_segments: tuple = ()
     tolerance: tuple = (None, None)
 
     def tolerance_class(self, outline=None, com=None):
@@ -196,6 +206,22 @@ def _outline(data, where, *, base_dir="", units=None, cad_where=None):
     return sampled.points, sampled.curved, key, tuple(segs), sampled.segment_index, None
 
 
+#: The keys a hole may be given with, as a mapping (a bare list of points is a polygon).
+HOLE_KEYS = ("polygon", "path", "svg")
+
+
+def _hole(data, where):
+    """One hole: a list of points, or a mapping with ``polygon:``, ``path:`` or ``svg:`` as an outline takes."""
+    if not isinstance(data, dict):
+        return _points(data, where)
+    _unknown(data, HOLE_KEYS, where)
+    if len(data) != 1:
+        raise ConfigError(f"{where}: expected exactly one of 'polygon', 'path', 'svg', got "
+                          + (", ".join(repr(k) for k in data) if data else "none"))
+    pts, *_ = _outline(data, where)
+    return pts
+
+
 def _cad_outline(data, kind, where, *, base_dir, units, cad_where):
     from .cad import read_cad  # noqa: PLC0415  (ezdxf and svgelements only when a CAD file is read)
 
@@ -203,7 +229,7 @@ def _cad_outline(data, kind, where, *, base_dir, units, cad_where):
     suffix = ".dxf" if kind == "dxf" else ".svg"
     if not isinstance(name, str) or not name.strip():
         raise ConfigError(f"{where}.{kind}: expected a file name ending in {suffix}, got {name!r:.60}")
-    if not name.lower().endswith(suffix):
+    if cad_where is None and not name.lower().endswith(suffix):   # a drawing given itself is known by content
         raise ConfigError(f"{where}.{kind}: expected a file name ending in {suffix}, got {name!r}")
     options = {}
     for k in CAD_OPTIONS[kind]:
@@ -218,7 +244,7 @@ def _cad_outline(data, kind, where, *, base_dir, units, cad_where):
             options[k] = str(v)
     path = name if os.path.isabs(name) else os.path.join(base_dir, name)
     key = cad_where or f"{where}.{kind}: {name}"
-    cad = read_cad(path, units=units, where=key, **options)
+    cad = read_cad(path, units=units, where=key, kind="dxf" if kind == "dxf" else "svg", **options)
     sampled = cad.outline.sampled
     n = len(sampled.points) + sum(len(h.sampled.points) for h in cad.holes)
     if n > MAX_POINTS:
@@ -336,17 +362,25 @@ def part_file_from_mapping(data, where: str = "part", *, base_dir: str | None = 
     if "holes" in data:
         hs = data["holes"]
         if not isinstance(hs, (list, tuple)):
-            raise ConfigError(f"{where}: holes: expected a list of polygons, got {hs!r:.60}")
+            raise ConfigError(f"{where}: holes: expected a list of holes (polygons, or {{path: ...}} or "
+                              f"{{svg: ...}}), got {hs!r:.60}")
         for i, h in enumerate(hs):
-            holes.append(_points(h, f"{where}: holes[{i}]"))
+            holes.append(_hole(h, f"{where}: holes[{i}]"))
     com = None
     if "com" in data:
         c = data["com"]
         if not isinstance(c, (list, tuple)) or len(c) != 2:
             raise ConfigError(f"{where}: com: expected a point [x, y], got {c!r:.60}")
         com = [_number(c[0], f"{where}: com[0]"), _number(c[1], f"{where}: com[1]")]
-    part = make_part(pts, outline_curved=curved, holes=holes, com=com, name=str(name),
-                     units=units, where=key, source=where, segments=segs, outline_segment=seg_index)
+    try:
+        part = make_part(pts, outline_curved=curved, holes=holes, com=com, name=str(name),
+                         units=units, where=key, source=where, segments=segs, outline_segment=seg_index)
+    except GeometryError as err:
+        if cad is None or not cad.warnings:
+            raise
+        # a frame read as the outline is rarely a valid part: say why it failed and what it looks like
+        hint = "; ".join(w.split(": ", 1)[-1] if w.startswith(key) else w for w in cad.warnings)
+        raise GeometryError(f"{err} ({hint})") from None
     friction_given = "friction" in data
     friction = _friction(data["friction"], f"{where}: friction") if friction_given else Friction(DEFAULT_MU)
     feeder = _feeder(data["feeder"], f"{where}: feeder") if "feeder" in data else FeederSpec()
@@ -354,7 +388,10 @@ def part_file_from_mapping(data, where: str = "part", *, base_dir: str | None = 
     tolerance = tuple(check_tolerance(data[k], f"{where}: {k}") if k in data else None
                       for k in ("tolerance", "com_tolerance"))
     return PartFile(part=part, friction=friction, feeder=feeder, path=where,
-                    friction_given=friction_given, note=cad.note if cad is not None else "", tolerance=tolerance)
+                    friction_given=friction_given, note=cad.note if cad is not None else "",
+                    warnings=cad.warnings if cad is not None else (),
+                    hole_segments=tuple(h.segments for h in cad.holes) if cad is not None else (),
+                    tolerance=tolerance)
 
 
 def strict_loader():
@@ -384,8 +421,27 @@ def strict_loader():
     return Loader
 
 
+#: Suffixes of part files: a YAML syntax error in one is reported as such.
+YAML_SUFFIXES = (".yaml", ".yml")
+_PART_FILE = "a YAML mapping with outline: ... (a part file)"
+
+
+def _yaml_value_words(data) -> str:
+    """What a YAML document that is not a mapping holds, in a few words."""
+    if isinstance(data, str):
+        words = " ".join(data.split())
+        return f"a text ({words[:40]!r}{'...' if len(words) > 40 else ''})"
+    if isinstance(data, list):
+        return f"a YAML list of {len(data)} item{'s' * (len(data) != 1)}"
+    return f"a YAML {type(data).__name__} ({data!r:.40})"
+
+
 def load_part_file(path) -> PartFile:
     """Read and validate a part file (YAML), or a DXF or SVG drawing with a part file's defaults.
+
+    The file is recognised by its content (:func:`~feederplan.readwrite.cad_checks.sniff_file`),
+    whatever its name: a DXF named ``part.txt`` is read as DXF, a DWG gets
+    the one line "export it as DXF", anything else is read as YAML.
 
     Raises
     ------
@@ -403,10 +459,18 @@ def load_part_file(path) -> PartFile:
     if os.path.isdir(path):
         raise ConfigError(f"{path}: expected a part file, got a directory")
     suffix = os.path.splitext(path)[1].lower()
-    if suffix in (".dxf", ".svg"):
-        kind = "dxf" if suffix == ".dxf" else "svg_file"
+    found = sniff_file(path)
+    if found == "dwg":
+        raise dwg_error(path)
+    if found in ("dxf", "svg") or (found not in ("text", "empty") and suffix in (".dxf", ".svg")):
+        kind = "dxf" if (found == "dxf" or (found != "svg" and suffix == ".dxf")) else "svg_file"
         return part_file_from_mapping({"outline": {kind: os.path.basename(path)}}, where=path,
                                       base_dir=os.path.dirname(path), cad_where=path)
+    if found == "binary":
+        raise ConfigError(f"{path}: expected a UTF-8 YAML text file (a part file) or a DXF or SVG drawing, "
+                          "got binary data")
+    if found == "xml":
+        raise ConfigError(f"{path}: expected a part file (YAML) or a DXF or SVG drawing, got {describe_kind(found)}")
     size = os.path.getsize(path)
     if size > MAX_FILE_BYTES:
         raise ConfigError(f"{path}: file too large to be a part ({size} bytes; expected at most {MAX_FILE_BYTES})")
@@ -423,11 +487,16 @@ def load_part_file(path) -> PartFile:
     except yaml.MarkedYAMLError as err:
         mark = err.problem_mark
         loc = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
+        if suffix not in YAML_SUFFIXES:     # a README, a note: not meant as YAML at all
+            raise ConfigError(f"{path}: expected {_PART_FILE}, got a text that is not YAML "
+                              f"({loc}{err.problem})") from None
         raise ConfigError(f"{path}: {loc}YAML syntax error: {err.problem}") from None
     except yaml.YAMLError as err:
         raise ConfigError(f"{path}: YAML syntax error: {str(err).splitlines()[0]}") from None
     if data is None:
         raise ConfigError(f"{path}: expected a part description, got an empty file")
+    if not isinstance(data, dict):
+        raise ConfigError(f"{path}: expected {_PART_FILE}, got {_yaml_value_words(data)}")
     try:
         return part_file_from_mapping(data, where=path)
     except FeederplanError:
