@@ -5,7 +5,6 @@ by their content, self-intersections at their crossing point, holes as paths, ar
 Every bad input: one line that names the file, through ``load_part_file`` or the CLI.
 """
 
-import math
 from pathlib import Path
 
 import ezdxf
