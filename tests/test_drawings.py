@@ -283,7 +283,7 @@ def _svg_sheet(tmp_path):
 
 
 def test_svg_id_picks_a_part_inside_its_bin(tmp_path):
-    path = _svg_sheet(tmp_path)
+    _svg_sheet(tmp_path)
     yml = tmp_path / "p.yaml"
     yml.write_text("outline: {svg_file: sheet.svg, id: plate}\n", encoding="utf-8")
     part = load_part_file(yml).part
