@@ -10,11 +10,15 @@ and mu = 0.3, it prints
 * the planning time in process (the arc planner with its margin search, after
   the vote curve is built), the proof (exact composition) and the sampled
   re-simulation (10000 starts),
+* ``solve`` in process (planning, proof, re-simulation) with the drawing taken as exact and with
+  the default tolerance class (1e-3 of the part's size, feederplan.geometry.tolerance), their
+  ratio, and the plan length for the class,
 * with ``--cli``, ``feederplan solve`` end to end (Python start-up, part file,
   planning, proof, re-simulation, printing), and what part of it is start-up.
 
 Targets on the project's 2-core machine: planning 200 vertices <= 10 ms and
-1000 vertices <= 50 ms; the CLI on a 200-vertex part <= 0.35 s.
+1000 vertices <= 50 ms; the CLI on a 200-vertex part <= 0.35 s; ``solve`` with the default
+tolerance at most twice its time with the drawing taken as exact.
 """
 
 from __future__ import annotations
@@ -76,6 +80,26 @@ def plan_time(part, model, mu, repeat=3):
         return f"no plan ({err.reason})", float("nan")
 
 
+def solve_times(part, model, mu, repeat=3):
+    """(exact s, tolerance s, length for the class): ``solve`` in process, best of ``repeat``, the same run."""
+    from feederplan.geometry.tolerance import default_tolerance
+
+    out = []
+    length = "-"
+    for tol in (None, default_tolerance(part)):
+        best = np.inf
+        for _ in range(repeat):
+            t = time.perf_counter()
+            try:
+                plan = solve(part, Friction(mu), FeederSpec(model), tolerance=tol)
+                length = plan.length if tol is not None else length
+            except NoPlanError as err:
+                length = f"no ({err.reason})" if tol is not None else length
+            best = min(best, time.perf_counter() - t)
+        out.append(best)
+    return out[0], out[1], length
+
+
 def cli_time(part_file, model, mu, repeat=3):
     cmd = [sys.executable, "-m", "feederplan", "solve", part_file, "--model", model, "--mu", str(mu)]
     best = np.inf
@@ -102,7 +126,8 @@ def main(argv=None):
     seeds = [int(v) for v in a.seeds.split(",")]
     mus = [float(v) for v in a.mu.split(",")]
     print(f"{'vertices':>8} {'hull':>4} {'model':>8} {'mu':>4} {'length':>12} {'plan ms':>9} "
-          f"{'proof ms':>9} {'sample ms':>9}" + (f" {'CLI s':>7} {'start-up':>8}" if a.cli else ""))
+          f"{'proof ms':>9} {'sample ms':>9} {'exact s':>8} {'tol s':>7} {'ratio':>5} {'tol len':>7}"
+          + (f" {'CLI s':>7} {'start-up':>8}" if a.cli else ""))
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
             for seed in seeds:
@@ -122,8 +147,10 @@ def main(argv=None):
                             args = (vote, part.period, model, plan.steps, plan.final, Friction(mu))
                             _, t_proof = _best(lambda a=args: prove_plan(*a), 3)
                             _, t_sample = _best(lambda a=args: verify_plan(*a, prove=False), 1)
+                        t_exact, t_tol, tol_len = solve_times(part, model, mu)
                         row = (f"{n:8d} {len(part.hull):4d} {model:>8} {mu:4g} {str(length):>12} "
-                               f"{1e3 * t_plan:9.1f} {1e3 * t_proof:9.1f} {1e3 * t_sample:9.1f}")
+                               f"{1e3 * t_plan:9.1f} {1e3 * t_proof:9.1f} {1e3 * t_sample:9.1f} "
+                               f"{t_exact:8.3f} {t_tol:7.3f} {t_tol / t_exact:5.2f} {str(tol_len):>7}")
                         if a.cli:
                             t_cli, t_start = cli_time(path, model, mu)
                             row += f" {t_cli:7.3f} {t_start / t_cli:8.0%}"

@@ -111,8 +111,14 @@ def vote_extrema(vote: VoteCurve) -> np.ndarray:
     return np.unique(np.round(vote.extrema(), 12))
 
 
-def tau_set(vote: VoteCurve, lo: float, hi: float) -> TauSet:
+def tau_set(vote: VoteCurve, lo: float, hi: float, *, ends: bool = True, at: float | None = None) -> TauSet:
     """The push functions an action with tau in [lo, hi] may have.
+
+    With ``ends=False`` (a tolerance class's widened interval, on a polygon)
+    the ends are left out: for a polygon the outcome of an orientation
+    outside the breakpoints' sweep is the same for every tau of a topology
+    cell, so one push function per cell gives the union; ``at`` is then the
+    tau taken for its own cell (the action's own push function, computed once).
 
     A tau within ``CRITICAL_TAU_TOL`` of an extremum of psi sits on a
     topology change (a tie, where an edge is only half stable): the set is
@@ -137,7 +143,14 @@ def tau_set(vote: VoteCurve, lo: float, hi: float) -> TauSet:
         hi = hi + CRITICAL_TAU_TOL
     if hi - lo <= 1e-15:
         return TauSet(lo, lo, (cached_push_function(vote, float(lo)),))
-    reps = [cached_push_function(vote, float(t)) for t in tau_cells(lo, hi, ext, include_ends=True)]
+    taus = tau_cells(lo, hi, ext, include_ends=ends or not vote.exact)
+    if at is not None and not ends and vote.exact:
+        cuts = np.sort(ext[(ext > lo) & (ext < hi)])
+        cell = np.searchsorted(cuts, at)
+        if np.all(np.abs(cuts - at) > CRITICAL_TAU_TOL) and 0 <= cell < len(taus):
+            taus = list(taus)
+            taus[cell] = at
+    reps = [cached_push_function(vote, float(t)) for t in taus]
     return TauSet(lo, hi, tuple(reps))
 
 
@@ -210,7 +223,7 @@ def tau_functions(vote: VoteCurve, t0: float, t1: float, index: int, bounds=None
         When some tau of the range has no stable orientation (the part rolls).
     """
     slack = 0.0 if bounds is None else bounds.tau
-    ts = tau_set(vote, t0 - slack, t1 + slack)
+    ts = tau_set(vote, t0 - slack, t1 + slack, ends=slack == 0, at=0.5 * (t0 + t1))
     if ts.rolls:
         raise NotProved(f"not proved: step {index + 1} has no stable orientation "
                         "for some friction value (the part rolls)")

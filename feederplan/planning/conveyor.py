@@ -92,7 +92,7 @@ def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: 
     out = {}
     for side, O in (("left", (np.pi - bhi, np.pi - blo)), ("right", (blo, bhi))):
         t0, t1 = fence_taus(side, friction)
-        ts = tau_set(vote, t0 - slack, t1 + slack)
+        ts = tau_set(vote, t0 - slack, t1 + slack, ends=slack == 0, at=0.5 * (t0 + t1))
         m = tau_map(vote, period, ts, label=side, grow=grow)
         out[side] = FenceSide(side, m, (float(O[0]), float(O[1])), ts.lo, ts.hi)
     return out

@@ -152,13 +152,13 @@ def push_actions(vote: VoteCurve, period: float, friction: Friction, spec, slack
             taus = sorted(set(taus) | set(np.linspace(fp_lo, fp_hi, n + 1)[1:-1]))
         for t in taus:
             dm = max(float(np.min(np.abs(ext - t))) - slack, 0.0) if len(ext) else np.inf
-            ts = tau_set(vote, t - slack, t + slack)
+            ts = tau_set(vote, t - slack, t + slack, ends=slack == 0, at=t)
             out.append((dm, PushAction(float(t), ts.lo, ts.hi, dm), ts))
     else:
         d = dhi if dhi < 0.5 * np.pi - tl else dlo
         t_a = float(effective_direction(d, tl))
         t_b = float(effective_direction(d, th))
-        ts = tau_set(vote, min(t_a, t_b) - slack, max(t_a, t_b) + slack)
+        ts = tau_set(vote, min(t_a, t_b) - slack, max(t_a, t_b) + slack, ends=slack == 0)
         dm = 0.0 if len(ext) else np.inf
         out.append((dm, PushAction(float(d), ts.lo, ts.hi, dm), ts))
     out.sort(key=lambda r: -r[0])

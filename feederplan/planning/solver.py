@@ -180,14 +180,15 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
                 tolerance=tp if not tp.tolerance.exact else None)
 
 
-#: Bisection steps for the largest tolerance that still has a plan.
-TOLERANCE_BISECTIONS = 12
+#: Bisection steps for the largest tolerance that still has a plan (to 1/256 of the tolerance asked).
+TOLERANCE_BISECTIONS = 8
 
 
-def largest_tolerance(part: Part, friction: Friction, spec: FeederSpec, tolerance: Tolerance) -> Optional[Tolerance]:
+def largest_tolerance(part: Part, friction: Friction, spec: FeederSpec, tolerance: Tolerance, *,
+                      known_none: bool = False) -> Optional[Tolerance]:
     """The largest tolerance, as a fraction of ``tolerance`` (both discs scaled together), for which a
     plan exists: bisection over the planner's length search on [0, 1]; None when even the drawing
-    taken as exact has none.
+    taken as exact has none. ``known_none`` skips the check of ``tolerance`` itself.
 
     Examples
     --------
@@ -209,7 +210,7 @@ def largest_tolerance(part: Part, friction: Friction, spec: FeederSpec, toleranc
         except (NoPlanError, ConfigError):
             return False
 
-    if has_plan(1.0):
+    if not known_none and has_plan(1.0):
         return tolerance
     if not has_plan(0.0):
         return None
@@ -222,7 +223,7 @@ def largest_tolerance(part: Part, friction: Friction, spec: FeederSpec, toleranc
 
 def _largest_tolerance_hint(tp, friction, spec) -> str:
     """The dead end's next step: the largest tolerance with a plan."""
-    best = largest_tolerance(tp.drawn, friction, spec, tp.tolerance)
+    best = largest_tolerance(tp.drawn, friction, spec, tp.tolerance, known_none=True)
     if best is None:
         return "not even the drawing taken as exact has one"
     if best.outline <= 0 and best.com <= 0:
