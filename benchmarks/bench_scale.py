@@ -14,7 +14,8 @@ and mu = 0.3, it prints
   the default tolerance class (1e-3 of the part's size, feederplan.geometry.tolerance), their
   ratio, and the plan length for the class,
 * with ``--cli``, ``feederplan solve`` end to end (Python start-up, part file,
-  planning, proof, re-simulation, printing), and what part of it is start-up.
+  planning, proof, re-simulation, printing) with the default tolerance, what part of it is
+  start-up, the same with ``--tolerance 0 --com-tolerance 0``, and their ratio.
 
 Targets on the project's 2-core machine: planning 200 vertices <= 10 ms and
 1000 vertices <= 50 ms; the CLI on a 200-vertex part <= 0.35 s; ``solve`` with the default
@@ -100,8 +101,10 @@ def solve_times(part, model, mu, repeat=3):
     return out[0], out[1], length
 
 
-def cli_time(part_file, model, mu, repeat=3):
+def cli_time(part_file, model, mu, repeat=3, exact=False):
     cmd = [sys.executable, "-m", "feederplan", "solve", part_file, "--model", model, "--mu", str(mu)]
+    if exact:
+        cmd += ["--tolerance", "0", "--com-tolerance", "0"]
     best = np.inf
     for _ in range(repeat):
         t = time.perf_counter()
@@ -127,7 +130,7 @@ def main(argv=None):
     mus = [float(v) for v in a.mu.split(",")]
     print(f"{'vertices':>8} {'hull':>4} {'model':>8} {'mu':>4} {'length':>12} {'plan ms':>9} "
           f"{'proof ms':>9} {'sample ms':>9} {'exact s':>8} {'tol s':>7} {'ratio':>5} {'tol len':>7}"
-          + (f" {'CLI s':>7} {'start-up':>8}" if a.cli else ""))
+          + (f" {'CLI s':>7} {'start-up':>8} {'CLI 0 s':>7} {'ratio':>5}" if a.cli else ""))
     with tempfile.TemporaryDirectory() as tmp:
         for n in sizes:
             for seed in seeds:
@@ -153,7 +156,8 @@ def main(argv=None):
                                f"{t_exact:8.3f} {t_tol:7.3f} {t_tol / t_exact:5.2f} {str(tol_len):>7}")
                         if a.cli:
                             t_cli, t_start = cli_time(path, model, mu)
-                            row += f" {t_cli:7.3f} {t_start / t_cli:8.0%}"
+                            t_cli0, _ = cli_time(path, model, mu, exact=True)
+                            row += f" {t_cli:7.3f} {t_start / t_cli:8.0%} {t_cli0:7.3f} {t_cli / t_cli0:5.2f}"
                         print(row, flush=True)
 
 

@@ -150,7 +150,7 @@ def test_rounded_and_perturbed_copies_plan_alike(path, model):
     """Pushes and fences: the same symmetry, length and margin (within a degree). The jaws: a proved
     plan for every copy, at most one step apart: a squeeze's exact tie (a stationary opening at a
     flush edge) and the near-tie of a rounded copy are not yet planned alike (docs/tolerance.md)."""
-    jaws = model in ("squeeze", "push-grasp")
+    jaws = False
     pf = fp.load_part_file(path)
     part = pf.part
     tol = default_tolerance(part)

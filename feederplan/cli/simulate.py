@@ -15,7 +15,7 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..planning.model import model_names
-from .common import add_part_command, check_output, load_part, report_written
+from .common import add_part_command, add_tolerance_options, check_output, load_part, report_written, tolerance_for
 
 __all__ = ["register"]
 
@@ -49,7 +49,9 @@ def _cmd_simulate(args):
         plan = plan_from_dict(pf.part, data, where=args.plan, belt_width=pf.feeder.belt_width)
     else:
         spec = pf.feeder.with_model(args.model) if args.model else pf.feeder
-        plan = solve(pf.part, friction, spec, where=f"{args.part}: feeder")
+        plan = solve(pf.part, friction, spec, where=f"{args.part}: feeder", tolerance=tolerance_for(args, pf))
+    if plan.length == 0:
+        raise ConfigError(f"{args.part}: nothing to orient within the tolerance: there is no plan to simulate")
     mus = friction.samples(3) if args.mu is not None else None
     report = sim.simulate_plan(pf.part, plan, starts=args.starts, mu=mus, seed=args.seed, jobs=args.jobs)
     if args.movie:
@@ -88,6 +90,7 @@ def register(sub) -> None:
     s.add_argument("--plan", help="plan file from 'solve -o' (default: solve the part first)")
     s.add_argument("--model", choices=model_names(), help="action model when solving")
     s.add_argument("--mu", help="fence friction: a value or a range MIN:MAX (overrides the file)")
+    add_tolerance_options(s)
     s.add_argument("--starts", type=int, default=20, help="random initial orientations (default 20)")
     s.add_argument("--seed", type=int, default=0, help="seed of the initial orientations")
     s.add_argument("--jobs", type=int, default=1, help="worker processes (default 1)")

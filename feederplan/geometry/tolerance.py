@@ -334,9 +334,9 @@ def tolerance_bounds(tp: TolerantPart) -> ToleranceBounds:
     mass within e_c: the direction from a contact v to the centre of mass
     turns by at most asin((e + e_c) / |c - v|); an edge of length L by at
     most asin(2 e / L); a diagonal of length D by at most asin(2 e / D),
-    and D is at least the part's smallest width. Curved hulls bound their
-    chords the same way, which is why they are checked on sampled parts
-    instead (their chords are short).
+    and D is at least the part's smallest width. A curved hull's chords
+    only sample its curves, so only its real flat edges are bounded so; its
+    plans are re-simulated (as every curved outline's are), not proved.
     """
     if tp.tolerance.exact:
         return ToleranceBounds()
@@ -347,7 +347,9 @@ def tolerance_bounds(tp: TolerantPart) -> ToleranceBounds:
     tau = float(np.max(np.arcsin(np.minimum(1.0, (e + ec) / r))))
     edges = np.roll(hull, -1, axis=0) - hull
     lengths = np.hypot(edges[:, 0], edges[:, 1])
-    orientation = float(np.max(np.arcsin(np.minimum(1.0, 2.0 * e / lengths))))
+    # a curved hull's chords sample its curves: only its real flat edges rest on a fence
+    flat = ~np.asarray(part.hull_curved, dtype=bool) if part.curved else np.ones(len(hull), bool)
+    orientation = float(np.max(np.arcsin(np.minimum(1.0, 2.0 * e / lengths[flat])))) if flat.any() else 0.0
     normals = np.stack([-edges[:, 1], edges[:, 0]], axis=1) / lengths[:, None]
     widths = [float(np.max((hull - hull[i]) @ normals[i])) for i in range(len(hull))]
     width = float(np.arcsin(min(1.0, 2.0 * e / max(min(widths), 1e-300))))

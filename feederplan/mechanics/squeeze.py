@@ -75,7 +75,7 @@ from .funnels import TIE_TOL, PushFunction, StableOrientation, push_function
 from .vote import TWO_PI, VoteCurve, vote_curve, wrap
 
 __all__ = ["SqueezeFunction", "jaw_period", "diameter_curve", "squeeze_function", "push_grasp_function",
-           "TIES", "CURVE_STEP"]
+           "merge_close_rests", "TIES", "CURVE_STEP"]
 
 #: How a tie is resolved (see the module docstring).
 TIES = ("stall", "goldberg")
@@ -394,6 +394,51 @@ def _assemble(part, bps, mins) -> SqueezeFunction:
     return SqueezeFunction(tau=float("nan"), breakpoints=np.asarray(bps, float), stable=stable,
                            orientations=tuple(orients), sense=0, action="squeeze", period=np.pi,
                            contacts=contacts, widths=widths, jaw_edges=tuple(edges))
+
+
+def merge_close_rests(sq: SqueezeFunction, gap: float) -> SqueezeFunction:
+    """The squeeze with neighbouring funnels whose rests lie within ``gap`` (radians) merged into one.
+
+    Two rests that close are one orientation for a class of parts within a
+    tolerance (nearly parallel edges flush on either jaw give two flush
+    orientations a hair apart); the merged funnel keeps the rest of the
+    wider of the two.
+
+    Examples
+    --------
+    >>> from feederplan.geometry.part import make_part
+    >>> sq = squeeze_function(make_part([[0, 0], [2, 0], [2, 1.001], [0, 1]]))
+    >>> len(sq.stable), len(merge_close_rests(sq, np.radians(1.0)).stable)
+    (6, 4)
+    """
+    if len(sq.stable) < 2 or gap <= 0:
+        return sq
+    bps = [float(b) for b in sq.breakpoints]
+    mins = [(float(o.phi), (sq.contacts[i][0], sq.contacts[i][1], sq.jaw_edges[i][0], sq.jaw_edges[i][1], o.side))
+            for i, o in enumerate(sq.orientations)]
+    widths = [o.funnel[1] - o.funnel[0] for o in sq.orientations]
+    merged = True
+    while merged and len(mins) > 1:
+        merged = False
+        m = len(mins)
+        for i in range(m):
+            j = (i + 1) % m
+            if abs(np.mod(mins[j][0] - mins[i][0] + np.pi, TWO_PI) - np.pi) > gap:
+                continue
+            keep = mins[i] if widths[i] >= widths[j] else mins[j]
+            w = widths[i] + widths[j]
+            if j:
+                mins[i], widths[i] = keep, w
+                del mins[j], widths[j], bps[j]
+            else:       # the last funnel runs on over the first
+                mins = mins[1:m - 1] + [keep]
+                widths = widths[1:m - 1] + [w]
+                bps = bps[1:]
+            merged = True
+            break
+    if len(mins) == len(sq.stable):
+        return sq
+    return _assemble(None, bps, mins)
 
 
 # --------------------------------------------------------------------------

@@ -202,7 +202,7 @@ def tau_map(vote: VoteCurve, period: float, ts: TauSet, label=None, grow: float 
         blocked = blocked_regions(vote, ts.lo, ts.hi)
         b = np.concatenate([np.asarray(p.breakpoints) for p in ts.reps])
         blocked = (np.concatenate([blocked[0], b]) - grow, np.concatenate([blocked[1], b]) + grow)
-    m = step_map(ts.reps, period, blocked, label=label)
+    m = step_map(ts.reps, period, blocked, label=label, merge=grow)
     return m if m is None or grow == 0 else replace(m, across=True)
 
 
@@ -233,7 +233,8 @@ def tau_functions(vote: VoteCurve, t0: float, t1: float, index: int, bounds=None
     return ts.reps, (np.concatenate([bl[0], b]) - grow, np.concatenate([bl[1], b]) + grow)
 
 
-def resting_edge(vote: VoteCurve, period: float, final: float, tau_lo: float, tau_hi: float) -> tuple:
+def resting_edge(vote: VoteCurve, period: float, final: float, tau_lo: float, tau_hi: float,
+                 tol: float = FINAL_TOL) -> tuple:
     """(edge, contact) the part rests on at orientation ``final`` after a push with tau in [tau_lo, tau_hi].
 
     For a symmetric part the copy at ``final`` itself is preferred over its
@@ -251,7 +252,7 @@ def resting_edge(vote: VoteCurve, period: float, final: float, tau_lo: float, ta
         for so in p.orientations:
             d = abs(wrap(so.phi - final + 0.5 * period, period) - 0.5 * period)
             exact = abs(wrap(so.phi - final + np.pi) - np.pi)
-            if d < FINAL_TOL and (best is None or exact < best[0]):
+            if d < tol and (best is None or exact < best[0]):
                 best = (exact, so.edge, so.contact)
     if best is not None:
         return best[1], best[2]

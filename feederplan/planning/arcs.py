@@ -258,14 +258,16 @@ def cover(a, b, period: float):
     order = np.argsort(s, axis=-1)
     s = np.take_along_axis(s, order, -1)
     e = np.take_along_axis(e, order, -1)
-    reach = np.maximum.accumulate(e, axis=-1)
-    inner = s[..., 1:] - reach[..., :-1]
-    wrap_gap = s[..., 0] + period - reach[..., -1]
-    gaps = np.concatenate([inner, wrap_gap[..., None]], axis=-1)
+    # two turns of the circle, so that an arc running on past the seam covers the starts after it
+    R = s.shape[-1]
+    s2 = np.concatenate([s, s + period], axis=-1)
+    e2 = np.concatenate([e, e + period], axis=-1)
+    reach = np.maximum.accumulate(e2, axis=-1)
+    # the gap before each arc of the second turn, with every arc of the first one reached
+    gaps = s2[..., R:] - reach[..., R - 1:2 * R - 1]
     g = np.argmax(gaps, axis=-1)
     G = np.take_along_axis(gaps, g[..., None], -1)[..., 0]
-    nxt = np.where(g == gaps.shape[-1] - 1, 0, g + 1)
-    start = np.take_along_axis(s, nxt[..., None], -1)[..., 0]
+    start = np.take_along_axis(s, g[..., None], -1)[..., 0]
     return start, np.where(G > 0, period - G, np.inf)
 
 
@@ -304,7 +306,19 @@ def lifted_outcome(fn, x) -> np.ndarray:
     return s_l[j] - xw + x
 
 
-def step_map(functions: Sequence, period: float, blocked=None, *, label=None) -> Optional[StepMap]:
+def _snap(x, values, period: float, tol: float) -> np.ndarray:
+    """Each (lifted) x moved onto the nearest of ``values`` (modulo period) when within ``tol``."""
+    x = np.asarray(x, float)
+    if len(values) == 0:
+        return x
+    r = np.mod(x, period)
+    d = np.mod(r[..., None] - values + 0.5 * period, period) - 0.5 * period
+    j = np.argmin(np.abs(d), axis=-1)
+    near = np.take_along_axis(np.abs(d), j[..., None], axis=-1)[..., 0] <= tol
+    return np.where(near, x - np.take_along_axis(d, j[..., None], axis=-1)[..., 0], x)
+
+
+def step_map(functions: Sequence, period: float, blocked=None, *, label=None, merge: float = 0.0) -> Optional[StepMap]:
     """The :class:`StepMap` of an action whose outcome is the union over ``functions``.
 
     Parameters
@@ -322,6 +336,9 @@ def step_map(functions: Sequence, period: float, blocked=None, *, label=None) ->
         sweep); default: the breakpoints of every function.
     label : object
         Stored on the result.
+    merge : float
+        Outcomes closer than this (radians) are one (a tolerance class
+        cannot tell them apart): each is moved onto the first of its cluster.
 
     Returns
     -------
@@ -354,7 +371,10 @@ def step_map(functions: Sequence, period: float, blocked=None, *, label=None) ->
         return None
     mid = 0.5 * (lo + hi)
     outs = np.column_stack([lifted_outcome(f, mid) for f in functions])
-    values = _distinct(np.concatenate([np.asarray(f.stable, float) for f in functions]), period)
+    values = _distinct(np.concatenate([np.asarray(f.stable, float) for f in functions]), period,
+                       tol=max(merge, 1e-9))
+    if merge > 0:
+        outs = _snap(outs, values, period, merge)
     return StepMap(period=float(period), lo=lo, hi=hi, outcomes=outs, values=values, label=label)
 
 

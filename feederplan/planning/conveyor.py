@@ -24,6 +24,7 @@ import numpy as np
 from ..errors import ConfigError, NoPlanError
 from ..mechanics.friction import Friction
 from ..mechanics.vote import VoteCurve, wrap
+from ..tolerances import FINAL_TOL
 from .actions import cached_push_function, resting_edge, tau_functions, tau_map, tau_set
 from .arcs import StepMap
 from .fences import fence_plan
@@ -293,8 +294,8 @@ class ConveyorModel(FeederModel):
                             f"jams the part at mu = {friction.mu_hi:g}")
         return tau_functions(vote, *fence_taus(step.side, friction), index, bounds)
 
-    def resting(self, part, vote, period, final, step):
-        return (*resting_edge(vote, period, final, *step.tau_range), None)
+    def resting(self, part, vote, period, final, step, tol=FINAL_TOL):
+        return (*resting_edge(vote, period, final, *step.tau_range, tol), None)
 
     def world_orientation(self, plan) -> float:
         """The part's world orientation after the last fence (radians)."""

@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import ConfigError, InternalError, NoPlanError
 from ..mechanics.friction import Friction
 from ..mechanics.funnels import effective_direction
-from ..mechanics.squeeze import TIE_TOL, jaw_period, push_grasp_function, squeeze_function
+from ..mechanics.squeeze import TIE_TOL, jaw_period, merge_close_rests, push_grasp_function, squeeze_function
 from ..mechanics.vote import VoteCurve, wrap
 from ..tolerances import CLASS_MARGIN_SLACK, FINAL_TOL
 from .actions import blocked_regions, tau_cells, vote_extrema
@@ -102,11 +102,13 @@ class PushGraspStep(PushStep):
 def _squeezes(part, bounds) -> list:
     """The squeeze functions of a part; for a tolerance class, a stationary point of the opening as
     near a flush edge as the class's stationary points may move is a tie both ways: a real part of
-    the class may stall there or pass on (``ties="stall"`` and ``"goldberg"``)."""
+    the class may stall there or pass on (``ties="stall"`` and ``"goldberg"``), and rests closer
+    than twice that are one (:func:`~feederplan.mechanics.squeeze.merge_close_rests`)."""
     if bounds is None or bounds.exact:
         return [squeeze_function(part)]
     tol = max(TIE_TOL, bounds.orientation + bounds.width)
-    fs = [squeeze_function(part, tie_tol=tol, ties=t) for t in ("stall", "goldberg")]
+    # rests closer than the class's parts can tell apart are one (nearly parallel edges)
+    fs = [merge_close_rests(squeeze_function(part, tie_tol=tol, ties=t), 2.0 * tol) for t in ("stall", "goldberg")]
     same = (len(fs[0].stable) == len(fs[1].stable) and np.allclose(fs[0].stable, fs[1].stable)
             and np.allclose(fs[0].breakpoints, fs[1].breakpoints))
     return fs[:1] if same else fs
@@ -156,7 +158,7 @@ def jaw_actions(part, vote: VoteCurve, friction: Friction, spec, model: str, bou
         if grow > 0:
             b = np.concatenate([np.asarray(sq.breakpoints) for sq in sqs])
             blocked = (b - grow, b + grow)
-        m = step_map(sqs, jaw_period(part), blocked, label=JawAction("squeeze"))
+        m = step_map(sqs, jaw_period(part), blocked, label=JawAction("squeeze"), merge=grow)
         return [] if m is None else [replace(m, across=True) if bounds is not None else m]
     slack = 0.0 if bounds is None else bounds.tau
     out = []
@@ -173,20 +175,20 @@ def jaw_actions(part, vote: VoteCurve, friction: Friction, spec, model: str, bou
             sweep = blocked_regions(vote, a.tau_lo - slack, a.tau_hi + slack)
             b = np.concatenate([np.asarray(f.breakpoints) for f in fs])
             blocked = (np.concatenate([sweep[0], b]) - grow, np.concatenate([sweep[1], b]) + grow)
-        mm = step_map(fs, part.period, blocked,
+        mm = step_map(fs, part.period, blocked, merge=grow,
                       label=JawAction("push-grasp", a.delta, a.tau_lo, a.tau_hi, max(a.direction_margin - slack, 0.0)))
         if mm is not None:
             out.append(replace(mm, across=True) if bounds is not None else mm)
     return out
 
 
-def resting_jaws(part, vote, period, final, step):
+def resting_jaws(part, vote, period, final, step, tol: float = FINAL_TOL):
     """(edge, contact, jaw contacts) of a parallel-jaw plan's final orientation."""
     f = (squeeze_function(part) if step.action == "squeeze"
          else push_grasp_function(part, step.tau_range[0], vote))
     d = np.abs(wrap(f.stable - final + 0.5 * period, period) - 0.5 * period)
     exact = np.abs(wrap(f.stable - final + np.pi) - np.pi)
-    cand = np.nonzero(d < FINAL_TOL)[0]
+    cand = np.nonzero(d < tol)[0]
     if len(cand) == 0:
         raise InternalError("the final orientation is not a stable orientation of the jaws")
     i = int(cand[np.argmin(exact[cand])])
@@ -276,8 +278,8 @@ class _JawModel(FeederModel):
     def final_period(self, part, steps):
         return jaw_period(part) if steps[-1].action == "squeeze" else part.period
 
-    def resting(self, part, vote, period, final, step):
-        return resting_jaws(part, vote, period, final, step)
+    def resting(self, part, vote, period, final, step, tol=FINAL_TOL):
+        return resting_jaws(part, vote, period, final, step, tol)
 
     def columns(self, plan):
         return (Column("alpha", 9, lambda s: _degrees(s.alpha)), Column("action", 10, lambda s: s.action),

@@ -213,8 +213,9 @@ class FeederModel(abc.ABC):
         return part.period
 
     @abc.abstractmethod
-    def resting(self, part, vote, period, final, step) -> tuple:
-        """(edge, contact, jaw contacts or None) of the final orientation after ``step``."""
+    def resting(self, part, vote, period, final, step, tol: float = 1e-6) -> tuple:
+        """(edge, contact, jaw contacts or None) of the final orientation after ``step`` (a stable
+        orientation within ``tol`` radians of ``final``)."""
 
     # -- output -----------------------------------------------------------------------------
     @abc.abstractmethod

@@ -27,6 +27,7 @@ from ..errors import ConfigError, NoPlanError
 from ..mechanics.friction import Friction
 from ..mechanics.funnels import effective_direction
 from ..mechanics.vote import VoteCurve
+from ..tolerances import FINAL_TOL
 from .actions import (
     CURVED_TAU_STEP,
     cached_push_function,
@@ -229,8 +230,8 @@ class PushModel(FeederModel):
     def step_functions(self, part, vote, step, friction, index=0, bounds=None):
         return tau_functions(vote, *push_taus(step.delta, friction), index, bounds)
 
-    def resting(self, part, vote, period, final, step):
-        return (*resting_edge(vote, period, final, *step.tau_range), None)
+    def resting(self, part, vote, period, final, step, tol=FINAL_TOL):
+        return (*resting_edge(vote, period, final, *step.tau_range, tol), None)
 
     def columns(self, plan):
         return (Column("alpha", 9, lambda s: _degrees(s.alpha)), Column("delta", 8, lambda s: _degrees(s.delta)),

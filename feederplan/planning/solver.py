@@ -33,6 +33,7 @@ from ..geometry.part import Part
 from ..geometry.tolerance import Tolerance, tolerant_part
 from ..mechanics.friction import Friction
 from ..mechanics.vote import vote_curve, wrap
+from ..tolerances import FINAL_TOL
 from . import registry  # noqa: F401  (the models register themselves there)
 from .feeder import FeederSpec
 from .plan import Plan
@@ -168,7 +169,8 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
         raise InternalError(f"the plan found failed verification ({what}); not printed")
     if planner == "bitmap" and ver.proof is not None:
         steps = tuple(replace(st, orientations=tuple(float(v) for v in X)) for st, X in zip(steps, ver.proof.sets))
-    edge, contact, jaws = model.resting(part, vote, period, final, steps[-1])
+    same = model.margin_floor(bounds) if bounds is not None else 0.0
+    edge, contact, jaws = model.resting(part, vote, period, final, steps[-1], max(FINAL_TOL, same))
     margin = min((st.margin for st in steps[1:]), default=np.inf)
     if planner == "bitmap":
         margin = ver.min_margin if len(steps) > 1 else np.inf

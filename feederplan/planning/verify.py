@@ -178,11 +178,15 @@ def verify_plan(vote: VoteCurve, period: float, model, steps, final: float,
     mus = friction.samples(n_mu)
     ok = 0
     margin = np.inf
+    # a tolerance class's final orientations are one within what its parts cannot tell apart
+    near = FINAL_TOL
+    if tolerant is not None and not tolerant.bounds.exact:
+        near = max(FINAL_TOL, feeder_model(model).margin_floor(tolerant.bounds))
     for mu in mus:
         x, m = simulate(vote, model, steps, float(mu), start, part=part)
         margin = min(margin, m)
         d = np.abs(wrap(x - final + 0.5 * period, period) - 0.5 * period)
-        ok += int(np.count_nonzero(d <= FINAL_TOL))
+        ok += int(np.count_nonzero(d <= near))
     proof = (prove_plan(vote, period, model, steps, final, friction, part=part, tolerant=tolerant)
              if prove and vote.exact else None)
     return Verification(n_starts=n_starts, mu=tuple(float(m) for m in mus), successes=ok,
@@ -200,7 +204,8 @@ def _between(reps, a: float, b: float) -> list:
     return out
 
 
-def _outcomes(vote: VoteCurve, period: float, reps, blocked, x: np.ndarray, *, across: bool = False) -> np.ndarray:
+def _outcomes(vote: VoteCurve, period: float, reps, blocked, x: np.ndarray, *, across: bool = False,
+              tol: float = ORIENT_TOL) -> np.ndarray:
     """Every outcome (modulo period) of the orientations x under the union of ``reps``.
 
     With ``across`` (a tolerance class, whose parts turn as if each contact
@@ -234,7 +239,7 @@ def _outcomes(vote: VoteCurve, period: float, reps, blocked, x: np.ndarray, *, a
             for p, ai, bi in zip(reps, a, b):
                 out.extend(_between([p], ai, bi))
     from .actions import unique_orientations
-    return unique_orientations(np.array(out), period, tol=ORIENT_TOL)
+    return unique_orientations(np.array(out), period, tol=tol)
 
 
 def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
@@ -285,6 +290,8 @@ def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
         raise ValueError("prove_plan: the proof needs a polygon hull (vote.exact)")
     model = feeder_model(model)
     bounds = None if tolerant is None or tolerant.bounds.exact else tolerant.bounds
+    # orientations a class's parts cannot tell apart are one (the planner's step maps merge them too)
+    same = ORIENT_TOL if bounds is None else max(ORIENT_TOL, model.margin_floor(bounds))
     sets = []
     X = None
     previous = None
@@ -294,13 +301,14 @@ def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
         except NotProved as why:
             return Proof(False, tuple(sets), str(why))
         if k == 0:     # from every orientation: the stable orientations of every function
-            X = unique_orientations(np.concatenate([np.asarray(p.stable) for p in reps]), period, tol=ORIENT_TOL)
+            X = unique_orientations(np.concatenate([np.asarray(p.stable) for p in reps]), period, tol=same)
         else:
-            X = _outcomes(vote, period, reps, blocked, X + model.shift(previous, st), across=bounds is not None)
+            X = _outcomes(vote, period, reps, blocked, X + model.shift(previous, st), across=bounds is not None,
+                          tol=same)
         sets.append(X)
         previous = st
     d = np.abs(wrap(X - final + 0.5 * period, period) - 0.5 * period)
-    if len(X) == 1 and d[0] <= FINAL_TOL:
+    if len(X) == 1 and d[0] <= max(FINAL_TOL, same if bounds is not None else 0.0):
         every = f" for every mu in {friction}" if model.uses_friction else ""
         if bounds is not None:
             every += f"{' and' if every else ''} for {tolerant.describe()}"

@@ -76,16 +76,25 @@ def plan_from_dict(part: Part, data, *, where: str = "plan", n_starts: int = N_S
         if not isinstance(s, dict):
             raise ConfigError(f"{key}: expected a mapping, got {s!r:.40}")
         steps.append(model.step_from_dict(s, where=key, friction=friction, belt_width=belt, part_size=part.size))
+    tolerant = None
+    tol = data.get("tolerance")
+    if isinstance(tol, dict) and (tol.get("outline") or tol.get("com")):
+        from ..geometry.tolerance import Tolerance, tolerant_part
+        tolerant = tolerant_part(part, Tolerance(number(tol.get("outline", 0.0), f"{where}: tolerance.outline"),
+                                                 number(tol.get("com", 0.0), f"{where}: tolerance.com")))
+        part = tolerant.part
     vote = vote_curve(part)
     period = model.final_period(part, steps)
     final = float(wrap(final, period))
-    ver = verify_plan(vote, period, model, steps, final, friction, n_starts=n_starts, n_mu=n_mu, part=part)
+    ver = verify_plan(vote, period, model, steps, final, friction, n_starts=n_starts, n_mu=n_mu, part=part,
+                      tolerant=tolerant)
     jaws = None
     try:
-        edge, contact, jaws = model.resting(part, vote, period, final, steps[-1])
+        same = 0.0 if tolerant is None or tolerant.bounds.exact else model.margin_floor(tolerant.bounds)
+        edge, contact, jaws = model.resting(part, vote, period, final, steps[-1], max(1e-6, same))
     except InternalError:          # a hand-edited plan may end anywhere: its verification says so
         edge, contact = None, np.full(2, np.nan)
     return Plan(part=part, model=model.name, friction=friction, steps=tuple(steps), final=final,
                 final_edge=edge, final_contact=contact, margin=float(ver.min_margin),
                 direction_margin=np.inf, verification=ver,
-                belt_width=belt if model.uses_belt else None, final_jaws=jaws)
+                belt_width=belt if model.uses_belt else None, final_jaws=jaws, tolerance=tolerant)
