@@ -13,6 +13,7 @@ import math
 import numpy as np
 import pytest
 from bruteforce import rest_orientation, simulate_plan
+from shared import PARTS as PARTS_DIR
 from test_squeeze import BruteSqueeze
 
 import feederplan as fp
@@ -179,3 +180,32 @@ def test_no_shorter_plan_on_a_grid_of_actions(model, name):
                 steps = [first, *rest]
                 proof = fp.planning.prove_plan(vote, plan.period, model, steps, 0.0, fp.Friction(0.0), part=part)
                 assert len(proof.sets[-1]) > 1, f"a {n}-step plan exists: {[s.to_dict() for s in steps]}"
+
+
+def test_layout_without_a_conveyor_names_the_model(run_cli):
+    code, out, err = run_cli(["solve", PARTS_DIR / "rectangle.yaml", "--model", "squeeze", "--layout", "x.png"])
+    assert code == 2 and "got model 'squeeze' (add --model conveyor)" in err
+
+
+def test_a_washer_squeeze_names_the_squeeze(write_part):
+    from feederplan.planning.jaws import SqueezeModel
+
+    path = write_part("outline:\n  path: [{arc: {center: [0, 0], radius: 5, start_deg: 0, end_deg: 360}}]\n")
+    part = fp.load_part_file(path).part
+    with pytest.raises(fp.NoPlanError, match="every admissible squeeze rolls the part"):
+        SqueezeModel().search(part, fp.vote_curve(part), fp.Friction(0.3), fp.FeederSpec("squeeze"))
+
+
+def test_an_internal_error_is_reported_as_a_bug(run_cli, monkeypatch):
+    """A plan that fails its own proof is feederplan's fault: one line saying so, exit code 3."""
+    from feederplan.planning import solver
+    from feederplan.planning.verify import Verification
+
+    def broken(*args, **kw):
+        return Verification(n_starts=10, mu=(0.3,), successes=3, min_margin=0.0)
+
+    monkeypatch.setattr(solver, "verify_plan", broken)
+    code, out, err = run_cli(["solve", PARTS_DIR / "rectangle.yaml", "--tolerance", "0", "--com-tolerance", "0"])
+    assert code == 3 and out == ""
+    assert err.strip().startswith("feederplan: internal error (a bug in feederplan, not in your input")
+    assert len(err.strip().splitlines()) == 1
