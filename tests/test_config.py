@@ -137,7 +137,8 @@ def test_utf8_byte_order_mark_is_accepted(tmp_path):
 def test_unknown_top_level_key(tmp_path):
     message = _bad(tmp_path, RECT_YAML + "frction: {mu: 0.3}\n", ConfigError,
                    "unknown key 'frction'", "(did you mean 'friction'?)")
-    assert "expected one of 'name', 'units', 'outline', 'holes', 'com', 'friction', 'feeder'" in message
+    assert ("expected one of 'name', 'units', 'outline', 'holes', 'com', 'tolerance', 'com_tolerance', 'friction', "
+            "'feeder'") in message
 
 
 def test_unknown_outline_key(tmp_path):

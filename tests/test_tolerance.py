@@ -261,3 +261,20 @@ def test_every_part_of_the_class_ends_where_the_plan_says(path, model, relative)
             final = _brute_final(member, plan, mu, starts)
             assert np.all(np.isfinite(final))
             assert np.all(_circ(final, plan.final, plan.period) <= END_TOL)
+
+
+def test_the_loop_joining_gap_is_join_gap(run_cli, tmp_path):
+    import shutil
+
+    from shared import PARTS
+
+    shutil.copy(PARTS / "bracket.dxf", tmp_path / "b.dxf")
+    (tmp_path / "new.yaml").write_text("outline: {dxf: b.dxf, join_gap: 0.001}\n", encoding="utf-8")
+    (tmp_path / "old.yaml").write_text("outline: {dxf: b.dxf, tolerance: 0.001}\n", encoding="utf-8")
+    (tmp_path / "both.yaml").write_text("outline: {dxf: b.dxf, tolerance: 0.001, join_gap: 0.001}\n", encoding="utf-8")
+    code, out, err = run_cli(["show", tmp_path / "new.yaml"])
+    assert code == 0 and "join_gap" not in err
+    code, out, err = run_cli(["show", tmp_path / "old.yaml"])
+    assert code == 0 and "outline.tolerance is the gap at which the drawing's entities join into loops" in err
+    code, out, err = run_cli(["show", tmp_path / "both.yaml"])
+    assert code == 2 and "expected join_gap alone (tolerance is its old name), got both" in err

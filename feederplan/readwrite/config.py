@@ -68,7 +68,10 @@ DEFAULT_MU = 0.0
 TOP_KEYS = ("name", "units", "outline", "holes", "com", "tolerance", "com_tolerance", "friction", "feeder")
 OUTLINE_KEYS = ("polygon", "path", "svg", "dxf", "svg_file")
 #: Keys that go with a CAD outline.
-CAD_OPTIONS = {"dxf": ("layer", "block", "handle", "tolerance"), "svg_file": ("id", "tolerance")}
+#: ``join_gap`` is how far apart the ends of a drawing's entities may be and still join into a loop;
+#: ``tolerance`` is its old name, still read with a warning (``tolerance:`` at the top of a part file is
+#: the part's tolerance class).
+CAD_OPTIONS = {"dxf": ("layer", "block", "handle", "join_gap", "tolerance"), "svg_file": ("id", "join_gap", "tolerance")}
 FRICTION_KEYS = ("mu",)
 #: The ``feeder:`` keys: those every model reads and each registered model's own.
 FEEDER_KEYS = feeder_keys()
@@ -236,8 +239,10 @@ def _cad_outline(data, kind, where, *, base_dir, units, cad_where):
         if k not in data:
             continue
         v = data[k]
-        if k == "tolerance":
-            options[k] = _number(v, f"{where}.{k}", positive=True)
+        if k in ("join_gap", "tolerance"):
+            if k == "tolerance" and "join_gap" in data:
+                raise ConfigError(f"{where}.tolerance: expected join_gap alone (tolerance is its old name), got both")
+            options["tolerance"] = _number(v, f"{where}.{k}", positive=True)
         elif isinstance(v, bool) or not isinstance(v, (str, int)) or not str(v).strip():
             raise ConfigError(f"{where}.{k}: expected a name, got {v!r:.60}")
         else:
@@ -335,7 +340,7 @@ def part_file_from_mapping(data, where: str = "part", *, base_dir: str | None = 
     >>> part_file_from_mapping({"outline": {"polygon": [[0, 0], [1, 0], [0, 1]]}, "frction": {}})
     Traceback (most recent call last):
     ...
-    feederplan.errors.ConfigError: part: unknown key 'frction' (did you mean 'friction'?); expected one of 'name', 'units', 'outline', 'holes', 'com', 'friction', 'feeder'
+    feederplan.errors.ConfigError: part: unknown key 'frction' (did you mean 'friction'?); expected one of 'name', 'units', 'outline', 'holes', 'com', 'tolerance', 'com_tolerance', 'friction', 'feeder'
     """
     if not isinstance(data, dict):
         raise ConfigError(f"{where}: expected a YAML mapping with at least the key 'outline', "
@@ -387,9 +392,13 @@ def part_file_from_mapping(data, where: str = "part", *, base_dir: str | None = 
     from ..geometry.tolerance import check_tolerance  # noqa: PLC0415
     tolerance = tuple(check_tolerance(data[k], f"{where}: {k}") if k in data else None
                       for k in ("tolerance", "com_tolerance"))
+    warnings = tuple(cad.warnings) if cad is not None else ()
+    if isinstance(data.get("outline"), dict) and "tolerance" in data["outline"]:
+        warnings += (f"{where}: outline.tolerance is the gap at which the drawing's entities join into loops: it "
+                     "is called join_gap now (tolerance: at the top of a part file is the part's tolerance class)",)
     return PartFile(part=part, friction=friction, feeder=feeder, path=where,
                     friction_given=friction_given, note=cad.note if cad is not None else "",
-                    warnings=cad.warnings if cad is not None else (),
+                    warnings=warnings,
                     hole_segments=tuple(h.segments for h in cad.holes) if cad is not None else (),
                     tolerance=tolerance)
 
