@@ -603,7 +603,8 @@ def test_solve_layout_writes_png(run_cli, tmp_path):
 
 
 def test_min_margin_flag(parts_dir, run_cli):
-    code, out, err = run_cli(["solve", parts_dir / "thin-l.yaml", "--starts", "1000"])
+    exact = ["--tolerance", "0", "--com-tolerance", "0"]       # the drawing's 3-push plan, 0.59 deg margin
+    code, out, err = run_cli(["solve", parts_dir / "thin-l.yaml", "--starts", "1000", *exact])
     assert code == 0 and "warning: a margin below 1 deg" in out
     code, out, err = run_cli(["solve", parts_dir / "thin-l.yaml", "--starts", "1000", "--min-margin", "3",
                               "--json"])
@@ -660,7 +661,7 @@ def test_max_length_that_cuts_says_the_shortest(run_cli):
 def test_long_plan_warns_and_points_at_a_friction(random_polygon, write_part, run_cli):
     pts = np.round(random_polygon(200, 1, "star"), 9).tolist()
     part = write_part(f"outline: {{polygon: {pts}}}\nfriction: {{mu: 0.0}}\n")
-    code, out, err = run_cli(["solve", part, *STARTS])
+    code, out, err = run_cli(["solve", part, *STARTS, "--tolerance", "0", "--com-tolerance", "0"])
     assert code == 0, err
     assert re.search(r"warning: \d+ pushes is a long plan", out)
     hint = [ln for ln in out.splitlines() if ln.startswith("hint:")]

@@ -182,9 +182,12 @@ def test_show_text_is_otherwise_part_summary(capsys):
     from feederplan.readwrite.config import load_part_file
     from feederplan.readwrite.report import part_summary
 
+    from feederplan.geometry.tolerance import default_tolerance, tolerant_part
+
     part = load_part_file(str(PARTS / "trapezoid.yaml")).part
+    tp = tolerant_part(part, default_tolerance(part))
     code, out, err = run(["show", PARTS / "trapezoid.yaml"], capsys)
-    assert code == 0 and out == part_summary(part, vote_curve(part)) + "\n"
+    assert code == 0 and out == part_summary(part, vote_curve(tp.part), tp) + "\n"
 
 
 def test_resolve_lengths_drops_noise_and_negative_zero():

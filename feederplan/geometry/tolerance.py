@@ -53,10 +53,13 @@ from typing import Optional
 import numpy as np
 
 from ..errors import ConfigError
-from .part import Part
+from .part import Part, make_part
 
 __all__ = ["Tolerance", "TolerantPart", "ToleranceBounds", "DEFAULT_RELATIVE_TOLERANCE", "default_tolerance",
-           "tolerant_part", "tolerance_bounds", "check_tolerance"]
+           "tolerant_part", "tolerance_bounds", "check_tolerance", "random_member", "WOBBLE_TERMS"]
+
+#: Fourier terms of the smooth wobble that moves a random part of a class off its drawing.
+WOBBLE_TERMS = 6
 
 #: The default tolerance of part files and the CLI, relative to the part's size (for both the
 #: outline and the centre of mass). Rounding coordinates to 3 significant decimals of the size moves
@@ -354,3 +357,58 @@ def tolerance_bounds(tp: TolerantPart) -> ToleranceBounds:
     widths = [float(np.max((hull - hull[i]) @ normals[i])) for i in range(len(hull))]
     width = float(np.arcsin(min(1.0, 2.0 * e / max(min(widths), 1e-300))))
     return ToleranceBounds(tau=tau, orientation=orientation, width=width)
+
+
+def random_member(part: Part, tolerance: Tolerance, rng) -> Part:
+    """A random part of the tolerance class of ``part``.
+
+    The centre of mass moves to a random point of its disc. A polygon's
+    outline and hole points move radially about the centre of mass by a
+    smooth random wobble (a few Fourier terms in the angle about it, at most
+    ``tolerance.outline``). A curved outline stays smooth: its exact curves
+    go through a random affine map close to the identity (no point of the
+    part moves by more than ``tolerance.outline``) and are sampled again, so
+    the part is a curved part of the class, not a polygon with facets (whose
+    facets would rest on a fence where the curve does not).
+
+    Examples
+    --------
+    >>> from feederplan.geometry.part import make_part
+    >>> part = make_part([[0, 0], [20, 0], [20, 10], [0, 10]])
+    >>> m = random_member(part, Tolerance(0.02, 0.05), np.random.default_rng(0))
+    >>> bool(np.max(np.hypot(*(m.outline - part.outline).T)) <= 0.02 + 1e-12)
+    True
+    >>> bool(np.hypot(*(m.com - part.com)) <= 0.05 + 1e-12)
+    True
+    """
+    rho = float(tolerance.com) * np.sqrt(rng.uniform())
+    a = rng.uniform(0.0, 2.0 * np.pi)
+    com = part.com + rho * np.array([np.cos(a), np.sin(a)])
+    if part.segments:
+        from .sampling import sample_segments
+        from .transform import transform_segments
+
+        reach = float(np.max(np.hypot(*(part.outline - part.com).T)))
+        A = rng.uniform(-1.0, 1.0, (2, 2))
+        A *= float(tolerance.outline) / max(reach * float(np.linalg.norm(A, 2)), 1e-300)
+        m = np.eye(2) + A
+        shift = part.com - m @ part.com                 # the map p -> com + m (p - com)
+        sampled = sample_segments(transform_segments(part.segments, m, shift))
+        holes = [h @ m.T + shift for h in part.holes]
+        return make_part(sampled.points, outline_curved=sampled.curved, holes=holes, com=com, name=part.name,
+                         units=part.units, segments=transform_segments(part.segments, m, shift),
+                         outline_segment=sampled.segment_index)
+    k = np.arange(1, WOBBLE_TERMS + 1)
+    amp = rng.uniform(-1.0, 1.0, WOBBLE_TERMS)
+    phase = rng.uniform(0.0, 2.0 * np.pi, WOBBLE_TERMS)
+    scale = float(tolerance.outline) / max(float(np.sum(np.abs(amp))), 1e-300)
+
+    def move(points):
+        rel = np.asarray(points, dtype=float) - part.com
+        angle = np.arctan2(rel[:, 1], rel[:, 0])
+        dr = scale * np.sum(amp * np.cos(np.outer(angle, k) + phase), axis=1)
+        r = np.maximum(np.hypot(rel[:, 0], rel[:, 1]), 1e-300)
+        return points + rel / r[:, None] * dr[:, None]
+
+    return make_part(move(part.outline), holes=[move(h) for h in part.holes], com=com, name=part.name,
+                     units=part.units)

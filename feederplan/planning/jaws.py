@@ -104,7 +104,7 @@ def _squeezes(part, bounds) -> list:
     near a flush edge as the class's stationary points may move is a tie both ways: a real part of
     the class may stall there or pass on (``ties="stall"`` and ``"goldberg"``), and rests closer
     than twice that are one (:func:`~feederplan.mechanics.squeeze.merge_close_rests`)."""
-    if bounds is None or bounds.exact:
+    if bounds is None or bounds.exact or part.curved:     # a curved hull's ties are refined on its curves
         return [squeeze_function(part)]
     tol = max(TIE_TOL, bounds.orientation + bounds.width)
     # rests closer than the class's parts can tell apart are one (nearly parallel edges)

@@ -37,7 +37,7 @@ from ..tolerances import FINAL_TOL
 from . import registry  # noqa: F401  (the models register themselves there)
 from .feeder import FeederSpec
 from .plan import Plan
-from .verify import N_MU, N_STARTS, Proof, Verification, verify_plan
+from .verify import CLASS_END_TOL, CLASS_STARTS, N_MU, N_STARTS, Proof, Verification, check_class, verify_plan
 
 __all__ = ["solve", "PLANNERS", "shortest_length", "shorter_friction", "FrictionHint", "largest_tolerance"]
 
@@ -143,6 +143,7 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
                           "--com-tolerance 0), got a tolerance")
     vote = vote_curve(part)
     spec, notes = model.prepare(spec, friction, part, where=where)
+    notes = list(notes)
     try:
         if planner == "bitmap":
             steps, final = _plan_bitmap(model, part, friction, spec, resolution)
@@ -167,6 +168,14 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
             raise NoPlanError(f"the plan found failed verification ({what}) (a finer --resolution may help); "
                               "not printed", reason="unverified")
         raise InternalError(f"the plan found failed verification ({what}); not printed")
+    if bounds is not None and part.curved:      # the bounds do not prove a curved class: random parts of it
+        good, tried = check_class(tp, model, steps, final, period, friction)
+        if good < tried:
+            raise NoPlanError(f"no plan found for {tp.describe()}: the plan for the drawing failed on {tried - good} "
+                              f"of {tried} random parts of the class (a curved outline is checked on random parts, "
+                              f"not proved; {_largest_tolerance_hint(tp, friction, spec)})", reason="not found")
+        notes.append(f"checked on {tried} random parts of the tolerance class ({CLASS_STARTS} starts each): every "
+                     f"start ended within {np.degrees(CLASS_END_TOL):g} deg of the final orientation")
     if planner == "bitmap" and ver.proof is not None:
         steps = tuple(replace(st, orientations=tuple(float(v) for v in X)) for st, X in zip(steps, ver.proof.sets))
     same = model.margin_floor(bounds) if bounds is not None else 0.0

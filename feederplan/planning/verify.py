@@ -33,7 +33,15 @@ from ..mechanics.vote import TWO_PI, VoteCurve, wrap
 from ..tolerances import FINAL_TOL, ORIENT_TOL
 from .model import NotProved, feeder_model
 
-__all__ = ["Verification", "Proof", "verify_plan", "prove_plan", "N_STARTS", "N_MU", "FINAL_TOL"]
+__all__ = ["Verification", "Proof", "verify_plan", "prove_plan", "check_class", "N_STARTS", "N_MU", "FINAL_TOL",
+           "CLASS_PARTS", "CLASS_STARTS", "CLASS_END_TOL"]
+
+#: A curved outline's plan for a tolerance class is re-simulated on this many random parts of the
+#: class, from this many starts each.
+CLASS_PARTS, CLASS_STARTS = 8, 400
+#: A random part of the class ends in the plan's orientation when it ends this close (radians; its own
+#: resting edge lies within the class's bounds of the drawn one).
+CLASS_END_TOL = float(np.radians(3.0))
 
 N_STARTS = 10_000
 N_MU = 21
@@ -318,3 +326,32 @@ def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
     shown = ", ".join(f"{np.degrees(v):.6g}" for v in X[:6]) + (", ..." if len(X) > 6 else "")
     return Proof(False, tuple(sets), f"not proved: after step {len(steps)} the part may be in "
                  f"{len(X)} orientation{'s' if len(X) != 1 else ''} ({shown} deg)")
+
+
+def check_class(tolerant, model, steps, final: float, period: float, friction: Friction, *,
+                n_parts: int = CLASS_PARTS, n_starts: int = CLASS_STARTS, seed: int = 0) -> tuple:
+    """(parts that ended right, parts tried): the plan re-simulated on random parts of the class.
+
+    Each part is :func:`feederplan.geometry.tolerance.random_member` of the
+    drawing, its own vote curve and step functions; a part ends right when
+    every start, at the friction range's ends, ends within
+    :data:`CLASS_END_TOL` of ``final`` modulo ``period``. The check of curved
+    outlines, whose class the bounds do not prove.
+    """
+    from ..geometry.tolerance import random_member
+    from ..mechanics.vote import vote_curve
+
+    model = feeder_model(model)
+    rng = np.random.default_rng(seed)
+    good = 0
+    for _ in range(n_parts):
+        member = random_member(tolerant.drawn, tolerant.tolerance, rng)
+        vote = vote_curve(member)
+        start = rng.uniform(0.0, TWO_PI, n_starts)
+        ok = True
+        for mu in sorted({friction.mu_lo, friction.mu_hi}):
+            x, _ = simulate(vote, model, steps, float(mu), start, part=member)
+            d = np.abs(wrap(x - final + 0.5 * period, period) - 0.5 * period)
+            ok = ok and bool(np.all(d <= CLASS_END_TOL))
+        good += ok
+    return good, n_parts
