@@ -178,11 +178,10 @@ def test_show_keeps_what_the_input_resolves(tmp_path, capsys):
 
 
 def test_show_text_is_otherwise_part_summary(capsys):
+    from feederplan.geometry.tolerance import default_tolerance, tolerant_part
     from feederplan.mechanics.vote import vote_curve
     from feederplan.readwrite.config import load_part_file
     from feederplan.readwrite.report import part_summary
-
-    from feederplan.geometry.tolerance import default_tolerance, tolerant_part
 
     part = load_part_file(str(PARTS / "trapezoid.yaml")).part
     tp = tolerant_part(part, default_tolerance(part))
