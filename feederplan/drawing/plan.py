@@ -179,8 +179,9 @@ class _ConveyorPanels(_PushPanels):
 class _JawPanels:
     """Panels of a parallel-jaw plan: the squeeze or push-grasp function of each step."""
 
-    function_label = "squeeze or push-grasp function"
-    ranged_labels = (function_label, function_label)
+    def __init__(self, function_label):
+        self.function_label = function_label
+        self.ranged_labels = (function_label, function_label)
 
     def functions(self, plan, vote, step):
         return [plan.feeder.step_function(plan.part, vote, step, plan.friction.mu_lo)]
@@ -209,7 +210,7 @@ def _fence_head(plan, k, step, alpha):
 
 #: How each feeder model's plan is drawn, keyed by the model.
 PANELS = {PUSH: _PushPanels(_push_head), CONVEYOR: _ConveyorPanels(_fence_head),
-          SQUEEZE: _JawPanels(), PUSH_GRASP: _JawPanels()}
+          SQUEEZE: _JawPanels("squeeze function"), PUSH_GRASP: _JawPanels("squeeze or push-grasp function")}
 
 
 def _draw_step_panel(ax, plan, vote, k, step, alpha, before):
