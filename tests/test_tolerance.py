@@ -278,3 +278,17 @@ def test_the_loop_joining_gap_is_join_gap(run_cli, tmp_path):
     assert code == 0 and "outline.tolerance is the gap at which the drawing's entities join into loops" in err
     code, out, err = run_cli(["show", tmp_path / "both.yaml"])
     assert code == 2 and "expected join_gap alone (tolerance is its old name), got both" in err
+
+
+def test_stable_marks_what_only_some_parts_of_the_class_do(run_cli):
+    from shared import PARTS
+
+    code, out, _ = run_cli(["stable", PARTS / "rectangle.yaml", "--mu", "0.499", "--delta", "45"])
+    assert code == 0 and out.count("(only some parts of the tolerance class rest here)") == 2
+    assert "5.551e-17" not in out and "e-1" not in out
+    code, out, _ = run_cli(["stable", PARTS / "rectangle.yaml", "--mu", "0.499", "--delta", "45", "--json"])
+    d = json.loads(out)
+    assert [s["for_every_part"] for s in d["stable"]] == [True, False, True, False]
+    code, out, _ = run_cli(["stable", PARTS / "rectangle.yaml", "--mu", "0.499", "--delta", "45",
+                            "--tolerance", "0", "--com-tolerance", "0"])
+    assert code == 0 and "only some parts" not in out

@@ -7,7 +7,7 @@ import json
 import numpy as np
 
 from ..errors import ConfigError
-from .common import add_part_command, load_part
+from .common import add_part_command, add_tolerance_options, load_part, tolerance_for
 
 __all__ = ["register"]
 
@@ -32,10 +32,19 @@ def _cmd_stable(args):
     pf, friction = load_part(args)
     if friction.is_range:
         raise ConfigError(f"--mu: stable orientations are for one friction value, got the range {friction}")
+    from ..geometry.tolerance import tolerant_part
+    from ..planning.actions import tau_set
+
     delta = np.radians(args.delta)
     tau = float(effective_direction(delta, friction.theta_lo))
-    p = push_function(vote_curve(pf.part), tau)
-    d = stable_dict(pf.part, p, friction.mu_lo, delta)
+    tp = tolerant_part(pf.part, tolerance_for(args, pf))
+    vote = vote_curve(tp.part)
+    p = push_function(vote, tau)
+    reps, same = (), 0.0
+    if not tp.bounds.exact:     # the pushes the class's parts behave as
+        reps = tau_set(vote, tau - tp.bounds.tau, tau + tp.bounds.tau).reps
+        same = 2.0 * tp.bounds.orientation
+    d = stable_dict(tp.part, p, friction.mu_lo, delta, reps, same)
     print(json.dumps(d, indent=2) if args.json else stable_table(d))
     return 0
 
@@ -48,4 +57,5 @@ def register(sub) -> None:
     s = add_part_command(sub, "stable", "stable orientations and funnels of one push", _cmd_stable)
     s.add_argument("--mu", help="friction coefficient (overrides the file)")
     s.add_argument("--delta", type=float, required=True, help="push direction in degrees (0..180)")
+    add_tolerance_options(s)
     s.add_argument("--json", action="store_true")

@@ -26,7 +26,10 @@ def _d(x, nd=3):
 
 
 def _pt(p):
-    return f"({p[0]:.4g}, {p[1]:.4g})"
+    """A point for text: 4 significant digits, float noise (below 1e-9 of the point's size) as 0."""
+    q = np.asarray(p, dtype=float)
+    q = np.where(np.abs(q) < 1e-9 * max(1.0, float(np.max(np.abs(q)))), 0.0, q)
+    return f"({q[0]:.4g}, {q[1]:.4g})"
 
 
 def tolerance_lines(tp) -> list:
@@ -82,8 +85,15 @@ def part_summary(part: Part, vote: VoteCurve, tolerant=None) -> str:
     return "\n".join(lines + tolerance_lines(tolerant))
 
 
-def stable_dict(part: Part, p: PushFunction, mu: float, delta: float) -> dict:
-    """The ``stable --json`` object."""
+def stable_dict(part: Part, p: PushFunction, mu: float, delta: float, class_reps=(), same: float = 0.0) -> dict:
+    """The ``stable --json`` object.
+
+    ``class_reps`` are the push functions of a tolerance class's widened
+    tau (:func:`feederplan.planning.actions.tau_set`): a stable orientation
+    every one of them has (within ``same`` radians) holds for every part of
+    the class (``"for_every_part"``); ``"for_some_parts_deg"`` lists those
+    only some parts of the class rest in.
+    """
     out = {"part": part.name, "mu": float(mu), "delta_deg": float(np.degrees(delta)),
            "tau_deg": float(np.degrees(p.tau)), "rolls": bool(p.rolls),
            "translates": bool(p.translates), "stable": []}
@@ -97,8 +107,18 @@ def stable_dict(part: Part, p: PushFunction, mu: float, delta: float) -> dict:
             item["edge"] = [[float(v) for v in q] for q in s.edge]
         else:
             item["contact"] = [float(v) for v in s.contact]
+        if class_reps:
+            item["for_every_part"] = all(_near(s.phi, r.stable, same) for r in class_reps)
         out["stable"].append(item)
+    if class_reps:
+        extra = {float(np.degrees(v)) for r in class_reps for v in r.stable if not _near(v, p.stable, same)}
+        out["for_some_parts_deg"] = sorted(round(v, 9) for v in extra)
     return out
+
+
+def _near(x: float, values, tol: float) -> bool:
+    v = np.asarray(values, dtype=float)
+    return bool(len(v)) and float(np.min(np.abs(np.mod(v - x + np.pi, 2 * np.pi) - np.pi))) <= max(tol, 1e-9)
 
 
 def stable_table(d: dict) -> str:
@@ -114,8 +134,12 @@ def stable_table(d: dict) -> str:
     for s in d["stable"]:
         where = ("edge " + " - ".join(_pt(q) for q in s["edge"])) if "edge" in s \
             else "curve at " + _pt(s["contact"])
+        some = "" if s.get("for_every_part", True) else "  (only some parts of the tolerance class rest here)"
         lines.append(f"{s['orientation_deg']:12.3f} {s['funnel_deg'][0]:12.3f} {s['funnel_deg'][1]:9.3f} "
-                     f"{s['funnel_width_deg']:8.3f}  {where}")
+                     f"{s['funnel_width_deg']:8.3f}  {where}{some}")
+    if d.get("for_some_parts_deg"):
+        lines.append("stable for only some parts of the tolerance class too: "
+                     + ", ".join(f"{v:.3f}" for v in d["for_some_parts_deg"]) + " deg")
     return "\n".join(lines)
 
 
