@@ -45,6 +45,11 @@ def add_arguments(parser) -> None:
     parser.add_argument("--jobs", "-j", type=int, default=1, help="worker processes (default 1)")
     parser.add_argument("--starts", type=int, default=DEFAULT_STARTS,
                         help=f"initial orientations verified per friction value (default {DEFAULT_STARTS})")
+    parser.add_argument("--tolerance", type=float, metavar="LENGTH",
+                        help="how far each vertex of a real part may lie from the drawing (overrides the files; "
+                        "default 1e-3 of each part's size; 0 takes the drawings as exact)")
+    parser.add_argument("--com-tolerance", type=float, metavar="LENGTH",
+                        help="how far the real centre of mass may lie from the drawn one (default 1e-3 of the size)")
     parser.add_argument("--min-margin", type=float, default=math.degrees(MIN_MARGIN), metavar="DEG",
                         help="smallest margin of a recommended plan in degrees "
                         f"(default {math.degrees(MIN_MARGIN):g})")
@@ -107,6 +112,15 @@ def run(args) -> int:
     if not parts:
         raise ConfigError("parts: expected at least one part file, got none")
     part_files = [load_part_file(p) for p in parts]
+    o, c = getattr(args, "tolerance", None), getattr(args, "com_tolerance", None)
+    if o is not None or c is not None:       # the command line's tolerance for every part file
+        from dataclasses import replace
+
+        from ..geometry.tolerance import check_tolerance
+        o = None if o is None else check_tolerance(o, "--tolerance")
+        c = None if c is None else check_tolerance(c, "--com-tolerance")
+        part_files = [replace(pf, tolerance=(pf.tolerance[0] if o is None else o, pf.tolerance[1] if c is None else c))
+                      for pf in part_files]
     res = sweep(part_files, grid, models=models, jobs=jobs, n_starts=starts, min_margin=min_margin,
                 dask=address,
                 progress=getattr(args, "progress", None), grid_text=mu_text)

@@ -120,6 +120,7 @@ class _PartInput:
     part: Part
     feeder: FeederSpec
     path: str = ""
+    tolerance: object = None
 
 
 def _as_part_files(parts) -> list:
@@ -145,7 +146,8 @@ def _as_part_files(parts) -> list:
         elif not isinstance(feeder, FeederSpec):
             raise ConfigError(f"parts[{k}].feeder: expected a FeederSpec, got {type(feeder).__name__}")
         path = getattr(p, "path", None)
-        out.append(_PartInput(part=part, feeder=feeder,
+        cls = getattr(p, "tolerance_class", None)
+        out.append(_PartInput(part=part, feeder=feeder, tolerance=cls() if callable(cls) else None,
                               path=(part.source or "") if path is None else os.fspath(path)))
     return out
 
@@ -203,7 +205,9 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
     ----------
     parts : sequence of Part or PartFile
         One part or a catalogue. A Part alone uses the default feeder
-        settings; a part file its own ``feeder:`` (with the model swept).
+        settings and is taken as exact; a part file its own ``feeder:``
+        (with the model swept) and its tolerance class
+        (:meth:`~feederplan.readwrite.config.PartFile.tolerance_class`).
         A part file is any object with ``.part`` and, optionally,
         ``.feeder`` and ``.path`` (:class:`~feederplan.readwrite.config.PartFile`):
         read paths first, ``[feederplan.load_part_file(p) for p in paths]``.
@@ -269,7 +273,7 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
     for k, pf in enumerate(pfs):
         for c in range(0, len(items), chunk):
             grid_tasks.append((_grid_chunk, (pf.part, pf.feeder, labels[k], wheres[k],
-                                             tuple(items[c:c + chunk]), ms, n_starts, crits[k])))
+                                             tuple(items[c:c + chunk]), ms, n_starts, crits[k], pf.tolerance)))
             owner.append(k)
     # the costliest parts (most vote-curve knots) first, for a balanced end; results
     # are put back in order, so the order of work changes nothing in them
@@ -292,7 +296,7 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
                                     for r in ordered)
                     rec_tasks.append((_recommend_task, (pf.part, pf.feeder, labels[k], wheres[k], m,
                                                         tuple(float(x) for x in grid), lengths, margins,
-                                                        n_starts, min_margin, crits[k])))
+                                                        n_starts, min_margin, crits[k], pf.tolerance)))
                     keys.append((k, m))
             done = _run_all(backend, rec_tasks, bar, order=lambda t: -cost[keys[t][0]])
             for (k, m), rec in zip(keys, done):

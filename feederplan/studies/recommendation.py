@@ -124,7 +124,8 @@ def _score(plan, lo, hi):
 
 def recommend(part: Part, spec: FeederSpec, model: str, mu, lengths, margins=None, *,
               label: str | None = None, n_starts: int = DEFAULT_STARTS, n_mu: int = N_MU,
-              min_margin: float = MIN_MARGIN, crit=None, where: str = "feeder") -> Recommendation:
+              min_margin: float = MIN_MARGIN, crit=None, where: str = "feeder",
+              tolerance=None) -> Recommendation:
     """The widest friction interval of the grid one shortest plan covers, re-verified.
 
     Parameters
@@ -154,6 +155,9 @@ def recommend(part: Part, spec: FeederSpec, model: str, mu, lengths, margins=Non
         margin the search falls back to any margin (``required_margin`` 0).
     crit : array_like, optional
         Critical friction values (computed when None).
+    tolerance : Tolerance, optional
+        Plan for this tolerance class (:func:`feederplan.solve`); None takes
+        the drawing as exact.
 
     Returns
     -------
@@ -195,7 +199,8 @@ def recommend(part: Part, spec: FeederSpec, model: str, mu, lengths, margins=Non
     def plan_for(i, j):
         if (i, j) not in cache:
             fr = Friction(mu[i]) if i == j else Friction(mu[i], mu[j])
-            p = _solve(part, spec, model, fr, n_starts, max_length=best_len, n_mu=n_mu, where=where)[0]
+            p = _solve(part, spec, model, fr, n_starts, max_length=best_len, n_mu=n_mu, where=where,
+                       tolerance=tolerance)[0]
             cache[(i, j)] = p if p is not None and _robustness(p) >= min_margin else None
         return cache[(i, j)]
 
@@ -222,9 +227,10 @@ def recommend(part: Part, spec: FeederSpec, model: str, mu, lengths, margins=Non
         return Recommendation(label, model, reason="internal: no plan of the shortest length was found again",
                               required_margin=min_margin, asked_margin=asked)
     i, j, plan = max(cands, key=lambda c: _score(c[2], mu[c[0]], mu[c[1]]))
-    vote = _vote(part)
+    vote = _vote(plan.part)         # the planned part: the drawing's, or its tolerance class's
     ver = tuple((float(m), verify_plan(vote, plan.period, plan.model, plan.steps, plan.final,
-                                       Friction(float(m)), n_starts=n_starts, part=part))
+                                       Friction(float(m)), n_starts=n_starts, part=plan.part,
+                                       tolerant=plan.tolerance))
                 for m in mu[i:j + 1])
     inside = tuple(float(c) for c in crit if mu[i] <= c <= mu[j])
     n_range = sum(1 for (a, b) in cache if a != b)
@@ -234,6 +240,8 @@ def recommend(part: Part, spec: FeederSpec, model: str, mu, lengths, margins=Non
                           critical_inside=inside, required_margin=min_margin, asked_margin=asked)
 
 
-def _recommend_task(part, spec, label, where, model, mu, lengths, margins, n_starts, min_margin, crit):
+def _recommend_task(part, spec, label, where, model, mu, lengths, margins, n_starts, min_margin, crit,
+                    tolerance=None):
     return recommend(part, spec, model, np.asarray(mu), list(lengths), list(margins), label=label,
-                     n_starts=n_starts, min_margin=min_margin, crit=np.asarray(crit), where=where)
+                     n_starts=n_starts, min_margin=min_margin, crit=np.asarray(crit), where=where,
+                     tolerance=tolerance)

@@ -58,8 +58,8 @@ def _spec_at(spec: FeederSpec, model: str, mu_hi: float, part: Part):
     return spec, (notes[0] if notes else None), None
 
 
-def _solve(part, spec, model, friction, n_starts, max_length=None, n_mu=N_MU, where="feeder"):
-    """(plan or None, reason, note) for one model and friction."""
+def _solve(part, spec, model, friction, n_starts, max_length=None, n_mu=N_MU, where="feeder", tolerance=None):
+    """(plan or None, reason, note) for one model and friction (for the tolerance class ``tolerance``)."""
     from ..planning.solver import solve
 
     s, note, reason = _spec_at(spec, model, friction.mu_hi, part)
@@ -68,7 +68,7 @@ def _solve(part, spec, model, friction, n_starts, max_length=None, n_mu=N_MU, wh
     if max_length is not None:
         s = replace(s, max_length=max_length)
     try:
-        return solve(part, friction, s, n_starts=n_starts, n_mu=n_mu, where=where), None, note
+        return solve(part, friction, s, n_starts=n_starts, n_mu=n_mu, where=where, tolerance=tolerance), None, note
     except NoPlanError as err:
         return None, str(err), note
 
@@ -91,7 +91,7 @@ def _vote(part: Part):
 
 
 def _grid_chunk(part: Part, spec: FeederSpec, label: str, where: str, items: tuple, models: tuple,
-                n_starts: int, crit: tuple) -> list:
+                n_starts: int, crit: tuple, tolerance=None) -> list:
     """Rows for the grid values ``items`` = ((index, mu), ...) of one part (a worker task)."""
     vote = _vote(part)
     crit = np.asarray(crit, dtype=float)
@@ -100,7 +100,7 @@ def _grid_chunk(part: Part, spec: FeederSpec, label: str, where: str, items: tup
     for index, mu in items:
         results = {}
         for m in models:
-            plan, reason, note = _solve(part, spec, m, Friction(mu), n_starts, where=where)
+            plan, reason, note = _solve(part, spec, m, Friction(mu), n_starts, where=where, tolerance=tolerance)
             if plan is None:
                 results[m] = ModelPoint(None, reason=reason, note=note)
             else:
