@@ -292,3 +292,13 @@ def test_stable_marks_what_only_some_parts_of_the_class_do(run_cli):
     code, out, _ = run_cli(["stable", PARTS / "rectangle.yaml", "--mu", "0.499", "--delta", "45",
                             "--tolerance", "0", "--com-tolerance", "0"])
     assert code == 0 and "only some parts" not in out
+
+
+def test_sweep_plans_each_part_file_for_its_class(run_cli, write_part):
+    path = write_part("name: plate\noutline:\n  polygon: [[0, 0], [20, 0], [20, 10], [0, 10.0001]]\nfriction: {mu: 0.3}\n")
+    code, out, err = run_cli(["sweep", path, "--mu", "0.3:0.3:0.1", "--model", "push", "--json", "--starts", "1000"])
+    assert code == 0, err
+    assert json.loads(out)["rows"][0]["push_length"] == 2          # a plate within the tolerance
+    code, out, err = run_cli(["sweep", path, "--mu", "0.3:0.3:0.1", "--model", "push", "--json", "--starts", "1000",
+                              "--tolerance", "0", "--com-tolerance", "0"])
+    assert code == 0 and json.loads(out)["rows"][0]["push_length"] == 4
