@@ -304,7 +304,9 @@ def tolerant_part(part: Part, tolerance: Optional[Tolerance]) -> TolerantPart:
         if k < part.symmetry:        # merging broke the drawing's exact symmetry: keep the drawn hull
             h2, n_merged, deviation = hull, 0, 0.0
             k_hull, h3, k, c3 = part.symmetry, hull, part.symmetry, com
-        if n_merged or k != part.symmetry or k_hull > 1 and not np.array_equal(h3, h2):
+        # a hull already k-fold as drawn stays as drawn (its mean of turned copies only adds float noise)
+        moved = float(np.max(np.hypot(*(h3 - h2).T))) if len(h3) == len(h2) else 0.0
+        if n_merged or k != part.symmetry or k_hull > 1 and moved > 1e-9 * part.size:
             grown = eps + deviation + float(np.max(np.hypot(*(h3 - h2).T)))
             eps_c += float(np.hypot(*(np.asarray(c3) - com)))
             new = replace(part, hull=h3, com=np.asarray(c3, dtype=float), symmetry=int(k),
