@@ -123,7 +123,7 @@ def run(args) -> int:
                       for pf in part_files]
     res = sweep(part_files, grid, models=models, jobs=jobs, n_starts=starts, min_margin=min_margin,
                 dask=address,
-                progress=getattr(args, "progress", None), grid_text=mu_text)
+                progress=getattr(args, "progress", None), grid_text=mu_text, tolerance="file")
     # render everything first: nothing is written unless all of it is ready
     plot_bytes = None
     if plot_path:

@@ -123,7 +123,7 @@ class _PartInput:
     tolerance: object = None
 
 
-def _as_part_files(parts) -> list:
+def _as_part_files(parts, tolerance=None) -> list:
     """The parts to sweep: a Part (default feeder settings) or an object that carries one.
 
     An object with a ``.part`` (a :class:`~feederplan.readwrite.config.PartFile`) gives its
@@ -147,7 +147,8 @@ def _as_part_files(parts) -> list:
             raise ConfigError(f"parts[{k}].feeder: expected a FeederSpec, got {type(feeder).__name__}")
         path = getattr(p, "path", None)
         cls = getattr(p, "tolerance_class", None)
-        out.append(_PartInput(part=part, feeder=feeder, tolerance=cls() if callable(cls) else None,
+        own = cls() if tolerance == "file" and callable(cls) else None
+        out.append(_PartInput(part=part, feeder=feeder, tolerance=tolerance if not isinstance(tolerance, str) else own,
                               path=(part.source or "") if path is None else os.fspath(path)))
     return out
 
@@ -198,16 +199,14 @@ def check_count(v, flag, lo):
 def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), jobs: int = 1,
           n_starts: int = DEFAULT_STARTS, min_margin: float = MIN_MARGIN, dask: str | None = None,
           progress: bool | None = None, recommend_plans: bool = True,
-          grid_text: str | None = None) -> SweepResult:
+          grid_text: str | None = None, tolerance=None) -> SweepResult:
     """Sweep parts over a friction grid: plans, stable orientations, critical mu, recommendation.
 
     Parameters
     ----------
     parts : sequence of Part or PartFile
         One part or a catalogue. A Part alone uses the default feeder
-        settings and is taken as exact; a part file its own ``feeder:``
-        (with the model swept) and its tolerance class
-        (:meth:`~feederplan.readwrite.config.PartFile.tolerance_class`).
+        settings; a part file its own ``feeder:`` (with the model swept).
         A part file is any object with ``.part`` and, optionally,
         ``.feeder`` and ``.path`` (:class:`~feederplan.readwrite.config.PartFile`):
         read paths first, ``[feederplan.load_part_file(p) for p in paths]``.
@@ -229,6 +228,11 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
         Draw a progress bar on stderr; default: when stderr is a terminal.
     recommend_plans : bool
         Search the recommended interval (the costly part for long grids).
+    tolerance : Tolerance, "file" or None
+        Plan every part for this tolerance class
+        (:mod:`feederplan.geometry.tolerance`); ``"file"``: each part file
+        for its own (:meth:`~feederplan.readwrite.config.PartFile.tolerance_class`,
+        as the CLI does); None (the default): the drawings taken as exact.
 
     Returns
     -------
@@ -253,7 +257,9 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
     n_starts = check_count(n_starts, "--starts", 1000)
     if not (isinstance(min_margin, (int, float)) and 0 <= min_margin < math.pi):
         raise ConfigError(f"--min-margin: expected an angle from 0 to 180 deg, got {min_margin!r}")
-    pfs = _as_part_files(parts)
+    if tolerance is not None and tolerance != "file" and not hasattr(tolerance, "outline"):
+        raise ConfigError(f"tolerance: expected a Tolerance, 'file' or None, got {tolerance!r:.40}")
+    pfs = _as_part_files(parts, tolerance)
     if not pfs:
         raise ConfigError("parts: expected at least one part file, got none")
     labels = _labels(pfs)
