@@ -141,6 +141,15 @@ def _grasp_functions(part, vote, tau: float, sqs, bounds) -> list:
     return fs
 
 
+def _jaw_floor(bounds) -> float:
+    """How far a tolerance class's jaw funnels move: a squeeze's stable orientations by the orientation
+    bound, its breakpoints (maxima of the opening) by the width bound; a push-grasp's push moves its
+    rests as a push does (twice the orientation bound, which this is at least)."""
+    if bounds is None:
+        return 0.0
+    return bounds.orientation + max(bounds.orientation, bounds.width)
+
+
 def jaw_actions(part, vote: VoteCurve, friction: Friction, spec, model: str, bounds=None) -> list:
     """The step maps of a parallel-jaw model: the squeeze, or one push-grasp per push direction.
 
@@ -153,7 +162,7 @@ def jaw_actions(part, vote: VoteCurve, friction: Friction, spec, model: str, bou
     """
     sqs = _squeezes(part, bounds)
     if model == SQUEEZE_NAME:
-        grow = _JawModel.margin_floor(None, bounds)
+        grow = _jaw_floor(bounds)
         blocked = None
         if grow > 0:
             b = np.concatenate([np.asarray(sq.breakpoints) for sq in sqs])
@@ -170,7 +179,7 @@ def jaw_actions(part, vote: VoteCurve, friction: Friction, spec, model: str, bou
         if not fs:
             continue
         blocked = None
-        grow = _JawModel.margin_floor(None, bounds)
+        grow = _jaw_floor(bounds)
         if len(fs) > 1 or grow > 0:
             sweep = blocked_regions(vote, a.tau_lo - slack, a.tau_hi + slack)
             b = np.concatenate([np.asarray(f.breakpoints) for f in fs])
@@ -222,11 +231,7 @@ class _JawModel(FeederModel):
         return maps
 
     def margin_floor(self, bounds):
-        """A squeeze's stable orientations move by the orientation bound, its breakpoints (maxima
-        of the opening) by the width bound; a push-grasp's push moves its rests as a push does."""
-        if bounds is None:
-            return 0.0
-        return bounds.orientation + max(bounds.orientation, bounds.width)
+        return _jaw_floor(bounds)
 
     def search(self, part, vote, friction, spec, *, where="feeder", bounds=None):
         maps = self._maps(part, vote, friction, spec, bounds)
