@@ -234,9 +234,13 @@ def test_psd_at_the_documented_minimum_stays_small(tmp_path):
     import subprocess
     import sys
 
+    # the peak of this process alone: /proc's VmHWM starts afresh at exec, while ru_maxrss keeps the
+    # high-water mark of the (large) pytest process it was forked from
     code = ("import resource, sys; from feederplan.cli.main import main; "
             f"rc = main(['psd', {str(RECT)!r}, '--resolution', '0.01', '-o', {str(tmp_path / 'p.png')!r}]); "
-            "print(rc, resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
+            "hwm = [int(line.split()[1]) for line in open('/proc/self/status') if line.startswith('VmHWM')] "
+            "if sys.platform.startswith('linux') else []; "
+            "print(rc, hwm[0] if hwm else resource.getrusage(resource.RUSAGE_SELF).ru_maxrss)")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=300)
     rc, kb = r.stdout.split()
     assert rc == "0", r.stderr

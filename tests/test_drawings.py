@@ -412,7 +412,7 @@ def test_holes_as_path_svg_and_polygon(tmp_path):
 def test_bad_path_holes(tmp_path, hole, key, expected):
     path = tmp_path / "plate.yaml"
     path.write_text(PLATE + "holes:\n" + hole, encoding="utf-8")
-    message = _one_line_error(path, FeederplanError, "")
+    message = _one_line_error(path, FeederplanError, None)
     assert f"{path}: {key}" in message and expected in message, message
 
 
