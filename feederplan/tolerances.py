@@ -39,8 +39,9 @@ SPAN_TOL = 1e-11
 MARGIN_BISECTIONS = 50
 #: A free plan's margin search stops when its bracket is this narrow.
 BISECTION_TOL = 1e-12
-#: A fence design's margin search stops when its bracket is this narrow.
-MARGIN_TOL = 2e-4
+#: A fence design's margin search stops when its bracket is this narrow (each of its steps is a
+#: pass over the few states that lead to a goal, so the bracket can be closed this far).
+MARGIN_TOL = 1e-7
 #: Fence offsets closer than this are one offset.
 OFFSET_TOL = 1e-9
 

@@ -26,19 +26,22 @@ such (p, q) pairs, n the number of cells, not O(n^2): the shift decides both.
 Why the search is exact and the plan shortest
 ---------------------------------------------
 The state (arc, side, offset o) is complete: what can follow depends on
-nothing else. The search is breadth-first over fences; it carries, for each
-(arc, side), the offsets reached so far, and expands at each depth only the
-offsets that are new. An offset already reached at a smaller or equal depth
-gives nothing new, so dropping it loses no plan; every other state is
-expanded. The first depth at which an arc of one orientation appears is
-therefore the length of the shortest design (with fences at least the
-margin inside their cells). When a depth adds no new offset to any state,
-no later depth can, and "no plan" is a proof. The initial state is every
-choice of the gap that the arc of all stable orientations leaves open: a
-plan that collapses the full cyclic set collapses the arc that opens at one
-of its gaps (a degree-one monotone map takes exactly one gap round the
-circle), so this keeps the search exact. Offset pieces thinner than
-``OFFSET_TOL`` are not kept (no fence can be set that precisely).
+nothing else. The search is breadth-first over fences, a whole layer at a
+time: the states first reached after d fences are a set of offset
+intervals per (arc, side) key (:mod:`feederplan.planning.intervals`), and
+the next layer is every transition of every one of them (binary searches
+in the arcs' sorted shift cells) less every offset reached before. An
+offset already reached at a smaller or equal depth gives nothing new, so
+dropping it loses no plan; every other state is expanded. The first depth
+at which an arc of one orientation appears is therefore the length n of
+the shortest design (with fences at least the margin inside their cells).
+When a layer adds no new offset, no later layer can, and "no plan" is a
+proof. The initial state is every choice of the gap that the arc of all
+stable orientations leaves open: a plan that collapses the full cyclic set
+collapses the arc that opens at one of its gaps (a degree-one monotone map
+takes exactly one gap round the circle), so this keeps the search exact.
+Offset pieces thinner than ``OFFSET_TOL`` are not kept (no fence can be set
+that precisely).
 
 Over a friction range a fence's outcome is the union over one push function
 per topology cell of tau, and the next arc is the smallest one holding it
@@ -49,10 +52,25 @@ no single arc follows. So over a range its "no design" is reported as not
 found rather than as a proof, and a design may be longer than a search over
 sets would find. For one friction value the search is exact.
 
-Among the shortest designs, the one with the largest smallest margin is
-found by bisection on the margin (the length never shrinks as the margin
-grows); the concrete fence angles along the chosen path are then set by a
-second bisection that maximises the smallest shift margin.
+The largest margin, from the same layers
+----------------------------------------
+Among the designs of n fences, the one with the largest smallest margin
+is found without searching again. Raising the margin m only shrinks every
+shift interval, so a design of n fences with margin m >= the floor is also
+one at the floor, and its state after d fences lies in layer d of the
+length search: had that state been reached earlier, the floor would have a
+design shorter than n. So the layers, cut down (backwards from the goals)
+to the offsets that still reach a goal in the fences left, hold every
+design of n fences with every margin. Whether one exists at margin m is
+decided exactly by a forward pass at m through those few states; the
+answer can only turn from yes to no as m grows, at finitely many values
+(a cell end, moved by m, meeting an offset interval's end), so bisection on
+m finds the largest to ``MARGIN_TOL``, and each success is raised to the
+margin its own design reaches. Keeping one best margin per state instead
+would not be exact: which offsets a state still allows depends on the
+margin required, so the best margin of a state is not one number. The
+fence angles along the chosen design are then set by a second bisection
+that maximises its smallest shift margin.
 
 References
 ----------
@@ -64,7 +82,6 @@ References
 
 from __future__ import annotations
 
-from bisect import bisect_left, bisect_right
 from dataclasses import dataclass
 from typing import Optional
 
@@ -73,8 +90,9 @@ import numpy as np
 from ..errors import InternalError, NoPlanError
 from ..tolerances import MARGIN_BISECTIONS, MARGIN_TOL, OFFSET_TOL
 from .arcs import MARGIN_EPS, SPAN_TOL, PlanLength, StepMap, widest_margin
+from .intervals import KeyedIntervals, concat, difference, expand_ranges, intersect, keyed, union
 
-__all__ = ["FenceStep", "FencePlan", "fence_plan", "OFFSET_TOL"]
+__all__ = ["FenceStep", "FencePlan", "fence_plan", "path_offsets", "covers_all", "OFFSET_TOL"]
 
 
 
@@ -125,136 +143,55 @@ class _Side:
         self.name = name
         self.map = m
         self.offsets = offsets
-        P = m.period
-        U = m.values
-        self.U = U
-        self.n = len(U)
-        self.P = P
-
-        self.cache = {}
+        self.U = m.values
+        self.n = len(self.U)
+        self.P = m.period
 
     def index(self, v) -> np.ndarray:
-        """Lifted index into the sorted outcomes of lifted outcome values v."""
+        """Lifted index into the sorted outcomes of the outcome nearest each lifted value v."""
         v = np.asarray(v, float)
-        P, U = self.P, self.U
+        P, U, n = self.P, self.U, self.n
         r = np.mod(v, P)
-        d = np.abs(r[:, None] - U[None, :])
-        d = np.minimum(d, P - d)
-        j = np.argmin(d, axis=1)
-        lift = np.floor((v - U[j]) / P + 0.5).astype(int)
-        return j + self.n * lift
+        j = np.searchsorted(U, r)
+        below, above = np.mod(j - 1, n), np.mod(j, n)
+        db, da = np.abs(r - U[below]), np.abs(r - U[above])
+        db, da = np.minimum(db, P - db), np.minimum(da, P - da)
+        j = np.where(da < db, above, below)
+        lift = np.floor((v - U[j]) / P + 0.5).astype(np.int64)
+        return j + n * lift
 
-    def position(self, idx: int) -> float:
-        return float(self.U[idx % self.n] + self.P * (idx // self.n))
-
-    def cells_over(self, a: float, b: float):
-        """Lifted cells (lo, hi, lifted cell index) meeting [a, b]."""
-        m, P, K = self.map, self.P, self.map.n_cells
-        t0 = int(np.floor(a / P)) - 1
-        t1 = int(np.floor(b / P)) + 1
-        t = np.repeat(np.arange(t0, t1 + 1), K)
-        i = np.tile(np.arange(K), t1 - t0 + 1)
-        lo = m.lo[i] + t * P
-        hi = m.hi[i] + t * P
-        keep = (hi >= a) & (lo <= b)
-        return lo[keep], hi[keep], (i + t * K)[keep]
+    def position(self, idx) -> np.ndarray:
+        idx = np.asarray(idx, np.int64)
+        return self.U[np.mod(idx, self.n)] + self.P * np.floor_divide(idx, self.n)
 
 
-@dataclass(eq=False)
-class _Piece:
-    key: tuple            # (side, a, b)
-    interval: tuple       # offsets of the fence
-    parent: Optional["_Piece"]
-    alpha: tuple          # the margin-shrunk shift interval used
-    cell: tuple           # the whole event-free cell of the shift
-    depth: int
+@dataclass(frozen=True)
+class _Children:
+    """The transitions of a layer, one row each (radians).
 
-
-def _subtract(iv, have):
-    """Parts of interval iv not covered by the sorted disjoint intervals ``have``."""
-    out = []
-    a, b = iv
-    for c, d in have:
-        if d < a:
-            continue
-        if c > b:
-            break
-        if c > a:
-            out.append((a, min(b, c)))
-        a = max(a, d)
-        if a >= b:
-            break
-    if a < b:
-        out.append((a, b))
-    return [(u, v) for u, v in out if v - u > OFFSET_TOL]
-
-
-def _add(have, iv):
-    """Union of sorted disjoint intervals with one more."""
-    out, (a, b) = [], iv
-    for c, d in have:
-        if d < a or c > b:
-            out.append((c, d))
-        else:
-            a, b = min(a, c), max(b, d)
-    out.append((a, b))
-    out.sort()
-    return out
-
-
-def _arc_cells(src: _Side, a: int, b: int, dst: _Side):
-    """Every shift cell of an arc onto the next side's cells, over one period.
-
-    Returns arrays (c0, c1, na, nb): the shifts alpha in (c0, c1) put the
-    arc's start in one free cell and its end in another, and the image arc
-    then runs from outcome index na to nb (na in [0, n)). Cells whose image
-    would go all the way round are left out.
+    ``parent`` indexes the layer's intervals; ``key`` is the next state's;
+    ``g`` the offsets the next fence may take; ``u`` the shifts used (the
+    cell shrunk by the margin, cut to what the offsets allow); ``cell`` the
+    whole event-free cell of the shift; ``goal`` whether the next arc is one
+    orientation.
     """
-    key = (a, b, dst.name)
-    hit = src.cache.get(key)
-    if hit is not None:
-        return hit
-    x0, x1 = src.position(a), src.position(b)
-    P = dst.P
-    # start cells and end cells over a window of shifts one period long (plus slack)
-    slo, shi, sc = dst.cells_over(x0 - P, x0 + 2 * P)
-    elo, ehi, ec = dst.cells_over(x1 - P, x1 + 2 * P)
-    s0, s1 = slo - x0, shi - x0
-    e0, e1 = elo - x1, ehi - x1
-    # sweep both sorted lists of intervals for their intersections
-    i = np.searchsorted(e1, s0, side="right")
-    j = np.searchsorted(e0, s1, side="left")
-    rows = []
-    for u in range(len(s0)):
-        for v in range(int(i[u]), int(j[u])):
-            c0, c1 = max(s0[u], e0[v]), min(s1[u], e1[v])
-            if c1 > c0 and 0.0 <= c0 < P:
-                rows.append((c0, c1, int(sc[u]), int(ec[v])))
-    n = dst.n
-    if rows:
-        c0, c1, tp, tq = (np.array(col) for col in zip(*rows))
-        # the image: every arc that holds each representative's arc (one per gap
-        # their union leaves; for one representative, the arc between the two)
-        A, B = dst.map.lifted(tp), dst.map.lifted(tq)
-        if A.shape[1] == 1:
-            start, span = A[:, 0], B[:, 0] - A[:, 0]
-        else:
-            idx, start, span = covers_all(A, B, P)
-            c0, c1 = c0[idx], c1[idx]
-        ok = span < P - SPAN_TOL
-        c0, c1, start, span = c0[ok], c1[ok], start[ok], span[ok]
-        na = dst.index(start) if len(start) else np.zeros(0, int)
-        nb = dst.index(start + span) if len(start) else np.zeros(0, int)
-        ok = nb - na < n
-        c0, c1, na, nb = c0[ok], c1[ok], na[ok], nb[ok]
-        shift = na - np.mod(na, n)
-        na, nb = na - shift, nb - shift
-        order = np.argsort(c0)
-        hit = tuple(v[order].tolist() for v in (c0, c1, na, nb))
-    else:
-        hit = ([], [], [], [])
-    src.cache[key] = hit
-    return hit
+
+    parent: np.ndarray
+    key: np.ndarray
+    g0: np.ndarray
+    g1: np.ndarray
+    u0: np.ndarray
+    u1: np.ndarray
+    cell0: np.ndarray
+    cell1: np.ndarray
+    goal: np.ndarray
+
+    def take(self, idx) -> "_Children":
+        return _Children(*(getattr(self, f)[idx] for f in self.__dataclass_fields__))
+
+    @property
+    def offsets(self) -> KeyedIntervals:
+        return KeyedIntervals(self.key, self.g0, self.g1)
 
 
 def covers_all(a, b, period: float):
@@ -272,89 +209,300 @@ def covers_all(a, b, period: float):
     return rows, start, period - gaps[rows, g]
 
 
-def _transitions(src: _Side, a: int, b: int, F: tuple, dst: _Side, m: float):
-    """(new a, new b, alpha interval, alpha cell, new offsets) for one offset interval F."""
-    c0, c1, na, nb = _arc_cells(src, a, b, dst)
-    if not c0:
-        return []
-    O0, O1 = dst.offsets
-    A0, A1 = F[0] - O1, F[1] - O0
-    P = dst.P
-    out = []
-    thin = O1 - O0 <= OFFSET_TOL
-    for k in range(int(np.floor(A0 / P)) - 1, int(np.floor(A1 / P)) + 1):
+class _Graph:
+    """The states (side, arc) as integer keys, and every transition of a layer at once.
+
+    A key is ``(side * N + a) * N + (b - a)`` for the arc from outcome a
+    (0 <= a < n) to outcome b (lifted, a <= b < a + n) of a side with n
+    outcomes, N the largest n. The shift cells of every arc of a side onto
+    the next side are computed, all arcs at once, the first time the search
+    goes from that side to that next side, and kept in one array sorted by
+    (arc, shift).
+    """
+
+    def __init__(self, sides: dict, alternate: bool):
+        self.sides = list(sides.values())
+        self.names = [s.name for s in self.sides]
+        self.ns = len(self.sides)
+        self.N = max(s.n for s in self.sides)
+        self.P = self.sides[0].P
+        self.alternate = alternate
+        self.O0 = np.array([s.offsets[0] for s in self.sides])
+        self.O1 = np.array([s.offsets[1] for s in self.sides])
+        self.thin = bool(np.all(self.O1 - self.O0 <= OFFSET_TOL))
+        n_arcs = self.ns * self.N * self.N * self.ns
+        self.seg_start = np.full(n_arcs, -1, np.int64)
+        self.seg_stop = np.full(n_arcs, -1, np.int64)
+        self.seg_rank = np.zeros(n_arcs, np.int64)
+        self.n_segments = 0
+        self.W = 2.0 * self.P + 4.0
+        self.cells = [np.zeros(0), np.zeros(0), np.zeros(0, np.int64), np.zeros(0, np.int64)]
+        self.folded = (np.zeros(0), np.zeros(0))
+
+    # ---- keys
+    def key(self, side, a, b):
+        return (np.asarray(side, np.int64) * self.N + a) * self.N + (np.asarray(b) - a)
+
+    def unkey(self, key):
+        key = np.asarray(key, np.int64)
+        span = key % self.N
+        a = (key // self.N) % self.N
+        return key // (self.N * self.N), a, a + span
+
+    def initial(self) -> KeyedIntervals:
+        """Every side's arc of all its outcomes, opening at each gap; every offset allowed."""
+        keys, lo, hi = [], [], []
+        for s, side in enumerate(self.sides):
+            a = np.arange(side.n)
+            keys.append(self.key(s, a, a + side.n - 1))
+            lo.append(np.full(side.n, side.offsets[0]))
+            hi.append(np.full(side.n, side.offsets[1]))
+        return union(keyed(np.concatenate(keys), np.concatenate(lo), np.concatenate(hi)), thin=self.thin)
+
+    # ---- the shift cells of arcs
+    def _ensure(self, arcs: np.ndarray):
+        """Compute the shift cells of every arc of each (side, next side) pair that ``arcs`` needs."""
+        arcs = arcs[self.seg_start[arcs] < 0]
+        pairs = np.unique(arcs % self.ns + self.ns * self.unkey(arcs // self.ns)[0])
+        for pair in pairs.tolist():
+            si, di = divmod(pair, self.ns)
+            src = self.sides[si]
+            a = np.repeat(np.arange(src.n), src.n)
+            b = a + np.tile(np.arange(src.n), src.n)
+            arc = self.key(si, a, b) * self.ns + di
+            row, *cols = self._arc_cells(src, a, b, self.sides[di])
+            order = np.lexsort((cols[0], row))
+            row, cols = row[order], [c[order] for c in cols]
+            at = len(self.cells[0])
+            rank = self.n_segments + np.arange(len(arc))
+            self.seg_start[arc] = at + np.searchsorted(row, np.arange(len(arc)), side="left")
+            self.seg_stop[arc] = at + np.searchsorted(row, np.arange(len(arc)), side="right")
+            self.seg_rank[arc] = rank
+            self.n_segments += len(arc)
+            fold = rank[row].astype(float) * self.W
+            self.cells = [np.concatenate([old, new]) for old, new in zip(self.cells, cols)]
+            self.folded = (np.concatenate([self.folded[0], fold + cols[0]]),
+                           np.concatenate([self.folded[1], fold + cols[1]]))
+
+    def _arc_cells(self, src: _Side, a, b, dst: _Side):
+        """Every shift cell of the arcs [a_r, b_r] onto the next side's cells, over one period.
+
+        Returns (row, c0, c1, na, nb): the shifts alpha in (c0, c1),
+        0 <= c0 < P, put arc ``row``'s start in one free cell and its end in
+        another; its image then runs from outcome na to nb (0 <= na < n,
+        lifted nb). Over a friction range a cell gives one image per gap the
+        representatives' union leaves (:func:`covers_all`); images that may go
+        all the way round are left out.
+        """
+        P, m, K = self.P, dst.map, dst.map.n_cells
+        x0, x1 = src.position(a), src.position(b)
+        t = np.repeat(np.arange(-1, 4), K)
+        lifted = np.tile(np.arange(K), 5) + K * t
+        lo, hi = np.tile(m.lo, 5) + P * t, np.tile(m.hi, 5) + P * t
+        M, C = len(a), len(lo)
+        # the start's and the end's shift intervals, every arc a row, folded onto one line
+        s0, s1 = lo[None, :] - x0[:, None], hi[None, :] - x0[:, None]
+        e0, e1 = lo[None, :] - x1[:, None], hi[None, :] - x1[:, None]
+        base = (np.arange(M, dtype=float) * (10.0 * P) + 4.0 * P)[:, None]
+        s0, s1, e0, e1 = s0.ravel(), s1.ravel(), e0.ravel(), e1.ravel()
+        # only start cells that can hold a shift c0 in [0, P) matter
+        u = np.flatnonzero((s1 > 0.0) & (s0 < P))
+        b = base.ravel()[u // C]
+        i = np.searchsorted((base + e1.reshape(M, C)).ravel(), b + s0[u], side="right") - 1
+        j = np.searchsorted((base + e0.reshape(M, C)).ravel(), b + s1[u], side="left") + 1
+        row_lo = (u // C) * C
+        w, v = expand_ranges(np.maximum(i, row_lo), np.minimum(j, row_lo + C))
+        u = u[w]
+        c0, c1 = np.maximum(s0[u], e0[v]), np.minimum(s1[u], e1[v])
+        ok = (c1 > c0) & (c0 >= 0.0) & (c0 < P)
+        u, v, c0, c1 = u[ok], v[ok], c0[ok], c1[ok]
+        row = u // C
+        A, B = m.lifted(lifted[u % C]), m.lifted(lifted[v % C])
+        if A.shape[1] == 1:
+            start, span = A[:, 0], B[:, 0] - A[:, 0]
+        else:
+            idx, start, span = covers_all(A, B, P)
+            row, c0, c1 = row[idx], c0[idx], c1[idx]
+        ok = span < P - SPAN_TOL
+        row, c0, c1, start, span = row[ok], c0[ok], c1[ok], start[ok], span[ok]
+        na, nb = dst.index(start), dst.index(start + span)
+        ok = nb - na < dst.n
+        row, c0, c1, na, nb = row[ok], c0[ok], c1[ok], na[ok], nb[ok]
+        shift = na - np.mod(na, dst.n)
+        return row, c0, c1, na - shift, nb - shift
+
+    # ---- transitions
+    def expand(self, front: KeyedIntervals, margin: float, goals_only: bool = False) -> _Children:
+        """Every transition of every interval of ``front`` to the next fence, shifts ``margin`` inside their cells.
+
+        For the interval F of offsets of a state and a next side with offsets
+        O' = [O0, O1], the shifts alpha = o - o' possible are [F0 - O1, F1 -
+        O0]; a shift cell (c0, c1) + kP of the arc, shrunk by the margin, cut
+        to those gives I = [u0, u1], and the next fence's offsets are
+        G = (F - I) & O'. Cells are found by binary search, all at once.
+        """
+        s, _, _ = self.unkey(front.key)
+        n = len(front)
+        if self.alternate:
+            i = np.arange(n)
+            d = 1 - s
+            ok = d < self.ns
+            i, d = i[ok], d[ok]
+        else:
+            i = np.repeat(np.arange(n), self.ns)
+            d = np.tile(np.arange(self.ns), n)
+        arc = front.key[i] * self.ns + d
+        self._ensure(arc)
+        P = self.P
+        O0, O1 = self.O0[d], self.O1[d]
+        f0, f1 = front.lo[i], front.hi[i]
+        A0, A1 = f0 - O1, f1 - O0
+        kmin = np.floor(A0 / P).astype(np.int64) - 1
+        kmax = np.floor(A1 / P).astype(np.int64)
+        r, k = expand_ranges(kmin, kmax + 1)
+        arc, A0, A1 = arc[r], A0[r], A1[r]
         base = k * P
-        # cells with c1 + base - m >= A0 and c0 + base + m <= A1 (both lists ascend)
-        t0 = bisect_left(c1, A0 - base + m)
-        t1 = bisect_right(c0, A1 - base - m)
-        for t in range(t0, t1):
-            u0 = max(c0[t] + base + m, A0)
-            u1 = min(c1[t] + base - m, A1)
-            if u1 < u0:
-                continue
-            g0, g1 = max(O0, F[0] - u1), min(O1, F[1] - u0)
-            if g1 - g0 <= OFFSET_TOL and not (thin and g1 >= g0):
-                continue
-            out.append((na[t], nb[t], (u0, u1), (c0[t] + base, c1[t] + base), (g0, g1)))
-    return out
+        start, stop, fold = self.seg_start[arc], self.seg_stop[arc], self.seg_rank[arc] * self.W
+        top = 2.0 * P + 1.0
+        q0 = fold + np.clip(A0 - base + margin, -1.0, top)
+        q1 = fold + np.clip(A1 - base - margin, -1.0, top)
+        t0 = np.maximum(np.searchsorted(self.folded[1], q0, side="left") - 1, start)
+        t1 = np.minimum(np.searchsorted(self.folded[0], q1, side="right") + 1, stop)
+        w, t = expand_ranges(t0, t1)
+        c0, c1, na, nb = (c[t] for c in self.cells)
+        base, A0, A1 = base[w], A0[w], A1[w]
+        u0 = np.maximum(c0 + base + margin, A0)
+        u1 = np.minimum(c1 + base - margin, A1)
+        row = r[w]
+        ii, dd = i[row], d[row]
+        g0 = np.maximum(self.O0[dd], front.lo[ii] - u1)
+        g1 = np.minimum(self.O1[dd], front.hi[ii] - u0)
+        keep = (u1 >= u0) & ((g1 - g0 > OFFSET_TOL) | (self.thin & (g1 >= g0)))
+        goal = na == nb
+        if goals_only:
+            keep &= goal
+        keep = np.flatnonzero(keep)
+        return _Children(ii[keep], self.key(dd[keep], na[keep], nb[keep]), g0[keep], g1[keep], u0[keep],
+                         u1[keep], (c0 + base)[keep], (c1 + base)[keep], goal[keep])
 
 
-def _search(sides: dict, alternate: bool, margin: float, limit: Optional[int]):
-    """(goal piece or None, pieces explored, depth reached)."""
-    reached: dict = {}
-    frontier = []
-    for name, s in sides.items():
-        if s.n == 1:
-            return _Piece((name, 0, 0), s.offsets, None, (0.0, 0.0), (0.0, 0.0), 1), 1, 1
-        for a in range(s.n):
-            key = (name, a, a + s.n - 1)
-            piece = _Piece(key, s.offsets, None, (0.0, 0.0), (0.0, 0.0), 1)
-            reached[key] = [s.offsets]
-            frontier.append(piece)
-    explored = 0
+@dataclass
+class _Layers:
+    """The breadth-first layers: ``fronts[d]`` holds the states first reached after d + 1 fences
+    (normal), ``children[d]`` every transition out of ``fronts[d]``."""
+
+    fronts: list
+    children: list
+    explored: int = 0
+
+
+def _search(graph: _Graph, margin: float, limit: Optional[int]):
+    """(layers, found): breadth-first over whole layers until a state of one orientation appears.
+
+    ``found`` is False when the search ends (every state explored: a
+    proof) or reaches ``limit`` fences without a goal; the last front then
+    holds the goals when ``found``.
+    """
+    thin = graph.thin
+    for s, side in enumerate(graph.sides):
+        if side.n == 1:
+            one = keyed(graph.key([s], [0], [0]), [side.offsets[0]], [side.offsets[1]])
+            return _Layers([one], []), True
+    front = graph.initial()
+    reached = front
+    layers = _Layers([front], [])
     depth = 1
-    while frontier:
+    while len(front):
         if limit is not None and depth >= limit:
-            return None, explored, depth
-        nxt = []
-        goal = None
+            return layers, False
         last = limit is not None and depth + 1 >= limit
-        for piece in frontier:
-            explored += 1
-            name, a, b = piece.key
-            src = sides[name]
-            for dname, dst in sides.items():
-                if alternate and dname == name:
-                    continue
-                for na, nb, I, cell, G in _transitions(src, a, b, piece.interval, dst, margin):
-                    key = (dname, na, nb)
-                    if last and na != nb:
-                        continue          # the depth limit: only a goal can still count
-                    if na == nb:
-                        child = _Piece(key, G, piece, I, cell, depth + 1)
-                        if goal is None or (G[1] - G[0]) > (goal.interval[1] - goal.interval[0]):
-                            goal = child
-                        continue
-                    have = reached.get(key, [])
-                    fresh = _subtract(G, have) if have else [G]
-                    if not fresh:
-                        continue
-                    for iv in fresh:
-                        have = _add(have, iv)
-                        nxt.append(_Piece(key, iv, piece, I, cell, depth + 1))
-                    reached[key] = have
-        if goal is not None:
-            return goal, explored, depth + 1
-        frontier = nxt
+        ch = graph.expand(front, margin, goals_only=last)
+        layers.explored += len(front)
+        layers.children.append(ch)
+        if ch.goal.any():
+            layers.fronts.append(union(ch.take(ch.goal).offsets, thin=thin))
+            return layers, True
+        fresh = difference(union(ch.offsets, thin=thin), reached, thin=thin)
+        reached = union(concat(reached, fresh), thin=thin)
+        layers.fronts.append(fresh)
+        front = fresh
         depth += 1
-    return None, explored, depth
+    return layers, False
 
 
-def _path_offsets(path, sides: dict):
-    """Concrete offsets along a path, maximising the smallest shift margin (bisection)."""
-    O = [sides[p.key[0]].offsets for p in path]
-    cells = [p.cell for p in path]
-    n = len(path)
+def _prune(graph: _Graph, layers: _Layers) -> list:
+    """Per depth, the offsets of the states from which the goals are reached in the remaining fences.
+
+    Backwards from the goals: a state's offsets o lead to a next state's
+    offsets X through a transition with shifts I exactly when o lies in
+    (X + I) & F, F the state's interval.
+    """
+    thin = graph.thin
+    useful = [None] * len(layers.fronts)
+    useful[-1] = layers.fronts[-1]
+    for d in range(len(layers.fronts) - 2, -1, -1):
+        ch, front = layers.children[d], layers.fronts[d]
+        x, row, _ = intersect(ch.offsets, useful[d + 1], thin=thin)
+        p = ch.parent[row]
+        lo = np.maximum(front.lo[p], x.lo + ch.u0[row])
+        hi = np.minimum(front.hi[p], x.hi + ch.u1[row])
+        ok = (hi - lo > OFFSET_TOL) | (thin & (hi >= lo))
+        useful[d] = union(keyed(front.key[p[ok]], lo[ok], hi[ok]), thin=thin)
+    return useful
+
+
+def _forward(graph: _Graph, useful: list, margin: float):
+    """The layers at ``margin``, kept inside ``useful``: (fronts, children), or None if no goal is reached."""
+    thin = graph.thin
+    front = useful[0]
+    fronts, children = [front], []
+    n = len(useful)
+    for d in range(n - 1):
+        ch = graph.expand(front, margin, goals_only=d == n - 2)
+        children.append(ch)
+        front, _, _ = intersect(union(ch.offsets, thin=thin), useful[d + 1], thin=thin)
+        if not len(front):
+            return None
+        fronts.append(front)
+    return fronts, children
+
+
+def _path(graph: _Graph, fronts: list, children: list):
+    """One design through the layers, chosen backwards from the widest goal: (sides, cells)."""
+    g = fronts[-1]
+    at = int(np.argmax(g.widths))
+    key, o = int(g.key[at]), 0.5 * (g.lo[at] + g.hi[at])
+    sides, cells = [int(graph.unkey(key)[0])], []
+    for d in range(len(fronts) - 2, -1, -1):
+        ch, front = children[d], fronts[d]
+        rows = np.flatnonzero(ch.key == key)
+        p = ch.parent[rows]
+        lo = np.maximum(front.lo[p], o + ch.u0[rows])
+        hi = np.minimum(front.hi[p], o + ch.u1[rows])
+        if not len(rows) or not np.any(hi >= lo):
+            raise InternalError("the fence search lost the path to its goal")
+        best = int(np.argmax(hi - lo))
+        r = rows[best]
+        cells.append((float(ch.cell0[r]), float(ch.cell1[r])))
+        o = 0.5 * (lo[best] + hi[best])
+        key = int(front.key[p[best]])
+        sides.append(int(graph.unkey(key)[0]))
+    cells.append((0.0, 0.0))
+    return sides[::-1], cells[::-1]
+
+
+def _path_offsets(graph: _Graph, sides: list, cells: list):
+    return path_offsets([(graph.O0[s], graph.O1[s]) for s in sides], cells)
+
+
+def path_offsets(O: list, cells: list):
+    """Concrete offsets along a path, maximising the smallest shift margin (bisection).
+
+    ``O`` holds each fence's allowed offsets (lo, hi), ``cells`` each shift's
+    event-free cell (lo, hi) (the first is unused); returns (offsets,
+    shifts, margins), the first margin inf.
+    """
+    n = len(O)
 
     def forward(mm):
         R = [O[0]]
@@ -435,58 +583,56 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
     if not S:
         raise NoPlanError("no plan exists: the part rolls along every fence (no stable orientation)",
                           reason="rolls")
+    graph = _Graph(S, alternate)
     floor = max(float(min_margin), MARGIN_EPS)
-    goal, explored, depth = _search(S, alternate, floor, None if max_length is None else max_length)
-    if goal is None:
+    layers, found = _search(graph, floor, max_length)
+    explored = layers.explored
+    if not found:
+        depth = len(layers.fronts)
         if max_length is not None and depth >= max_length:
-            full, _, _ = _search(S, alternate, floor, None)
-            if full is not None:
+            full, found_full = _search(graph, floor, None)
+            if found_full:
                 fences = "fence" if max_length == 1 else "fences"
-                raise NoPlanError(f"no plan of at most {max_length} {fences} (the shortest has {full.depth})",
-                                  reason="length")
+                raise NoPlanError(f"no plan of at most {max_length} {fences} (the shortest has "
+                                  f"{len(full.fronts)})", reason="length")
         safe = f" with every fence {np.degrees(min_margin):g} deg from a funnel boundary" if min_margin > 0 else ""
         raise NoPlanError(f"no plan exists: every state the fences can reach{safe} was explored "
                           f"({explored} states, up to {depth} fences) and none leaves one orientation",
                           reason="stuck")
-    n = goal.depth
+    n = len(layers.fronts)
     if lengths_only:
         return PlanLength(length=n, explored=explored)
-
-    def chain(g):
-        path = []
-        while g is not None:
-            path.append(g)
-            g = g.parent
-        return path[::-1]
-
-    # the largest margin that keeps the length: bisection, each success raised to
-    # the margin its own path reaches with the best fence angles
-    path = chain(goal)
-    offsets, alphas, margins = _path_offsets(path, S)
-    good = max(floor, min(margins[1:], default=floor))
-    # a fence design is a free plan with constrained shifts: the free plans' best margin bounds it
-    bad = min(0.5 * next(iter(S.values())).P, widest_margin([s.map for s in S.values()], n) + MARGIN_TOL)
-    for _ in range(MARGIN_BISECTIONS if n > 1 else 0):
-        if bad - good <= MARGIN_TOL:
-            break
-        # margins are often far below the bound: halve the ratio first, then the gap
-        mid = float(np.sqrt(good * bad)) if bad > 2.0 * good else 0.5 * (good + bad)
-        g, e, _ = _search(S, alternate, mid, n)
-        explored += e
-        if g is not None and g.depth == n:
-            cand = chain(g)
-            res = _path_offsets(cand, S)
-            path, (offsets, alphas, margins) = cand, res
-            good = max(mid, min(res[2][1:]))
-        else:
-            bad = mid
+    if n == 1:
+        path = ([int(graph.unkey(layers.fronts[0].key[0])[0])], [(0.0, 0.0)])
+        good = floor
+    else:
+        # the largest margin among the designs of n fences: bisection on the margin over the
+        # states of the length search that lead to a goal (see the module's docstring)
+        useful = _prune(graph, layers)
+        path = _path(graph, layers.fronts, layers.children)
+        good = max(floor, min(_path_offsets(graph, *path)[2][1:]))
+        bad = min(0.5 * graph.P, widest_margin([s.map for s in S.values()], n) + MARGIN_TOL)
+        for _ in range(MARGIN_BISECTIONS):
+            if bad - good <= MARGIN_TOL:
+                break
+            # margins are often far below the bound: halve the ratio first, then the gap
+            mid = float(np.sqrt(good * bad)) if bad > 2.0 * good else 0.5 * (good + bad)
+            run = _forward(graph, useful, mid)
+            explored += sum(len(f) for f in useful[:-1])
+            if run is None:
+                bad = mid
+                continue
+            cand = _path(graph, *run)
+            path, good = cand, max(mid, min(_path_offsets(graph, *cand)[2][1:]))
+    side_index, cells = path
+    offsets, alphas, margins = _path_offsets(graph, side_index, cells)
     steps = []
-    X = S[path[0].key[0]].U
-    for k, (piece, o, al, mg) in enumerate(zip(path, offsets, alphas, margins)):
-        side = S[piece.key[0]]
+    X = graph.sides[side_index[0]].U
+    for k, (s, cell, o, al, mg) in enumerate(zip(side_index, cells, offsets, alphas, margins)):
+        side = graph.sides[s]
         if k:
             X = side.map.image(X + al)
-        steps.append(FenceStep(piece.key[0], float(o), float(al), piece.cell, float(mg), X))
+        steps.append(FenceStep(side.name, float(o), float(al), cell, float(mg), X))
     if len(X) != 1 or any(mg < MARGIN_EPS - SPAN_TOL for mg in margins[1:]):
         raise InternalError("the fence design does not end in one orientation")
     return FencePlan(steps=tuple(steps), margin=float(min(margins)), states=explored)
