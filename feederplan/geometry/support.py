@@ -20,7 +20,7 @@ import math
 
 import numpy as np
 
-from .segments import Arc, CubicBezier, EllipticalArc, QuadraticBezier
+from .segments import Arc, CubicBezier, EllipticalArc, Line, QuadraticBezier
 
 __all__ = ["support_point"]
 
@@ -34,6 +34,21 @@ def _in_sweep(angle: float, start: float, end: float) -> bool:
     lo, hi = (start, end) if end >= start else (end, start)
     k = math.ceil((lo - angle) / (2 * math.pi))
     return angle + 2 * math.pi * k <= hi
+
+
+def _arc_or_line_support(segment, arc: bool, ux: float, uy: float) -> np.ndarray:
+    """:func:`support_point` of an Arc or a Line: its ends, and an arc's point of normal u if it is on the sweep."""
+    if arc:
+        cx, cy = segment.center
+        r = segment.radius
+        if _in_sweep(math.atan2(uy, ux), segment.start, segment.end):
+            h = math.hypot(ux, uy)
+            return np.array([cx + r * ux / h, cy + r * uy / h])
+        sx, sy = cx + r * math.cos(segment.start), cy + r * math.sin(segment.start)
+        ex, ey = cx + r * math.cos(segment.end), cy + r * math.sin(segment.end)
+    else:
+        (sx, sy), (ex, ey) = segment.start, segment.end
+    return np.array([sx, sy] if sx * ux + sy * uy >= ex * ux + ey * uy else [ex, ey])
 
 
 def support_point(segment, u, near=None) -> np.ndarray:
@@ -61,6 +76,9 @@ def support_point(segment, u, near=None) -> np.ndarray:
     [2.0, 0.0]
     """
     u = np.asarray(u, dtype=float)
+    kind = type(segment)
+    if kind is Arc or kind is Line:     # the common cases, in plain floats
+        return _arc_or_line_support(segment, kind is Arc, float(u[0]), float(u[1]))
     ends = [segment.start_point, segment.end_point]
     cands = list(ends)
     if isinstance(segment, Arc):

@@ -283,7 +283,7 @@ def _refine(part: Part, xs: np.ndarray, is_min: np.ndarray) -> np.ndarray:
     """Move extrema that involve curves onto the stationary points of the exact d."""
     if not part.segments or len(xs) < 2:
         return xs
-    from scipy.optimize import brentq
+    from .roots import brent
 
     out = xs.copy()
     n = len(xs)
@@ -298,5 +298,5 @@ def _refine(part: Part, xs: np.ndarray, is_min: np.ndarray) -> np.ndarray:
         ga, gb = _exact_slope(part, a), _exact_slope(part, b)
         want = (ga < 0 < gb) if is_min[i] else (ga > 0 > gb)
         if want:
-            out[i] = brentq(lambda t: _exact_slope(part, t), a, b, xtol=REFINE_TOL)
+            out[i] = brent(lambda t: _exact_slope(part, t), a, b, xtol=REFINE_TOL, fa=ga, fb=gb)
     return wrap(out, np.pi)

@@ -22,12 +22,14 @@ References
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import Optional
 
 import numpy as np
 
 from ..tolerances import REFINE_TOL, TIE_TOL
+from .roots import brent
 from .vote import TWO_PI, VoteCurve, wrap
 
 __all__ = [
@@ -155,30 +157,25 @@ class PushFunction:
 
 
 def _refine(vote: VoteCurve, tau: float, knots: np.ndarray, phis: np.ndarray) -> np.ndarray:
-    """Crossings psi = tau on curved pieces, refined on the exact curves (brentq)."""
+    """Crossings psi = tau on curved pieces, refined on the exact curves (Brent's method, :mod:`.roots`)."""
     out = np.array(phis, dtype=float)
     todo = [(i, k) for i, k in enumerate(knots) if vote.refinable(int(k))]
     if not todo:
         return out
-    from scipy.optimize import brentq
-
     L = vote.lengths
     for i, k in todo:
         k = int(k)
         segs = vote.refinable(k)
         near = 0.5 * (vote.contact_plus[k] + vote.contact_minus[(k + 1) % len(vote.phi)])
-        a, b = vote.phi[k], vote.phi[k] + L[k]
+        a, b = float(vote.phi[k]), float(vote.phi[k] + L[k])
 
         def g(x, segs=segs, near=near):
-            return np.mod(vote.exact_contact(x, segs, near)[0] - tau + np.pi, TWO_PI) - np.pi
+            return (vote.exact_contact(x, segs, near)[0] - tau + math.pi) % TWO_PI - math.pi
 
-        ga, gb = g(a), g(b)
-        if ga == 0.0:
-            out[i] = a
-        elif gb == 0.0:
-            out[i] = b
-        elif ga * gb < 0:
-            out[i] = brentq(g, a, b, xtol=REFINE_TOL)
+        try:
+            out[i] = brent(g, a, b, xtol=REFINE_TOL)
+        except ValueError:
+            pass                # no sign change on the exact curve: keep the sampled crossing
     return out
 
 

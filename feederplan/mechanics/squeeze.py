@@ -279,7 +279,7 @@ def squeeze_function(part: Part, *, tie_tol: float = TIE_TOL, ties: str = "stall
     widths differ by less than a few chord sagittas are dropped as sampling
     wiggles, and the remaining extrema on curves are moved to the
     stationary points of the exact width (support points of the outline's
-    segments, scipy's brentq).
+    segments, Brent's method in :mod:`feederplan.mechanics.roots`).
 
     References
     ----------

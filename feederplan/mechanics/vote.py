@@ -26,6 +26,8 @@ References
 
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass
 from functools import lru_cache
 
@@ -98,11 +100,10 @@ class VoteCurve:
         """
         from ..geometry.support import support_point
 
-        u = np.array([-np.sin(phi), -np.cos(phi)])
+        u = np.array([-math.sin(phi), -math.cos(phi)])
         pts = [support_point(self.segments[i], u, near) for i in segs]
-        p = max(pts, key=lambda q: float(q @ u))
-        d = self.com - p
-        psi = float(np.mod(np.arctan2(d[1], d[0]) + phi, TWO_PI))
+        p = pts[0] if len(pts) == 1 else max(pts, key=lambda q: float(q @ u))
+        psi = (math.atan2(self.com[1] - p[1], self.com[0] - p[0]) + phi) % TWO_PI
         return psi, p
 
     @property

@@ -65,8 +65,10 @@ design of n fences with every margin. Whether one exists at margin m is
 decided exactly by a forward pass at m through those few states; the
 answer can only turn from yes to no as m grows, at finitely many values
 (a cell end, moved by m, meeting an offset interval's end), so bisection on
-m finds the largest to ``MARGIN_TOL``, and each success is raised to the
-margin its own design reaches. Keeping one best margin per state instead
+m finds the largest to ``MARGIN_TOL``. Each success is raised to the
+margin its own design reaches, and the next pass asks for half
+``MARGIN_TOL`` more than that: when there is none, that design is the best
+to within ``MARGIN_TOL`` and the search ends (usually after two passes). Keeping one best margin per state instead
 would not be exact: which offsets a state still allows depends on the
 margin required, so the best margin of a state is not one number. The
 fence angles along the chosen design are then set by a second bisection
@@ -612,11 +614,17 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
         path = _path(graph, layers.fronts, layers.children)
         good = max(floor, min(_path_offsets(graph, *path)[2][1:]))
         bad = min(0.5 * graph.P, widest_margin([s.map for s in S.values()], n) + MARGIN_TOL)
-        for _ in range(MARGIN_BISECTIONS):
+        tested, streak = None, 0    # the margin asked above last, and how many such asks succeeded in a row
+        for _ in range(2 * MARGIN_BISECTIONS):
             if bad - good <= MARGIN_TOL:
                 break
-            # margins are often far below the bound: halve the ratio first, then the gap
-            mid = float(np.sqrt(good * bad)) if bad > 2.0 * good else 0.5 * (good + bad)
+            top = tested != good and streak < 2
+            if top:         # is the design in hand the best? ask for just above its margin
+                mid, tested = good + 0.5 * MARGIN_TOL, good
+            else:
+                # margins are often far below the bound: halve the ratio first, then the gap
+                mid = float(np.sqrt(good * bad)) if bad > 2.0 * good else 0.5 * (good + bad)
+            streak = streak + 1 if top else 0
             run = _forward(graph, useful, mid)
             explored += sum(len(f) for f in useful[:-1])
             if run is None:
