@@ -157,23 +157,34 @@ class PushFunction:
 
 
 def _refine(vote: VoteCurve, tau: float, knots: np.ndarray, phis: np.ndarray) -> np.ndarray:
-    """Crossings psi = tau on curved pieces, refined on the exact curves (Brent's method, :mod:`.roots`)."""
+    """Crossings psi = tau on curved pieces, refined on the exact curves (Brent's method, :mod:`.roots`).
+
+    psi at a piece's two ends does not depend on tau: it is computed on the
+    exact curves once per vote curve and piece, and every later tau (a
+    friction sweep asks for thousands) starts Brent's method from those
+    values, with the same result as evaluating them again.
+    """
     out = np.array(phis, dtype=float)
     todo = [(i, k) for i, k in enumerate(knots) if vote.refinable(int(k))]
     if not todo:
         return out
     L = vote.lengths
+    ends = vote.__dict__.setdefault("_exact_piece_ends", {})     # psi at each piece's ends, on the exact curves
     for i, k in todo:
         k = int(k)
         segs = vote.refinable(k)
         near = 0.5 * (vote.contact_plus[k] + vote.contact_minus[(k + 1) % len(vote.phi)])
         a, b = float(vote.phi[k]), float(vote.phi[k] + L[k])
+        psi_ab = ends.get(k)
+        if psi_ab is None:
+            psi_ab = ends[k] = (vote.exact_contact(a, segs, near)[0], vote.exact_contact(b, segs, near)[0])
 
         def g(x, segs=segs, near=near):
             return (vote.exact_contact(x, segs, near)[0] - tau + math.pi) % TWO_PI - math.pi
 
+        fa, fb = ((p - tau + math.pi) % TWO_PI - math.pi for p in psi_ab)
         try:
-            out[i] = brent(g, a, b, xtol=REFINE_TOL)
+            out[i] = brent(g, a, b, xtol=REFINE_TOL, fa=fa, fb=fb)
         except ValueError:
             pass                # no sign change on the exact curve: keep the sampled crossing
     return out
@@ -223,7 +234,7 @@ def push_function(vote: VoteCurve, tau: float, *, tie_tol: float = TIE_TOL) -> P
     kd = np.nonzero(~pm & pp)[0]          # - to +: divergent
     # events inside linear pieces
     L = vote.lengths
-    g1 = np.roll(gm, -1)
+    g1 = np.concatenate((gm[1:], gm[:1]))
     cross = pp != (g1 > 0)
     seg = np.nonzero(cross)[0]
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -245,13 +256,10 @@ def push_function(vote: VoteCurve, tau: float, *, tie_tol: float = TIE_TOL) -> P
         phis = np.concatenate([vote.phi[kc], vote.phi[kd], seg_phi])
     phis = wrap(phis)
     order = np.lexsort((~conv, phis))  # at equal phi the convergent comes first
-    phis, conv, src_knot, src_t = phis[order], conv[order], src_knot[order], src_t[order]
     # rotate so the list starts with a divergent boundary
-    first = int(np.argmax(~conv))
-    phis = np.roll(phis, -first)
-    conv = np.roll(conv, -first)
-    src_knot = np.roll(src_knot, -first)
-    src_t = np.roll(src_t, -first)
+    first = int(np.argmax(~conv[order]))
+    order = np.concatenate((order[first:], order[:first]))
+    phis, conv, src_knot, src_t = phis[order], conv[order], src_knot[order], src_t[order]
     div = phis[~conv]
     cidx = np.nonzero(conv)[0]
     stable = phis[cidx]
@@ -266,7 +274,7 @@ def push_function(vote: VoteCurve, tau: float, *, tie_tol: float = TIE_TOL) -> P
         k = int(src_knot[ci])
         if src_t[ci] < 0:  # flat edge at a knot
             edge = np.array([vote.contact_plus[k], vote.contact_minus[k]])
-            contact = edge.mean(axis=0)
+            contact = 0.5 * (edge[0] + edge[1])
             side = int(vote.side[k])
         else:               # on a curved piece
             k2 = (k + 1) % len(vote.phi)

@@ -27,9 +27,8 @@ References
 from __future__ import annotations
 
 import math
-
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import numpy as np
 
@@ -106,10 +105,12 @@ class VoteCurve:
         psi = (math.atan2(self.com[1] - p[1], self.com[0] - p[0]) + phi) % TWO_PI
         return psi, p
 
-    @property
+    @cached_property
     def lengths(self) -> np.ndarray:
-        """Length of the piece from knot i to knot i+1 (wrapping), radians."""
-        return np.diff(np.append(self.phi, self.phi[0] + TWO_PI))
+        """Length of the piece from knot i to knot i+1 (wrapping), radians (read-only, computed once)."""
+        out = np.diff(np.append(self.phi, self.phi[0] + TWO_PI))
+        out.flags.writeable = False
+        return out
 
     @property
     def slopes(self) -> np.ndarray:

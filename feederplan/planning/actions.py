@@ -60,6 +60,11 @@ def unique_orientations(x, period: float, tol: float = ORIENT_TOL) -> np.ndarray
     return v
 
 
+#: Push functions and step maps kept per process: a friction sweep of a curved part meets tens of
+#: thousands of taus, and its neighbouring friction values share many of them.
+PUSH_FUNCTION_CACHE = 32768
+
+
 @dataclass(frozen=True, eq=False)
 class TauSet:
     """The effective directions one action can have across the friction range.
@@ -83,7 +88,7 @@ class TauSet:
         return any(len(p.stable) == 0 for p in self.reps)
 
 
-@lru_cache(maxsize=8192)
+@lru_cache(maxsize=PUSH_FUNCTION_CACHE)
 def cached_push_function(vote: VoteCurve, tau: float) -> PushFunction:
     """The push function of ``tau``, shared by every model (and every solve) of one vote curve."""
     return push_function(vote, tau)
@@ -197,6 +202,18 @@ def tau_map(vote: VoteCurve, period: float, ts: TauSet, label=None, grow: float 
     """
     if ts.rolls:
         return None
+    return _tau_map(vote, float(period), ts.lo, ts.hi, ts.reps, label, float(grow))
+
+
+@lru_cache(maxsize=PUSH_FUNCTION_CACHE)
+def _tau_map(vote: VoteCurve, period: float, lo: float, hi: float, reps: tuple, label, grow: float):
+    """:func:`tau_map`, once per vote curve, tau interval, push functions, label and growth.
+
+    A friction sweep meets the same action at many friction values (a
+    push whose tau lies in an inner topology cell, the same at every mu);
+    its step map is then the same object, with its runs computed once.
+    """
+    ts = TauSet(lo, hi, reps)
     blocked = None
     if ts.hi > ts.lo or len(ts.reps) > 1 or grow > 0:
         blocked = blocked_regions(vote, ts.lo, ts.hi)

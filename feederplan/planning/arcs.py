@@ -190,8 +190,15 @@ class StepMap:
         representative r, the arc from its outcome at cell i to its outcome
         at cell j; S is the span of the smallest arc holding all of them
         (:func:`cover`). Returns (W, S, i, j) with j lifted (i <= j < i + K);
-        runs whose image may go all the way round are left out.
+        runs whose image may go all the way round are left out. Computed
+        once per map (the map is frozen).
         """
+        hit = self.__dict__.get("_runs")
+        if hit is None:
+            hit = self.__dict__["_runs"] = self._runs()
+        return hit
+
+    def _runs(self):
         K = self.n_cells
         P = self.period
         i = np.repeat(np.arange(K), K)

@@ -149,8 +149,12 @@ def push_actions(vote: VoteCurve, period: float, friction: Friction, spec, slack
     if fp_lo <= fp_hi:
         taus = tau_cells(fp_lo, fp_hi, ext, include_ends=False)
         if vote.exact is False and fp_hi > fp_lo:
-            n = int(np.ceil((fp_hi - fp_lo) / CURVED_TAU_STEP))
-            taus = sorted(set(taus) | set(np.linspace(fp_lo, fp_hi, n + 1)[1:-1]))
+            # a grid anchored at the normal push, the same at every friction: the push functions of
+            # neighbouring friction values (a sweep) are then mostly the same ones, computed once
+            k = np.arange(np.floor((fp_lo - 0.5 * np.pi) / CURVED_TAU_STEP),
+                          np.ceil((fp_hi - 0.5 * np.pi) / CURVED_TAU_STEP) + 1)
+            grid = 0.5 * np.pi + k * CURVED_TAU_STEP
+            taus = sorted(set(taus) | {float(t) for t in grid if fp_lo < t < fp_hi})
         for t in taus:
             dm = max(float(np.min(np.abs(ext - t))) - slack, 0.0) if len(ext) else np.inf
             ts = tau_set(vote, t - slack, t + slack, ends=slack == 0, at=t)

@@ -35,6 +35,7 @@ from ..geometry.part import Part
 from ..mechanics.friction import Friction
 from ..mechanics.funnels import push_function
 from ..mechanics.vote import vote_curve
+from ..planning.actions import cached_push_function
 from ..planning.feeder import FeederSpec
 from ..planning.verify import N_MU, N_STARTS
 from .grid import _critical_place
@@ -106,9 +107,9 @@ def _grid_chunk(part: Part, spec: FeederSpec, label: str, where: str, items: tup
             else:
                 results[m] = ModelPoint(plan.length, float(plan.margin), float(plan.direction_margin),
                                         None, note)
-        theta = math.atan(mu)
-        right = push_function(vote, 0.5 * math.pi - theta)
-        left = push_function(vote, 0.5 * math.pi + theta)
+        theta = Friction(mu).theta_hi       # as the fences take it: the planner's push functions are reused
+        right = cached_push_function(vote, 0.5 * math.pi - theta)
+        left = cached_push_function(vote, 0.5 * math.pi + theta)
         lo, hi, on = _critical_place(mu, crit)
         out.append(SweepRow(part=label, mu=float(mu), index=int(index), results=results,
                             stable_normal=len(normal.stable), stable_right_line=len(right.stable),
