@@ -38,27 +38,31 @@ Examples
 
 from ._lazy import lazy_exports
 from .errors import ConfigError, FeederplanError, GeometryError, InternalError, NoPlanError
-from .geometry.part import Part, make_part
-from .geometry.radius import radius_function
-from .mechanics.critical import ExtendedPSD, FrictionInterval, critical_mu, extended_psd, friction_intervals
-from .mechanics.diameter import DiameterFunction, diameter_function
-from .mechanics.friction import Friction
-from .mechanics.funnels import PushFunction, StableOrientation, effective_direction, push_function
-from .mechanics.psd import PushStabilityDiagram, push_stability_diagram
-from .mechanics.squeeze import SqueezeFunction, push_grasp_function, squeeze_function
-from .mechanics.vote import VoteCurve, vote_curve
-from .planning.feeder import FeederSpec
-from .planning.model import FeederModel, feeder_model, model_names
-from .planning.plan import Plan
-from .planning.solver import solve
-from .planning.verify import Verification, verify_plan
-from .readwrite.config import PartFile, load_part_file
-from .readwrite.plan_file import plan_from_dict
 
 __version__ = "0.1.0"
 
-# the friction study loads on first use: reading a part file or solving need none of it
-__getattr__, __dir__, _ = lazy_exports(__name__, {"sweep": "studies"})
+# every name loads its module on first use: the command line imports only what its command needs
+__getattr__, __dir__, _ = lazy_exports(__name__, {
+    "Part": "geometry.part", "make_part": "geometry.part", "radius_function": "geometry.radius",
+    "ExtendedPSD": "mechanics.critical", "FrictionInterval": "mechanics.critical",
+    "critical_mu": "mechanics.critical", "extended_psd": "mechanics.critical",
+    "friction_intervals": "mechanics.critical",
+    "DiameterFunction": "mechanics.diameter", "diameter_function": "mechanics.diameter",
+    "Friction": "mechanics.friction",
+    "PushFunction": "mechanics.funnels", "StableOrientation": "mechanics.funnels",
+    "effective_direction": "mechanics.funnels", "push_function": "mechanics.funnels",
+    "PushStabilityDiagram": "mechanics.psd", "push_stability_diagram": "mechanics.psd",
+    "SqueezeFunction": "mechanics.squeeze", "push_grasp_function": "mechanics.squeeze",
+    "squeeze_function": "mechanics.squeeze",
+    "VoteCurve": "mechanics.vote", "vote_curve": "mechanics.vote",
+    "FeederSpec": "planning.feeder",
+    "FeederModel": "planning.model", "feeder_model": "planning.model", "model_names": "planning.model",
+    "Plan": "planning.plan", "solve": "planning.solver",
+    "Verification": "planning.verify", "verify_plan": "planning.verify",
+    "PartFile": "readwrite.config", "load_part_file": "readwrite.config",
+    "plan_from_dict": "readwrite.plan_file",
+    "sweep": "studies",
+})
 
 __all__ = [
     "ConfigError", "DiameterFunction", "ExtendedPSD", "FeederModel", "FeederSpec", "FeederplanError",

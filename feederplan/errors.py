@@ -24,6 +24,7 @@ __all__ = [
     "GeometryError",
     "NoPlanError",
     "InternalError",
+    "close_matches",
 ]
 
 
@@ -53,3 +54,14 @@ class InternalError(RuntimeError):
     It is not a :class:`FeederplanError`, so code that catches bad input does
     not take a bug for it.
     """
+
+
+def close_matches(word: str, choices, n: int = 1) -> list:
+    """The choices closest to ``word`` for a did-you-mean hint (difflib, imported only for the message).
+
+    >>> close_matches("conveyer", ["push", "conveyor"])
+    ['conveyor']
+    """
+    import difflib
+
+    return difflib.get_close_matches(str(word), list(choices), n=n)

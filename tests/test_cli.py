@@ -556,6 +556,22 @@ def test_solve_does_not_import_scipy_or_matplotlib():
     assert r.stdout.splitlines()[-1] == "False False False False False"
 
 
+#: What ``solve`` on a polygon part file has no use for (start-up: each costs milliseconds).
+UNUSED_BY_POLYGON_SOLVE = ("numpy.ma", "tempfile", "difflib", "feederplan.readwrite.svg_path",
+                           "feederplan.readwrite.segments_yaml", "feederplan.geometry.sampling",
+                           "feederplan.mechanics.psd", "feederplan.geometry.radius", "feederplan.studies",
+                           "feederplan.drawing", "feederplan.readwrite.plan_file")
+
+
+def test_solve_on_a_polygon_imports_only_what_it_uses():
+    code = ("import sys; from feederplan.cli.main import main; "
+            "main(['solve', 'configs/parts/rectangle.yaml', '--starts', '1000']); "
+            f"print(*[m for m in {UNUSED_BY_POLYGON_SOLVE!r} if m in sys.modules])")
+    r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.splitlines()[-1] == "", f"imported: {r.stdout.splitlines()[-1]}"
+
+
 # ---------------------------------------------------------------------------
 # Pictures (need matplotlib and feederplan.drawing)
 # ---------------------------------------------------------------------------

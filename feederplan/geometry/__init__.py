@@ -39,27 +39,13 @@ A half disc, its arc sampled at 0.25 degrees per side:
 (1.57079, 0.42441)
 """
 
-from .part import Part, make_part
-from .radius import radius_function
-from .sampling import SampledOutline, check_closed, sample_segments
-from .segments import Arc, CubicBezier, EllipticalArc, Line, QuadraticBezier, Segment
-from .support import support_point
-from .transform import reverse_segment, transform_segments
+from .._lazy import lazy_exports
 
-__all__ = [
-    "Arc",
-    "CubicBezier",
-    "EllipticalArc",
-    "Line",
-    "Part",
-    "QuadraticBezier",
-    "SampledOutline",
-    "Segment",
-    "check_closed",
-    "make_part",
-    "radius_function",
-    "reverse_segment",
-    "sample_segments",
-    "support_point",
-    "transform_segments",
-]
+# names load their module on first use: importing one module of the package loads no other
+__getattr__, __dir__, __all__ = lazy_exports(__name__, {
+    "Part": "part", "make_part": "part", "radius_function": "radius", "SampledOutline": "sampling",
+    "check_closed": "sampling", "sample_segments": "sampling", "Arc": "segments", "CubicBezier": "segments",
+    "EllipticalArc": "segments", "Line": "segments", "QuadraticBezier": "segments", "Segment": "segments",
+    "support_point": "support", "reverse_segment": "transform", "transform_segments": "transform",
+})
+

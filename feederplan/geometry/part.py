@@ -302,7 +302,7 @@ def make_part(outline, *, outline_curved=None, holes=(), com=None, name="part",
                  else np.asarray(outline_segment, dtype=int).copy())
     if len(pts) > 1 and np.array_equal(pts[0], pts[-1]):
         pts, flags, seg_index = pts[:-1], flags[:-1], seg_index[:-1]
-    distinct = len(np.unique(pts, axis=0))
+    distinct = len({(x, y) for x, y in pts.tolist()})    # not np.unique: it imports numpy.ma
     if distinct < 3:
         raise GeometryError(f"{where}: expected at least 3 distinct points, got {distinct}")
     given_pts = pts
@@ -311,7 +311,7 @@ def make_part(outline, *, outline_curved=None, holes=(), com=None, name="part",
     for i, h in enumerate(holes):
         h = np.asarray(h, dtype=float)
         hw = f"{where.rsplit(':', 1)[0]}: holes[{i}]" if ":" in where else f"holes[{i}]"
-        if h.ndim != 2 or h.shape[1] != 2 or len(np.unique(h, axis=0)) < 3:
+        if h.ndim != 2 or h.shape[1] != 2 or len({(x, y) for x, y in h.tolist()}) < 3:
             raise GeometryError(f"{hw}: expected a polygon of at least 3 [x, y] points, got {h.tolist()!r:.60}")
         if not np.all(np.isfinite(h)):
             raise GeometryError(f"{hw}: expected finite coordinates, got NaN or infinity")

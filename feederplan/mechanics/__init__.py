@@ -22,18 +22,16 @@ squeeze
     Squeeze and push-grasp functions of a parallel-jaw gripper.
 """
 
-from .critical import ExtendedPSD, FrictionInterval, critical_mu, extended_psd, friction_intervals
-from .diameter import DiameterFunction, diameter_function
-from .friction import Friction
-from .funnels import PushFunction, StableOrientation, effective_direction, push_function
-from .psd import PushStabilityDiagram, push_stability_diagram
-from .squeeze import SqueezeFunction, diameter_curve, jaw_period, push_grasp_function, squeeze_function
-from .vote import VoteCurve, vote_curve, wrap
+from .._lazy import lazy_exports
 
-__all__ = [
-    "DiameterFunction", "ExtendedPSD", "Friction", "FrictionInterval", "PushFunction",
-    "PushStabilityDiagram", "SqueezeFunction", "StableOrientation", "VoteCurve", "critical_mu",
-    "diameter_curve", "diameter_function", "effective_direction", "extended_psd", "friction_intervals",
-    "jaw_period", "push_function", "push_grasp_function", "push_stability_diagram", "squeeze_function",
-    "vote_curve", "wrap",
-]
+# names load their module on first use: importing one module of the package loads no other
+__getattr__, __dir__, __all__ = lazy_exports(__name__, {
+    "ExtendedPSD": "critical", "FrictionInterval": "critical", "critical_mu": "critical",
+    "extended_psd": "critical", "friction_intervals": "critical", "DiameterFunction": "diameter",
+    "diameter_function": "diameter", "Friction": "friction", "PushFunction": "funnels",
+    "StableOrientation": "funnels", "effective_direction": "funnels", "push_function": "funnels",
+    "PushStabilityDiagram": "psd", "push_stability_diagram": "psd", "SqueezeFunction": "squeeze",
+    "diameter_curve": "squeeze", "jaw_period": "squeeze", "push_grasp_function": "squeeze",
+    "squeeze_function": "squeeze", "VoteCurve": "vote", "vote_curve": "vote", "wrap": "vote",
+})
+

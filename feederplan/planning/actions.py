@@ -113,7 +113,8 @@ def tau_cells(lo, hi, cuts, *, include_ends):
 @lru_cache(maxsize=256)
 def vote_extrema(vote: VoteCurve) -> np.ndarray:
     """The distinct extrema of psi (radians): the taus where the PSD's topology changes."""
-    return np.unique(np.round(vote.extrema(), 12))
+    x = np.sort(np.round(vote.extrema(), 12))       # distinct (np.unique would import numpy.ma)
+    return x[np.concatenate(([True], x[1:] != x[:-1]))] if len(x) else x
 
 
 def tau_set(vote: VoteCurve, lo: float, hi: float, *, ends: bool = True, at: float | None = None) -> TauSet:

@@ -265,8 +265,8 @@ class _Graph:
     def _ensure(self, arcs: np.ndarray):
         """Compute the shift cells of every arc of each (side, next side) pair that ``arcs`` needs."""
         arcs = arcs[self.seg_start[arcs] < 0]
-        pairs = np.unique(arcs % self.ns + self.ns * self.unkey(arcs // self.ns)[0])
-        for pair in pairs.tolist():
+        pairs = set((arcs % self.ns + self.ns * self.unkey(arcs // self.ns)[0]).tolist())
+        for pair in sorted(pairs):
             si, di = divmod(pair, self.ns)
             src = self.sides[si]
             a = np.repeat(np.arange(src.n), src.n)

@@ -33,13 +33,12 @@ simulators keep small adapters keyed by the model object.
 from __future__ import annotations
 
 import abc
-import difflib
 from dataclasses import dataclass
 from typing import Callable, Optional
 
 import numpy as np
 
-from ..errors import ConfigError
+from ..errors import ConfigError, close_matches
 
 __all__ = ["FeederModel", "Setting", "Column", "ModelPlan", "NotProved", "register_model", "feeder_model",
            "model_names", "registered_models", "check_model_name", "deg", "number", "orientations_from_dict"]
@@ -265,7 +264,7 @@ def check_model_name(name, where: str = "feeder.model") -> str:
     """``name`` if it names a registered model, else a ConfigError with a did-you-mean."""
     if isinstance(name, str) and name in _REGISTRY:
         return name
-    near = difflib.get_close_matches(str(name), list(_REGISTRY), n=1)
+    near = close_matches(str(name), list(_REGISTRY), n=1)
     hint = f" (did you mean {near[0]!r}?)" if near else ""
     raise ConfigError(f"{where}: expected one of {', '.join(repr(m) for m in _REGISTRY)}, got {name!r}{hint}")
 

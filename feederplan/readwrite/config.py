@@ -41,14 +41,13 @@ starts with the file name and the key path.
 
 from __future__ import annotations
 
-import difflib
 import math
 import os
 from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import ConfigError, FeederplanError, GeometryError
+from ..errors import ConfigError, FeederplanError, GeometryError, close_matches
 from ..geometry.part import Part, make_part
 from ..mechanics.friction import Friction
 from ..planning.feeder import FeederSpec, check_max_length, check_min_margin, feeder_keys
@@ -116,7 +115,7 @@ class PartFile:
 def _unknown(mapping, allowed, where):
     for key in mapping:
         if key not in allowed:
-            near = difflib.get_close_matches(str(key), allowed, n=1)
+            near = close_matches(str(key), allowed, n=1)
             hint = f" (did you mean {near[0]!r}?)" if near else ""
             raise ConfigError(f"{where}: unknown key {key!r}{hint}; expected one of "
                               + ", ".join(repr(a) for a in allowed))
@@ -151,7 +150,7 @@ def _points(v, where, *, min_points=3):
         out[i, 1] = _number(p[1], f"{where}[{i}][1]")
     if len(out) and np.allclose(out[0], out[-1]) and len(out) > 1:
         out = out[:-1]
-    distinct = len(np.unique(out, axis=0)) if len(out) else 0
+    distinct = len({(x, y) for x, y in out.tolist()})     # not np.unique: it imports numpy.ma
     if distinct < min_points:
         raise GeometryError(f"{where}: expected at least {min_points} distinct points, got {distinct}")
     return out
@@ -169,10 +168,6 @@ def _range(v, where, *, lo=None, hi=None, unit=""):
 
 
 def _outline(data, where, *, base_dir="", units=None, cad_where=None):
-    from ..geometry.sampling import check_closed, sample_segments  # noqa: PLC0415
-    from .segments_yaml import segments_from_yaml  # noqa: PLC0415
-    from .svg_path import parse_svg_path  # noqa: PLC0415
-
     if not isinstance(data, dict):
         raise ConfigError(f"{where}: expected a mapping with one of 'polygon', 'path', 'svg', 'dxf', 'svg_file', "
                           f"got {data!r:.60}")
@@ -190,6 +185,10 @@ def _outline(data, where, *, base_dir="", units=None, cad_where=None):
     if kind == "polygon":
         pts = _points(data["polygon"], f"{where}.polygon")
         return pts, np.zeros(len(pts), bool), f"{where}.polygon", (), None, None
+    # curves: their readers and the sampling load only for an outline that has them
+    from ..geometry.sampling import check_closed, sample_segments  # noqa: PLC0415
+    from .segments_yaml import segments_from_yaml  # noqa: PLC0415
+    from .svg_path import parse_svg_path  # noqa: PLC0415
     if kind in CAD_OPTIONS:
         return _cad_outline(data, kind, where, base_dir=base_dir, units=units, cad_where=cad_where)
     if kind == "path":
@@ -353,7 +352,7 @@ def part_file_from_mapping(data, where: str = "part", *, base_dir: str | None = 
         raise ConfigError(f"{where}: name: expected a string, got {name!r:.60}")
     units = data.get("units", "mm")
     if units not in UNITS:
-        near = difflib.get_close_matches(str(units).lower(), UNITS, n=1)
+        near = close_matches(str(units).lower(), UNITS, n=1)
         hint = f" (did you mean {near[0]!r}?)" if near else ""
         raise ConfigError(f"{where}: units: expected one of " + ", ".join(map(repr, UNITS))
                           + f", got {units!r}{hint}")

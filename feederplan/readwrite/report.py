@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import json
 import os
-import tempfile
 
 import numpy as np
 
@@ -269,6 +268,8 @@ def write_atomic(path: str, data: bytes | str) -> None:
     path = os.fspath(path)
     d = os.path.dirname(os.path.abspath(path))
     try:
+        import tempfile  # here: it (and shutil, random, bz2, lzma) is only needed to write
+
         fd, tmp = tempfile.mkstemp(dir=d, prefix=".feederplan-", suffix=os.path.splitext(path)[1])
     except OSError as err:
         raise ConfigError(f"{path}: cannot write the file ({err.strerror})") from None

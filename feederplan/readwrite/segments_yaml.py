@@ -20,11 +20,10 @@ Arc(center=(0.0, 0.0), radius=2.0, start=0.0, end=1.5707963267948966)
 
 from __future__ import annotations
 
-import difflib
 import math
 from collections.abc import Mapping
 
-from ..errors import ConfigError
+from ..errors import ConfigError, close_matches
 from ..geometry.segments import (
     Arc,
     CubicBezier,
@@ -53,7 +52,7 @@ def _suggestion(word, choices) -> str:
     alias = _ALIASES.get(word.lower())
     if alias in choices:
         return f" (did you mean {alias!r}?)"
-    close = difflib.get_close_matches(word, choices, n=1)
+    close = close_matches(word, choices)
     return f" (did you mean {close[0]!r}?)" if close else ""
 
 
