@@ -37,7 +37,8 @@ MARGIN_EPS = 1e-9
 SPAN_TOL = 1e-11
 #: Bisection steps of every margin search (free plans and fence designs).
 MARGIN_BISECTIONS = 50
-#: A free plan's margin search stops when its bracket is this narrow.
+#: A free plan's margin search, and the choice of fence angles along a design, stop when their
+#: bracket is this narrow.
 BISECTION_TOL = 1e-12
 #: A fence design's margin search stops when its bracket is this narrow (each of its steps is a
 #: pass over the few states that lead to a goal, so the bracket can be closed this far).

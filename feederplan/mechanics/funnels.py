@@ -123,9 +123,20 @@ class PushFunction:
 
     def funnel_index(self, phi) -> np.ndarray:
         """Index of the funnel that contains each phi."""
-        x = wrap(phi)
+        return self._funnel_index(wrap(phi))
+
+    def _funnel_index(self, x) -> np.ndarray:
         i = np.searchsorted(self.breakpoints, x, side="right") - 1
         return np.mod(i, len(self.breakpoints))
+
+    def outcome_and_margin(self, phi) -> tuple:
+        """``(self(phi), self.margin(phi))`` with ``phi`` reduced once (the re-simulation's step)."""
+        x = wrap(phi)
+        if len(self.stable) == 0:
+            out = np.full(x.shape, np.nan) if self.rolls else x
+        else:
+            out = self.stable[self._funnel_index(x)]
+        return out, self._margin(x)
 
     def __call__(self, phi) -> np.ndarray:
         """Final orientation after pushing from ``phi`` (radians).
@@ -148,12 +159,18 @@ class PushFunction:
 
     def margin(self, phi) -> np.ndarray:
         """Angular distance (radians) from each phi to the nearest breakpoint."""
-        x = wrap(phi)
-        if len(self.breakpoints) == 0:
+        return self._margin(wrap(phi))
+
+    def _margin(self, x) -> np.ndarray:
+        b = self.breakpoints
+        if len(b) == 0:
             return np.full(np.shape(x), np.inf)
-        d = np.abs(x[..., None] - self.breakpoints)
+        # the nearest breakpoint round the circle is one of the two around x (they are sorted)
+        i = np.searchsorted(b, x)
+        d = np.abs(x - b[i - 1])            # i - 1 = -1 is the last, across 0
         d = np.minimum(d, TWO_PI - d)
-        return d.min(axis=-1)
+        e = np.abs(x - b[np.where(i == len(b), 0, i)])
+        return np.minimum(d, np.minimum(e, TWO_PI - e))
 
 
 def _refine(vote: VoteCurve, tau: float, knots: np.ndarray, phis: np.ndarray) -> np.ndarray:

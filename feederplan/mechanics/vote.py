@@ -47,8 +47,14 @@ def wrap(x, period: float = TWO_PI):
     >>> float(wrap(-1e-18)), float(wrap(7.0, 2.0))
     (0.0, 1.0)
     """
+    if isinstance(x, (float, int, np.floating)):       # one angle: Python's % is numpy's mod, bit for bit
+        y = float(x) % period
+        return np.float64(0.0 if y >= period * (1.0 - 1e-13) else y)
     y = np.mod(np.asarray(x, dtype=float), period)
-    return np.where(y >= period * (1.0 - 1e-13), 0.0, y)
+    if y.ndim == 0:
+        return np.where(y >= period * (1.0 - 1e-13), 0.0, y)
+    y[y >= period * (1.0 - 1e-13)] = 0.0
+    return y
 
 
 @dataclass(frozen=True, eq=False)

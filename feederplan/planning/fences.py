@@ -90,7 +90,7 @@ from typing import Optional
 import numpy as np
 
 from ..errors import InternalError, NoPlanError
-from ..tolerances import MARGIN_BISECTIONS, MARGIN_TOL, OFFSET_TOL
+from ..tolerances import BISECTION_TOL, MARGIN_BISECTIONS, MARGIN_TOL, OFFSET_TOL
 from .arcs import MARGIN_EPS, SPAN_TOL, PlanLength, StepMap, widest_margin
 from .intervals import KeyedIntervals, concat, difference, expand_ranges, intersect, keyed, union
 
@@ -525,6 +525,8 @@ def path_offsets(O: list, cells: list):
     if forward(bad) is not None:
         good = bad
     for _ in range(60):
+        if bad - good <= BISECTION_TOL:
+            break
         mid = 0.5 * (good + bad)
         if forward(mid) is not None:
             good = mid
@@ -612,16 +614,20 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
         # states of the length search that lead to a goal (see the module's docstring)
         useful = _prune(graph, layers)
         path = _path(graph, layers.fronts, layers.children)
-        good = max(floor, min(_path_offsets(graph, *path)[2][1:]))
-        bad = min(0.5 * graph.P, widest_margin([s.map for s in S.values()], n) + MARGIN_TOL)
+        angles = _path_offsets(graph, *path)
+        good, bad = max(floor, min(angles[2][1:])), None
         tested, streak = None, 0    # the margin asked above last, and how many such asks succeeded in a row
         for _ in range(2 * MARGIN_BISECTIONS):
-            if bad - good <= MARGIN_TOL:
+            if bad is not None and bad - good <= MARGIN_TOL:
                 break
             top = tested != good and streak < 2
             if top:         # is the design in hand the best? ask for just above its margin
                 mid, tested = good + 0.5 * MARGIN_TOL, good
             else:
+                if bad is None:     # the free plans' best margin bounds a fence design's (computed if needed)
+                    bad = min(0.5 * graph.P, widest_margin([s.map for s in S.values()], n) + MARGIN_TOL)
+                    if bad - good <= MARGIN_TOL:
+                        break
                 # margins are often far below the bound: halve the ratio first, then the gap
                 mid = float(np.sqrt(good * bad)) if bad > 2.0 * good else 0.5 * (good + bad)
             streak = streak + 1 if top else 0
@@ -630,10 +636,11 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
             if run is None:
                 bad = mid
                 continue
-            cand = _path(graph, *run)
-            path, good = cand, max(mid, min(_path_offsets(graph, *cand)[2][1:]))
+            path = _path(graph, *run)
+            angles = _path_offsets(graph, *path)
+            good = max(mid, min(angles[2][1:]))
     side_index, cells = path
-    offsets, alphas, margins = _path_offsets(graph, side_index, cells)
+    offsets, alphas, margins = angles if n > 1 else _path_offsets(graph, side_index, cells)
     steps = []
     X = graph.sides[side_index[0]].U
     for k, (s, cell, o, al, mg) in enumerate(zip(side_index, cells, offsets, alphas, margins)):

@@ -145,10 +145,9 @@ def simulate(vote: VoteCurve, model, steps, mu: float, start: np.ndarray, *, par
         f = model.step_function(part, vote, st, mu)
         if f is None:                       # the step jams the part
             return np.full_like(x, np.nan), margin
-        phi = wrap(x + model.shift(previous, st))
+        x, m = f.outcome_and_margin(x + model.shift(previous, st))
         if k:
-            margin = min(margin, float(np.min(f.margin(phi))))
-        x = f(phi)
+            margin = min(margin, float(np.min(m)))
         previous = st
     return x, margin
 
