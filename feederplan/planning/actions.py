@@ -161,6 +161,29 @@ def tau_set(vote: VoteCurve, lo: float, hi: float, *, ends: bool = True, at: flo
 
 
 def blocked_regions(vote: VoteCurve, t0: float, t1: float):
+    """Orientations swept by funnel breakpoints as tau runs over [t0, t1] (read-only arrays, kept per
+    vote curve and tau interval: the proof asks again for the planner's).
+
+    See :func:`_blocked_regions`.
+
+    >>> from feederplan.geometry.part import make_part
+    >>> from feederplan.mechanics.vote import vote_curve
+    >>> vc = vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]))
+    >>> blocked_regions(vc, 1.0, 1.2) is blocked_regions(vc, 1.0, 1.2)
+    True
+    """
+    return _blocked_cached(vote, float(t0), float(t1))
+
+
+@lru_cache(maxsize=PUSH_FUNCTION_CACHE)
+def _blocked_cached(vote: VoteCurve, t0: float, t1: float):
+    lo, hi = _blocked_regions(vote, t0, t1)
+    lo.flags.writeable = False
+    hi.flags.writeable = False
+    return lo, hi
+
+
+def _blocked_regions(vote: VoteCurve, t0: float, t1: float):
     """Orientations swept by funnel breakpoints as tau runs over [t0, t1].
 
     Returns arrays (lo, hi) of intervals (radians, unwrapped, lo <= hi): a

@@ -237,6 +237,7 @@ class _Graph:
         self.seg_stop = np.full(n_arcs, -1, np.int64)
         self.seg_rank = np.zeros(n_arcs, np.int64)
         self.n_segments = 0
+        self._pairs_left = self.ns * (self.ns - 1 if alternate else self.ns)     # (side, next side) pairs to compute
         self.W = 2.0 * self.P + 4.0
         self.cells = [np.zeros(0), np.zeros(0), np.zeros(0, np.int64), np.zeros(0, np.int64)]
         self.folded = (np.zeros(0), np.zeros(0))
@@ -281,6 +282,7 @@ class _Graph:
             self.seg_stop[arc] = at + np.searchsorted(row, np.arange(len(arc)), side="right")
             self.seg_rank[arc] = rank
             self.n_segments += len(arc)
+            self._pairs_left -= 1
             fold = rank[row].astype(float) * self.W
             self.cells = [np.concatenate([old, new]) for old, new in zip(self.cells, cols)]
             self.folded = (np.concatenate([self.folded[0], fold + cols[0]]),
@@ -343,7 +345,7 @@ class _Graph:
         to those gives I = [u0, u1], and the next fence's offsets are
         G = (F - I) & O'. Cells are found by binary search, all at once.
         """
-        s, _, _ = self.unkey(front.key)
+        s = front.key // (self.N * self.N)
         n = len(front)
         if self.alternate:
             i = np.arange(n)
@@ -354,7 +356,8 @@ class _Graph:
             i = np.repeat(np.arange(n), self.ns)
             d = np.tile(np.arange(self.ns), n)
         arc = front.key[i] * self.ns + d
-        self._ensure(arc)
+        if self._pairs_left:
+            self._ensure(arc)
         P = self.P
         O0, O1 = self.O0[d], self.O1[d]
         f0, f1 = front.lo[i], front.hi[i]
