@@ -104,8 +104,10 @@ from .solving import DEFAULT_STARTS, _grid_chunk, _vote
 
 __all__ = ["GRID_TASKS_PER_WORKER", "sweep", "sweep_models", "model_choices", "check_count"]
 
-#: Grid tasks per worker (smaller chunks balance better, larger ones cost less to send).
-GRID_TASKS_PER_WORKER = 16
+#: Grid tasks per worker, over all parts. Fewer, longer tasks keep each part's push functions and
+#: step maps in one worker's caches (neighbouring friction values share most of them); more tasks
+#: balance the workers better. A part's grid is split only when there are fewer parts than tasks.
+GRID_TASKS_PER_WORKER = 2
 
 def model_choices() -> dict:
     """What ``--model`` of a sweep accepts: each model, ``"both"`` (push and conveyor) and ``"all"``."""
@@ -273,7 +275,8 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
         backend, workers = _Local(jobs), jobs
     else:
         backend, workers = _Serial(), 1
-    chunk = 1 if workers == 1 else max(1, math.ceil(len(grid) / (GRID_TASKS_PER_WORKER * workers)))
+    per_part = max(1, math.ceil(GRID_TASKS_PER_WORKER * workers / len(pfs)))
+    chunk = 1 if workers == 1 else max(1, math.ceil(len(grid) / per_part))
     items = list(enumerate(float(m) for m in grid))
     grid_tasks, owner = [], []
     for k, pf in enumerate(pfs):
