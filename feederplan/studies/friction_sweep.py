@@ -198,6 +198,20 @@ def check_count(v, flag, lo):
     return int(v)
 
 
+def _lengths_margins(rows, model: str) -> tuple:
+    """(lengths, margins) of ``model`` along a part's grid rows, in grid order (what a recommendation needs)."""
+    ordered = sorted(rows, key=lambda r: r.index)
+    return (tuple(r.length(model) for r in ordered),
+            tuple(min(r.results[model].margin, r.results[model].direction_margin) for r in ordered))
+
+
+def _part_task(part, spec, label, where, items, models, n_starts, crit, tolerance, mu_grid, min_margin):
+    """A part's whole grid, then its recommendation per model, in one worker task: (rows, {model: rec})."""
+    rows = _grid_chunk(part, spec, label, where, items, models, n_starts, crit, tolerance)
+    return rows, {m: _recommend_task(part, spec, label, where, m, mu_grid, *_lengths_margins(rows, m), n_starts,
+                                     min_margin, crit, tolerance) for m in models}
+
+
 def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), jobs: int = 1,
           n_starts: int = DEFAULT_STARTS, min_margin: float = MIN_MARGIN, dask: str | None = None,
           progress: bool | None = None, recommend_plans: bool = True,
@@ -287,24 +301,30 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
     # the costliest parts (most vote-curve knots) first, for a balanced end; results
     # are put back in order, so the order of work changes nothing in them
     cost = [len(pf.part.hull) for pf in pfs]
-    n_rec = len(pfs) * len(ms) if recommend_plans else 0
+    mu_grid = tuple(float(x) for x in grid)
+    # one task per part, its grid and then its recommendations, when the grid is not split: the
+    # recommendations' range solves then find the part's push functions in the same worker's caches
+    whole = recommend_plans and workers > 1 and len(grid_tasks) == len(pfs)
+    n_rec = len(pfs) * len(ms) if recommend_plans and not whole else 0
     bar = _Progress(len(grid_tasks) + n_rec, enabled=progress)
     try:
-        chunks = _run_all(backend, grid_tasks, bar, order=lambda t: -cost[owner[t]])
         rows = [[] for _ in pfs]
-        for t, res in enumerate(chunks):
-            rows[owner[t]].extend(res)
         recs = [{} for _ in pfs]
-        if recommend_plans:
+        if whole:
+            tasks = [(_part_task, args + (mu_grid, min_margin)) for _, args in grid_tasks]
+            for k, (res, rec) in enumerate(_run_all(backend, tasks, bar, order=lambda t: -cost[owner[t]])):
+                rows[owner[k]].extend(res)
+                recs[owner[k]] = rec
+        else:
+            chunks = _run_all(backend, grid_tasks, bar, order=lambda t: -cost[owner[t]])
+            for t, res in enumerate(chunks):
+                rows[owner[t]].extend(res)
+        if recommend_plans and not whole:
             rec_tasks, keys = [], []
             for k, pf in enumerate(pfs):
                 for m in ms:
-                    ordered = sorted(rows[k], key=lambda r: r.index)
-                    lengths = tuple(r.length(m) for r in ordered)
-                    margins = tuple(min(r.results[m].margin, r.results[m].direction_margin)
-                                    for r in ordered)
-                    rec_tasks.append((_recommend_task, (pf.part, pf.feeder, labels[k], wheres[k], m,
-                                                        tuple(float(x) for x in grid), lengths, margins,
+                    rec_tasks.append((_recommend_task, (pf.part, pf.feeder, labels[k], wheres[k], m, mu_grid,
+                                                        *_lengths_margins(rows[k], m),
                                                         n_starts, min_margin, crits[k], pf.tolerance)))
                     keys.append((k, m))
             done = _run_all(backend, rec_tasks, bar, order=lambda t: -cost[keys[t][0]])
