@@ -20,6 +20,8 @@ diameter
     The diameter function between parallel jaws, and its extrema.
 squeeze
     Squeeze and push-grasp functions of a parallel-jaw gripper.
+roots
+    Brent's method for the refinements on exact curves (no scipy).
 """
 
 from .._lazy import lazy_exports

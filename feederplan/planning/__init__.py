@@ -24,6 +24,8 @@ arcs
     squeeze, push-grasp): exact and optimal.
 fences
     The exact forward search over arcs and fence offsets for conveyors.
+intervals
+    Keyed interval sets as sorted arrays (the fence search's offsets).
 bitmaps
     The seed paper's bitmap planner, kept as an independent cross-check.
 verify
