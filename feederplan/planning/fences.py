@@ -300,28 +300,32 @@ class _Graph:
         """
         P, m, K = self.P, dst.map, dst.map.n_cells
         x0, x1 = src.position(a), src.position(b)
-        t = np.repeat(np.arange(-1, 4), K)
-        lifted = np.tile(np.arange(K), 5) + K * t
-        lo, hi = np.tile(m.lo, 5) + P * t, np.tile(m.hi, 5) + P * t
-        M, C = len(a), len(lo)
+
+        def lifted_cells(first, count):
+            t = np.repeat(np.arange(first, first + count), K)
+            return np.tile(np.arange(K), count) + K * t, np.tile(m.lo, count) + P * t, np.tile(m.hi, count) + P * t
+
+        # the start (0 <= x0 < P) can hold a shift c0 in [0, P) only in periods -1, 0, 1; the end
+        # (x0 <= x1 < x0 + P) in periods -1 to 3
+        ls, slo, shi = lifted_cells(-1, 3)
+        le, elo, ehi = lifted_cells(-1, 5)
+        M, Cs, Ce = len(a), len(slo), len(elo)
         # the start's and the end's shift intervals, every arc a row, folded onto one line
-        s0, s1 = lo[None, :] - x0[:, None], hi[None, :] - x0[:, None]
-        e0, e1 = lo[None, :] - x1[:, None], hi[None, :] - x1[:, None]
-        base = (np.arange(M, dtype=float) * (10.0 * P) + 4.0 * P)[:, None]
-        s0, s1, e0, e1 = s0.ravel(), s1.ravel(), e0.ravel(), e1.ravel()
-        # only start cells that can hold a shift c0 in [0, P) matter
+        s0, s1 = (slo[None, :] - x0[:, None]).ravel(), (shi[None, :] - x0[:, None]).ravel()
+        e0, e1 = elo[None, :] - x1[:, None], ehi[None, :] - x1[:, None]
+        base = np.arange(M, dtype=float) * (10.0 * P) + 4.0 * P
         u = np.flatnonzero((s1 > 0.0) & (s0 < P))
-        b = base.ravel()[u // C]
-        i = np.searchsorted((base + e1.reshape(M, C)).ravel(), b + s0[u], side="right") - 1
-        j = np.searchsorted((base + e0.reshape(M, C)).ravel(), b + s1[u], side="left") + 1
-        row_lo = (u // C) * C
-        w, v = expand_ranges(np.maximum(i, row_lo), np.minimum(j, row_lo + C))
+        row = u // Cs
+        i = np.searchsorted((base[:, None] + e1).ravel(), base[row] + s0[u], side="right") - 1
+        j = np.searchsorted((base[:, None] + e0).ravel(), base[row] + s1[u], side="left") + 1
+        w, v = expand_ranges(np.maximum(i, row * Ce), np.minimum(j, (row + 1) * Ce))
         u = u[w]
+        e0, e1 = e0.ravel(), e1.ravel()
         c0, c1 = np.maximum(s0[u], e0[v]), np.minimum(s1[u], e1[v])
         ok = (c1 > c0) & (c0 >= 0.0) & (c0 < P)
         u, v, c0, c1 = u[ok], v[ok], c0[ok], c1[ok]
-        row = u // C
-        A, B = m.lifted(lifted[u % C]), m.lifted(lifted[v % C])
+        row = u // Cs
+        A, B = m.lifted(ls[u % Cs]), m.lifted(le[v % Ce])
         if A.shape[1] == 1:
             start, span = A[:, 0], B[:, 0] - A[:, 0]
         else:
