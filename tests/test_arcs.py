@@ -23,7 +23,7 @@ from feederplan.planning.conveyor import fence_sides
 from feederplan.planning.feeder import FeederSpec
 from feederplan.planning.fences import fence_plan
 from feederplan.planning.push import push_actions
-from feederplan.planning.solver import shortest_length, solve
+from feederplan.planning.solver import solve
 from feederplan.planning.verify import prove_plan
 
 ATAN_HALF = np.arctan(0.5)
@@ -176,12 +176,6 @@ def _polygon(kind, n, seed):
     return polygons.random_polygon(n, seed, kind)
 
 
-#: Conveyor designs at mu = 0 of parts with more hull vertices than this are long
-#: (20 fences and more) and slow to search for their largest margin: for them the
-#: test compares the length alone (``shortest_length``).
-FULL_SEARCH_HULL = 16
-
-
 @settings(derandomize=True, max_examples=int(os.environ.get("FEEDERPLAN_RANDOM_EXAMPLES", 300)), deadline=None,
           suppress_health_check=[HealthCheck.too_slow])
 @given(kind=st.sampled_from(["convex", "star"]), n=st.integers(5, 40), seed=st.integers(0, 2**31 - 1))
@@ -190,17 +184,14 @@ def test_random_polygons_arc_length_equals_oracle(kind, n, seed):
     for model in ("push", "conveyor"):
         for friction in FRICTIONS:
             spec = FeederSpec(model)
-            if model == "conveyor" and friction.mu_hi == 0.0 and len(part.hull) > FULL_SEARCH_HULL:
-                length = shortest_length(part, friction, spec)
-            else:
-                try:
-                    plan = solve(part, friction, spec, n_starts=300)
-                    length = plan.length
-                    assert plan.verification.proved, plan.verification.proof.detail
-                except NoPlanError as err:
-                    length = None
-                    ok = ("stuck", "rolls", "not found") if friction.is_range else ("stuck", "rolls")
-                    assert err.reason in ok, str(err)
+            try:
+                plan = solve(part, friction, spec, n_starts=300)
+                length = plan.length
+                assert plan.verification.proved, plan.verification.proof.detail
+            except NoPlanError as err:
+                length = None
+                ok = ("stuck", "rolls", "not found") if friction.is_range else ("stuck", "rolls")
+                assert err.reason in ok, str(err)
             if model == "conveyor" and friction.is_range:
                 continue    # see test_conveyor_ranges_are_sound
             want = oracle_length(part, friction, spec, max_length=(length or 12), max_states=ORACLE_STATES)
