@@ -141,8 +141,26 @@ def tolerance_for(args, pf):
     return pf.tolerance_class(o, c)
 
 
+class _Unused:
+    """Stands in for the parser of a command that is not the one being run: its options are not built."""
+
+    def add_argument(self, *args, **kwargs):
+        return None
+
+    def set_defaults(self, **kwargs):
+        return None
+
+
 def add_part_command(sub, name: str, help: str, func):
-    """Add the subcommand ``name`` that reads one part file (or CAD drawing) and runs ``func``."""
+    """Add the subcommand ``name`` that reads one part file (or CAD drawing) and runs ``func``.
+
+    When ``sub.only`` names another command (the one on the command line),
+    ``name`` is listed with its help but its options are not built: start-up
+    pays for one command's parser, not a dozen.
+    """
+    if getattr(sub, "only", None) not in (None, name):
+        sub.add_parser(name, help=help, description=help)
+        return _Unused()
     s = sub.add_parser(name, help=help, description=help)
     s.add_argument("part", help="part file (YAML), or a DXF or SVG drawing of the part")
     s.set_defaults(func=func)

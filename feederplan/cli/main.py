@@ -23,10 +23,23 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"feederplan: error: {where}{message} (see --help)\n")
 
 
-def _parser(sweep: bool = False) -> argparse.ArgumentParser:
+def _command(argv) -> str | None:
+    """The command named on the command line (the first word that is not an option), if any."""
+    for word in argv:
+        if not word.startswith("-"):
+            return word
+        if word in ("-h", "--help", "--version"):
+            return None
+    return None
+
+
+def _parser(command: str | None = None) -> argparse.ArgumentParser:
+    """The parser; only ``command``'s options are built when it is given (all when None)."""
     p = _Parser(prog="feederplan", description="Sensorless part-orienting plans from push-stability diagrams.")
     p.add_argument("--version", action="version", version="feederplan 0.1.0")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    sub.only = command
+    sweep = command == "sweep"
 
     for module in (pictures, tables, solve, import_cad, simulate):
         module.register(sub)
@@ -44,7 +57,7 @@ def _parser(sweep: bool = False) -> argparse.ArgumentParser:
 def main(argv=None) -> int:
     """Run the command line; returns the exit code."""
     argv = sys.argv[1:] if argv is None else list(argv)
-    parser = _parser(sweep="sweep" in argv)
+    parser = _parser(_command(argv))
     try:
         args = parser.parse_args(argv)
     except SystemExit as exc:  # argparse: --help, --version, usage errors

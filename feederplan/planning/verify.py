@@ -33,7 +33,7 @@ from ..mechanics.vote import TWO_PI, VoteCurve, wrap
 from ..tolerances import FINAL_TOL, ORIENT_TOL
 from .model import NotProved, feeder_model
 
-__all__ = ["Verification", "Proof", "verify_plan", "prove_plan", "check_class", "N_STARTS", "N_MU", "FINAL_TOL",
+__all__ = ["Verification", "Proof", "verify_plan", "stratified_starts", "prove_plan", "check_class", "N_STARTS", "N_MU", "FINAL_TOL",
            "CLASS_PARTS", "CLASS_STARTS", "CLASS_END_TOL"]
 
 #: A curved outline's plan for a tolerance class is re-simulated on this many random parts of the
@@ -152,6 +152,26 @@ def simulate(vote: VoteCurve, model, steps, mu: float, start: np.ndarray, *, par
     return x, margin
 
 
+def stratified_starts(n: int, seed: int = 0) -> np.ndarray:
+    """``n`` initial orientations in [0, 2*pi), one in each of ``n`` equal cells (radians).
+
+    Cell ``i`` holds its start at the fraction ``{(i + 1) / phi + seed * sqrt(2)}`` of its
+    width (``phi`` the golden ratio, ``{.}`` the fractional part): a
+    low-discrepancy jitter, different for each seed, the same on every run.
+
+    Examples
+    --------
+    >>> s = stratified_starts(4)
+    >>> bool(((s >= [0, np.pi / 2, np.pi, 3 * np.pi / 2]) & (s < [np.pi / 2, np.pi, 3 * np.pi / 2, 2 * np.pi])).all())
+    True
+    >>> bool((stratified_starts(4, seed=1) != s).all())
+    True
+    """
+    i = np.arange(n, dtype=float)
+    jitter = np.mod((i + 1.0) * 0.6180339887498949 + seed * 1.4142135623730951, 1.0)
+    return (i + jitter) * (TWO_PI / n)
+
+
 def verify_plan(vote: VoteCurve, period: float, model, steps, final: float,
                 friction: Friction, *, n_starts: int = N_STARTS, n_mu: int = N_MU,
                 seed: int = 0, prove: bool = True, part=None, tolerant=None) -> Verification:
@@ -172,7 +192,11 @@ def verify_plan(vote: VoteCurve, period: float, model, steps, final: float,
         Initial orientations (stratified over the circle) and friction
         values (evenly across a range).
     seed : int
-        Seed of the stratified sample.
+        Seed of the stratified sample: one start in each of ``n_starts``
+        equal cells, placed in its cell by a golden-ratio (Weyl) sequence
+        that the seed offsets. It covers the circle as evenly as uniform
+        jitter would, and needs no random-number generator (whose import
+        alone would cost ``feederplan solve`` more than its computation).
     prove : bool
         Also compose the exact step functions (:func:`prove_plan`) when the
         hull is a polygon.
@@ -180,8 +204,7 @@ def verify_plan(vote: VoteCurve, period: float, model, steps, final: float,
         Prove the plan for the whole tolerance class (:func:`prove_plan`);
         the re-simulation is of the planned part.
     """
-    rng = np.random.default_rng(seed)
-    start = (np.arange(n_starts) + rng.uniform(size=n_starts)) * (TWO_PI / n_starts)
+    start = stratified_starts(n_starts, seed)
     mus = friction.samples(n_mu)
     ok = 0
     margin = np.inf
