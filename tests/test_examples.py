@@ -37,4 +37,7 @@ def test_centre_of_mass_example_shows_the_hull_centroid_plan_failing():
 def test_friction_study_recommends_a_surface():
     out = run("friction_study.py", bundled_path("rectangle"))
     assert "critical mu of rectangle-2x1: 0.5, 2" in out
-    assert "rectangle-2x1 push: 1 push for mu in [0.55" in out
+    # one push holds from the critical value 0.5 (not from a grid point) but only for a push direction
+    # right to 0.005 deg: two pushes over the whole range are recommended
+    assert "rectangle-2x1 push: 2 pushes for mu in [0, 1.2]" in out
+    assert "rectangle-2x1 conveyor: 1 fence for mu in [0.5, 1.2] (width 0.7; ends: critical, range" in out

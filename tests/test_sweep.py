@@ -26,7 +26,7 @@ from feederplan.drawing import sweep as sweep_pictures
 from feederplan.errors import ConfigError
 from feederplan.readwrite.config import load_part_file
 from feederplan.readwrite.sweep_report import sweep_csv, sweep_json, sweep_table
-from feederplan.studies import backends, recommendation
+from feederplan.studies import backends
 
 RECT = str(bundled_path("rectangle"))
 TRIANGLE = str(bundled_path("right-triangle"))
@@ -86,46 +86,44 @@ def test_rectangle_rolls_above_mu_2():
     assert res.to_dict()["rows"][0]["critical_interval"][1] is None
 
 
-def test_recommendation_is_reverified_at_every_grid_mu_of_its_interval(rect_sweep):
+def test_recommendation_is_the_picked_tradeoff_row_reverified_at_every_grid_mu(rect_sweep):
     grid = sw.parse_mu_grid(GRID)
-    for model in ("push", "conveyor"):
-        rec = rect_sweep.recommendation("rectangle-2x1", model)
-        assert rec.length == 1
-        # the widest interval of one-step plans, not ending on the critical value 0.5
-        assert rec.interval == (0.55, 1.0)
-        inside = [float(m) for m in grid if rec.interval[0] <= m <= rec.interval[1]]
+    push = rect_sweep.recommendation("rectangle-2x1", "push")
+    rows = push.tradeoff.rows
+    # one push holds from the critical value 0.5 on (not from the grid's 0.55), but only for a push
+    # direction right to 0.005 deg: the pick is two pushes over the whole range
+    assert [(r.length, r.limited_by) for r in rows] == [(1, ("critical", "range")), (2, ("range", "range"))]
+    assert rows[0].mu_lo == pytest.approx(0.5, abs=1e-12) and rows[0].direction_margin < math.radians(0.01)
+    assert push.length == 2 and push.interval == (0.0, 1.0) and push.proved == (0.0, 1.0)
+    conv = rect_sweep.recommendation("rectangle-2x1", "conveyor")
+    assert conv.length == 1 and conv.interval == (pytest.approx(0.5, abs=1e-12), 1.0)
+    assert conv.limited_by == ("critical", "range") and conv.lower_bound
+    assert conv.proved == (pytest.approx(0.5002), 1.0)
+    for rec in (push, conv):
+        inside = [float(m) for m in grid if rec.proved[0] <= m <= rec.proved[1]]
         assert [m for m, _ in rec.reverification] == inside
         assert all(v.ok and v.trials == STARTS for _, v in rec.reverification)
         assert rec.reverified_ok
-        assert rec.plan.friction.mu_lo == 0.55 and rec.plan.friction.mu_hi == 1.0
+        assert (rec.plan.friction.mu_lo, rec.plan.friction.mu_hi) == rec.proved
         d = rec.to_dict()
-        assert d["reverification"]["all_ok"] is True
-        assert d["reverification"]["grid_mu"] == inside
-        assert d["reverification"]["success_fraction"] == [1.0] * len(inside)
-        assert d["plan"]["length"] == 1 and d["plan"]["mu"] == [0.55, 1.0]
+        assert d["reverification"]["all_ok"] is True and d["reverification"]["grid_mu"] == inside
+        assert d["interval"] == list(rec.interval) and d["limited_by"] == list(rec.limited_by)
+        assert [r["length"] for r in d["tradeoff"]] == [r.length for r in rec.tradeoff.rows]
+        assert set(d["tradeoff"][0]) >= {"length", "mu_lo", "mu_hi", "limited_by", "margin_deg", "plan"}
 
 
-def test_recommendation_prefers_short_then_wide():
+def test_recommendation_without_a_plan_and_for_frictionless_jaws():
     from feederplan.planning.feeder import FeederSpec
 
     rect = rect_part(name="r")
-    mu = [0.0, 0.2, 0.4, 0.6, 0.8, 1.0]
-    rec = sw.recommend(rect, FeederSpec(), "push", mu, [2, 2, 2, 1, 1, 1], n_starts=STARTS)
-    assert rec.interval == (0.6, 1.0) and rec.length == 1
-    rec = sw.recommend(rect, FeederSpec(), "push", mu[:3], [2, 2, 2], n_starts=STARTS)
-    assert rec.interval == (0.0, 0.4) and rec.length == 2
-    rec = sw.recommend(rect, FeederSpec(), "push", mu[:2], [None, None])
+    rec = sw.recommend(rect, FeederSpec(), "push", [0.0, 0.2], [None, None])
     assert rec.plan is None and rec.to_dict()["interval"] is None
-
-
-def test_search_helpers():
-    assert recommendation._runs([False, True, True, False, True]) == [(1, 2), (4, 4)]
-    # windows of at most 3 points are feasible
-    feas = lambda i, j: j - i <= 2
-    assert recommendation._maximal_windows(0, 5, feas) == [(0, 2), (1, 3), (2, 4), (3, 5)]
-    assert recommendation._maximal_windows(2, 2, feas) == [(2, 2)]
-    assert recommendation._last_true(lambda k: k <= 7, 0, 9) == 7
-    assert recommendation._first_true(lambda k: k >= 4, 1, 9) == 4
+    sq = sw.recommend(rect, FeederSpec(), "squeeze", [0.0, 0.5, 1.0], [2, 2, 2], n_starts=STARTS)
+    assert sq.interval is None and sq.length == 2 and sq.tradeoff is None
+    d = sq.to_dict()
+    assert d["interval"] is None and d["tradeoff"] is None and "frictionless" in d["note"]
+    grasp = sw.recommend(rect, FeederSpec(), "push-grasp", [0.0, 0.5, 1.0], [1, 1, 1], n_starts=STARTS)
+    assert grasp.interval is not None and grasp.interval[1] > grasp.interval[0]
 
 
 # --------------------------------------------------------------------------
@@ -143,7 +141,9 @@ def test_json_rows_and_recommendation_keys(rect_sweep):
     assert d["parts"][0]["critical_mu"] == pytest.approx([0.5, 2.0])
     rec = d["recommendation"]["rectangle-2x1"]
     assert set(rec) == {"push", "conveyor"}
-    assert rec["push"]["interval"] == [0.55, 1.0] and rec["push"]["length"] == 1
+    assert rec["push"]["interval"] == [0.0, 1.0] and rec["push"]["length"] == 2
+    assert rec["conveyor"]["interval"] == [pytest.approx(0.5, abs=1e-12), 1.0] and rec["conveyor"]["length"] == 1
+    assert rec["conveyor"]["limited_by"] == ["critical", "range"] and rec["conveyor"]["lower_bound"] is True
 
 
 def test_no_plan_gives_null_length_and_the_reason(bundled_part_file):

@@ -33,8 +33,8 @@ from ..mechanics.vote import TWO_PI, VoteCurve, wrap
 from ..tolerances import FINAL_TOL, ORIENT_TOL
 from .model import NotProved, feeder_model
 
-__all__ = ["Verification", "Proof", "verify_plan", "stratified_starts", "prove_plan", "check_class", "N_STARTS", "N_MU", "FINAL_TOL",
-           "CLASS_PARTS", "CLASS_STARTS", "CLASS_END_TOL"]
+__all__ = ["Verification", "Proof", "verify_plan", "stratified_starts", "prove_plan", "check_class", "N_STARTS",
+           "N_MU", "FINAL_TOL", "CLASS_PARTS", "CLASS_STARTS", "CLASS_END_TOL"]
 
 #: A curved outline's plan for a tolerance class is re-simulated on this many random parts of the
 #: class, from this many starts each.

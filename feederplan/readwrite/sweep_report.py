@@ -28,7 +28,7 @@ rect        1        1       -        4/2/2    no  (0.5, 2)
 >>> print(sweep_csv(res).splitlines()[2])
 rect,0.5,2,18.434948823,,,,,,4,4,2,False,0.5,0.5,True
 >>> json.loads(sweep_json(res))["recommendation"]["rect"]["push"]["interval"]
-[1.0, 1.0]
+[0.0, 1.0]
 """
 
 from __future__ import annotations
@@ -41,9 +41,9 @@ import math
 import numpy as np
 
 from ..planning.model import feeder_model
-from ..studies.results import ROW_KEYS, ModelPoint, Recommendation, SweepResult, SweepRow
+from ..studies.results import PICK_RULE, ROW_KEYS, ModelPoint, Recommendation, SweepResult, SweepRow
 
-__all__ = ["recommendation_text", "sweep_csv", "sweep_json", "sweep_table"]
+__all__ = ["recommendation_text", "sweep_csv", "sweep_json", "sweep_table", "tradeoff_text"]
 
 
 def _fmt_len(p: ModelPoint | None) -> tuple:
@@ -65,6 +65,10 @@ def _interval_text(row: SweepRow) -> str:
     return f"({_fmt_mu(lo)}, {_fmt_mu(hi)})"
 
 
+def _mu_text(x: float) -> str:
+    return f"{x:.6g}"
+
+
 def recommendation_text(rec: Recommendation) -> str:
     """One line describing a recommendation.
 
@@ -75,7 +79,6 @@ def recommendation_text(rec: Recommendation) -> str:
     """
     if rec.plan is None:
         return f"{rec.part} {rec.model}: no recommendation ({rec.reason})"
-    lo, hi = rec.interval
     unit = feeder_model(rec.model).noun(rec.length)
 
     def deg(x):
@@ -84,16 +87,45 @@ def recommendation_text(rec: Recommendation) -> str:
     margin = f"margin {deg(rec.plan.margin)}"
     if np.isfinite(rec.plan.direction_margin):
         margin += f", push direction margin {deg(rec.plan.direction_margin)}"
+    if rec.interval is None:
+        return f"{rec.part} {rec.model}: {rec.length} {unit} at every mu ({rec.note}), {margin}"
+    lo, hi = rec.interval
     if rec.required_margin < rec.asked_margin:
-        margin += f" (no grid plan keeps the {np.degrees(rec.asked_margin):g} deg asked for)"
+        margin += f" (no plan keeps the {np.degrees(rec.asked_margin):g} deg asked for)"
     n = len(rec.reverification)
     ok = sum(1 for _, v in rec.reverification if v.ok)
     starts = rec.reverification[0][1].n_starts if n else 0
-    across = (" (across critical mu " + ", ".join(f"{c:.6g}" for c in rec.critical_inside) + ")"
+    across = ("; across critical mu " + ", ".join(f"{c:.6g}" for c in rec.critical_inside)
               if rec.critical_inside else "")
-    return (f"{rec.part} {rec.model}: {rec.length} {unit} for mu in [{lo:g}, {hi:g}] "
-            f"(width {hi - lo:.6g}){across}, {margin}; re-verified at {n} grid mu x {starts} starts: "
-            + ("all succeeded" if ok == n else f"{n - ok} FAILED"))
+    ends = f"ends: {rec.limited_by[0]}, {rec.limited_by[1]}"
+    bound = "; a lower bound: the range search for fences is not exhaustive" if rec.lower_bound else ""
+    return (f"{rec.part} {rec.model}: {rec.length} {unit} for mu in [{_mu_text(lo)}, {_mu_text(hi)}] "
+            f"(width {hi - lo:.4g}; {ends}{across}{bound}), {margin}; re-verified at {n} grid mu x {starts} "
+            "starts: " + ("all succeeded" if ok == n else f"{n - ok} FAILED"))
+
+
+def tradeoff_text(rec: Recommendation, indent: str = "    ") -> str:
+    """The trade-off table of a recommendation, a line per plan length ("" when it has none).
+
+    Examples
+    --------
+    >>> tradeoff_text(Recommendation("rect", "squeeze"))
+    ''
+    """
+    t = rec.tradeoff
+    if t is None or not t.rows:
+        return ""
+
+    def deg(x):
+        return "-" if not np.isfinite(x) else f"{np.degrees(x):.2f}"
+
+    lines = [f"{indent}{'length':>6}  {'mu interval':<22} {'limited by':<20} {'margin':>7} {'push dir':>8}"]
+    for k, r in enumerate(t.rows):
+        iv = f"[{_mu_text(r.mu_lo)}, {_mu_text(r.mu_hi)}]" + ("+" if r.lower_bound else "")
+        mark = "  <- recommended" if k == t.pick else ""
+        lines.append(f"{indent}{r.length:>6}  {iv:<22} {r.limited_by[0] + ', ' + r.limited_by[1]:<20} "
+                     f"{deg(r.margin):>7} {deg(r.direction_margin):>8}{mark}")
+    return "\n".join(lines)
 
 
 def _table(res: SweepResult) -> str:
@@ -117,11 +149,22 @@ def _table(res: SweepResult) -> str:
         crit = ", ".join(f"{c:.6g}" for c in ps.critical_mu) or "none"
         lines.append(f"critical mu of {ps.label}: {crit}")
     if any(ps.recommendations for ps in res.parts):
-        lines.append("recommended (one plan over the widest friction interval of the shortest length):")
+        lines.append(f"trade-off (per plan length, the widest friction interval one plan holds over with the "
+                     f"margin; recommended: {PICK_RULE}):")
+        bound = False
         for ps in res.parts:
             for m in res.models:
                 if m in ps.recommendations:
-                    lines.append("  " + recommendation_text(ps.recommendations[m]))
+                    rec = ps.recommendations[m]
+                    lines.append("  " + recommendation_text(rec))
+                    table = tradeoff_text(rec)
+                    if table:
+                        lines.append(table)
+                    bound = bound or any(r.lower_bound for r in (rec.tradeoff.rows if rec.tradeoff else ()))
+        lines.append("margins in deg ('-': none needed); push dir: how far a push direction may be off; "
+                     "limited by: critical mu, friction cone, margin, or the range swept"
+                     + ("; +: a lower bound (fences over a range are found by a search that is not exhaustive)"
+                        if bound else ""))
     return "\n".join(lines)
 
 

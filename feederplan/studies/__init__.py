@@ -30,7 +30,7 @@ Examples
 >>> res = sweep([make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="rect")], "0:1:0.5", models="push",
 ...             n_starts=1000)
 >>> [r.length("push") for r in res.rows], res.recommendation("rect", "push").interval
-([2, 2, 1], (1.0, 1.0))
+([2, 2, 1], (0.0, 1.0))
 """
 
 from .._lazy import lazy_exports

@@ -63,8 +63,8 @@ Examples
 >>> [(r.mu, r.length("push")) for r in res.rows]
 [(0.0, 2), (0.25, 2), (0.5, 2), (0.75, 1), (1.0, 1)]
 >>> rec = res.recommendation("rect", "push")
->>> rec.interval, rec.length, rec.reverified_ok
-((0.75, 1.0), 1, True)
+>>> rec.interval, rec.length, rec.limited_by, rec.reverified_ok
+((0.0, 1.0), 2, ('range', 'range'), True)
 
 A part file's feeder settings are used (any object with ``.part``,
 ``.feeder`` and ``.path``, such as the PartFile of

@@ -35,7 +35,11 @@ from ..geometry.part import Part
 from ..planning.feeder import FeederSpec
 from ..planning.model import model_names
 
-__all__ = ["ROW_KEYS", "ModelPoint", "PartSweep", "Recommendation", "SweepResult", "SweepRow"]
+#: How the recommended row is picked from the trade-off table (the JSON's ``rule``).
+PICK_RULE = ("the shortest plan whose friction interval is at least half as wide as the widest row's "
+             "(rows whose push directions also keep the margin first)")
+
+__all__ = ["PICK_RULE", "ROW_KEYS", "ModelPoint", "PartSweep", "Recommendation", "SweepResult", "SweepRow"]
 
 #: Columns of a row, in the order of the CSV file and the JSON objects.
 ROW_KEYS = ("part", "mu", "push_length", "push_margin_deg", "push_reason",
@@ -137,30 +141,41 @@ class SweepRow:
 
 @dataclass(frozen=True, eq=False)
 class Recommendation:
-    """The widest friction interval one shortest plan covers, for one part and model.
+    """The trade-off row a designer would pick, for one part and model.
 
     Attributes
     ----------
     part : str
-    model : {"push", "conveyor"}
+    model : str
     plan : Plan or None
-        The range plan (None when no grid mu has a plan; ``reason`` says why).
+        The row's plan (None when there is none; ``reason`` says why).
     interval : (float, float) or None
-        [mu_lo, mu_hi], grid values.
+        [mu_lo, mu_hi], the row's ends (from the mechanics, not the grid);
+        None for a model without friction (squeezes).
     indices : (int, int) or None
-        Their positions on the grid.
+        Unused (kept for callers of 0.2).
     reason : str or None
     reverification : tuple of (float, Verification)
-        The plan re-simulated at every grid mu of the interval.
+        The plan re-simulated at every grid mu of its proved interval.
     range_solves : int
-        Range plans solved by the search.
+        Friction intervals the trade-off search tried.
     windows : tuple of (float, float)
-        The maximal windows found (candidates), ascending.
+        The trade-off rows' intervals, by length.
     critical_inside : tuple of float
         Critical friction values inside the interval (the plan works across them).
     required_margin, asked_margin : float
         The smallest plan margin the search accepted and the one asked for
-        (radians): the first is 0 when no grid plan had the second.
+        (radians): the first is 0 when no plan had the second.
+    tradeoff : Tradeoff or None
+        The whole trade-off table (:mod:`feederplan.studies.tradeoff`).
+    limited_by : (str, str) or None
+        What limits each end of the interval.
+    proved : (float, float) or None
+        The interval the plan is proved on (open ends moved inside).
+    lower_bound : bool
+        The interval rests on the conveyor's non-exhaustive range search.
+    note : str or None
+        Why a model has no friction interval.
     """
 
     part: str
@@ -175,6 +190,11 @@ class Recommendation:
     critical_inside: tuple = ()
     required_margin: float = 0.0
     asked_margin: float = 0.0
+    tradeoff: object = None
+    limited_by: tuple | None = None
+    proved: tuple | None = None
+    lower_bound: bool = False
+    note: str | None = None
 
     @property
     def length(self) -> int | None:
@@ -190,9 +210,14 @@ class Recommendation:
         return bool(self.reverification) and all(v.ok for _, v in self.reverification)
 
     def to_dict(self) -> dict:
+        table = None if self.tradeoff is None else self.tradeoff.to_dict()
         if self.plan is None:
             return {"model": self.model, "interval": None, "length": None, "reason": self.reason,
-                    "required_margin_deg": _deg(self.required_margin)}
+                    "required_margin_deg": _deg(self.required_margin), "tradeoff": table}
+        if self.interval is None:       # no friction interval: one plan for every mu
+            return {"model": self.model, "interval": None, "length": self.length, "reason": None,
+                    "note": self.note, "margin_deg": _deg(self.plan.margin), "tradeoff": None,
+                    "plan": self.plan.to_dict()}
         ver = self.reverification
         starts = ver[0][1].n_starts if ver else 0
         mins = [v.min_margin for _, v in ver]
@@ -204,9 +229,13 @@ class Recommendation:
             "margin_deg": _deg(self.plan.margin),
             "required_margin_deg": _deg(self.required_margin),
             "direction_margin_deg": _deg(self.plan.direction_margin),
+            "limited_by": list(self.limited_by),
+            "proved_interval": [float(self.proved[0]), float(self.proved[1])],
+            "lower_bound": bool(self.lower_bound),
+            "rule": PICK_RULE,
             "critical_mu_inside": [float(c) for c in self.critical_inside],
-            "range_solves": self.range_solves,
-            "candidate_windows": [[float(a), float(b)] for a, b in self.windows],
+            "intervals_searched": self.range_solves,
+            "tradeoff": table,
             "plan": self.plan.to_dict(),
             "reverification": {
                 "grid_mu": [float(m) for m, _ in ver],
