@@ -162,13 +162,15 @@ def critical_dict(part: Part, vote: VoteCurve) -> dict:
 
 def critical_table(d: dict) -> str:
     lines = ["critical mu: " + (", ".join(f"{m:.6g}" for m in d["critical_mu"]) or "none")]
-    lines.append("stable orientations (deg) between them, for pushes on the cone lines "
-                 "(delta <= 90 - theta: right; >= 90 + theta: left) and inside the cone:")
+    lines.append("stable orientations (deg) between them, for a push on each cone line (right: every "
+                 "delta <= 90 - theta; left: every delta >= 90 + theta), for the normal push (delta = 90), and "
+                 "inside: stable for at least one push direction strictly inside the cone (the union over "
+                 "those directions, not what every one of them holds; `stable --delta D` gives one direction's):")
     for iv in d["intervals"]:
         hi = "inf" if iv["mu_hi"] is None else f"{iv['mu_hi']:.6g}"
         lines.append(f"  mu in ({iv['mu_lo']:.6g}, {hi}):")
         for key, label in (("right_cone_line_deg", "right line"), ("left_cone_line_deg", "left line"),
-                           ("inside_cone_deg", "inside")):
+                           ("normal_push_deg", "normal"), ("inside_cone_deg", "inside")):
             v = iv[key]
             txt = ", ".join(f"{x:.2f}" for x in v) if v else "none: the part rolls"
             lines.append(f"    {label:>10}: {txt}")
