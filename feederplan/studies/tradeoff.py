@@ -47,7 +47,8 @@ The window is maximal: its upper end fails from s, so from every lower
 start (a wider interval); its lower end fails with the upper end fixed. The
 seeds are one point inside every topology cell and a grid of
 ``SEED_POINTS`` over the range, so every maximal window that holds one is
-found; the widest of them is the row. Each row is kept only if it is
+found; the widest of them is the row. (A seed inside a window already found
+whose upper end it cannot pass grows the same window, and is skipped.) Each row is kept only if it is
 strictly wider (by more than ``WIDER``) than every shorter row. Once every
 seed has a plan of the length (the longest of the seeds' shortest lengths)
 the table stops at the first length that adds nothing, or when a row covers
@@ -107,7 +108,7 @@ OPEN_END = 2e-4
 #: A row is kept only if wider than every shorter row by more than this (in mu).
 WIDER = 5e-4
 #: Seeds on a regular grid over the range (besides one inside every topology cell).
-SEED_POINTS = 24
+SEED_POINTS = 12
 #: The recommended row: the shortest at least this fraction as wide as the widest.
 PICK_FRACTION = 0.5
 #: Lengths tried beyond the shortest, at most (the table normally stops long before).
@@ -286,6 +287,13 @@ class _Feasible:
             return None
 
     def __call__(self, a: float, b: float, length: int) -> bool:
+        # implied by an interval already searched: a plan for [A, B] is one for every [a, b] inside it,
+        # and where [a, b] holds a searched [A, B] without a plan that short, it has none either
+        for (A, B), n in self.cache.items():
+            if n is not None and n <= length and A <= a and b <= B:
+                return True
+            if (n is None or n > length) and a <= A and B <= b:
+                return False
         n = self.shortest(a, b)
         return n is not None and n <= length
 
@@ -487,8 +495,9 @@ def tradeoff(part: Part, spec: FeederSpec | None, model: str, mu_range, *, min_m
         for s in seeds:
             if point[s] is None or point[s] > length:
                 continue
-            if any(w[3][0] <= s <= w[3][1] for w in found):
-                continue        # inside a window found at this length
+            inside = [w for w in found if w[3][0] <= s <= w[3][1]]
+            if inside and not any(F(s, min(w[3][1] + END_TOL, hi), length) for w in inside if w[3][1] < hi):
+                continue        # its window is one found at this length: it reaches no further up
             w = _window(F, s, lo, hi, bands, length, previous.get(s))
             if w is None:
                 continue
@@ -504,7 +513,11 @@ def tradeoff(part: Part, spec: FeederSpec | None, model: str, mu_range, *, min_m
             continue
         wlo, whi, kinds, proved = best
         plan = F.plan(proved[0], proved[1], length, n_starts=n_starts)
-        if plan is None:    # the same search, more starts: cannot fail unless the proof is wrong
+        if plan is None:    # implied by a wider interval's plan, which the search found there
+            wider = min(((A, B) for (A, B), n in F.cache.items() if n is not None and n <= length
+                         and A <= proved[0] and proved[1] <= B), key=lambda w: w[1] - w[0], default=None)
+            plan = None if wider is None else F.plan(wider[0], wider[1], length, n_starts=n_starts)
+        if plan is None:    # cannot happen unless the proof is wrong
             raise NoPlanError(f"internal: the trade-off plan for [{proved[0]:g}, {proved[1]:g}] was not found again",
                               reason="not found")
         slack = 0.0 if F.bounds is None else F.bounds.tau
