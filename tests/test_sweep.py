@@ -16,6 +16,7 @@ import sys
 from pathlib import Path
 from types import SimpleNamespace
 
+import numpy as np
 import pytest
 from shared import RECT_VERTICES, bundled_path, rect_part
 
@@ -246,11 +247,33 @@ def test_plots_carry_the_data(rect_sweep):
     assert jump == [pytest.approx(0.5)]          # drawn at the exact critical value
     assert [ln.get_xdata()[0] for ln in ax.lines if ln.get_gid() == "critical"] == [pytest.approx(0.5)]
     assert len([p for p in ax.patches if p.get_gid() == "recommended push"]) == 1
+    # a bar per trade-off row, at its length over its interval
+    for m in ("push", "conveyor"):
+        rows = rect_sweep.recommendation("rectangle-2x1", m).tradeoff.rows
+        bars = [ln for ln in ax.lines if ln.get_gid() == f"tradeoff {m}"]
+        assert [tuple(b.get_xdata()) for b in bars] == [(r.mu_lo, r.mu_hi) for r in rows]
+        assert [round(b.get_ydata()[0]) for b in bars] == [r.length for r in rows]
+    # margins on the twin axis, in degrees: the smaller of the orientation margin (18.43 for the
+    # 2-push plan; a 1-push plan has none) and the push-direction margin
+    (marg,) = [ln for ln in ax.margin_axis.lines if ln.get_gid() == "margin push"]
+    by_mu = dict(zip(rect_sweep.mu.tolist(), marg.get_ydata()))
+    assert by_mu[0.3] == pytest.approx(18.4349488, abs=1e-6)
+    one = next(r for r in ps.rows if r.mu == 0.7).results["push"]
+    assert one.length == 1 and by_mu[0.7] == pytest.approx(np.degrees(one.direction_margin))
     ax3 = sweep_pictures.plot_epsd_interval(ps, 1.0, rect_sweep.models)
     slabs = [c for c in ax3.collections if c.get_gid() == "recommended push"]
     assert len(slabs) == 1
     fig = sweep_pictures.plot_sweep(rect_sweep)
-    assert len(fig.axes) == 2
+    assert len(fig.axes) == 3           # lengths, their margin axis, the extended PSD
+
+
+def test_grid_values_without_a_plan_are_marked(bundled_part_file):
+    res = sw.sweep([bundled_part_file("hexagon")], "0.2:1.0:0.4", models="conveyor", n_starts=STARTS)
+    ps = res.parts[0]
+    ax = sweep_pictures.plot_lengths(ps, res.mu, res.models)
+    (cross,) = [ln for ln in ax.lines if ln.get_gid() == "no plan conveyor"]
+    assert cross.get_xdata().tolist() == [m for m, n in zip(res.mu.tolist(), ps.lengths("conveyor")) if n is None]
+    assert len(cross.get_xdata()) >= 1
 
 
 # --------------------------------------------------------------------------

@@ -48,7 +48,7 @@ from ..planning.model import feeder_model
 from ..planning.verify import N_MU, verify_plan
 from .results import Recommendation
 from .solving import DEFAULT_STARTS, _solve, _vote
-from .tradeoff import tradeoff
+from .tradeoff import length_jumps, tradeoff
 
 __all__ = ["MIN_MARGIN", "recommend"]
 
@@ -115,6 +115,7 @@ def recommend(part: Part, spec: FeederSpec, model: str, mu, lengths, margins=Non
         return Recommendation(label, model, plan=plan, reason=reason, required_margin=0.0, asked_margin=asked,
                               note=f"the {feeder_model(model).nouns[1]} are frictionless: one plan for every mu")
     crit = critical_mu(_vote(part)) if crit is None else np.asarray(crit, dtype=float)
+    jumps = length_jumps(part, spec, model, mu, list(lengths), tolerance=tolerance, crit=crit)
     t = tradeoff(part, spec, model, (float(mu[0]), float(mu[-1])), min_margin=min_margin, tolerance=tolerance,
                  n_starts=n_starts, crit=crit, label=label, where=where)
     if not t.rows and min_margin > 0:       # nothing keeps the margin asked for: take what there is
@@ -123,7 +124,7 @@ def recommend(part: Part, spec: FeederSpec, model: str, mu, lengths, margins=Non
                      n_starts=n_starts, crit=crit, label=label, where=where)
     if not t.rows:
         return Recommendation(label, model, reason=t.reason, required_margin=min_margin, asked_margin=asked,
-                              tradeoff=t)
+                              tradeoff=t, jumps=jumps)
     row = t.recommended
     plan = row.plan
     vote = _vote(plan.part)         # the planned part: the drawing's, or its tolerance class's
@@ -136,7 +137,8 @@ def recommend(part: Part, spec: FeederSpec, model: str, mu, lengths, margins=Non
     return Recommendation(label, model, plan=plan, interval=(row.mu_lo, row.mu_hi), reverification=ver,
                           range_solves=t.evaluations, windows=tuple((r.mu_lo, r.mu_hi) for r in t.rows),
                           critical_inside=inside, required_margin=min_margin, asked_margin=asked,
-                          tradeoff=t, limited_by=row.limited_by, proved=row.proved, lower_bound=row.lower_bound)
+                          tradeoff=t, limited_by=row.limited_by, proved=row.proved, lower_bound=row.lower_bound,
+                          jumps=jumps)
 
 
 def _recommend_task(part, spec, label, where, model, mu, lengths, margins, n_starts, min_margin, crit,

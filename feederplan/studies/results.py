@@ -176,6 +176,10 @@ class Recommendation:
         The interval rests on the conveyor's non-exhaustive range search.
     note : str or None
         Why a model has no friction interval.
+    jumps : tuple of (float or None)
+        Per pair of neighbouring grid values, where the grid's shortest
+        length changes (:func:`feederplan.studies.tradeoff.length_jumps`),
+        None where it does not: the sweep plot draws its steps there.
     """
 
     part: str
@@ -195,6 +199,7 @@ class Recommendation:
     proved: tuple | None = None
     lower_bound: bool = False
     note: str | None = None
+    jumps: tuple = ()
 
     @property
     def length(self) -> int | None:

@@ -99,7 +99,8 @@ from ..planning.model import feeder_model
 from .solving import DEFAULT_STARTS, _vote
 
 __all__ = ["END_TOL", "OPEN_END", "WIDER", "SEED_POINTS", "PICK_FRACTION", "MAX_EXTRA_LENGTH", "CONE_TOL",
-           "TradeoffRow", "Tradeoff", "tradeoff", "pick", "widest_subrange", "largest_margin", "critical_bands"]
+           "TradeoffRow", "Tradeoff", "tradeoff", "pick", "widest_subrange", "largest_margin", "critical_bands",
+           "length_jumps"]
 
 #: Resolution (in mu) of an end found by bisection.
 END_TOL = 1e-4
@@ -551,6 +552,60 @@ def widest_subrange(part: Part, spec: FeederSpec, friction: Friction, *, min_mar
         rows = [r for r in t.rows if r.length <= spec.max_length]
         return rows[-1] if rows else None
     return t.rows[-1]
+
+
+def length_jumps(part: Part, spec: FeederSpec, model: str, mu, lengths, *, tolerance=None, crit=None) -> tuple:
+    """Where the shortest plan's length changes between neighbouring grid values (mu, or None).
+
+    Entry k is for the pair (mu[k], mu[k + 1]): None when both have the same
+    length; else the friction value where the length changes, found from
+    the mechanics, not the grid. The point length changes only where the
+    push-stability diagram does, at a critical value (band, for a tolerance
+    class); when the pair holds one, the first cell whose inside has the
+    right-hand length starts at it. Otherwise (curved outlines, the margin
+    of a tolerance class) a bisection over the point length finds the
+    change to ``END_TOL``.
+
+    Examples
+    --------
+    >>> from feederplan.geometry.part import make_part
+    >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
+    >>> length_jumps(rect, FeederSpec(), "push", [0.4, 0.45, 0.55, 0.6], [2, 2, 1, 1])
+    (None, 0.5, None)
+    >>> length_jumps(rect, FeederSpec(), "push", [0.5, 0.55], [2, 1])       # at the critical value itself
+    (0.5,)
+    """
+    mu = [float(m) for m in mu]
+    F = _Feasible(part, spec.with_model(model), model, spec.min_margin, tolerance, "feeder")
+    if not F.model.uses_friction:
+        return (None,) * max(len(mu) - 1, 0)
+    if crit is None or not F.tp.bounds.exact:
+        bands = critical_bands(F.vote, F.bounds)
+    else:
+        bands = [(float(c), float(c)) for c in crit]
+    out = []
+    for k in range(len(mu) - 1):
+        a, b, na, nb = mu[k], mu[k + 1], lengths[k], lengths[k + 1]
+        if na == nb:
+            out.append(None)
+            continue
+        edges = sorted({e for band in bands for e in band if a <= e < b})
+        jump = None
+        if edges:
+            on_a = edges[0] == a        # a is itself critical: its tie may take the left-hand length
+            cells = [a] + [e for e in edges if e > a] + [b]
+            for c0, c1 in zip(cells[:-1], cells[1:]):
+                if (c0 > a or on_a) and F.shortest(0.5 * (c0 + c1), 0.5 * (c0 + c1)) == nb:
+                    jump = c0
+                    break
+        if jump is None:
+            good, bad = a, b        # length na at good, something else at bad
+            while bad - good > END_TOL:
+                mid = 0.5 * (good + bad)
+                good, bad = (mid, bad) if F.shortest(mid, mid) == na else (good, mid)
+            jump = 0.5 * (good + bad)
+        out.append(float(jump))
+    return tuple(out)
 
 
 #: Bisection steps of :func:`largest_margin` (to 45 deg / 2**16, about 0.0007 deg).
