@@ -66,6 +66,7 @@ pre { background: #f7f7f7; padding: 0.8em; overflow-x: auto; font-size: 0.85em; 
 img { max-width: 100%; height: auto; } figure { margin: 1em 0; }
 figcaption { font-size: 0.85em; color: #555; }
 .ok { color: #1a7f37; } .bad { color: #cf222e; font-weight: bold; }
+tr.pick td { background: #eef6ee; font-weight: bold; }
 """
 
 
@@ -105,6 +106,33 @@ def _rec_summary(rec) -> str:
             f"<span class=\"{cls}\">(re-verified {ok}/{n})</span>")
 
 
+def _tradeoff_tables(ps, models) -> str:
+    """The trade-off table of every model that has one, as HTML."""
+    esc = html.escape
+    out = []
+    for m in models:
+        rec = ps.recommendations.get(m)
+        t = None if rec is None else rec.tradeoff
+        if t is None or not t.rows:
+            continue
+        body = []
+        for k, r in enumerate(t.rows):
+            mark = " class=pick" if k == t.pick else ""
+            bound = " (lower bound)" if r.lower_bound else ""
+            body.append(f"<tr{mark}><td>{r.length}</td><td>[{r.mu_lo:.6g}, {r.mu_hi:.6g}]{bound}</td>"
+                        f"<td>{r.width:.4g}</td><td class=l>{esc(r.limited_by[0])}, {esc(r.limited_by[1])}</td>"
+                        f"<td>{_fmt_deg(r.margin)}</td><td>{_fmt_deg(r.direction_margin)}</td>"
+                        f"<td>{'recommended' if k == t.pick else ''}</td></tr>")
+        out.append(f"<h3>Trade-off: {esc(m)}</h3><table><tr><th>length</th><th>μ interval</th><th>width</th>"
+                   "<th class=l>limited by</th><th>margin (°)</th><th>push direction margin (°)</th><th></th></tr>"
+                   + "".join(body) + "</table>")
+    return "\n".join(out)
+
+
+def _fmt_deg(x: float) -> str:
+    return "–" if not np.isfinite(x) else f"{math.degrees(x):.2f}"
+
+
 def _psd_mu(rec, mu) -> float:
     """The grid mu nearest the middle of the recommended interval."""
     lo, hi = rec.interval
@@ -120,6 +148,7 @@ def render_part_page(res: SweepResult, ps: PartSweep, *, index_name: str | None 
     from ..mechanics.vote import vote_curve
     from ..readwrite.report import plan_table
     from ..readwrite.sweep_report import recommendation_text
+    from ..studies.results import PICK_RULE
 
     vote = vote_curve(ps.part)
     mu = np.asarray(res.mu, dtype=float)
@@ -142,19 +171,22 @@ def render_part_page(res: SweepResult, ps: PartSweep, *, index_name: str | None 
     out.append(_figure(drawing.plot_part(ps.part), f"{ps.label} outline",
                        "Outline, convex hull (dashed) and centre of mass; numbers label the hull edges."))
     out.append("<h2>Recommendation</h2>")
-    out.append("<p>The widest friction interval over which one plan (the same push sequence or "
-               "fence design) works for every μ in it, among the shortest plans; then the largest "
-               "margin. The plan is solved for the whole range and re-verified at every grid μ "
-               "inside it.</p><ul>")
+    out.append("<p>For each plan length, the widest friction interval over which one plan (the same push "
+               "sequence or fence design) holds for every μ in it with the required margin; its ends come "
+               "from the mechanics (a critical μ, the friction cone, the margin) or the range swept. "
+               f"Recommended: {esc(PICK_RULE)}. The plan is proved on its interval and re-verified at every "
+               "grid μ inside it.</p><ul>")
     for m in res.models:
         rec = ps.recommendations.get(m)
         if rec is not None:
             out.append(f"<li>{esc(recommendation_text(rec))}</li>")
     out.append("</ul>")
+    out.append(_tradeoff_tables(ps, res.models))
     out.append("<h2>Plan length against friction</h2>")
     out.append(_figure(plot_lengths(ps, mu, res.models), "plan length against mu",
-                       "Shortest plan per grid μ (a gap: no plan); dotted: critical μ; shaded: the "
-                       "recommended intervals."))
+                       "Shortest plan per grid μ (a cross: no plan), its steps where the length changes; "
+                       "dotted vertical: critical μ; bars: the trade-off rows, one plan of that length over "
+                       "the bar's interval; shaded: the recommended interval; dotted curves: the margins."))
     done = set()
     for m in res.models:
         rec = ps.recommendations.get(m)
