@@ -96,8 +96,7 @@ from typing import Optional
 import numpy as np
 
 from ..errors import ConfigError, GeometryError, NoPlanError
-from ..geometry.part import Part, make_part
-from ..mechanics.critical import critical_thetas
+from ..geometry.part import Part
 from ..mechanics.friction import Friction
 from ..mechanics.vote import TWO_PI, vote_curve, wrap
 from ..planning.feeder import FeederSpec
@@ -132,11 +131,14 @@ TASKS_PER_WORKER = 4
 def part_with_com(part: Part, com) -> Part:
     """``part`` with its centre of mass at ``com`` (the part's units), symmetry recomputed.
 
-    A polygon is rebuilt by :func:`~feederplan.geometry.part.make_part` (its
-    validation included); a curved outline keeps its hull and exact curves
-    and gets the new centre of mass and the symmetry :func:`make_part` would
-    find for it. A moved centre of mass usually breaks the part's symmetry:
-    that is the physics, the fence tells the orientations apart again.
+    The outline, holes, hull and exact curves were validated when ``part``
+    was made and do not depend on the centre of mass, so they are kept (not
+    validated again, which would cost more than a cell's plan); the centre
+    of mass is checked by :func:`~feederplan.geometry.part.make_part`'s rule
+    (strictly inside the hull) and the symmetry recomputed as it does. The
+    result equals ``make_part(outline, holes=holes, com=com)`` for a polygon
+    (the tests check it). A moved centre of mass usually breaks the part's
+    symmetry: that is the physics, the fence tells the orientations apart again.
 
     Raises
     ------
@@ -145,21 +147,21 @@ def part_with_com(part: Part, com) -> Part:
 
     Examples
     --------
+    >>> from feederplan.geometry.part import make_part
     >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
     >>> part_with_com(rect, [1.0, 0.5]).symmetry, part_with_com(rect, [0.5, 0.5]).symmetry
     (2, 1)
-    >>> part_with_com(rect, [3.0, 0.5])
-    Traceback (most recent call last):
-    ...
-    feederplan.errors.GeometryError: com: expected a centre of mass strictly inside the convex hull (physically possible), got [3, 0.5]
+    >>> try:
+    ...     part_with_com(rect, [3.0, 0.5])
+    ... except GeometryError as err:
+    ...     print(str(err).replace("(physically possible), ", "(physically possible),\n"))
+    com: expected a centre of mass strictly inside the convex hull (physically possible),
+    got [3, 0.5]
     """
-    c = np.asarray(com, dtype=float)
-    if not part.segments and not part.curved:
-        return make_part(part.outline, holes=part.holes, com=c, name=part.name, units=part.units,
-                         source=part.source)
     from ..geometry import part as geometry_part
 
-    if not _inside_hull(part, c[None, :])[0]:
+    c = np.asarray(com, dtype=float)
+    if c.shape != (2,) or not np.all(np.isfinite(c)) or not _inside_hull(part, c[None, :])[0]:
         raise GeometryError("com: expected a centre of mass strictly inside the convex hull (physically possible), "
                             f"got [{c[0]:.6g}, {c[1]:.6g}]")
     k = geometry_part._rotational_symmetry(part.hull, c, part.size)
@@ -188,6 +190,7 @@ def com_grid(part: Part, n: int) -> tuple:
 
     Examples
     --------
+    >>> from feederplan.geometry.part import make_part
     >>> x, y, inside = com_grid(make_part([[0, 0], [2, 0], [0, 2]]), 2)
     >>> x.tolist(), y.tolist(), inside.tolist()
     ([0.5, 1.5], [0.5, 1.5], [[True, False], [False, False]])
@@ -310,6 +313,7 @@ def com_loci(part: Part, thetas, *, normal: bool = True) -> tuple:
 
     Examples
     --------
+    >>> from feederplan.geometry.part import make_part
     >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
     >>> loci = com_loci(rect, [np.arctan(0.5)])
     >>> len([l for l in loci if l.kind == "normal"]), len([l for l in loci if l.kind == "cone"])
@@ -354,12 +358,10 @@ def _signature(vote, thetas) -> tuple:
     return tuple(sig)
 
 
-def _plan_cell(part: Part, friction: Friction, spec: FeederSpec, tolerance) -> ModelCell:
-    """The shortest plan's length and margins for one model at one part (one centre of mass)."""
-    from ..geometry.tolerance import tolerant_part
-
+def _plan_cell(tp, friction: Friction, spec: FeederSpec) -> ModelCell:
+    """The shortest plan's length and margins for one model at one centre of mass (``tp``: the
+    :class:`~feederplan.geometry.tolerance.TolerantPart` planned, shared by the models)."""
     model = spec.feeder
-    tp = tolerant_part(part, tolerance)
     if tp.nothing_to_orient:
         return ModelCell(0, math.inf, math.inf)
     bounds = None if tp.bounds.exact else tp.bounds
@@ -376,11 +378,14 @@ def _plan_cell(part: Part, friction: Friction, spec: FeederSpec, tolerance) -> M
 
 def _cells_task(part: Part, points: np.ndarray, specs: tuple, friction: Friction, tolerance, thetas) -> list:
     """A worker task: [(cells per model, signature)] for the centres of mass ``points`` (k, 2)."""
+    from ..geometry.tolerance import tolerant_part
+
     out = []
     for c in points:
         cp = part_with_com(part, c)
+        tp = tolerant_part(cp, tolerance)
         sig = _signature(vote_curve(cp), thetas)
-        out.append((tuple(_plan_cell(cp, friction, s, tolerance) for s in specs), sig))
+        out.append((tuple(_plan_cell(tp, friction, s) for s in specs), sig))
     return out
 
 
@@ -619,6 +624,7 @@ def com_map(part: Part, friction: Friction, *, models=("push", "conveyor"), spec
 
     Examples
     --------
+    >>> from feederplan.geometry.part import make_part
     >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="rect")
     >>> m = com_map(rect, Friction(0.0), models="push", grid=3)
     >>> m.length("push").tolist()      # 2 pushes modulo 180 deg at the centre, 4 modulo 360 off it
@@ -683,6 +689,7 @@ def plan_holds(part: Part, model, steps, final: float, period: float, friction: 
 
     Examples
     --------
+    >>> from feederplan.geometry.part import make_part
     >>> from feederplan.planning.push import PushStep
     >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
     >>> plan = [PushStep(0.0, np.pi / 2, (np.pi / 2,) * 2), PushStep(np.pi / 4, np.pi / 2, (np.pi / 2,) * 2)]
@@ -861,6 +868,7 @@ def com_region(part: Part, plan, *, rays: int = REGION_RAYS, step: float = REGIO
 
     Examples
     --------
+    >>> from feederplan.geometry.part import make_part
     >>> from feederplan.planning.solver import solve
     >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
     >>> r = com_region(rect, solve(rect, Friction(0.0), n_starts=1000), rays=8)
