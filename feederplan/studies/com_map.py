@@ -154,7 +154,7 @@ def part_with_com(part: Part, com) -> Part:
     >>> try:
     ...     part_with_com(rect, [3.0, 0.5])
     ... except GeometryError as err:
-    ...     print(str(err).replace("(physically possible), ", "(physically possible),\n"))
+    ...     print(str(err).replace("(physically possible), ", "(physically possible),\\n"))
     com: expected a centre of mass strictly inside the convex hull (physically possible),
     got [3, 0.5]
     """
