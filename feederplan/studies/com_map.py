@@ -300,7 +300,8 @@ def com_loci(part: Part, thetas, *, normal: bool = True) -> tuple:
     rays from v at angle e_i + pi/2 +- theta, clipped to the hull (see the
     module docstring for the derivation from the vote curve's conventions);
     with ``normal`` also the normals, theta = 0. Rays that leave the hull at
-    once (the hull's corner at v is sharper) are dropped.
+    once (the hull's corner at v is sharper) or run along its boundary (the
+    normal at a right-angled corner) are dropped: no centre of mass lies on them.
 
     Returns
     -------
@@ -316,8 +317,8 @@ def com_loci(part: Part, thetas, *, normal: bool = True) -> tuple:
     >>> from feederplan.geometry.part import make_part
     >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
     >>> loci = com_loci(rect, [np.arctan(0.5)])
-    >>> len([l for l in loci if l.kind == "normal"]), len([l for l in loci if l.kind == "cone"])
-    (8, 8)
+    >>> len([l for l in loci if l.kind == "normal"]), len([l for l in loci if l.kind == "cone"])  # normals on sides
+    (0, 8)
     >>> l = next(l for l in loci if l.kind == "cone" and l.vertex == 0 and l.side == 0)
     >>> l.start.tolist(), np.round(l.stop, 9).tolist()      # psi_a = 90 - 26.57 deg: from (0, 0) to the top side
     ([0.0, 0.0], [0.5, 1.0])
@@ -342,6 +343,8 @@ def com_loci(part: Part, thetas, *, normal: bool = True) -> tuple:
                 t = _ray_exit(part, a[v], d)
                 if not np.isfinite(t) or t <= 1e-9 * part.size:
                     continue
+                if not _inside_hull(part, (a[v] + 0.5 * t * d)[None, :])[0]:
+                    continue        # along the hull's boundary (a right-angled corner's normal): no centre of mass
                 out.append(LocusLine(vertex=int(v), side=int(i), end=end, theta=th, sign=sign,
                                      start=a[v].copy(), stop=a[v] + t * d))
     return tuple(out)
