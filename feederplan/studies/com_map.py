@@ -575,11 +575,34 @@ def _backend(jobs: int, dask: Optional[str]):
     return _Serial(), 1
 
 
-def _chunks(n: int, workers: int) -> list:
-    """Index ranges splitting n items into about TASKS_PER_WORKER tasks per worker (one task serially)."""
+def _deal(n: int, workers: int) -> list:
+    """Index arrays dealing n items round-robin to about TASKS_PER_WORKER tasks per worker (one task serially):
+    neighbouring cells (or rays) cost alike, so dealing them out balances the workers."""
     k = 1 if workers == 1 else max(1, min(n, TASKS_PER_WORKER * workers))
-    edges = np.linspace(0, n, k + 1).round().astype(int)
-    return [(int(a), int(b)) for a, b in zip(edges[:-1], edges[1:]) if b > a]
+    return [np.arange(t, n, k) for t in range(k) if t < n]
+
+
+def _undeal(hands: list, results: list, n: int) -> list:
+    """The results of :func:`_deal`'s tasks back in item order."""
+    out = [None] * n
+    for idx, res in zip(hands, results):
+        for i, r in zip(idx, res):
+            out[int(i)] = r
+    return out
+
+
+class _NoBar:
+    def update(self):
+        pass
+
+    def close(self):
+        pass
+
+
+def _progress(total: int, progress: Optional[bool], label: str):
+    """The progress bar of :mod:`~feederplan.studies.backends`, or none at all for ``progress=False``: tqdm
+    then is not even made (its monitor thread would make later process pools start from a fork server)."""
+    return _NoBar() if progress is False else _Progress(total, enabled=progress, label=label)
 
 
 def _thetas(friction: Friction) -> tuple:
@@ -652,16 +675,16 @@ def com_map(part: Part, friction: Friction, *, models=("push", "conveyor"), spec
     points = np.column_stack([x[I], y[J]])
     thetas = _thetas(friction)
     backend, workers = _backend(jobs, dask)
-    pieces = _chunks(len(points), workers)
-    tasks = [(_cells_task, (part, points[a:b], specs, friction, tolerance, thetas)) for a, b in pieces]
+    hands = _deal(len(points), workers)
+    tasks = [(_cells_task, (part, points[idx], specs, friction, tolerance, thetas)) for idx in hands]
     tasks.append((_cells_task, (part, part.com[None, :], specs, friction, tolerance, thetas)))
-    bar = _Progress(len(tasks), enabled=progress, label="com-map")
+    bar = _progress(len(tasks), progress, "com-map")
     try:
         done = _run_all(backend, tasks, bar)
     finally:
         bar.close()
         backend.close()
-    results = [r for chunk in done[:-1] for r in chunk]
+    results = _undeal(hands, done[:-1], len(points))
     (here, _), = done[-1]
     n = int(grid)
     cells = {m: np.full((n, n), None, dtype=object) for m in ms}
@@ -903,15 +926,15 @@ def com_region(part: Part, plan, *, rays: int = REGION_RAYS, step: float = REGIO
         z = np.zeros(rays)
         return ComRegion(part, directions, z, z, False, method, proved, step * part.size, tol * part.size)
     backend, workers = _backend(jobs, dask)
-    pieces = _chunks(rays, workers)
-    tasks = [(_rays_task, (part, com, directions[a:b], model.name, steps, final, period, friction, step, tol,
-                           n_starts)) for a, b in pieces]
-    bar = _Progress(len(tasks), enabled=progress, label="com-region")
+    hands = _deal(rays, workers)
+    tasks = [(_rays_task, (part, com, directions[idx], model.name, steps, final, period, friction, step, tol,
+                           n_starts)) for idx in hands]
+    bar = _progress(len(tasks), progress, "com-region")
     try:
         done = _run_all(backend, tasks, bar)
     finally:
         bar.close()
         backend.close()
-    pairs = np.array([p for chunk in done for p in chunk], dtype=float)
+    pairs = np.array(_undeal(hands, done, rays), dtype=float)
     return ComRegion(part, directions, pairs[:, 0], pairs[:, 1], True, method, proved, step * part.size,
                      tol * part.size)
