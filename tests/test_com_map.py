@@ -360,3 +360,14 @@ def test_bad_input(run_cli, tmp_path, case, extra, fragments):
         argv += ["-o", tmp_path / "map.png"]
     one_line_error(*run_cli(argv), *fragments)
     assert sorted(p.name for p in tmp_path.iterdir()) == ["rect-plan.yaml"]     # nothing written
+
+
+def test_dask_cluster_gives_the_same_map(lbracket):
+    distributed = pytest.importorskip("distributed")
+    a = com_map(lbracket.part, Friction(0.3), models="both", grid=4, progress=False)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False,
+                                  dashboard_address=None) as cluster:
+        b = com_map(lbracket.part, Friction(0.3), models="both", grid=4, progress=False,
+                    dask=cluster.scheduler_address)
+    assert a.to_dict() == b.to_dict()
+
