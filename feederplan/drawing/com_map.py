@@ -110,6 +110,7 @@ def plot_com_panel(cmap: "ComMap", model: str, ax=None, *, norm=None, colormap=N
     (16, [[1.0, 0.5]])
     """
     from matplotlib.collections import LineCollection
+    from matplotlib.patches import Polygon as PolygonPatch
 
     if ax is None:
         ax = _new_axes((6.0, 4.6))
@@ -120,6 +121,8 @@ def plot_com_panel(cmap: "ComMap", model: str, ax=None, *, norm=None, colormap=N
     masked = np.ma.masked_invalid(L)
     cells = ax.pcolormesh(_edges(cmap.x), _edges(cmap.y), masked, cmap=colormap, norm=norm, shading="flat",
                           zorder=1, gid="cells")
+    # a cell is a grid point inside the hull; its square is cut at the hull, where centres of mass end
+    cells.set_clip_path(PolygonPatch(part.hull, closed=True, transform=ax.transData))
     none = cmap.no_plan(model)
     J, I = np.nonzero(none)
     (no_plan,) = ax.plot(cmap.x[I], cmap.y[J], ls="none", marker="x", ms=4, mew=1.0, color="0.15", zorder=2,
@@ -139,13 +142,14 @@ def plot_com_panel(cmap: "ComMap", model: str, ax=None, *, norm=None, colormap=N
                                  label="PSD topology changes")
         ax.add_collection(borders)
     c = part.com
-    (current,) = ax.plot([c[0]], [c[1]], ls="none", marker="o", ms=8, color=COM_COLOR, mec="white", mew=1.2,
-                         zorder=7, gid="current-com", label="centre of mass")
+    # the dot on top of the star: where the best centre of mass is the part's own, both show
+    (current,) = ax.plot([c[0]], [c[1]], ls="none", marker="o", ms=7, color=COM_COLOR, mec="white", mew=1.2,
+                         zorder=8, gid="current-com", label="centre of mass")
     b = cmap.best(model)
     best = None
     if b is not None:
-        (best,) = ax.plot([b.com[0]], [b.com[1]], ls="none", marker="*", ms=14, color=BEST_COLOR, mec="black",
-                          mew=0.8, zorder=8, gid="best-com", label="best centre of mass")
+        (best,) = ax.plot([b.com[0]], [b.com[1]], ls="none", marker="*", ms=16, color=BEST_COLOR, mec="black",
+                          mew=0.8, zorder=7, gid="best-com", label="best centre of mass")
     here = cmap.current[model]
     now = "no plan" if here.length is None else f"{here.length} at c"
     ax.set_title(f"{model}: {now}" + ("" if b is None else f", {b.cell.length} at best"), fontsize=10)
@@ -189,10 +193,10 @@ def plot_com_map(cmap: "ComMap"):
         ax.set_ylabel("")
     bar = fig.colorbar(arts[0]["cells"], ax=list(axes), ticks=ticks, shrink=0.9, pad=0.02)
     bar.set_label("plan length")
-    handles = [arts[0]["outline"], arts[0]["hull"],
-               Line2D([], [], color="0.55", lw=1.1, label="critical loci (mu's cone lines)"),
-               Line2D([], [], color="0.55", lw=0.8, ls=":", label="normal push's loci"),
-               arts[0]["current"]]
+    lines = ([Line2D([], [], color="0.55", lw=1.1, label="PSD topology changes (cell borders)")] if part.curved else
+             [Line2D([], [], color="0.55", lw=1.1, label="critical loci (mu's cone lines)"),
+              Line2D([], [], color="0.55", lw=0.8, ls=":", label="normal push's loci")])
+    handles = [arts[0]["outline"], arts[0]["hull"], *lines, arts[0]["current"]]
     if any(a["best"] is not None for a in arts):
         handles.append(next(a["best"] for a in arts if a["best"] is not None))
     if any(len(a["no_plan"].get_xdata()) for a in arts):
