@@ -4,7 +4,7 @@ Run:  python benchmarks/bench_tradeoff.py [--models push,conveyor] [--mu 0:1] [-
 
 For every bundled polygon part (configs/parts/*.yaml with a polygon
 outline) and model, the trade-off table over the friction range with a
-1 deg margin (:func:`feederplan.studies.tradeoff.tradeoff`): per plan
+1 deg margin (:func:`feederplan.planning.tradeoff.tradeoff`): per plan
 length, the widest interval one plan holds over, its ends from the
 mechanics. The aim (issue "Design knobs, exactly") is a table within 2 s
 for a bundled polygon part. Each row's plan is solved, proved and
@@ -27,8 +27,8 @@ ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
 
 from feederplan.geometry.tolerance import Tolerance
+from feederplan.planning.tradeoff import tradeoff
 from feederplan.readwrite.config import load_part_file
-from feederplan.studies.tradeoff import tradeoff
 
 
 def main(argv=None):

@@ -1,4 +1,4 @@
-"""The friction trade-off table (feederplan.studies.tradeoff) and the dead-end hints built on it.
+"""The friction trade-off table (feederplan.planning.tradeoff) and the dead-end hints built on it.
 
 Each row is held against ``solve`` on its proved interval (a proof) and against the failure of
 ``solve`` OPEN_END beyond every end that is not the range's; each end's label is checked against
@@ -23,7 +23,7 @@ from feederplan.mechanics.vote import vote_curve
 from feederplan.planning.conveyor import JAM_MARGIN
 from feederplan.planning.feeder import FeederSpec
 from feederplan.planning.solver import shortest_length, solve
-from feederplan.studies.tradeoff import (
+from feederplan.planning.tradeoff import (
     CONE_TOL,
     OPEN_END,
     WIDER,

@@ -109,9 +109,15 @@ def _cmd_solve(args):
         plan = solve(pf.part, friction, spec, n_starts=args.starts, where=f"{args.part}: feeder",
                      planner=args.planner, resolution=resolution, tolerance=tolerance)
     except NoPlanError as err:
+        if args.planner == "arcs":      # the next step: a sub-range, a margin that can be met
+            from ..planning.tradeoff import dead_end_hints
+
+            hints = dead_end_hints(pf.part, friction, spec, tolerance, err)
+            if hints:
+                err = NoPlanError(f"{err} (next: {'; '.join(hints)})", reason=err.reason)
         if args.json:   # stdout stays JSON; main still says why on stderr and exits 1
             print(no_plan_json(pf.part.name, spec.model, friction, err))
-        raise
+        raise err from None
     hint = None
     if not args.json:
         from ..planning.plan import LONG_PLAN, SMALL_MARGIN

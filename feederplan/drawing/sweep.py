@@ -36,7 +36,7 @@ def step_line(mu, y, crit=(), jumps=None):
     Sample k holds between the jumps on either side of it. A jump between
     neighbouring samples of different value is drawn at ``jumps[k]`` when it
     is given (where the mechanics put it:
-    :func:`feederplan.studies.tradeoff.length_jumps`), else at the critical
+    :func:`feederplan.planning.tradeoff.length_jumps`), else at the critical
     friction value between them (the one nearest the midpoint, ends
     included) when there is one, else at the midpoint. NaN samples leave gaps.
 
@@ -81,7 +81,7 @@ def plot_lengths(ps: PartSweep, mu, models, ax=None, *, shade: bool = True, marg
     models : sequence of str
     ax : matplotlib Axes, optional
     shade : bool
-        Draw each model's trade-off rows (:mod:`feederplan.studies.tradeoff`)
+        Draw each model's trade-off rows (:mod:`feederplan.planning.tradeoff`)
         as bars at their length over their friction interval, the
         recommended one shaded across the plot.
     margins : bool

@@ -240,6 +240,7 @@ class ConveyorModel(FeederModel):
                 Setting("belt_width", "belt_width", "length"))
     bitmap = True
     uses_belt = True
+    range_search_exhaustive = False
 
     def prepare(self, spec, friction, part, *, where="feeder"):
         beta_range, note = usable_beta_range(spec.beta_range, friction, where=where)

@@ -120,6 +120,9 @@ class FeederModel(abc.ABC):
         The seed paper's bitmap planner plans this model too.
     uses_belt : bool
         The plan's steps stand over a belt of a width (``belt_width``).
+    range_search_exhaustive : bool
+        Its search over a friction range is exhaustive, so "no plan" there
+        is a proof (conveyor fences: sound but not exhaustive).
     legend : str
         The line under the plan table that explains its columns.
     """
@@ -131,6 +134,7 @@ class FeederModel(abc.ABC):
     settings: tuple = ()
     bitmap: bool = False
     uses_belt: bool = False
+    range_search_exhaustive: bool = True
     legend: str = ""
 
     def __repr__(self) -> str:

@@ -142,7 +142,6 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
         raise ConfigError("planner: the bitmap planner plans the drawing as exact (give --tolerance 0 "
                           "--com-tolerance 0), got a tolerance")
     vote = vote_curve(part)
-    asked = spec
     spec, notes = model.prepare(spec, friction, part, where=where)
     notes = list(notes)
     try:
@@ -153,14 +152,13 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
             found = model.search(part, vote, friction, spec, where=where, bounds=bounds)
             steps, final, period = found.steps, found.final, found.period
     except NoPlanError as err:
-        hints = _dead_end_hints(tp.drawn, friction, asked, tolerance, err)
         if bounds is not None and err.reason in ("stuck", "not found", "rolls"):
-            hints.insert(0, _largest_tolerance_hint(tp, friction, spec))
-            raise NoPlanError(f"{err} (for {tp.describe()}; {'; '.join(hints)})", reason=err.reason) from None
+            raise NoPlanError(f"{err} (for {tp.describe()}; {_largest_tolerance_hint(tp, friction, spec)})",
+                              reason=err.reason) from None
         if friction.is_range and err.reason == "stuck":
-            raise NoPlanError(f"{err} (for every mu in {friction}; {'; '.join(hints)})", reason=err.reason) from None
-        if hints:
-            raise NoPlanError(f"{err} ({'; '.join(hints)})", reason=err.reason) from None
+            raise NoPlanError(f"{err} (for every mu in {friction}; a narrower friction range may help: "
+                              "feederplan.planning.tradeoff.widest_subrange names the widest)",
+                              reason=err.reason) from None
         raise
     ver = verify_plan(vote, period, model, steps, final, friction, n_starts=n_starts, n_mu=n_mu, part=part,
                       tolerant=tp if bounds is not None else None)
@@ -192,40 +190,6 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
                 verification=ver, belt_width=spec.belt_width if model.uses_belt else None,
                 planner=planner, notes=tuple(notes), final_jaws=jaws,
                 tolerance=tp if not tp.tolerance.exact else None)
-
-
-def _dead_end_hints(drawn: Part, friction: Friction, spec: FeederSpec, tolerance, err: NoPlanError) -> list:
-    """The next steps at a dead end: the widest friction sub-range with a plan, the largest margin reachable.
-
-    Both come from :mod:`feederplan.studies.tradeoff` (imported here: only a
-    dead end pays for it). The sub-range is given inside the proved
-    interval, rounded inwards, so that ``--mu`` with it has a plan.
-    """
-    import math
-
-    from ..studies.tradeoff import largest_margin, widest_subrange
-
-    hints = []
-    if err.reason not in ("stuck", "not found", "length"):
-        return hints
-    margin = spec.min_margin
-    if friction.is_range and err.reason in ("stuck", "not found", "length"):
-        row = widest_subrange(drawn, spec, friction, min_margin=margin, tolerance=tolerance)
-        if row is None:
-            hints.append(f"no sub-range of {friction} has a plan" + (" with that margin" if margin > 0 else ""))
-        else:
-            lo = math.ceil(row.proved[0] * 1e4) / 1e4
-            hi = math.floor(row.proved[1] * 1e4) / 1e4
-            unit = spec.feeder.noun(row.length)
-            bound = ", found by a search that is not exhaustive" if row.lower_bound else ""
-            hints.append(f"the widest sub-range with one plan is --mu {lo:g}:{hi:g} ({row.length} {unit}; its ends: "
-                         f"{row.limited_by[0]}, {row.limited_by[1]}{bound})")
-    if margin > 0 and err.reason in ("stuck", "not found"):
-        best = largest_margin(drawn, replace(spec, min_margin=0.0), friction, tolerance=tolerance)
-        if best is not None and best < margin:
-            shown = math.floor(math.degrees(best) * 100) / 100
-            hints.append(f"the largest margin a plan keeps here is {shown:g} deg (--min-margin {shown:g})")
-    return hints
 
 
 #: Bisection steps for the largest tolerance that still has a plan (to 1/256 of the tolerance asked).

@@ -2,12 +2,12 @@
 
 :func:`recommend` takes one part, one model and the sweep's grid, and builds
 the trade-off table over the grid's friction range
-(:func:`feederplan.studies.tradeoff.tradeoff`): for each plan length, the
+(:func:`feederplan.planning.tradeoff.tradeoff`): for each plan length, the
 widest friction interval over which ONE plan (one push sequence, one fence
 design) holds with the required margin, its ends found from the mechanics
 (a critical value, the friction cone, the margin, or the range), not from
 the grid. The recommendation is the row
-:func:`~feederplan.studies.tradeoff.pick` takes: the shortest whose interval
+:func:`~feederplan.planning.tradeoff.pick` takes: the shortest whose interval
 is at least half as wide as the widest row's, preferring rows whose push
 directions also keep the margin. Its plan (proved on the row's interval,
 re-simulated with 10,000 starts at 21 friction values) is re-verified at
@@ -45,10 +45,10 @@ from ..mechanics.critical import critical_mu
 from ..mechanics.friction import Friction
 from ..planning.feeder import FeederSpec
 from ..planning.model import feeder_model
+from ..planning.tradeoff import length_jumps, tradeoff
 from ..planning.verify import N_MU, verify_plan
 from .results import Recommendation
 from .solving import DEFAULT_STARTS, _solve, _vote
-from .tradeoff import length_jumps, tradeoff
 
 __all__ = ["MIN_MARGIN", "recommend"]
 

@@ -167,7 +167,7 @@ class Recommendation:
         The smallest plan margin the search accepted and the one asked for
         (radians): the first is 0 when no plan had the second.
     tradeoff : Tradeoff or None
-        The whole trade-off table (:mod:`feederplan.studies.tradeoff`).
+        The whole trade-off table (:mod:`feederplan.planning.tradeoff`).
     limited_by : (str, str) or None
         What limits each end of the interval.
     proved : (float, float) or None
@@ -178,7 +178,7 @@ class Recommendation:
         Why a model has no friction interval.
     jumps : tuple of (float or None)
         Per pair of neighbouring grid values, where the grid's shortest
-        length changes (:func:`feederplan.studies.tradeoff.length_jumps`),
+        length changes (:func:`feederplan.planning.tradeoff.length_jumps`),
         None where it does not: the sweep plot draws its steps there.
     """
 

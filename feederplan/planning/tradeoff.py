@@ -94,13 +94,14 @@ import numpy as np
 from ..errors import ConfigError, NoPlanError
 from ..geometry.part import Part
 from ..mechanics.friction import Friction
-from ..planning.feeder import FeederSpec
-from ..planning.model import feeder_model
-from .solving import DEFAULT_STARTS, _vote
+from ..mechanics.vote import vote_curve
+from .feeder import FeederSpec
+from .model import feeder_model
+from .verify import N_STARTS as DEFAULT_STARTS
 
 __all__ = ["END_TOL", "OPEN_END", "WIDER", "SEED_POINTS", "PICK_FRACTION", "MAX_EXTRA_LENGTH", "CONE_TOL",
            "TradeoffRow", "Tradeoff", "tradeoff", "pick", "widest_subrange", "largest_margin", "critical_bands",
-           "length_jumps"]
+           "length_jumps", "dead_end_hints"]
 
 #: Resolution (in mu) of an end found by bisection.
 END_TOL = 1e-4
@@ -247,7 +248,6 @@ class _Feasible:
 
     def __init__(self, part, spec, model, margin, tolerance, where):
         from ..geometry.tolerance import tolerant_part
-        from ..mechanics.vote import vote_curve
 
         self.part, self.spec, self.model, self.margin = part, spec, feeder_model(model), margin
         self.tolerance, self.where = tolerance, where
@@ -278,7 +278,7 @@ class _Feasible:
 
     def plan(self, a: float, b: float, length: int | None, n_starts: int = DEFAULT_STARTS):
         """The proved and re-simulated plan of at most ``length`` steps for [a, b] (None when there is none)."""
-        from ..planning.solver import solve
+        from .solver import solve
 
         fr = Friction(a) if b <= a else Friction(a, b)
         s = replace(self.spec, max_length=length, min_margin=self.margin)
@@ -374,7 +374,7 @@ def _classify(plan, end: float, slack: float = 0.0) -> str:
     conveyor's jam margin; a tolerance class pushes as if the direction were
     up to ``slack`` off (``ToleranceBounds.tau``).
     """
-    from ..planning.conveyor import JAM_MARGIN
+    from .conveyor import JAM_MARGIN
 
     theta = math.atan(end)
     for d, fence in _directions(plan):
@@ -476,7 +476,7 @@ def tradeoff(part: Part, spec: FeederSpec | None, model: str, mu_range, *, min_m
     spec = FeederSpec() if spec is None else spec
     tp = tolerant_part(part, tolerance)
     if crit is None or not tp.bounds.exact:
-        bands = critical_bands(_vote(tp.part), None if tp.bounds.exact else tp.bounds)
+        bands = critical_bands(vote_curve(tp.part), None if tp.bounds.exact else tp.bounds)
     else:
         bands = [(float(c), float(c)) for c in crit]
     bands = [b for b in bands if b[1] > lo and b[0] < hi]
@@ -489,7 +489,7 @@ def tradeoff(part: Part, spec: FeederSpec | None, model: str, mu_range, *, min_m
         return Tradeoff(label, model, (lo, hi), min_margin, evaluations=F.evaluations,
                         reason=f"no plan{margin} at any friction value tried in [{lo:g}, {hi:g}]")
     rows = []
-    exhaustive = not (model == "conveyor")
+    exhaustive = fm.range_search_exhaustive
     previous = {}       # seed -> its proved window at the length before
     for length in range(min(lengths), min(lengths) + MAX_EXTRA_LENGTH + 1):
         best, found, now = None, [], {}
@@ -608,6 +608,46 @@ def length_jumps(part: Part, spec: FeederSpec, model: str, mu, lengths, *, toler
     return tuple(out)
 
 
+def dead_end_hints(drawn: Part, friction: Friction, spec: FeederSpec, tolerance, err: NoPlanError) -> list:
+    """The next steps at a dead end: the widest friction sub-range with a plan, the largest margin reachable.
+
+    ``err`` is what :func:`~feederplan.planning.solver.solve` raised for
+    ``drawn`` (the part as drawn) at ``friction`` with ``spec``. The
+    sub-range is given inside its proved interval, rounded inwards, so that
+    ``--mu`` with it has a plan. ``feederplan solve`` prints these after the
+    error; the API leaves them to the caller.
+
+    Examples
+    --------
+    >>> from feederplan.geometry.part import make_part
+    >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
+    >>> err = NoPlanError("no plan of at most 1 step (the shortest has 2)", reason="length")
+    >>> dead_end_hints(rect, Friction(0.3, 0.8), FeederSpec(max_length=1), None, err)
+    ['the widest sub-range with one plan is --mu 0.5002:0.8 (1 push; its ends: critical, range)']
+    """
+    hints = []
+    if err.reason not in ("stuck", "not found", "length"):
+        return hints
+    margin = spec.min_margin
+    if friction.is_range and err.reason in ("stuck", "not found", "length"):
+        row = widest_subrange(drawn, spec, friction, min_margin=margin, tolerance=tolerance)
+        if row is None:
+            hints.append(f"no sub-range of {friction} has a plan" + (" with that margin" if margin > 0 else ""))
+        else:
+            lo = math.ceil(row.proved[0] * 1e4) / 1e4
+            hi = math.floor(row.proved[1] * 1e4) / 1e4
+            unit = spec.feeder.noun(row.length)
+            bound = ", found by a search that is not exhaustive" if row.lower_bound else ""
+            hints.append(f"the widest sub-range with one plan is --mu {lo:g}:{hi:g} ({row.length} {unit}; its ends: "
+                         f"{row.limited_by[0]}, {row.limited_by[1]}{bound})")
+    if margin > 0 and err.reason in ("stuck", "not found"):
+        best = largest_margin(drawn, replace(spec, min_margin=0.0), friction, tolerance=tolerance)
+        if best is not None and best < margin:
+            shown = math.floor(math.degrees(best) * 100) / 100
+            hints.append(f"the largest margin a plan keeps here is {shown:g} deg (--min-margin {shown:g})")
+    return hints
+
+
 #: Bisection steps of :func:`largest_margin` (to 45 deg / 2**16, about 0.0007 deg).
 MARGIN_STEPS = 16
 
@@ -626,7 +666,7 @@ def largest_margin(part: Part, spec: FeederSpec, friction: Friction, *, toleranc
     >>> round(math.degrees(largest_margin(rect, FeederSpec(), Friction(0.3))), 2)
     18.43
     """
-    from ..planning.feeder import MAX_MIN_MARGIN_DEG
+    from .feeder import MAX_MIN_MARGIN_DEG
 
     F = _Feasible(part, spec, spec.model, 0.0, tolerance, "feeder")
     cap = math.inf if spec.max_length is None else spec.max_length
