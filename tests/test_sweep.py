@@ -208,6 +208,10 @@ def test_run_writes_every_output(tmp_path, capsys):
     page = (out / "rectangle-2x1.html").read_text()
     assert page.count("<img ") >= 4 and 'src="data:image/png;base64,' in page
     assert "plan for rectangle-2x1" in page
+    # both knobs: the trade-off table and the centre of mass
+    assert "<h3>Trade-off: push</h3>" in page and "<tr class=pick>" in page
+    assert "The centre of mass as a knob" in page and 'alt="push CoM map"' in page
+    assert 'alt="push CoM region"' in page and "it tolerates a centre of mass up to" in page
 
 
 def test_report_for_conveyors_has_the_layout(rect_sweep):
@@ -394,7 +398,9 @@ def test_report_opens_in_a_browser_with_no_missing_image(rect_sweep, tmp_path):
     if chromium is None:
         pytest.skip("no chromium (apt-get install -y chromium)")
     out = tmp_path / "report"
-    htmlreport.write_html_report(rect_sweep, out)
+    from feederplan.studies.com_map import sweep_knobs
+
+    htmlreport.write_html_report(rect_sweep, out, sweep_knobs(rect_sweep, grid=4))
     profile = tmp_path / "profile"
     # the probe sees a missing picture (a control for the check itself)
     control = tmp_path / "control.html"
@@ -402,6 +408,6 @@ def test_report_opens_in_a_browser_with_no_missing_image(rect_sweep, tmp_path):
                        "<img src='missing.png' alt=''></body></html>")
     assert _browser_count(chromium, control, profile) == (1, 1)
     n, broken = _browser_count(chromium, out / "rectangle-2x1.html", profile)
-    assert n >= 5 and broken == 0        # part, lengths, PSD, extended PSD, fence layout
+    assert n >= 9 and broken == 0        # part, lengths, PSD, extended PSD, fence layout, CoM maps and regions
     n, broken = _browser_count(chromium, out / "index.html", profile)
     assert n == 1 and broken == 0

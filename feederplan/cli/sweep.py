@@ -133,7 +133,8 @@ def run(args) -> int:
     pages = None
     if out_dir:
         from ..drawing.htmlreport import render_report
-        pages = render_report(res)
+        from ..studies.com_map import sweep_knobs
+        pages = render_report(res, sweep_knobs(res, jobs=jobs, dask=address))
     csv_text = sweep_csv(res) if csv_path else None
     if csv_text is not None:
         write_atomic(csv_path, csv_text)

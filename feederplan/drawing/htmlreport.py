@@ -129,6 +129,47 @@ def _tradeoff_tables(ps, models) -> str:
     return "\n".join(out)
 
 
+def _knobs_section(ps, knobs, models) -> str:
+    """The centre of mass as a knob: per model its CoM map and the recommended plan's CoM region."""
+    from .com_map import plot_com_map, plot_com_region
+
+    esc = html.escape
+    out = ["<h2>The centre of mass as a knob</h2>",
+           "<p>Where an insert or a ballast could move the centre of mass: the shortest plan with the centre of "
+           "mass at each point of a grid over the convex hull, over the recommended plan's friction interval, "
+           "with the lines where the push-stability diagram's topology changes (the critical CoM loci); and "
+           "the centres of mass for which the recommended plan itself, its steps as written, still orients "
+           "every part.</p>"]
+    for m in models:
+        cmap = knobs.maps.get(m)
+        if cmap is None:
+            continue
+        out.append(f"<h3>{esc(m)}</h3>")
+        best = cmap.best(m)
+        cur = cmap.current.get(m)
+        line = []
+        if cur is not None and cur.length is not None:
+            line.append(f"{cur.length} steps at the drawn centre of mass")
+        if best is not None and best.cell.length is not None:
+            line.append(f"{best.cell.length} steps with it at ({best.com[0]:.4g}, {best.com[1]:.4g}) "
+                        f"{esc(ps.part.units)}, {best.distance:.3g} {esc(ps.part.units)} away"
+                        + ("" if best.margin_met else " (without the margin asked for)"))
+        if line:
+            out.append("<p>" + "; ".join(line) + ".</p>")
+        out.append(_figure(plot_com_map(cmap), f"{m} CoM map",
+                           "Shortest plan length per centre of mass (colour), crosses: no plan; white lines: the "
+                           "critical loci; dot: the drawn centre of mass; star: the nearest with the shortest plan "
+                           "and the margin."))
+        region = knobs.regions.get(m)
+        if region is not None:
+            art = plot_com_region(region, title=f"{ps.label}: the recommended {m} plan's centre-of-mass region")
+            out.append(_figure(art["outline"].axes.figure, f"{m} CoM region",
+                               f"Centres of mass the recommended {m} plan holds for (area {region.area:.4g} "
+                               f"{ps.part.units}²): it tolerates a centre of mass up to {region.com_tolerance:.3g} "
+                               f"{ps.part.units} from the drawn one ({region.method})."))
+    return "\n".join(out)
+
+
 def _fmt_deg(x: float) -> str:
     return "–" if not np.isfinite(x) else f"{math.degrees(x):.2f}"
 
@@ -141,8 +182,13 @@ def _psd_mu(rec, mu) -> float:
     return float(inside[np.argmin(np.abs(inside - mid))]) if len(inside) else float(mid)
 
 
-def render_part_page(res: SweepResult, ps: PartSweep, *, index_name: str | None = "index.html") -> str:
-    """One part's HTML page (self-contained: images are data URIs)."""
+def render_part_page(res: SweepResult, ps: PartSweep, *, index_name: str | None = "index.html",
+                     knobs=None) -> str:
+    """One part's HTML page (self-contained: images are data URIs).
+
+    ``knobs`` (a :class:`~feederplan.studies.com_map.PartKnobs`) adds the
+    centre of mass as a knob: the CoM map and the recommended plans' CoM regions.
+    """
     from .. import drawing
     from ..mechanics.psd import push_stability_diagram
     from ..mechanics.vote import vote_curve
@@ -225,6 +271,8 @@ def render_part_page(res: SweepResult, ps: PartSweep, *, index_name: str | None 
         if rec.plan.feeder.uses_belt:
             out.append(_figure(drawing.plot_layout(rec.plan), f"{m} fence layout",
                                "The conveyor's fences to scale."))
+    if knobs is not None:
+        out.append(_knobs_section(ps, knobs, res.models))
     out.append("<h2>Every grid value</h2>")
     head = "<tr><th>μ</th>" + "".join(f"<th>{m}</th><th>margin (°)</th>" for m in res.models) + \
         "<th>stable n/r/l</th><th>rolls</th><th class=l>critical interval</th></tr>"
@@ -283,8 +331,12 @@ def _slug(label: str) -> str:
     return s or "part"
 
 
-def render_report(res: SweepResult) -> dict:
-    """All pages of the report: {file name: HTML text}, ``index.html`` last."""
+def render_report(res: SweepResult, knobs: dict | None = None) -> dict:
+    """All pages of the report: {file name: HTML text}, ``index.html`` last.
+
+    ``knobs``: {part label: :class:`~feederplan.studies.com_map.PartKnobs`}
+    (:func:`feederplan.studies.com_map.sweep_knobs`) adds each part's CoM section.
+    """
     names, used = {}, {"index"}
     for ps in res.parts:
         base = _slug(ps.label)
@@ -293,7 +345,8 @@ def render_report(res: SweepResult) -> dict:
             name, k = f"{base}-{k}", k + 1
         used.add(name)
         names[ps.label] = f"{name}.html"
-    pages = {names[ps.label]: render_part_page(res, ps) for ps in res.parts}
+    pages = {names[ps.label]: render_part_page(res, ps, knobs=None if knobs is None else knobs.get(ps.label))
+             for ps in res.parts}
     pages["index.html"] = render_index(res, names)
     return pages
 
@@ -340,6 +393,6 @@ def write_pages(pages: dict, outdir) -> list:
     return [out / n for n in pages]
 
 
-def write_html_report(res: SweepResult, outdir) -> list:
+def write_html_report(res: SweepResult, outdir, knobs: dict | None = None) -> list:
     """Render and write the report (:func:`render_report`, :func:`write_pages`)."""
-    return write_pages(render_report(res), outdir)
+    return write_pages(render_report(res, knobs), outdir)

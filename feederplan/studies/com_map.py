@@ -108,7 +108,8 @@ from .recommendation import MIN_MARGIN
 
 __all__ = ["DEFAULT_GRID", "MAX_GRID", "REGION_RAYS", "REGION_STEP", "REGION_TOL", "REGION_STARTS",
            "TASKS_PER_WORKER", "ModelCell", "LocusLine", "BestCom", "ComMap", "ComRegion",
-           "part_with_com", "com_grid", "com_loci", "com_map", "plan_holds", "com_region"]
+           "part_with_com", "com_grid", "com_loci", "com_map", "plan_holds", "com_region", "REPORT_GRID", "PartKnobs",
+           "sweep_knobs"]
 
 #: Grid points per side of a CoM map.
 DEFAULT_GRID = 30
@@ -938,3 +939,57 @@ def com_region(part: Part, plan, *, rays: int = REGION_RAYS, step: float = REGIO
     pairs = np.array(_undeal(hands, done, rays), dtype=float)
     return ComRegion(part, directions, pairs[:, 0], pairs[:, 1], True, method, proved, step * part.size,
                      tol * part.size)
+
+
+#: Grid points per side of the CoM maps in a sweep's HTML report (``feederplan com-map`` defaults to 30).
+REPORT_GRID = 16
+
+
+@dataclass(frozen=True, eq=False)
+class PartKnobs:
+    """The centre of mass as a knob, for one part of a sweep: what the HTML report shows.
+
+    Attributes
+    ----------
+    maps : dict of str to ComMap
+        Per model with a recommendation, the CoM map over the recommended
+        plan's proved friction interval (one value for squeezes).
+    regions : dict of str to ComRegion
+        Per model, the CoM region of the recommended plan.
+    """
+
+    maps: dict
+    regions: dict
+
+
+def sweep_knobs(res, *, grid: int = REPORT_GRID, jobs: int = 1, dask: Optional[str] = None) -> dict:
+    """{part label: PartKnobs} for a sweep's recommended plans (the HTML report's CoM section).
+
+    Each model's map is computed over its recommended plan's proved
+    friction interval, for the part's tolerance class as the sweep planned
+    it; the region is the recommended plan's (:func:`com_region`).
+
+    Examples
+    --------
+    >>> from feederplan.geometry.part import make_part
+    >>> from feederplan.studies import sweep
+    >>> res = sweep([make_part([[0, 0], [2, 0], [2, 1], [0, 1]], name="r")], "0:1:0.5", models="push",
+    ...             n_starts=1000)
+    >>> k = sweep_knobs(res, grid=4)["r"]
+    >>> sorted(k.maps), k.regions["push"].contains_current
+    (['push'], True)
+    """
+    out = {}
+    for ps in res.parts:
+        maps, regions = {}, {}
+        for m, rec in ps.recommendations.items():
+            if rec.plan is None:
+                continue
+            fr = rec.plan.friction
+            tol = None if rec.plan.tolerance is None else rec.plan.tolerance.tolerance
+            maps[m] = com_map(ps.part, fr, models=(m,), spec=ps.spec, grid=grid, tolerance=tol, jobs=jobs, dask=dask,
+                              progress=False)
+            if rec.plan.length > 0:
+                regions[m] = com_region(rec.plan.part, rec.plan, jobs=jobs, dask=dask, progress=False)
+        out[ps.label] = PartKnobs(maps=maps, regions=regions)
+    return out
