@@ -48,7 +48,10 @@ start (a wider interval); its lower end fails with the upper end fixed. The
 seeds are one point inside every topology cell and a grid of
 ``SEED_POINTS`` over the range, so every maximal window that holds one is
 found; the widest of them is the row. (A seed inside a window already found
-whose upper end it cannot pass grows the same window, and is skipped.) Each row is kept only if it is
+whose upper end it cannot pass grows the same window, and is skipped.) The
+seeds' windows are first found to ``COARSE_TOL``; each inside end is then
+off by less than that, so only the windows within twice ``COARSE_TOL`` of
+the widest can be the widest, and those are refined to ``END_TOL``. Each row is kept only if it is
 strictly wider (by more than ``WIDER``) than every shorter row. Once every
 seed has a plan of the length (the longest of the seeds' shortest lengths)
 the table stops at the first length that adds nothing, or when a row covers
@@ -99,12 +102,14 @@ from .feeder import FeederSpec
 from .model import feeder_model
 from .verify import N_STARTS as DEFAULT_STARTS
 
-__all__ = ["END_TOL", "OPEN_END", "WIDER", "SEED_POINTS", "PICK_FRACTION", "MAX_EXTRA_LENGTH", "CONE_TOL",
+__all__ = ["END_TOL", "COARSE_TOL", "OPEN_END", "WIDER", "SEED_POINTS", "PICK_FRACTION", "MAX_EXTRA_LENGTH", "CONE_TOL",
            "TradeoffRow", "Tradeoff", "tradeoff", "pick", "widest_subrange", "largest_margin", "critical_bands",
            "length_jumps", "dead_end_hints"]
 
 #: Resolution (in mu) of an end found by bisection.
 END_TOL = 1e-4
+#: Resolution (in mu) of the first pass over the seeds' windows; the widest candidates are then refined.
+COARSE_TOL = 1e-2
 #: An open end's row is proved this far inside it (in mu), and fails this far beyond it.
 OPEN_END = 2e-4
 #: A row is kept only if wider than every shorter row by more than this (in mu).
@@ -311,24 +316,26 @@ def _last_true(pred, n: int) -> int:
     return lo
 
 
-def _bisect(pred, good: float, bad: float) -> float:
-    """The last point where ``pred`` holds between ``good`` (True) and ``bad`` (False), to END_TOL."""
-    while abs(bad - good) > END_TOL:
+def _bisect(pred, good: float, bad: float, tol: float = END_TOL) -> tuple:
+    """(good, bad) narrowed to ``tol``: ``pred`` holds at ``good``, fails at ``bad`` (either order)."""
+    while abs(bad - good) > tol:
         mid = 0.5 * (good + bad)
         if pred(mid):
             good = mid
         else:
             bad = mid
-    return good
+    return good, bad
 
 
-def _grow(F, fixed: float, s: float, limit: float, bands, up: bool, length: int, known: float | None = None):
-    """(end, kind): how far the interval from ``s`` reaches towards ``limit`` with the other end at ``fixed``.
+def _grow(F, fixed: float, s: float, limit: float, bands, up: bool, length: int, known: float | None = None,
+          tol: float = END_TOL):
+    """(end, kind, bad): how far the interval from ``s`` reaches towards ``limit`` with the other end at ``fixed``.
 
     ``bands`` are the critical bands (lo, hi) in mu (a critical value, widened for a tolerance class);
     growing up, an interval ends at a band's lower edge, growing down at its upper edge. ``known``
     is a point already known to be reached. ``kind`` is ``"range"``, ``"critical"`` or
-    ``"inside"`` (a cone or margin end, classified later).
+    ``"inside"`` (a cone or margin end, classified later, found to ``tol``; ``bad`` is then the
+    point beyond it that fails, else None).
     """
     sign = 1.0 if up else -1.0
 
@@ -344,16 +351,17 @@ def _grow(F, fixed: float, s: float, limit: float, bands, up: bool, length: int,
 
     k = _last_true(lambda i: ok(probe(i)), len(ends))
     if k == len(ends) - 1:
-        return limit, "range"
+        return limit, "range", None
     if k >= 0:
         c = ends[k]
         beyond = c + sign * OPEN_END
         if sign * (probe(k + 1) - beyond) <= 0 or not ok(beyond):
-            return c, "critical"
+            return c, "critical", None
         good = beyond
     else:
         good = start
-    return _bisect(ok, good, probe(k + 1)), "inside"
+    good, bad = _bisect(ok, good, probe(k + 1), tol)
+    return good, "inside", bad
 
 
 def _directions(plan):
@@ -385,21 +393,51 @@ def _classify(plan, end: float, slack: float = 0.0) -> str:
     return "margin"
 
 
-def _window(F, s, lo_limit, hi_limit, bands, length, known=None):
-    """The maximal window grown from the seed ``s``: (lo, hi, (kind_lo, kind_hi), (proved_lo, proved_hi)).
+def _window(F, s, lo_limit, hi_limit, bands, length, known=None, tol=END_TOL):
+    """The maximal window grown from the seed ``s``, its inside ends to ``tol``.
 
-    ``known`` is a proved (lo, hi) around ``s`` from a shorter length: the search starts beyond it.
+    Returns (lo, hi, (kind_lo, kind_hi), (proved_lo, proved_hi), (bad_lo, bad_hi), s), or None
+    when the window is narrower than its open ends allow. ``known`` is a proved (lo, hi) around
+    ``s`` from a shorter length: the search starts beyond it.
     """
-    hi, khi = _grow(F, s, s, hi_limit, bands, True, length, None if known is None else known[1])
+    hi, khi, hbad = _grow(F, s, s, hi_limit, bands, True, length, None if known is None else known[1], tol)
     phi = hi if khi == "range" else hi - OPEN_END
-    if phi < s:         # the window is narrower than its open ends allow
+    if phi < s:
         return None
     start = None if known is None or known[0] < s - 1e-12 and not F(known[0], phi, length) else known[0]
-    lo, klo = _grow(F, phi, s, lo_limit, bands, False, length, start)
+    lo, klo, lbad = _grow(F, phi, s, lo_limit, bands, False, length, start, tol)
     plo = lo if klo == "range" else lo + OPEN_END
     if plo > phi:
         return None
-    return lo, hi, (klo, khi), (plo, phi)
+    return lo, hi, (klo, khi), (plo, phi), (lbad, hbad), s
+
+
+def _beyond(w) -> float:
+    """A point just beyond a window's upper end where the window's own search failed."""
+    return w[4][1] if w[2][1] == "inside" else w[1] + OPEN_END
+
+
+def _refine(F, w, lo_limit, bands, length):
+    """A window of :func:`_window` found to a coarse tolerance, with its inside ends found to END_TOL.
+
+    The upper end is bisected in its bracket (from the seed, as it was found); the lower end is
+    then bisected in its own bracket when the interval with the new upper end still holds at it
+    (a wider interval fails wherever a narrower one did), else grown again.
+    """
+    lo, hi, (klo, khi), (plo, phi), (lbad, hbad), s = w
+    if khi == "inside":
+        hi = _bisect(lambda x: F(s, x, length), hi, hbad)[0]
+        phi = hi - OPEN_END
+        if phi < s:
+            return None
+    if klo == "inside" and F(lo, phi, length):
+        lo = _bisect(lambda x: F(x, phi, length), lo, lbad)[0]
+    elif not F(plo, phi, length):
+        lo, klo, _ = _grow(F, phi, s, lo_limit, bands, False, length)
+    plo = lo if klo == "range" else lo + OPEN_END
+    if plo > phi:
+        return None
+    return lo, hi, (klo, khi), (plo, phi), (None, None), s
 
 
 def _seeds(lo: float, hi: float, bands) -> list:
@@ -497,22 +535,28 @@ def tradeoff(part: Part, spec: FeederSpec | None, model: str, mu_range, *, min_m
             if point[s] is None or point[s] > length:
                 continue
             inside = [w for w in found if w[3][0] <= s <= w[3][1]]
-            if inside and not any(F(s, min(w[3][1] + END_TOL, hi), length) for w in inside if w[3][1] < hi):
+            if inside and not any(F(s, min(_beyond(w), hi), length) for w in inside if w[2][1] != "range"):
                 continue        # its window is one found at this length: it reaches no further up
-            w = _window(F, s, lo, hi, bands, length, previous.get(s))
+            w = _window(F, s, lo, hi, bands, length, previous.get(s), COARSE_TOL)
             if w is None:
                 continue
             found.append(w)
             now.update({t: w[3] for t in seeds if w[3][0] <= t <= w[3][1]})
-            if best is None or w[1] - w[0] > best[1] - best[0] + 1e-12:
-                best = w
         previous = now
+        # the widest window, to END_TOL: every window whose coarse width is within the coarse
+        # resolution of the widest may be the widest, so those are refined
+        widest = max((w[1] - w[0] for w in found), default=None)
+        for w in found:
+            if w[1] - w[0] + 2 * COARSE_TOL + 1e-12 >= widest:
+                r = _refine(F, w, lo, bands, length)
+                if r is not None and (best is None or r[1] - r[0] > best[1] - best[0] + 1e-12):
+                    best = r
         wider = best is not None and (not rows or best[1] - best[0] > rows[-1].width + WIDER)
         if not wider:
             if length >= max(lengths):
                 break       # every seed has its plan: this length adds nothing, longer ones buy nothing
             continue
-        wlo, whi, kinds, proved = best
+        wlo, whi, kinds, proved = best[:4]
         plan = F.plan(proved[0], proved[1], length, n_starts=n_starts)
         if plan is None:    # implied by a wider interval's plan, which the search found there
             wider = min(((A, B) for (A, B), n in F.cache.items() if n is not None and n <= length
