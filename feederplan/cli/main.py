@@ -13,7 +13,7 @@ import argparse
 import sys
 
 from ..errors import FeederplanError, InternalError, NoPlanError
-from . import com_map, import_cad, pictures, simulate, solve, tables
+from . import app, com_map, import_cad, pictures, simulate, solve, tables
 
 __all__ = ["main"]
 
@@ -41,7 +41,7 @@ def _parser(command: str | None = None) -> argparse.ArgumentParser:
     sub.only = command
     sweep = command == "sweep"
 
-    for module in (pictures, tables, solve, com_map, import_cad, simulate):
+    for module in (pictures, tables, solve, com_map, import_cad, simulate, app):
         module.register(sub)
     help_ = "plan length, margin and stability across a friction grid; a recommended fence friction"
     s = sub.add_parser("sweep", help=help_, description=help_)

@@ -1,0 +1,111 @@
+"""Speed of the designer in the browser (prints it; asserts nothing).
+
+Run:  python benchmarks/bench_app.py [--browser] [--steps 12]
+
+1. Server side: the whole work of one change of a knob (``feederplan.app.page.render_view``: the
+   plan as ``solve`` computes it, with its proof and a 2000-start re-simulation, and the six
+   figures), for friction values the cache has not seen, on a bundled polygon part (the
+   L-bracket, push and conveyor) and a curved one (the rounded rectangle). The aims (issue "An
+   interactive designer"): 300 ms for a polygon, 1.5 s for a curved part. The friction trade-off
+   table and the CoM map, computed in their own requests, are timed too.
+2. With ``--browser``: the time from opening an address to the plan's length on the page, and
+   from typing a new friction into the slider's box to the new length on the page, in Debian's
+   chromium driven by Playwright, with the server on the loopback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import statistics
+import sys
+import threading
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, ROOT)
+
+from feederplan.app import compute, create_app
+from feederplan.app.page import render_view
+
+
+def server_side(steps: int) -> None:
+    src = compute.Sources()
+    print("server side, one knob change (plan, proof, 2000-start re-simulation, six figures):")
+    for part, model, top in (("l-bracket", "push", 1.2), ("l-bracket", "conveyor", 1.0),
+                             ("rounded-rectangle", "push", 1.2), ("rounded-rectangle", "conveyor", 1.0)):
+        times = []
+        for k in range(steps):
+            mu = round(0.013 + top * k / steps, 4)      # values the cache has not seen
+            t = time.perf_counter()
+            out = render_view(src, f"?part={part}&model={model}&mu={mu}")
+            times.append(time.perf_counter() - t)
+        aim = 1.5 if "rounded" in part else 0.3
+        print(f"  {part:<18} {model:<9} median {statistics.median(times) * 1e3:7.1f} ms, max "
+              f"{max(times) * 1e3:7.1f} ms over {steps} friction values (aim <= {aim * 1e3:.0f} ms); "
+              f"last: {out[6]}")
+        t = time.perf_counter()
+        render_view(src, f"?part={part}&model={model}&mu={mu}")
+        print(f"  {'':<18} {'':<9} the same again (cached): {(time.perf_counter() - t) * 1e3:.1f} ms")
+    from feederplan.app.state import knobs_from_query
+    for q in ("?part=l-bracket&model=push&mu=0.3", "?part=l-bracket&model=conveyor&mu=0.3"):
+        k = knobs_from_query(q)
+        t = time.perf_counter()
+        compute.tradeoff_view(src, k)
+        t1 = time.perf_counter()
+        compute.com_map_view(src, k)
+        t2 = time.perf_counter()
+        print(f"  background {q}: trade-off table {t1 - t:.2f} s, CoM map (16 x 16) {t2 - t1:.2f} s")
+
+
+def browser(steps: int) -> None:
+    from playwright.sync_api import sync_playwright
+    from werkzeug.serving import make_server
+
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    if chromium is None:
+        print("browser: no chromium; skipped")
+        return
+    srv = make_server("127.0.0.1", 0, create_app().server, threaded=True)
+    threading.Thread(target=srv.serve_forever, daemon=True).start()
+    base = f"http://127.0.0.1:{srv.server_port}"
+    try:
+        with sync_playwright() as p:
+            b = p.chromium.launch(executable_path=chromium, args=["--no-sandbox", "--disable-gpu"])
+            page = b.new_page(viewport={"width": 1500, "height": 1100})
+            page.set_default_timeout(60_000)
+            t = time.perf_counter()
+            page.goto(f"{base}/?part=l-bracket&model=push&mu=0.3")
+            page.wait_for_function("document.querySelector('#plan-length')?.innerText.length > 0")
+            print(f"browser: address to the plan's length on the page: {time.perf_counter() - t:.2f} s (first load)")
+            times = []
+            for k in range(steps):
+                mu = f"{0.05 + 1.1 * k / steps:.3f}"
+                before = page.locator("#plan-table").inner_text()
+                box = page.locator("#mu input")
+                t = time.perf_counter()
+                box.fill(mu)
+                box.press("Enter")
+                page.wait_for_function("(b) => document.querySelector('#plan-table').innerText !== b", arg=before)
+                times.append(time.perf_counter() - t)
+            print(f"browser: a new friction typed to the new plan on the page (L-bracket, push): median "
+                  f"{statistics.median(times) * 1e3:.0f} ms, max {max(times) * 1e3:.0f} ms over {steps} values")
+            b.close()
+    finally:
+        srv.shutdown()
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--steps", type=int, default=12)
+    ap.add_argument("--browser", action="store_true")
+    a = ap.parse_args(argv)
+    server_side(a.steps)
+    if a.browser:
+        browser(a.steps)
+
+
+if __name__ == "__main__":
+    main()

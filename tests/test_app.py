@@ -1,0 +1,236 @@
+"""The designer in the browser (feederplan.app): state, routes, a load test, and a real browser.
+
+The browser tests drive Debian's chromium with Playwright (``executable_path``: Playwright's own
+browsers cannot be downloaded here); they skip when either is missing. The server runs in a thread
+on the loopback, on a free port.
+"""
+
+from __future__ import annotations
+
+import json
+import shutil
+import threading
+import urllib.error
+import urllib.request
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import pytest
+
+pytest.importorskip("dash")
+pytest.importorskip("plotly")
+
+from shared import ROOT, bundled_part_file  # noqa: E402
+
+from feederplan.app import compute, create_app  # noqa: E402
+from feederplan.app.state import Knobs, knobs_from_query, query_from_knobs  # noqa: E402
+from feederplan.errors import ConfigError, FeederplanError  # noqa: E402
+from feederplan.mechanics.friction import Friction  # noqa: E402
+from feederplan.planning.model import feeder_model  # noqa: E402
+from feederplan.planning.solver import solve  # noqa: E402
+
+DXF = ROOT / "configs" / "parts" / "bracket.dxf"
+
+
+def _solve_text(name: str, model: str, mu) -> str:
+    """What ``feederplan solve`` prints as the plan's length, by the library."""
+    pf = bundled_part_file(name)
+    fr = Friction(*mu) if isinstance(mu, tuple) else Friction(mu)
+    plan = solve(pf.part, fr, pf.feeder.with_model(model), n_starts=1000, tolerance=pf.tolerance_class())
+    return f"{plan.length} {feeder_model(model).noun(plan.length)}"
+
+
+# --------------------------------------------------------------------------
+# the knobs and the address
+
+
+def test_query_round_trip():
+    k = Knobs(part="l-bracket", model="conveyor", mu=(0.2, 0.4), beta=(10.0, 60.0), belt=120.0, margin=2.0,
+              tol=0.03, comtol=0.05, com=(12.0, 7.5))
+    assert knobs_from_query(query_from_knobs(k)) == k
+    drawn = Knobs(part="drawn", poly=((0.0, 0.0), (4.0, 0.0), (0.0, 3.0)), mu=0.3)
+    assert knobs_from_query(query_from_knobs(drawn)) == drawn
+    assert knobs_from_query("?poly=0,0;4,0;0,3").part == "drawn"
+
+
+@pytest.mark.parametrize("query,key", [
+    ("?mu=abc", "mu"), ("?mu=0.5:0.2", "mu"), ("?model=pushh", "model"), ("?beta=80:10", "beta"),
+    ("?margin=50", "margin"), ("?part=../etc/passwd", "part"), ("?frction=0.3", "frction"),
+    ("?poly=0,0;1,1", "poly"), ("?com=1", "com"), ("?belt=-3", "belt")])
+def test_bad_addresses_name_their_key(query, key):
+    with pytest.raises(ConfigError, match=f"^{key}: "):
+        knobs_from_query(query)
+
+
+def test_sources_never_open_a_path_from_the_browser(tmp_path):
+    src = compute.Sources()
+    for part in ("../../etc/passwd", "/etc/passwd", "file:0", "upload:deadbeef", "l-brackett"):
+        with pytest.raises(ConfigError, match="^part: "):
+            src.part_file(Knobs(part=part))
+    with pytest.raises(ConfigError, match="too large"):
+        src.add_upload("big.yaml", b"x" * (compute.MAX_UPLOAD_BYTES + 1))
+    with pytest.raises(ConfigError, match="expected a part file"):
+        src.add_upload("notes.txt", b"hello")
+    with pytest.raises(FeederplanError, match="^broken.yaml: "):
+        src.add_upload("broken.yaml", b"outline: {polygon: [[0, 0], [1, 0]]}\n")
+
+
+def test_view_is_what_solve_prints():
+    src = compute.Sources()
+    for model in ("push", "conveyor", "squeeze", "push-grasp"):
+        v = compute.view(src, Knobs(part="l-bracket", model=model, mu=0.3))
+        assert v.length_text == _solve_text("l-bracket", model, 0.3) and v.proved
+    v = compute.view(src, Knobs(part="rectangle", model="push", mu=0.3, margin=30.0))
+    assert v.plan is None and v.error.startswith("feederplan: no plan: ") and v.length_text == "no plan"
+
+
+# --------------------------------------------------------------------------
+# the routes and a load test
+
+
+@pytest.fixture(scope="module")
+def server():
+    """The app on a free loopback port, in a thread: its base URL."""
+    from werkzeug.serving import make_server
+
+    app = create_app([DXF])
+    srv = make_server("127.0.0.1", 0, app.server, threaded=True)
+    t = threading.Thread(target=srv.serve_forever, daemon=True)
+    t.start()
+    yield f"http://127.0.0.1:{srv.server_port}"
+    srv.shutdown()
+
+
+def _get(url):
+    try:
+        with urllib.request.urlopen(url, timeout=60) as r:
+            return r.status, r.read()
+    except urllib.error.HTTPError as err:
+        return err.code, err.read()
+
+
+def test_plan_route_and_downloads(server):
+    status, body = _get(f"{server}/api/plan.json?part=l-bracket&model=push&mu=0.3")
+    assert status == 200
+    d = json.loads(body)
+    assert f"{d['length']} pushes" == _solve_text("l-bracket", "push", 0.3)
+    status, body = _get(f"{server}/api/plan.json?part=l-bracket&mu=abc")
+    assert status == 422 and json.loads(body)["error"].startswith("feederplan: error: mu: ")
+    status, body = _get(f"{server}/download/layout.dxf?part=l-bracket&model=conveyor&mu=0.3")
+    assert status == 200 and b"SECTION" in body
+    status, body = _get(f"{server}/download/layout.svg?part=l-bracket&model=conveyor&mu=0.3")
+    assert status == 200 and body.lstrip().startswith(b"<?xml")
+    status, body = _get(f"{server}/download/part.yaml?part=file:0")
+    assert status == 200 and b"outline:" in body
+    status, _ = _get(f"{server}/download/secrets.txt?part=l-bracket")
+    assert status == 404
+
+
+def test_fifty_concurrent_plans_are_all_right(server):
+    cases = [("l-bracket", "push", 0.3), ("l-bracket", "conveyor", 0.3), ("rectangle", "push", 0.6),
+             ("thin-l", "push", 0.2), ("trapezoid", "conveyor", 0.1)]
+    want = {c: _solve_text(*c) for c in cases}
+    jobs = [cases[k % len(cases)] for k in range(50)]
+
+    def ask(c):
+        status, body = _get(f"{server}/api/plan.json?part={c[0]}&model={c[1]}&mu={c[2]}")
+        d = json.loads(body)
+        return c, status, f"{d['length']} {feeder_model(c[1]).noun(d['length'])}"
+
+    with ThreadPoolExecutor(max_workers=50) as pool:
+        answers = list(pool.map(ask, jobs))
+    assert all(status == 200 and text == want[c] for c, status, text in answers)
+    assert _get(f"{server}/api/plan.json?part=hexagon&mu=0.1")[0] == 200      # still serving
+
+
+# --------------------------------------------------------------------------
+# a real browser
+
+
+@pytest.fixture(scope="module")
+def page(server):
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    if chromium is None:
+        pytest.skip("no chromium (apt-get install -y chromium)")
+    sync = pytest.importorskip("playwright.sync_api")
+    with sync.sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=chromium, args=["--no-sandbox", "--disable-gpu"])
+        pg = browser.new_page(viewport={"width": 1500, "height": 1100})
+        pg.set_default_timeout(60_000)
+        yield pg
+        browser.close()
+
+
+def _length(pg, want=None):
+    """The page's plan length once it is shown (and equals ``want`` when given)."""
+    loc = pg.locator("#plan-length")
+    if want is not None:
+        loc.filter(has_text=want).wait_for()
+    else:
+        pg.wait_for_function("document.querySelector('#plan-length') && "
+                             "document.querySelector('#plan-length').innerText.length > 0")
+    return loc.inner_text()
+
+
+def test_a_bundled_part_and_the_friction(server, page):
+    page.goto(f"{server}/?part=l-bracket&model=push&mu=0.3")
+    assert _length(page, _solve_text("l-bracket", "push", 0.3)) == _solve_text("l-bracket", "push", 0.3)
+    assert page.locator("#plan-proved").inner_text() == "proved"
+    # move the friction: type into the slider's box, as a person can
+    want = _solve_text("l-bracket", "push", 0.9)
+    assert want != _solve_text("l-bracket", "push", 0.3)
+    box = page.locator("#mu input")
+    box.fill("0.9")
+    box.press("Enter")
+    assert _length(page, want) == want
+    assert "mu=0.9" in page.url
+
+
+def test_switch_models(server, page):
+    page.goto(f"{server}/?part=l-bracket&model=push&mu=0.3")
+    _length(page, _solve_text("l-bracket", "push", 0.3))
+    page.get_by_label("conveyor").check()
+    want = _solve_text("l-bracket", "conveyor", 0.3)
+    assert _length(page, want) == want and "fences" in want
+    assert "model=conveyor" in page.url
+
+
+def test_upload_a_dxf_and_a_broken_file(server, page, tmp_path):
+    page.goto(f"{server}/?part=rectangle&model=push&mu=0.3")
+    _length(page)
+    page.locator("#upload input[type=file]").set_input_files(str(DXF))
+    page.locator("#share-note").filter(has_text="cannot be shared").wait_for()
+    from feederplan.readwrite.config import load_part_file
+    pf = load_part_file(DXF)
+    plan = solve(pf.part, Friction(0.3), pf.feeder, n_starts=1000, tolerance=pf.tolerance_class())
+    assert _length(page, f"{plan.length} pushes") == f"{plan.length} pushes"
+    broken = tmp_path / "broken.yaml"
+    broken.write_text("outline:\n  polygon: [[0, 0], [1, 0]]\n")
+    page.locator("#upload input[type=file]").set_input_files(str(broken))
+    err = page.locator("#error")
+    err.filter(has_text="broken.yaml").wait_for()
+    assert err.inner_text().startswith("feederplan: error: broken.yaml: ") and "\n" not in err.inner_text()
+    assert _get(f"{server}/api/plan.json?part=rectangle&mu=0.3")[0] == 200       # still serving
+
+
+def test_a_shared_address_gives_the_same_view(server, page):
+    page.goto(f"{server}/?part=thin-l&model=conveyor&mu=0.2:0.4")
+    text = _length(page, _solve_text("thin-l", "conveyor", (0.2, 0.4)))
+    share = page.locator("#share").get_attribute("href")
+    assert share.startswith("?") and "mu=0.2:0.4" in share
+    page.goto(f"{server}/{share}")
+    assert _length(page, text) == text
+    assert page.locator("#mu-range-box").is_visible()
+
+
+def test_screenshot_for_the_readme(server, page, tmp_path):
+    """The README's picture: ``FEEDERPLAN_SCREENSHOT=docs/app.png pytest tests/test_app.py -k screenshot``."""
+    import os
+
+    page.goto(f"{server}/?part=l-bracket&model=conveyor&mu=0.3")
+    _length(page, _solve_text("l-bracket", "conveyor", 0.3))
+    page.locator("#tradeoff-table").wait_for()
+    page.wait_for_timeout(500)
+    out = Path(os.environ.get("FEEDERPLAN_SCREENSHOT") or tmp_path / "app.png")
+    page.screenshot(path=str(out), full_page=False)
+    assert out.stat().st_size > 10_000
