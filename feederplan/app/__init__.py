@@ -1,0 +1,1 @@
+"""The browser app (figures for its views: feederplan.app.figures)."""
