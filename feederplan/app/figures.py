@@ -196,7 +196,7 @@ def part_figure(part, *, com_tolerance: float = 0.0, editable: bool = True) -> g
     >>> from feederplan.geometry.part import make_part
     >>> fig = part_figure(make_part([[0, 0], [2, 0], [2, 1], [0, 1]]), com_tolerance=0.1)
     >>> s = fig.layout.shapes[COM_SHAPE_INDEX]
-    >>> s.name, (s.x0 + s.x1) / 2, (s.y0 + s.y1) / 2, (s.x1 - s.x0) / 2
+    >>> s.name, (s.x0 + s.x1) / 2, (s.y0 + s.y1) / 2, round((s.x1 - s.x0) / 2, 12)
     ('com', 1.0, 0.5, 0.1)
     """
     size = part.size
@@ -223,14 +223,14 @@ def part_figure(part, *, com_tolerance: float = 0.0, editable: bool = True) -> g
         fig.add_trace(go.Scatter(x=mid[:, 0], y=mid[:, 1], mode="text", text=[str(i) for i in range(len(a))],
                                  textfont=dict(color=PART_EDGE, size=11), name="hull side (index)",
                                  meta={"role": "edges"}, hovertemplate="hull side %{text}<extra></extra>"))
-    c = np.asarray(part.com, dtype=float)
+    c = [float(v) for v in part.com]
     fig.add_trace(go.Scatter(x=[c[0]], y=[c[1]], mode="markers", marker=dict(color=COM_COLOR, size=10,
                              line=dict(color="white", width=1)), name="centre of mass c", meta={"role": "com"},
                              hovertemplate=(f"centre of mass<br>({c[0]:.4g}, {c[1]:.4g}) {units}"
                                             + (f"<br>tolerance {com_tolerance:.3g} {units}" if com_tolerance else "")
                                             + "<extra></extra>")))
     hc = part.hull_centroid
-    if np.hypot(*(hc - c)) > 1e-6 * size:
+    if np.hypot(*(hc - np.asarray(c))) > 1e-6 * size:
         fig.add_trace(go.Scatter(x=[hc[0]], y=[hc[1]], mode="markers", marker=dict(symbol="x", color="#737373",
                                  size=9), name="hull centroid (not c)", meta={"role": "hull centroid"},
                                  hovertemplate=f"hull centroid<br>({hc[0]:.4g}, {hc[1]:.4g}) {units}<extra></extra>"))
@@ -275,9 +275,9 @@ def com_from_relayout(relayout: Optional[dict], part) -> Optional[tuple]:
     --------
     >>> from feederplan.geometry.part import make_part
     >>> rect = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
-    >>> com_from_relayout({"shapes[0].x0": 0.2, "shapes[0].x1": 0.4, "shapes[0].y0": 0.3,
+    >>> com_from_relayout({"shapes[0].x0": 0.25, "shapes[0].x1": 0.75, "shapes[0].y0": 0.25,
     ...                    "shapes[0].y1": 0.5}, rect)
-    (0.3, 0.4)
+    (0.5, 0.375)
     >>> com_from_relayout({"xaxis.range[0]": 0.0}, rect) is None, com_from_relayout(None, rect) is None
     (True, True)
     """
@@ -427,7 +427,8 @@ def psd_figure(vote, mu: float, *, resolution_deg: float = 1.0) -> go.Figure:
     colours = [[0.0, CLOCKWISE_COLOR], [1 / 3, CLOCKWISE_COLOR], [1 / 3, TRANSLATION_COLOR],
                [2 / 3, TRANSLATION_COLOR], [2 / 3, ANTICLOCKWISE_COLOR], [1.0, ANTICLOCKWISE_COLOR]]
     fig.add_trace(go.Heatmap(
-        x=np.degrees(psd.phi), y=np.degrees(psd.delta), z=psd.values.T, zmin=-1.5, zmax=1.5, colorscale=colours,
+        x=np.degrees(psd.phi), y=np.degrees(psd.delta), z=np.ascontiguousarray(psd.values.T), zmin=-1.5, zmax=1.5,
+        colorscale=colours,
         name="PSD", meta={"role": "psd"},
         colorbar=dict(tickvals=[-1, 0, 1], ticktext=["clockwise", "translation", "anticlockwise"],
                       len=0.6, thickness=14),
@@ -868,7 +869,6 @@ def layout_figure(plan, *, start: float = START_ORIENTATION) -> go.Figure:
         return fig
     part = plan.part
     units = part.units
-    size = part.size
     W = float(plan.belt_width)
     half = 0.5 * W
     fences, path, ghosts, (belt_lo, belt_hi) = layout_geometry(plan, start)
@@ -919,7 +919,6 @@ def layout_figure(plan, *, start: float = START_ORIENTATION) -> go.Figure:
                                       f"{math.degrees(plan.final_world):.1f}°"),
                       legend=_LEGEND_BELOW, uirevision=f"layout:{part.name}", plot_bgcolor="white",
                       margin=dict(l=60, r=20, t=60, b=60))
-    del size
     return fig
 
 

@@ -1,0 +1,257 @@
+"""The app's Plotly figures (feederplan.app.figures): their data, not their pixels."""
+
+import numpy as np
+import pytest
+
+pytest.importorskip("plotly")
+
+from shared import bundled_part_file, rect_part  # noqa: E402
+
+import feederplan as fp  # noqa: E402
+from feederplan.app import figures as F  # noqa: E402
+from feederplan.errors import ConfigError  # noqa: E402
+from feederplan.mechanics.vote import wrap  # noqa: E402
+from feederplan.planning.feeder import FeederSpec  # noqa: E402
+from feederplan.planning.verify import simulate  # noqa: E402
+from feederplan.studies.com_map import com_map  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def bracket():
+    return bundled_part_file("l-bracket").part
+
+
+@pytest.fixture(scope="module")
+def plans(bracket):
+    out = {m: fp.solve(bracket, fp.Friction(0.3), FeederSpec(m), n_starts=1000)
+           for m in ("push", "conveyor", "squeeze", "push-grasp")}
+    out["range"] = fp.solve(bracket, fp.Friction(0.2, 0.4), n_starts=1000)
+    return out
+
+
+def one(fig, role):
+    traces = F.traces_by_role(fig, role)
+    assert len(traces) == 1, (role, len(traces))
+    return traces[0]
+
+
+def test_part_figure_outline_hull_and_com_shape(bracket):
+    fig = F.part_figure(bracket, com_tolerance=1.5)
+    outline = one(fig, "outline")
+    xy = np.column_stack([outline.x, outline.y])
+    assert np.array_equal(xy[:-1], bracket.outline) and np.array_equal(xy[-1], xy[0])
+    assert outline.fill == "toself"
+    hull = one(fig, "hull")
+    assert np.array_equal(np.column_stack([hull.x, hull.y])[:-1], bracket.hull) and hull.line.dash == "dash"
+    assert [float(v) for v in one(fig, "com").x] == [bracket.com[0]]
+    shape = fig.layout.shapes[F.COM_SHAPE_INDEX]
+    assert (shape.name, shape.type, shape.editable) == ("com", "circle", True)
+    assert np.allclose([(shape.x0 + shape.x1) / 2, (shape.y0 + shape.y1) / 2], bracket.com)
+    assert np.isclose((shape.x1 - shape.x0) / 2, 1.5) and np.isclose((shape.y1 - shape.y0) / 2, 1.5)
+    assert fig.layout.yaxis.scaleanchor == "x" and "mm" in fig.layout.xaxis.title.text
+    assert fig.layout.uirevision
+    assert [t.text for t in F.traces_by_role(fig, "edges")][0] == tuple(str(i) for i in range(len(bracket.hull)))
+
+
+def test_part_figure_holes_and_a_zero_tolerance_handle():
+    part = fp.make_part([[0, 0], [4, 0], [4, 4], [0, 4]], holes=[[[1, 1], [2, 1], [2, 2], [1, 2]]])
+    fig = F.part_figure(part, editable=False)
+    holes = one(fig, "holes")
+    assert np.array_equal(np.column_stack([holes.x, holes.y])[:-1], part.holes[0])
+    shape = fig.layout.shapes[F.COM_SHAPE_INDEX]
+    assert not shape.editable and np.isclose(shape.x1 - shape.x0, 2 * F.COM_HANDLE * part.size)
+    assert F.traces_by_role(fig, "hull centroid")      # the hole moves c off the hull's centroid
+
+
+def test_com_from_relayout_round_trips_a_moved_shape(bracket):
+    fig = F.part_figure(bracket, com_tolerance=1.0)
+    s = fig.layout.shapes[F.COM_SHAPE_INDEX]
+    dx, dy = 2.5, -1.25
+    relayout = {f"shapes[{F.COM_SHAPE_INDEX}].{k}": v for k, v in
+                (("x0", s.x0 + dx), ("x1", s.x1 + dx), ("y0", s.y0 + dy), ("y1", s.y1 + dy))}
+    assert np.allclose(F.com_from_relayout(relayout, bracket), bracket.com + [dx, dy])
+    full = {"shapes": [dict(s.to_plotly_json(), x0=s.x0 + dx, x1=s.x1 + dx)]}
+    assert np.allclose(F.com_from_relayout(full, bracket), bracket.com + [dx, 0.0])
+    assert F.com_from_relayout({"xaxis.range[0]": 1, "xaxis.range[1]": 2}, bracket) is None
+    assert F.com_from_relayout({"shapes[1].x0": 1.0, "shapes[1].x1": 2.0}, bracket) is None
+    assert F.com_from_relayout({}, bracket) is None
+
+
+def test_drawn_polygon_from_relayout_parses_paths():
+    new = {"shapes": [{"type": "rect", "x0": 0}, {"type": "path", "path": "M1,2L3,4L5,6Z", "name": "drawn"}]}
+    assert F.drawn_polygon_from_relayout(new) == [[1.0, 2.0], [3.0, 4.0], [5.0, 6.0]]
+    edited = {"shapes[0].path": "M-1.5,2e1 L 30,0.5L30,10L-1.5,20Z"}
+    assert F.drawn_polygon_from_relayout(edited) == [[-1.5, 20.0], [30.0, 0.5], [30.0, 10.0]]
+    assert F.drawn_polygon_from_relayout({"shapes": [{"type": "path", "path": "M0,0L1,1Z"}]}) is None
+    assert F.drawn_polygon_from_relayout({"shapes": [{"type": "path", "path": "M0,0Q1,1,2,0Z"}]}) is None
+    assert F.drawn_polygon_from_relayout({"dragmode": "zoom"}) is None
+    pts = F.drawn_polygon_from_relayout({"shapes": [{"type": "path", "path": "M0,0L10,0L10,5L0,5Z"}]})
+    assert fp.make_part(pts).area == pytest.approx(50.0)
+
+
+def test_empty_canvas_is_a_drawing_canvas():
+    fig = F.empty_canvas_figure(80)
+    assert fig.layout.dragmode == "drawclosedpath" and list(fig.layout.yaxis.range) == [0.0, 80.0]
+    assert fig.layout.yaxis.scaleanchor == "x" and "Draw" in fig.layout.title.text and not fig.data
+
+
+def test_psd_figure_is_the_library_psd(bracket):
+    vc = fp.vote_curve(bracket)
+    fig = F.psd_figure(vc, 0.3, resolution_deg=2.0)
+    heat = one(fig, "psd")
+    psd = fp.push_stability_diagram(vc, 0.3, resolution=np.radians(2.0))
+    z = np.asarray(heat.z)
+    assert z.shape == (90, 180) and np.array_equal(z, psd.values.T)
+    assert np.allclose(heat.x, np.degrees(psd.phi)) and np.allclose(heat.y, np.degrees(psd.delta))
+    assert list(fig.layout.xaxis.range) == [0.0, 360.0] and list(fig.layout.yaxis.range) == [0.0, 180.0]
+    theta = np.degrees(np.arctan(0.3))
+    assert np.allclose(one(fig, "cone right").y, 90 - theta) and np.allclose(one(fig, "cone left").y, 90 + theta)
+    conv = one(fig, "convergent")
+    assert len(conv.x) and np.all((np.asarray(conv.x) >= 0) & (np.asarray(conv.x) < 360))
+
+
+def test_vote_figure_is_the_library_psi(bracket):
+    vc = fp.vote_curve(bracket)
+    fig = F.vote_figure(vc, fp.Friction(0.3))
+    psi = one(fig, "psi")
+    x, y = np.asarray(psi.x, float), np.asarray(psi.y, float)
+    ok = np.isfinite(x)
+    assert np.isnan(y[~ok]).all() and (~ok).sum() >= 1         # broken at the jumps
+    knots = np.degrees(vc.phi)
+    away = ok & (np.min(np.abs(x[:, None] - knots[None, :]), axis=1) > 1e-6)
+    assert np.allclose(y[away], np.degrees(vc(np.radians(x[away]))), atol=1e-9)
+    assert one(fig, "cone left").y[0] == pytest.approx(90 + np.degrees(np.arctan(0.3)))
+    ext = one(fig, "extrema")
+    assert ext.meta["critical_mu"] == pytest.approx(fp.critical_mu(vc).tolist())
+    assert np.allclose(np.sort(np.unique(np.round(ext.y, 9))), np.sort(np.round(np.degrees(vc.extrema()), 9)))
+
+
+def test_vote_figure_range_draws_both_ends(bracket):
+    fig = F.vote_figure(fp.vote_curve(bracket), (0.2, 0.4))
+    left = F.traces_by_role(fig, "cone left")
+    assert sorted(t.meta["mu"] for t in left) == [0.2, 0.4] and len(F.traces_by_role(fig, "cone right")) == 2
+    assert len(fig.layout.shapes) == 2          # the bands between the ends
+    with pytest.raises(ConfigError, match="expected one number or a range"):
+        F.vote_figure(fp.vote_curve(bracket), (0.1, 0.2, 0.3))
+
+
+@pytest.mark.parametrize("mu_now, kind", [(0.3, "surface"), ((0.2, 0.4), "mesh3d")])
+def test_epsd_figure(bracket, mu_now, kind):
+    vc = fp.vote_curve(bracket)
+    fig = F.epsd_figure(vc, 1.5, mu_now, n_mu=11)
+    e = fp.extended_psd(vc, 1.5, n_mu=11)
+    assert one(fig, "critical").meta["critical_mu"] == pytest.approx(list(e.critical_mu))
+    right = one(fig, "right crossings")
+    assert len(right.x) == sum(len(c) for c in e.right)
+    now = one(fig, "current friction")
+    assert now.type == kind and now.opacity < 0.5
+    lo, hi = (mu_now, mu_now) if np.isscalar(mu_now) else mu_now
+    assert now.meta["mu"] == [lo, hi] and np.isclose(np.min(now.z), lo) and np.isclose(np.max(now.z), hi)
+    assert tuple(fig.layout.scene.zaxis.range) == (0.0, 1.5)
+
+
+def _exact_per_step(plan, vote, start):
+    """The exact orientation before and after each step, through the library's simulate."""
+    model = plan.feeder
+    out = []
+    x = np.array([start])
+    for k, st in enumerate(plan.steps):
+        before = wrap(x + model.shift(plan.steps[k - 1] if k else None, st))
+        x, _ = simulate(vote, model, plan.steps[:k + 1], plan.friction.mu_lo, np.array([start]), part=plan.part)
+        out.append((float(before[0]), float(x[0])))
+    return out
+
+
+def _circle_close(a, b, period=2 * np.pi, tol=1e-9):
+    return abs(float(wrap(a - b + 0.5 * period, period)) - 0.5 * period) <= tol
+
+
+@pytest.mark.parametrize("model", ["push", "conveyor", "squeeze", "push-grasp", "range"])
+def test_plan_animation_frames_are_the_exact_outcomes(plans, model):
+    plan = plans[model]
+    vote = fp.vote_curve(plan.part)
+    start = np.radians(37.0)
+    fig = F.plan_animation(plan, vote, frames_per_step=6)
+    metas = [fr.data[2].meta for fr in fig.frames]
+    assert all(m["role"] == "part" for m in metas)
+    exact = _exact_per_step(plan, vote, start)
+    for k, (before, after) in enumerate(exact, start=1):
+        push = [m for m in metas if m["step"] == k and m["phase"] == "push"]
+        assert len(push) == 6 and push[0]["exact"] and push[-1]["exact"] and not push[1]["exact"]
+        assert _circle_close(push[0]["orientation"], before) and _circle_close(push[-1]["orientation"], after)
+    last = metas[-1]["orientation"]
+    assert _circle_close(last, plan.final, plan.period, 1e-6)
+    titles = [fr.layout.title.text for fr in fig.frames]
+    n = plan.length
+    assert titles[-1].startswith(f"step {n} of {n}: ") and titles[-1].endswith(f"orientation {np.degrees(last):.1f}°")
+    # the part rests on the fence (y = 0) in every frame, and the buttons and slider play the frames
+    for fr in fig.frames:
+        assert np.isclose(np.nanmin(fr.data[2].y), 0.0, atol=1e-9)
+    assert [b.label for b in fig.layout.updatemenus[0].buttons] == ["▶ Play", "❚❚ Pause"]
+    assert len(fig.layout.sliders[0].steps) == len(fig.frames)
+    assert fig.layout.updatemenus[0].buttons[0].args[1]["frame"]["duration"] == F.FRAME_MS
+
+
+def test_plan_animation_start_and_jaws(plans):
+    plan = plans["squeeze"]
+    vote = fp.vote_curve(plan.part)
+    fig = F.plan_animation(plan, vote, start_deg=100.0, frames_per_step=4)
+    first = fig.frames[0].data[2].meta
+    assert first["step"] == 1 and np.isclose(first["orientation_deg"], 100.0)
+    top = F.traces_by_role(go_figure(fig.frames[-1].data), "top jaw")[0]
+    assert np.isclose(top.y[0], np.nanmax(fig.frames[-1].data[2].y))    # the top jaw touches the part
+    with pytest.raises(ConfigError, match="frames_per_step"):
+        F.plan_animation(plan, vote, frames_per_step=1)
+
+
+def go_figure(data):
+    import plotly.graph_objects as go
+
+    return go.Figure(data=data)
+
+
+def test_layout_figure_has_one_line_per_fence(plans):
+    plan = plans["conveyor"]
+    fig = F.layout_figure(plan)
+    fences = F.traces_by_role(fig, "fence")
+    assert len(fences) == plan.length
+    for st, tr in zip(plan.steps, fences):
+        x, y = np.asarray(tr.x, float), np.asarray(tr.y, float)
+        slope = (y[1] - y[0]) / (x[1] - x[0])
+        assert np.isclose(slope, (-1 if st.side == "left" else 1) * np.tan(st.beta))
+        assert tr.meta["beta_deg"] == pytest.approx(np.degrees(st.beta)) and tr.meta["side"] == st.side
+        assert np.isclose(np.hypot(x[1] - x[0], y[1] - y[0]), st.drawn_length)
+        assert np.isclose(abs(y[0]), plan.belt_width / 2)
+    assert len(F.traces_by_role(fig, "part at fence")) == plan.length
+    assert one(fig, "exit part").meta["omega_deg"] == pytest.approx(np.degrees(plan.final_world))
+    assert fig.layout.shapes[0].name == "belt" and fig.layout.yaxis.scaleanchor == "x"
+    other = F.layout_figure(plans["push"])
+    assert not other.data and "conveyor" in other.layout.title.text
+
+
+def test_com_map_figure_holds_the_map():
+    part = rect_part(name="rect")
+    m = com_map(part, fp.Friction(0.3), models=("push",), grid=5, progress=False)
+    fig = F.com_map_figure(m, "push")
+    cells = one(fig, "cells")
+    assert np.array_equal(np.asarray(cells.z, float), m.length("push"), equal_nan=True)
+    assert np.allclose(cells.x, m.x) and np.allclose(cells.y, m.y)
+    assert np.allclose(np.column_stack([one(fig, "current com").x, one(fig, "current com").y])[0], part.com)
+    best = m.best("push")
+    assert np.allclose([one(fig, "best com").x[0], one(fig, "best com").y[0]], best.com)
+    loci = one(fig, "loci")
+    n_cone = sum(line.kind == "cone" for line in m.loci)
+    assert np.isnan(np.asarray(loci.x, float)).sum() == n_cone - 1
+    ring = one(fig, "outline")
+    assert np.array_equal(np.column_stack([ring.x, ring.y])[:-1], part.outline)
+    with pytest.raises(ConfigError, match="expected one of the map's models"):
+        F.com_map_figure(m, "conveyor")
+
+
+def test_com_map_figure_marks_cells_without_a_plan(bracket):
+    m = com_map(bracket, fp.Friction(0.3), models=("conveyor",), grid=4, progress=False)
+    fig = F.com_map_figure(m, "conveyor")
+    none = m.no_plan("conveyor")
+    assert len(one(fig, "no plan").x) == int(none.sum())
+    z = np.asarray(one(fig, "cells").z, float)
+    assert np.isnan(z[~m.inside]).all() and np.isnan(z[none]).all()
