@@ -53,11 +53,12 @@ def server_side(steps: int) -> None:
     for q in ("?part=l-bracket&model=push&mu=0.3", "?part=l-bracket&model=conveyor&mu=0.3"):
         k = knobs_from_query(q)
         t = time.perf_counter()
-        compute.tradeoff_view(src, k)
+        compute.tradeoff_view(src, k, background=False)
         t1 = time.perf_counter()
-        compute.com_map_view(src, k)
+        compute.com_map_view(src, k, background=False)
         t2 = time.perf_counter()
-        print(f"  background {q}: trade-off table {t1 - t:.2f} s, CoM map (16 x 16) {t2 - t1:.2f} s")
+        print(f"  in the background (a worker process; polled by the page) {q}: trade-off table {t1 - t:.2f} s, "
+              f"CoM map (16 x 16) {t2 - t1:.2f} s")
 
 
 def browser(steps: int) -> None:
@@ -84,10 +85,11 @@ def browser(steps: int) -> None:
             for k in range(steps):
                 mu = f"{0.05 + 1.1 * k / steps:.3f}"
                 before = page.locator("#plan-table").inner_text()
-                box = page.locator("#mu input")
+                box = page.locator("#mu-box input").first
                 t = time.perf_counter()
                 box.fill(mu)
                 box.press("Enter")
+                box.blur()
                 page.wait_for_function("(b) => document.querySelector('#plan-table').innerText !== b", arg=before)
                 times.append(time.perf_counter() - t)
             print(f"browser: a new friction typed to the new plan on the page (L-bracket, push): median "

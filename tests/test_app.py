@@ -179,9 +179,10 @@ def test_a_bundled_part_and_the_friction(server, page):
     # move the friction: type into the slider's box, as a person can
     want = _solve_text("l-bracket", "push", 0.9)
     assert want != _solve_text("l-bracket", "push", 0.3)
-    box = page.locator("#mu input")
+    box = page.locator("#mu-box input").first
     box.fill("0.9")
     box.press("Enter")
+    box.blur()
     assert _length(page, want) == want
     assert "mu=0.9" in page.url
 
@@ -234,3 +235,17 @@ def test_screenshot_for_the_readme(server, page, tmp_path):
     out = Path(os.environ.get("FEEDERPLAN_SCREENSHOT") or tmp_path / "app.png")
     page.screenshot(path=str(out), full_page=False)
     assert out.stat().st_size > 10_000
+
+
+def test_bad_input_in_the_page_shows_the_cli_line(server, page):
+    # a self-intersecting drawn outline (a bow tie), an address with a bad value, an impossible fence range
+    page.goto(f"{server}/?poly=0,0;10,10;10,0;0,10&mu=0.3")
+    err = page.locator("#error")
+    err.filter(has_text="feederplan: error:").wait_for()
+    assert "self-intersect" in err.inner_text() or "simple" in err.inner_text()
+    page.goto(f"{server}/?part=l-bracket&mu=0.3&margin=abc")
+    page.locator("#error").filter(has_text="margin: expected").wait_for()
+    page.goto(f"{server}/?part=l-bracket&model=conveyor&mu=1.5&beta=70:80")
+    page.locator("#error").filter(has_text="beta_deg").wait_for()
+    assert page.locator("#plan-length").inner_text() == "no plan"
+    assert _get(f"{server}/api/plan.json?part=l-bracket&mu=0.3")[0] == 200      # still serving

@@ -28,7 +28,8 @@ from ..mechanics.friction import Friction
 from .state import MU_MAX, Knobs
 
 __all__ = ["BUNDLED_DIR", "MAX_UPLOAD_BYTES", "Sources", "View", "bundled_names", "error_line", "view",
-           "tradeoff_view", "com_map_view", "N_STARTS", "CACHE_SIZE"]
+           "tradeoff_view", "com_map_view", "start_background", "background_result", "N_STARTS", "CACHE_SIZE",
+           "TRADEOFF_RANGE", "COM_MAP_GRID"]
 
 #: The bundled parts (``configs/parts`` beside the package).
 BUNDLED_DIR = Path(__file__).resolve().parents[2] / "configs" / "parts"
@@ -88,7 +89,8 @@ class Sources:
         self.files = [os.fspath(f) for f in files]
         self.loaded = [load_part_file(f) for f in self.files]     # a bad file stops the server at start
         self.uploads: dict = {}
-        self.lock = threading.Lock()
+        self.jobs: dict = {}        # (what, knobs, arg) -> Future of the worker process, or the error
+        self.lock = threading.RLock()
         self.cache = _Cache()
 
     def choices(self) -> list:
@@ -269,26 +271,114 @@ def _view(sources: Sources, knobs: Knobs) -> View:
                 table=plan_table(plan))
 
 
-def tradeoff_view(sources: Sources, knobs: Knobs, mu_range=(0.0, 1.0)):
-    """The friction trade-off table over ``mu_range`` for the knobs' part, model and margin (cached)."""
+_POOL = None
+_POOL_LOCK = threading.Lock()
+
+
+def _background():
+    """The worker process of the slow knobs (one, started on first use by spawning a fresh interpreter).
+
+    The trade-off table and the CoM map take seconds; computed in the server's threads they would
+    hold the interpreter's lock against the plan the user is waiting for. In a process of their own
+    they do not.
+    """
+    global _POOL
+    with _POOL_LOCK:
+        if _POOL is None:
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
+
+            _POOL = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"))
+            import atexit
+            atexit.register(_POOL.shutdown, wait=False, cancel_futures=True)
+        return _POOL
+
+
+def _tradeoff_task(pf, knobs, mu_range):
     from ..planning.tradeoff import tradeoff
 
-    def make():
-        pf = sources.part_file(knobs)
-        return tradeoff(pf.part, _spec(knobs, pf), knobs.model, mu_range,
-                        min_margin=math.radians(max(knobs.margin, 1.0)),
-                        tolerance=pf.tolerance_class(knobs.tol, knobs.comtol))
-
-    return sources.cache.get(("tradeoff", knobs, tuple(mu_range)), make)
+    return tradeoff(pf.part, _spec(knobs, pf), knobs.model, mu_range, min_margin=math.radians(max(knobs.margin, 1.0)),
+                    tolerance=pf.tolerance_class(knobs.tol, knobs.comtol))
 
 
-def com_map_view(sources: Sources, knobs: Knobs, grid: int = 16):
-    """The CoM map of the knobs' part and model at the knobs' friction (cached)."""
+def _com_map_task(pf, knobs, grid):
     from ..studies.com_map import com_map
 
-    def make():
-        pf = sources.part_file(knobs.with_(com=None))
-        return com_map(pf.part, _friction(knobs, pf), models=(knobs.model,), spec=_spec(knobs, pf), grid=grid,
-                       tolerance=pf.tolerance_class(knobs.tol, knobs.comtol), progress=False)
+    return com_map(pf.part, _friction(knobs, pf), models=(knobs.model,), spec=_spec(knobs, pf), grid=grid,
+                   tolerance=pf.tolerance_class(knobs.tol, knobs.comtol), progress=False)
 
-    return sources.cache.get(("com-map", knobs.with_(com=None), grid), make)
+
+#: The friction range of the page's trade-off table.
+TRADEOFF_RANGE = (0.0, 1.0)
+#: Grid points per side of the page's CoM map.
+COM_MAP_GRID = 16
+
+
+def start_background(sources: Sources, knobs: Knobs) -> None:
+    """Start the trade-off table and the CoM map of ``knobs`` in the worker process; return at once.
+
+    :func:`background_result` then says whether they are ready. Nothing is started twice.
+    """
+    k = knobs.with_(com=None)
+    jobs = (("tradeoff", knobs, TRADEOFF_RANGE, _tradeoff_task), ("com-map", k, COM_MAP_GRID, _com_map_task))
+    wanted = {(what, kk, arg) for what, kk, arg, _ in jobs}
+    with sources.lock:      # jobs of earlier knobs that have not started are dropped: a slider moved
+        for key in [key for key, job in sources.jobs.items()        # quickly must not queue its whole path
+                    if key not in wanted and not isinstance(job, FeederplanError) and job.cancel()]:
+            del sources.jobs[key]
+    for what, kk, arg, task in jobs:
+        key = (what, kk, arg)
+        with sources.lock:
+            if key in sources.jobs:
+                continue
+            try:
+                pf = sources.part_file(kk)
+            except FeederplanError as err:
+                sources.jobs[key] = err
+                continue
+            sources.jobs[key] = _background().submit(task, pf, kk, arg)
+            if len(sources.jobs) > CACHE_SIZE:
+                sources.jobs.pop(next(iter(sources.jobs)))
+
+
+def background_result(sources: Sources, knobs: Knobs, what: str):
+    """The trade-off table (``what="tradeoff"``) or CoM map (``"com-map"``) of ``knobs`` if ready, else None.
+
+    Raises
+    ------
+    FeederplanError
+        What the computation raised.
+    """
+    key = (what, knobs, TRADEOFF_RANGE) if what == "tradeoff" else (what, knobs.with_(com=None), COM_MAP_GRID)
+    with sources.lock:
+        job = sources.jobs.get(key)
+    if job is None:
+        start_background(sources, knobs)
+        return None
+    if isinstance(job, FeederplanError):
+        raise job
+    if not job.done():
+        return None
+    return job.result()
+
+
+def tradeoff_view(sources: Sources, knobs: Knobs, mu_range=(0.0, 1.0), *, background: bool = True):
+    """The friction trade-off table over ``mu_range`` for the knobs' part, model and margin (cached).
+
+    ``background``: computed in the worker process (:func:`_background`), else here.
+    """
+    pf = sources.part_file(knobs)
+    key = ("tradeoff", knobs, tuple(mu_range))
+    if not background:
+        return sources.cache.get(key, lambda: _tradeoff_task(pf, knobs, tuple(mu_range)))
+    return sources.cache.get(key, lambda: _background().submit(_tradeoff_task, pf, knobs, tuple(mu_range)).result())
+
+
+def com_map_view(sources: Sources, knobs: Knobs, grid: int = 16, *, background: bool = True):
+    """The CoM map of the knobs' part and model at the knobs' friction (cached; see :func:`tradeoff_view`)."""
+    k = knobs.with_(com=None)
+    pf = sources.part_file(k)
+    key = ("com-map", k, grid)
+    if not background:
+        return sources.cache.get(key, lambda: _com_map_task(pf, k, grid))
+    return sources.cache.get(key, lambda: _background().submit(_com_map_task, pf, k, grid).result())

@@ -675,19 +675,21 @@ def _frame_traces(plan, phi: float, jaws: bool, meta: dict, reach: float) -> lis
     span = [-1.2 * reach, 1.2 * reach]
     ring = _ring(outline)
     hx, hy = _rings(holes)
+    # plain dicts: a frame's traces are not validated one by one (plotly's validation took 10 ms a frame)
     return [
-        go.Scatter(x=span, y=[0.0, 0.0], mode="lines", line=dict(color=FENCE_COLOR, width=5),
-                   name="jaw" if jaws else "fence", meta={"role": "fence"}, hoverinfo="skip"),
-        go.Scatter(x=span if jaws else [], y=[top, top] if jaws else [], mode="lines",
-                   line=dict(color=FENCE_COLOR, width=5), name="top jaw", showlegend=False, meta={"role": "top jaw"},
-                   hoverinfo="skip"),
-        go.Scatter(x=ring[:, 0], y=ring[:, 1], mode="lines", fill="toself", fillcolor=PART_FACE,
-                   line=dict(color=PART_EDGE, width=2), name="part", meta=meta,
-                   hovertemplate=f"orientation {meta['orientation_deg']:.2f}°<extra></extra>"),
-        go.Scatter(x=hx, y=hy, mode="lines", fill="toself", fillcolor="white", line=dict(color=PART_EDGE, width=1.2),
-                   name="holes", showlegend=False, meta={"role": "holes"}, hoverinfo="skip"),
-        go.Scatter(x=[c[0]], y=[c[1]], mode="markers", marker=dict(color=COM_COLOR, size=9), name="centre of mass",
-                   meta={"role": "com"}, hoverinfo="skip"),
+        dict(type="scatter", x=span, y=[0.0, 0.0], mode="lines", line=dict(color=FENCE_COLOR, width=5),
+             name="jaw" if jaws else "fence", meta={"role": "fence"}, hoverinfo="skip"),
+        dict(type="scatter", x=span if jaws else [], y=[top, top] if jaws else [], mode="lines",
+             line=dict(color=FENCE_COLOR, width=5), name="top jaw", showlegend=False, meta={"role": "top jaw"},
+             hoverinfo="skip"),
+        dict(type="scatter", x=ring[:, 0].tolist(), y=ring[:, 1].tolist(), mode="lines", fill="toself",
+             fillcolor=PART_FACE, line=dict(color=PART_EDGE, width=2), name="part", meta=meta,
+             hovertemplate=f"orientation {meta['orientation_deg']:.2f}°<extra></extra>"),
+        dict(type="scatter", x=list(hx), y=list(hy), mode="lines", fill="toself", fillcolor="white",
+             line=dict(color=PART_EDGE, width=1.2), name="holes", showlegend=False, meta={"role": "holes"},
+             hoverinfo="skip"),
+        dict(type="scatter", x=[float(c[0])], y=[float(c[1])], mode="markers", marker=dict(color=COM_COLOR, size=9),
+             name="centre of mass", meta={"role": "com"}, hoverinfo="skip"),
     ]
 
 
@@ -704,7 +706,8 @@ def _direction_arrow(delta: Optional[float], reach: float) -> list:
                  showarrow=False, xanchor="right", yanchor="top", font=dict(color=PLAN_COLOR, size=11))]
 
 
-def plan_animation(plan, vote, *, start_deg: Optional[float] = None, frames_per_step: int = 24) -> go.Figure:
+def plan_animation(plan, vote, *, start_deg: Optional[float] = None, frames_per_step: int = 24,
+                   as_dict: bool = False):
     """A plan step by step as a Plotly animation: the part turning on the fence or between the jaws.
 
     For each step the part's exact orientation before the push is the previous outcome plus the
@@ -738,6 +741,8 @@ def plan_animation(plan, vote, *, start_deg: Optional[float] = None, frames_per_
         the first and last ``"push"`` frame of each step are the exact start and outcome
         (``exact`` True). Each frame's title is its label ("step 2 of 3: push at δ = 104.0°,
         α = 86.8°, orientation 126.9°"). A step that jams the part ends the animation there.
+        With ``as_dict`` the same figure as a plain dict (``data``, ``layout``, ``frames``), which
+        the page sends as it is: building the frames as plotly objects took most of a second.
 
     Examples
     --------
@@ -802,19 +807,19 @@ def plan_animation(plan, vote, *, start_deg: Optional[float] = None, frames_per_
         meta = dict(meta, role="part", orientation=o_wrapped, orientation_deg=math.degrees(o_wrapped))
         label = f"{head}, orientation {math.degrees(o_wrapped):.1f}°"
         name = f"frame {i}"
-        frames.append(go.Frame(name=name, data=_frame_traces(plan, o_wrapped, jaws, meta, reach),
-                               layout=dict(title=dict(text=label), annotations=arrow)))
+        frames.append(dict(name=name, data=_frame_traces(plan, o_wrapped, jaws, meta, reach),
+                           layout=dict(title=dict(text=label), annotations=arrow)))
         first = i == 0 or entries[i - 1][1]["step"] != meta["step"]
         slider_steps.append(dict(method="animate", label=str(meta["step"]) if first else "",
                                  args=[[name], dict(mode="immediate", frame=dict(duration=0, redraw=False),
                                                     transition=dict(duration=0))]))
-    fig = go.Figure(data=frames[0].data, frames=frames)
+    fig = go.Figure(data=frames[0]["data"])
     play = dict(frame=dict(duration=FRAME_MS, redraw=False), transition=dict(duration=0), fromcurrent=True,
                 mode="immediate")
     pause = dict(frame=dict(duration=0, redraw=False), transition=dict(duration=0), mode="immediate")
     top = 2.2 * reach
     fig.update_layout(
-        title=frames[0].layout.title, annotations=frames[0].layout.annotations,
+        title=frames[0]["layout"]["title"], annotations=frames[0]["layout"]["annotations"],
         updatemenus=[dict(type="buttons", direction="left", x=0.0, y=-0.08, xanchor="left", yanchor="top",
                           showactive=False,
                           buttons=[dict(label="▶ Play", method="animate", args=[None, play]),
@@ -825,7 +830,9 @@ def plan_animation(plan, vote, *, start_deg: Optional[float] = None, frames_per_
     _geometry_axes(fig, part.units, (-1.25 * reach, -0.45 * reach), (1.25 * reach, top))
     fig.update_xaxes(autorange=False)
     fig.update_yaxes(autorange=False)
-    return fig
+    d = fig.to_plotly_json()
+    d["frames"] = frames
+    return d if as_dict else go.Figure(d)
 
 
 # -- a conveyor's fence layout ---------------------------------------------------------------------------

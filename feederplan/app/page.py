@@ -42,6 +42,9 @@ DOWNLOADS = {
     "part.yaml": ("yaml", "application/x-yaml"),
 }
 
+#: The PSD's cell on the page (deg): 2 deg sends a quarter of what 1 deg does, and reads as well.
+PSD_RESOLUTION_DEG = 2.0
+
 _BOX = {"border": "1px solid #ddd", "borderRadius": "6px", "padding": "8px", "marginBottom": "10px"}
 _GRAPH = {"height": "380px"}
 _CONFIG = {"displaylogo": False}
@@ -108,19 +111,18 @@ def _views():
         html.Div([
             html.Div([html.Div("Part (drag the centre of mass)", style={"fontWeight": "600"}),
                       dcc.Loading(dcc.Graph(id="part-graph", style=_GRAPH,
-                                            config={**_CONFIG, "editable": True,
-                                                    "edits": {"shapePosition": True}}), delay_show=300)],
+                                            config={**_CONFIG, "edits": {"shapePosition": True}}), delay_show=300)],
                      style=_BOX),
             _graph("plan-graph", "The plan, step by step"),
         ], style={"display": "grid", "gridTemplateColumns": "1fr 1fr", "gap": "10px"}),
         html.Div([html.Div("Plan", style={"fontWeight": "600"}),
                   html.Pre(id="plan-table", style={"fontSize": "0.8em", "overflowX": "auto"})], style=_BOX),
-        html.Div([
-            _graph("psd-graph", "Push-stability diagram"),
-            _graph("vote-graph", "Vote transition curve"),
-            _graph("epsd-graph", "Extended PSD"),
-            _graph("layout-graph", "Fence layout (to scale)"),
-        ], style={"display": "grid", "gridTemplateColumns": "1fr 1fr", "gap": "10px"}),
+        html.Div(dcc.Tabs(id="views-tab", value="psd", children=[
+            dcc.Tab(label="Push-stability diagram", value="psd", children=_graph("psd-graph", "")),
+            dcc.Tab(label="Vote transition curve", value="vote", children=_graph("vote-graph", "")),
+            dcc.Tab(label="Extended PSD", value="epsd", children=_graph("epsd-graph", "")),
+            dcc.Tab(label="Fence layout (to scale)", value="layout", children=_graph("layout-graph", "")),
+        ]), style=_BOX),
         html.Div([html.Div("Friction trade-off (mu from 0 to 1, margin at least 1 deg)", style={"fontWeight": "600"}),
                   dcc.Loading(html.Div(id="tradeoff"), delay_show=300)], style=_BOX),
         _graph("com-map-graph", "The centre of mass as a knob"),
@@ -139,6 +141,9 @@ def _layout(sources):
         dcc.Store(id="knobs"),
         dcc.Store(id="com-store"),
         dcc.Store(id="poly-store"),
+        dcc.Store(id="shown"),
+        *[dcc.Store(id=f"err-{what}", data="") for what in ("knobs", "input", "address", "view")],
+        dcc.Interval(id="poll", interval=700),
         html.Div([
             html.H2("feederplan designer", style={"margin": "0 16px 0 0"}),
             html.Span(id="plan-length", style={"fontSize": "1.3em", "fontWeight": "700", "marginRight": "10px"}),
@@ -148,6 +153,13 @@ def _layout(sources):
                                     "marginBottom": "6px"}),
         html.Div([_controls(sources), _views()], style={"display": "flex", "gap": "16px"}),
     ], style={"fontFamily": "system-ui, sans-serif", "margin": "12px"})
+
+
+def _same_marks(a, b) -> bool:
+    """Slider marks equal after their round trip through the browser (keys become strings)."""
+    if not isinstance(a, dict) or not isinstance(b, dict):
+        return False
+    return {str(k): v for k, v in a.items()} == {str(k): v for k, v in b.items()}
 
 
 def _marks(crit):
@@ -182,8 +194,7 @@ def build_app(sources, *, title: str = "feederplan designer") -> Dash:
                   Output("mu", "value"), Output("mu-range", "value"), Output("beta", "value"),
                   Output("belt", "value"), Output("margin", "value"), Output("tol", "value"),
                   Output("comtol", "value"), Output("com-store", "data"), Output("poly-store", "data"),
-                  Output("error", "children", allow_duplicate=True),
-                  Input("url", "search"), State("knobs", "data"), prevent_initial_call="initial_duplicate")
+                  Output("err-address", "data"), Input("url", "search"), State("knobs", "data"))
     def from_address(search, current):
         if current is not None and (search or "") == current:
             return (no_update,) * 13
@@ -200,62 +211,63 @@ def build_app(sources, *, title: str = "feederplan designer") -> Dash:
         return (k.part, k.model, mode, mu, mu_range, list(k.beta or (10, 75)), k.belt, k.margin, k.tol, k.comtol,
                 list(k.com) if k.com else None, [list(p) for p in k.poly] if k.poly else None, msg)
 
+    @app.callback(Output("error", "children"), Input("err-knobs", "data"), Input("err-input", "data"),
+                  Input("err-address", "data"), Input("err-view", "data"))
+    def error(*lines):
+        """One error line: a control's, an upload's or drawing's, the address's, then the plan's."""
+        return next((line for line in lines if line), "")
+
     @app.callback(Output("mu-box", "style"), Output("mu-range-box", "style"), Input("mu-mode", "value"))
     def friction_mode(mode):
         return ({"display": "none"}, {}) if mode == "range" else ({}, {"display": "none"})
 
-    @app.callback(Output("knobs", "data"), Output("url", "search"), Output("error", "children"),
+    @app.callback(Output("knobs", "data"), Output("url", "search"), Output("err-knobs", "data"),
+                  Output("err-address", "data", allow_duplicate=True),
+                  Output("err-input", "data", allow_duplicate=True),
                   Input("part", "value"), Input("model", "value"), Input("mu-mode", "value"), Input("mu", "value"),
                   Input("mu-range", "value"), Input("beta", "value"), Input("belt", "value"),
                   Input("margin", "value"), Input("tol", "value"), Input("comtol", "value"),
                   Input("com-store", "data"), Input("poly-store", "data"), prevent_initial_call=True)
     def to_knobs(*values):
+        # a person changed one control: the address's error (if any) is old news; the address itself
+        # sets all of them at once, and keeps its error
+        address = "" if len(ctx.triggered) == 1 else no_update
         try:
             k = _knobs(*values)
         except FeederplanError as err:
-            return no_update, no_update, compute.error_line(err)
+            return no_update, no_update, compute.error_line(err), address, address
         q = query_from_knobs(k)
-        return q, (q if k.shareable else no_update), ""
+        return q, (q if k.shareable else no_update), "", address, address
 
     @app.callback(Output("part-graph", "figure"), Output("plan-graph", "figure"), Output("psd-graph", "figure"),
                   Output("vote-graph", "figure"), Output("epsd-graph", "figure"), Output("layout-graph", "figure"),
                   Output("plan-length", "children"), Output("plan-proved", "children"),
                   Output("plan-table", "children"), Output("mu", "marks"), Output("mu-range", "marks"),
                   Output("share", "href"), Output("share", "children"), Output("share-note", "children"),
-                  Output("error", "children", allow_duplicate=True),
-                  Input("knobs", "data"), prevent_initial_call=True)
-    def render(query):
-        return render_view(sources, query)
+                  Output("err-view", "data"), Input("knobs", "data"), State("mu", "marks"), prevent_initial_call=True)
+    def render(query, marks_now):
+        out = list(render_view(sources, query))
+        if out[9] is not no_update and _same_marks(out[9], marks_now):
+            out[9] = out[10] = no_update        # the slider is not drawn again when its marks stay
+        return tuple(out)
 
-    @app.callback(Output("tradeoff", "children"), Input("knobs", "data"), prevent_initial_call=True)
-    def tradeoff(query):
+    @app.callback(Output("tradeoff", "children"), Output("com-map-graph", "figure"), Output("shown", "data"),
+                  Input("poll", "n_intervals"), State("knobs", "data"), State("shown", "data"),
+                  prevent_initial_call=True)
+    def knobs_in_background(_n, query, shown):
+        """The slow knobs, polled: a request that waited for them would hold back the page's next change."""
+        if not query or query == shown:
+            return no_update, no_update, no_update
         try:
-            k = knobs_from_query(query or "")
-            t = compute.tradeoff_view(sources, k)
+            k = knobs_from_query(query)
+            t = compute.background_result(sources, k, "tradeoff")
+            cmap = compute.background_result(sources, k, "com-map")
         except FeederplanError as err:
-            return html.Div(compute.error_line(err), style={"color": "#cf222e"})
-        if t.reason:
-            return html.Div(t.reason)
-        head = html.Tr([html.Th(h) for h in ("length", "mu interval", "limited by", "margin (deg)",
-                                             "push direction margin (deg)", "")])
-        rows = []
-        for j, r in enumerate(t.rows):
-            rows.append(html.Tr([
-                html.Td(r.length), html.Td(f"[{r.mu_lo:.4g}, {r.mu_hi:.4g}]" + (" (lower bound)" if r.lower_bound
-                                                                                 else "")),
-                html.Td(f"{r.limited_by[0]}, {r.limited_by[1]}"), html.Td(_deg(r.margin)),
-                html.Td(_deg(r.direction_margin)), html.Td("recommended" if j == t.pick else "")],
-                style={"fontWeight": "700"} if j == t.pick else {}))
-        return html.Table([head] + rows, id="tradeoff-table", style={"borderCollapse": "collapse"})
-
-    @app.callback(Output("com-map-graph", "figure"), Input("knobs", "data"), prevent_initial_call=True)
-    def com_map(query):
-        try:
-            k = knobs_from_query(query or "")
-            cmap = compute.com_map_view(sources, k)
-            return figures.com_map_figure(cmap, k.model)
-        except FeederplanError as err:
-            return _message_figure(compute.error_line(err))
+            line = compute.error_line(err)
+            return html.Div(line, style={"color": "#cf222e"}), _message_figure(line), query
+        if t is None or cmap is None:
+            return no_update, no_update, no_update
+        return tradeoff_table(t), figures.com_map_figure(cmap, k.model), query
 
     @app.callback(Output("com-store", "data", allow_duplicate=True), Input("part-graph", "relayoutData"),
                   Input("com-reset", "n_clicks"), State("knobs", "data"), prevent_initial_call=True)
@@ -277,7 +289,7 @@ def build_app(sources, *, title: str = "feederplan designer") -> Dash:
 
     @app.callback(Output("poly-store", "data", allow_duplicate=True), Output("part", "value", allow_duplicate=True),
                   Output("com-store", "data", allow_duplicate=True),
-                  Output("error", "children", allow_duplicate=True),
+                  Output("err-input", "data", allow_duplicate=True),
                   Input("use-drawn", "n_clicks"), State("draw-graph", "relayoutData"), prevent_initial_call=True)
     def use_drawn(_n, relayout):
         poly = figures.drawn_polygon_from_relayout(relayout or {})
@@ -286,7 +298,7 @@ def build_app(sources, *, title: str = "feederplan designer") -> Dash:
         return [list(p) for p in poly], "drawn", None, ""
 
     @app.callback(Output("part", "options"), Output("part", "value", allow_duplicate=True),
-                  Output("error", "children", allow_duplicate=True),
+                  Output("err-input", "data"),
                   Input("upload", "contents"), State("upload", "filename"), prevent_initial_call=True)
     def upload(contents, filename):
         if not contents:
@@ -343,6 +355,22 @@ def build_app(sources, *, title: str = "feederplan designer") -> Dash:
     return app
 
 
+def tradeoff_table(t):
+    """The trade-off table (:class:`~feederplan.planning.tradeoff.Tradeoff`) as an HTML table."""
+    if t.reason:
+        return html.Div(t.reason)
+    head = html.Tr([html.Th(h) for h in ("length", "mu interval", "limited by", "margin (deg)",
+                                         "push direction margin (deg)", "")])
+    rows = []
+    for j, r in enumerate(t.rows):
+        rows.append(html.Tr([
+            html.Td(r.length), html.Td(f"[{r.mu_lo:.4g}, {r.mu_hi:.4g}]" + (" (lower bound)" if r.lower_bound else "")),
+            html.Td(f"{r.limited_by[0]}, {r.limited_by[1]}"), html.Td(_deg(r.margin)),
+            html.Td(_deg(r.direction_margin)), html.Td("recommended" if j == t.pick else "")],
+            style={"fontWeight": "700"} if j == t.pick else {}))
+    return html.Table([head] + rows, id="tradeoff-table", style={"borderCollapse": "collapse"})
+
+
 def render_view(sources, query: str) -> tuple:
     """What the page's main callback returns for a query string: the six figures, the plan's length,
     "proved", the plan table, the slider marks (twice), the share link (twice), the share note, the error.
@@ -357,17 +385,19 @@ def render_view(sources, query: str) -> tuple:
         v = compute.view(sources, k)
         vote = _vote(v.part)
         mu_now = v.friction.mu_lo if not v.friction.is_range else (v.friction.mu_lo, v.friction.mu_hi)
-        part_fig = figures.part_figure(v.part, com_tolerance=v.tolerance.com)
-        psd_fig = figures.psd_figure(vote, v.friction.mu_lo)
+        part_fig = sources.cache.get(("part-figure", k.part, k.poly, k.com, v.tolerance.com),
+                                     lambda: figures.part_figure(v.part, com_tolerance=v.tolerance.com))
+        psd_fig = figures.psd_figure(vote, v.friction.mu_lo, resolution_deg=PSD_RESOLUTION_DEG)
         vote_fig = figures.vote_figure(vote, v.friction)
         epsd_fig = figures.epsd_figure(vote, max(1.0, v.friction.mu_hi * 1.2), mu_now)
         if v.plan is not None and v.plan.length > 0:
-            plan_fig = figures.plan_animation(v.plan, _vote(v.plan.part))
+            plan_fig = figures.plan_animation(v.plan, _vote(v.plan.part), as_dict=True)
             layout_fig = figures.layout_figure(v.plan)
         else:
             plan_fig = layout_fig = _message_figure(v.error or "nothing to orient")
     except FeederplanError as err:
         return (none,) * 6 + ("", "", "", no_update, no_update, "", "", "", compute.error_line(err))
+    compute.start_background(sources, k)        # the trade-off table and the CoM map, polled for
     marks = _marks(v.critical)
     share = query_from_knobs(k) if k.shareable else ""
     note = "" if k.shareable else ("an uploaded file cannot be shared by its address: share the file, or "

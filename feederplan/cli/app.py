@@ -30,7 +30,8 @@ def register(sub) -> None:
         sub.add_parser("app", help=help_, description=help_)
         return
     s = sub.add_parser("app", help=help_, description=help_)
-    s.add_argument("parts", nargs="*", metavar="part", help="part files (YAML, DXF, SVG) offered besides the bundled ones")
+    s.add_argument("parts", nargs="*", metavar="part",
+                   help="part files (YAML, DXF, SVG) offered besides the bundled ones")
     s.add_argument("--port", type=int, default=DEFAULT_PORT, help=f"port (default {DEFAULT_PORT})")
     s.add_argument("--host", default=DEFAULT_HOST,
                    help=f"address to bind (default {DEFAULT_HOST}: this machine only; another host is warned about)")
