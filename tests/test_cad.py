@@ -50,7 +50,7 @@ def _svg(tmp_path, body, *, root='width="100mm" height="100mm" viewBox="0 0 100 
     return path
 
 
-def _error(path, exc=FeederplanError, match=""):
+def _error(path, exc=FeederplanError, match=None):
     """Load `path`: one-line `exc` that starts with the file name and matches `match`."""
     with pytest.raises(exc, match=match) as info:
         load_part_file(path)
