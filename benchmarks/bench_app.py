@@ -33,21 +33,22 @@ from feederplan.app.page import render_view
 
 def server_side(steps: int) -> None:
     src = compute.Sources()
-    print("server side, one knob change (plan, proof, 2000-start re-simulation, six figures):")
+    print("server side, one knob change (plan, proof, 2000-start re-simulation, the part, the animation and the "
+          "open tab's figure):")
     for part, model, top in (("l-bracket", "push", 1.2), ("l-bracket", "conveyor", 1.0),
                              ("rounded-rectangle", "push", 1.2), ("rounded-rectangle", "conveyor", 1.0)):
         times = []
         for k in range(steps):
             mu = round(0.013 + top * k / steps, 4)      # values the cache has not seen
             t = time.perf_counter()
-            out = render_view(src, f"?part={part}&model={model}&mu={mu}")
+            out = render_view(src, f"?part={part}&model={model}&mu={mu}", tab="psd")
             times.append(time.perf_counter() - t)
         aim = 1.5 if "rounded" in part else 0.3
         print(f"  {part:<18} {model:<9} median {statistics.median(times) * 1e3:7.1f} ms, max "
               f"{max(times) * 1e3:7.1f} ms over {steps} friction values (aim <= {aim * 1e3:.0f} ms); "
               f"last: {out[6]}")
         t = time.perf_counter()
-        render_view(src, f"?part={part}&model={model}&mu={mu}")
+        render_view(src, f"?part={part}&model={model}&mu={mu}", tab="psd")
         print(f"  {'':<18} {'':<9} the same again (cached): {(time.perf_counter() - t) * 1e3:.1f} ms")
     from feederplan.app.state import knobs_from_query
     for q in ("?part=l-bracket&model=push&mu=0.3", "?part=l-bracket&model=conveyor&mu=0.3"):

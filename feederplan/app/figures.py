@@ -84,7 +84,7 @@ COM_SHAPE_INDEX = 0
 #: tolerance still leaves something to grab.
 COM_HANDLE = 0.03
 #: Duration (ms) of one animation frame: 24 frames of a push take about 1.4 s.
-FRAME_MS = 60
+FRAME_MS = 90
 #: Samples of psi over the circle in :func:`vote_figure` (the knots are added).
 CURVE_SAMPLES = 1440
 #: Row spacing (deg) of the convergent and divergent points in :func:`psd_figure`.

@@ -42,6 +42,9 @@ DOWNLOADS = {
     "part.yaml": ("yaml", "application/x-yaml"),
 }
 
+#: Frames of each push in the page's animation (about 1.3 s a push at the animation's frame rate).
+FRAMES_PER_STEP = 14
+
 #: The PSD's cell on the page (deg): 2 deg sends a quarter of what 1 deg does, and reads as well.
 PSD_RESOLUTION_DEG = 2.0
 
@@ -142,6 +145,7 @@ def _layout(sources):
         dcc.Store(id="com-store"),
         dcc.Store(id="poly-store"),
         dcc.Store(id="shown"),
+        dcc.Store(id="part-key"),
         *[dcc.Store(id=f"err-{what}", data="") for what in ("knobs", "input", "address", "view")],
         dcc.Interval(id="poll", interval=700),
         html.Div([
@@ -244,9 +248,11 @@ def build_app(sources, *, title: str = "feederplan designer") -> Dash:
                   Output("plan-length", "children"), Output("plan-proved", "children"),
                   Output("plan-table", "children"), Output("mu", "marks"), Output("mu-range", "marks"),
                   Output("share", "href"), Output("share", "children"), Output("share-note", "children"),
-                  Output("err-view", "data"), Input("knobs", "data"), State("mu", "marks"), prevent_initial_call=True)
-    def render(query, marks_now):
-        out = list(render_view(sources, query))
+                  Output("err-view", "data"), Output("part-key", "data"),
+                  Input("knobs", "data"), Input("views-tab", "value"), State("mu", "marks"), State("part-key", "data"),
+                  prevent_initial_call=True)
+    def render(query, tab, marks_now, part_key):
+        out = list(render_view(sources, query, tab=tab, part_key=part_key))
         if out[9] is not no_update and _same_marks(out[9], marks_now):
             out[9] = out[10] = no_update        # the slider is not drawn again when its marks stay
         return tuple(out)
@@ -371,11 +377,19 @@ def tradeoff_table(t):
     return html.Table([head] + rows, id="tradeoff-table", style={"borderCollapse": "collapse"})
 
 
-def render_view(sources, query: str) -> tuple:
-    """What the page's main callback returns for a query string: the six figures, the plan's length,
-    "proved", the plan table, the slider marks (twice), the share link (twice), the share note, the error.
+#: The tabbed views: tab value -> index of its figure in :func:`render_view`'s result.
+TABS = {"psd": 2, "vote": 3, "epsd": 4, "layout": 5}
 
-    The server's whole work for one change of a knob (the benchmark times it).
+
+def render_view(sources, query: str, *, tab: str | None = None, part_key: str | None = None) -> tuple:
+    """What the page's main callback returns for a query string.
+
+    The six figures (part, plan animation, PSD, vote curve, extended PSD, fence layout), the
+    plan's length, "proved", the plan table, the slider marks (twice), the share link (twice), the
+    share note, the error, and the part figure's key. With ``tab`` only that tab's figure is
+    made (the other tabs' are ``no_update``: a tab draws its figure when it is opened); with
+    ``part_key`` equal to the part figure's key, the part is not sent again. The server's whole
+    work for one change of a knob (the benchmark times it).
     """
     from . import figures
 
@@ -385,26 +399,32 @@ def render_view(sources, query: str) -> tuple:
         v = compute.view(sources, k)
         vote = _vote(v.part)
         mu_now = v.friction.mu_lo if not v.friction.is_range else (v.friction.mu_lo, v.friction.mu_hi)
-        part_fig = sources.cache.get(("part-figure", k.part, k.poly, k.com, v.tolerance.com),
-                                     lambda: figures.part_figure(v.part, com_tolerance=v.tolerance.com))
-        psd_fig = figures.psd_figure(vote, v.friction.mu_lo, resolution_deg=PSD_RESOLUTION_DEG)
-        vote_fig = figures.vote_figure(vote, v.friction)
-        epsd_fig = figures.epsd_figure(vote, max(1.0, v.friction.mu_hi * 1.2), mu_now)
+        key = f"{k.part}|{k.poly}|{k.com}|{v.tolerance.com}"
+        part_fig = no_update if key == part_key else sources.cache.get(
+            ("part-figure", key), lambda: figures.part_figure(v.part, com_tolerance=v.tolerance.com))
+        made = {
+            "psd": lambda: figures.psd_figure(vote, v.friction.mu_lo, resolution_deg=PSD_RESOLUTION_DEG),
+            "vote": lambda: figures.vote_figure(vote, v.friction),
+            "epsd": lambda: figures.epsd_figure(vote, max(1.0, v.friction.mu_hi * 1.2), mu_now),
+            "layout": lambda: (figures.layout_figure(v.plan) if v.plan is not None and v.plan.length > 0
+                               else _message_figure(v.error or "nothing to orient")),
+        }
+        tabs = {t: (f() if tab is None or t == tab else no_update) for t, f in made.items()}
         if v.plan is not None and v.plan.length > 0:
-            plan_fig = figures.plan_animation(v.plan, _vote(v.plan.part), as_dict=True)
-            layout_fig = figures.layout_figure(v.plan)
+            plan_fig = figures.plan_animation(v.plan, _vote(v.plan.part), frames_per_step=FRAMES_PER_STEP,
+                                              as_dict=True)
         else:
-            plan_fig = layout_fig = _message_figure(v.error or "nothing to orient")
+            plan_fig = _message_figure(v.error or "nothing to orient")
     except FeederplanError as err:
-        return (none,) * 6 + ("", "", "", no_update, no_update, "", "", "", compute.error_line(err))
+        return (none,) * 6 + ("", "", "", no_update, no_update, "", "", "", compute.error_line(err), None)
     compute.start_background(sources, k)        # the trade-off table and the CoM map, polled for
     marks = _marks(v.critical)
     share = query_from_knobs(k) if k.shareable else ""
     note = "" if k.shareable else ("an uploaded file cannot be shared by its address: share the file, or "
                                    "give it to `feederplan app` on the command line")
-    return (part_fig, plan_fig, psd_fig, vote_fig, epsd_fig, layout_fig, v.length_text,
+    return (part_fig, plan_fig, tabs["psd"], tabs["vote"], tabs["epsd"], tabs["layout"], v.length_text,
             "proved" if v.proved else "", v.table or (v.error or ""), marks, marks,
-            share, share, note, v.error or "")
+            share, share, note, v.error or "", key)
 
 
 def _message_figure(text: str):
