@@ -118,7 +118,7 @@ WIDER = 5e-4
 SEED_POINTS = 12
 #: The recommended row: the shortest at least this fraction as wide as the widest.
 PICK_FRACTION = 0.5
-#: Lengths tried beyond the shortest, at most (the table normally stops long before).
+#: Lengths tried beyond the longest of the seeds' shortest, at most (the table normally stops long before).
 MAX_EXTRA_LENGTH = 8
 #: How close (radians of cone half-angle) a push direction must be to the cone for a "cone" end.
 CONE_TOL = 2e-3
@@ -529,7 +529,7 @@ def tradeoff(part: Part, spec: FeederSpec | None, model: str, mu_range, *, min_m
     rows = []
     exhaustive = fm.range_search_exhaustive
     previous = {}       # seed -> its proved window at the length before
-    for length in range(min(lengths), min(lengths) + MAX_EXTRA_LENGTH + 1):
+    for length in range(min(lengths), max(lengths) + MAX_EXTRA_LENGTH + 1):
         best, found, now = None, [], {}
         for s in seeds:
             if point[s] is None or point[s] > length:
