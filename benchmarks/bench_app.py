@@ -54,9 +54,9 @@ def server_side(steps: int) -> None:
     for q in ("?part=l-bracket&model=push&mu=0.3", "?part=l-bracket&model=conveyor&mu=0.3"):
         k = knobs_from_query(q)
         t = time.perf_counter()
-        compute.tradeoff_view(src, k, background=False)
+        compute.tradeoff_view(src, k)
         t1 = time.perf_counter()
-        compute.com_map_view(src, k, background=False)
+        compute.com_map_view(src, k)
         t2 = time.perf_counter()
         print(f"  in the background (a worker process; polled by the page) {q}: trade-off table {t1 - t:.2f} s, "
               f"CoM map (16 x 16) {t2 - t1:.2f} s")

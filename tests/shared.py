@@ -14,7 +14,7 @@ from hypothesis import HealthCheck
 
 __all__ = [
     "ROOT", "PARTS", "BUNDLED_YAML", "RECT_VERTICES", "RECT_YAML", "TRIANGLE_VERTICES", "SEEDED",
-    "bundled_path", "bundled_part_file", "bundled_part", "rect_part", "write_text_file",
+    "bundled_path", "bundled_part_file", "bundled_part", "rect_part", "write_text_file", "assert_one_line_error",
 ]
 
 #: The repository's root and its bundled parts (``configs/parts``).
@@ -65,3 +65,15 @@ def write_text_file(directory, text: str, name: str = "part.yaml") -> Path:
     path = Path(directory) / name
     path.write_text(text, encoding="utf-8")
     return path
+
+
+def assert_one_line_error(code, out, err, *names):
+    """A CLI run refused with exit 2, nothing on stdout, one ``feederplan: error:`` line naming ``names``; the line."""
+    assert code == 2, (code, err)
+    assert "Traceback" not in out + err
+    assert out == ""
+    assert err.endswith("\n") and err.count("\n") == 1, err
+    assert err.startswith("feederplan: error: "), err
+    for name in names:
+        assert str(name) in err, err
+    return err

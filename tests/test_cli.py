@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import yaml
-from shared import RECT_YAML, ROOT, bundled_path
+from shared import RECT_YAML, ROOT, assert_one_line_error, bundled_path
 
 RECT = bundled_path("rectangle")
 STARTS = ["--starts", "1000"]
@@ -32,17 +32,6 @@ outline:
     - arc: {center: [0, 0], radius: 10, start_deg: 0, end_deg: 180}
 """
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
-
-
-def assert_one_line_error(code, out, err, *names):
-    assert code == 2, (code, err)
-    assert "Traceback" not in out + err
-    assert out == ""
-    assert err.endswith("\n") and err.count("\n") == 1, err
-    assert err.startswith("feederplan: error: "), err
-    for name in names:
-        assert str(name) in err, err
-    return err
 
 
 def listing(path):

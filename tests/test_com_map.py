@@ -31,15 +31,7 @@ from feederplan.studies.com_map import com_loci, com_map, com_region, part_with_
 LBRACKET = shared.bundled_path("l-bracket")
 
 
-def one_line_error(code, out, err, *names):
-    assert code == 2, (code, err)
-    assert "Traceback" not in out + err
-    assert out == ""
-    assert err.endswith("\n") and err.count("\n") == 1, err
-    assert err.startswith("feederplan: error: "), err
-    for name in names:
-        assert str(name) in err, err
-    return err
+one_line_error = shared.assert_one_line_error
 
 
 @pytest.fixture(scope="module")

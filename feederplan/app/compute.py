@@ -362,23 +362,18 @@ def background_result(sources: Sources, knobs: Knobs, what: str):
     return job.result()
 
 
-def tradeoff_view(sources: Sources, knobs: Knobs, mu_range=(0.0, 1.0), *, background: bool = True):
-    """The friction trade-off table over ``mu_range`` for the knobs' part, model and margin (cached).
+def tradeoff_view(sources: Sources, knobs: Knobs, mu_range=TRADEOFF_RANGE):
+    """The friction trade-off table over ``mu_range`` for the knobs' part, model and margin, computed here (cached).
 
-    ``background``: computed in the worker process (:func:`_background`), else here.
+    The page does not call this: it has the table computed in the worker process
+    (:func:`start_background`, :func:`background_result`); the benchmark times it.
     """
     pf = sources.part_file(knobs)
-    key = ("tradeoff", knobs, tuple(mu_range))
-    if not background:
-        return sources.cache.get(key, lambda: _tradeoff_task(pf, knobs, tuple(mu_range)))
-    return sources.cache.get(key, lambda: _background().submit(_tradeoff_task, pf, knobs, tuple(mu_range)).result())
+    return sources.cache.get(("tradeoff", knobs, tuple(mu_range)), lambda: _tradeoff_task(pf, knobs, tuple(mu_range)))
 
 
-def com_map_view(sources: Sources, knobs: Knobs, grid: int = 16, *, background: bool = True):
-    """The CoM map of the knobs' part and model at the knobs' friction (cached; see :func:`tradeoff_view`)."""
+def com_map_view(sources: Sources, knobs: Knobs, grid: int = COM_MAP_GRID):
+    """The CoM map of the knobs' part and model at their friction, computed here (cached; see :func:`tradeoff_view`)."""
     k = knobs.with_(com=None)
     pf = sources.part_file(k)
-    key = ("com-map", k, grid)
-    if not background:
-        return sources.cache.get(key, lambda: _com_map_task(pf, k, grid))
-    return sources.cache.get(key, lambda: _background().submit(_com_map_task, pf, k, grid).result())
+    return sources.cache.get(("com-map", k, grid), lambda: _com_map_task(pf, k, grid))

@@ -606,6 +606,16 @@ def _progress(total: int, progress: Optional[bool], label: str):
     return _NoBar() if progress is False else _Progress(total, enabled=progress, label=label)
 
 
+def _run_tasks(backend, tasks: list, progress: Optional[bool], label: str) -> list:
+    """The tasks' results in order, on ``backend`` (closed afterwards), with a progress bar."""
+    bar = _progress(len(tasks), progress, label)
+    try:
+        return _run_all(backend, tasks, bar)
+    finally:
+        bar.close()
+        backend.close()
+
+
 def _thetas(friction: Friction) -> tuple:
     return tuple(sorted({friction.theta_lo, friction.theta_hi}))
 
@@ -679,12 +689,7 @@ def com_map(part: Part, friction: Friction, *, models=("push", "conveyor"), spec
     hands = _deal(len(points), workers)
     tasks = [(_cells_task, (part, points[idx], specs, friction, tolerance, thetas)) for idx in hands]
     tasks.append((_cells_task, (part, part.com[None, :], specs, friction, tolerance, thetas)))
-    bar = _progress(len(tasks), progress, "com-map")
-    try:
-        done = _run_all(backend, tasks, bar)
-    finally:
-        bar.close()
-        backend.close()
+    done = _run_tasks(backend, tasks, progress, "com-map")
     results = _undeal(hands, done[:-1], len(points))
     (here, _), = done[-1]
     n = int(grid)
@@ -930,12 +935,7 @@ def com_region(part: Part, plan, *, rays: int = REGION_RAYS, step: float = REGIO
     hands = _deal(rays, workers)
     tasks = [(_rays_task, (part, com, directions[idx], model.name, steps, final, period, friction, step, tol,
                            n_starts)) for idx in hands]
-    bar = _progress(len(tasks), progress, "com-region")
-    try:
-        done = _run_all(backend, tasks, bar)
-    finally:
-        bar.close()
-        backend.close()
+    done = _run_tasks(backend, tasks, progress, "com-region")
     pairs = np.array(_undeal(hands, done, rays), dtype=float)
     return ComRegion(part, directions, pairs[:, 0], pairs[:, 1], True, method, proved, step * part.size,
                      tol * part.size)
