@@ -95,6 +95,12 @@ def _cmd_solve(args):
     if args.min_margin is not None:
         from dataclasses import replace
         spec = replace(spec, min_margin=check_min_margin(args.min_margin, "--min-margin"))
+    if args.tails:
+        if not spec.feeder.uses_belt:
+            raise ConfigError(f"--tails: curved tails end conveyor fences, got model {spec.model!r} "
+                              "(add --model conveyor)")
+        from dataclasses import replace
+        spec = replace(spec, tails=True)
     if args.layout and not spec.feeder.uses_belt:
         raise ConfigError(f"--layout: a fence layout is drawn for conveyor plans, got model {spec.model!r} "
                           "(add --model conveyor)")
@@ -167,6 +173,8 @@ def register(sub) -> None:
     s.add_argument("--min-margin", type=float, metavar="DEG",
                    help="keep every step at least DEG from a funnel boundary (may lengthen the plan)")
     add_tolerance_options(s)
+    s.add_argument("--tails", action="store_true",
+                   help="conveyor fences end in curved tails that leave the part aligned with the belt")
     s.add_argument("--starts", type=int, default=10_000, help="initial orientations verified (default 10000)")
     s.add_argument("--json", action="store_true", help="print the plan as JSON")
     s.add_argument("-o", "--output", help="write the plan (.yaml or .json)")

@@ -135,6 +135,10 @@ def plot_layout(plan: "Plan", ax: "Axes | None" = None, *,
         seg = np.array([f["start"], f["end"]])
         ax.plot(seg[:, 0], seg[:, 1], color=FENCE_COLOR, lw=3.0, zorder=4,
                 solid_capstyle="round", gid="fence")
+        if len(f["tail"]):          # the curved tail, to scale
+            arc = np.vstack([f["end"], f["tail"]])
+            ax.plot(arc[:, 0], arc[:, 1], color=FENCE_COLOR, lw=3.0, zorder=4,
+                    solid_capstyle="round", gid="fence tail")
         ax.plot([f["start"][0]], [f["start"][1]], marker="s", ms=6, color=FENCE_COLOR,
                 zorder=4, gid="fence mount")
         ty = f["sgn"] * (half + 0.07 * W)

@@ -28,10 +28,10 @@ from ..tolerances import FINAL_TOL
 from .actions import cached_push_function, resting_edge, tau_functions, tau_map, tau_set
 from .arcs import StepMap
 from .fences import fence_plan
-from .layout import drawn_fence_length
+from .belt import drawn_fence_length
 from .model import Column, FeederModel, ModelPlan, NotProved, Setting, deg, number, orientations_from_dict
 
-__all__ = ["FenceSide", "ConveyorStep", "ConveyorModel", "fence_sides", "fence_taus", "usable_beta_range",
+__all__ = ["FenceSide", "ConveyorStep", "ConveyorModel", "fence_sides", "fence_taus", "usable_beta_range", "tail_exits",
            "DEFAULT_BETA_DEG", "JAM_MARGIN", "DEFAULT_BELT_FACTOR", "SIDES"]
 
 #: The default fence angles (degrees), cut below the jamming angle of the friction.
@@ -99,6 +99,20 @@ def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: 
     return out
 
 
+def tail_exits(spec) -> Optional[dict]:
+    """The exit offset of each side's fences when they have curved tails (None without).
+
+    Examples
+    --------
+    >>> from feederplan.planning.feeder import FeederSpec
+    >>> tail_exits(FeederSpec("conveyor")) is None, tail_exits(FeederSpec("conveyor", tails=True))
+    (True, {'left': 3.141592653589793, 'right': 0.0})
+    """
+    if not spec.tails:
+        return None
+    return {"left": float(np.pi), "right": 0.0}
+
+
 def usable_beta_range(beta_range: Optional[tuple], friction: Friction, *, where: str = "feeder") -> tuple:
     """(beta range, note): the allowed fence angles that let the part slide (radians).
 
@@ -160,7 +174,7 @@ class ConveyorStep:
     drawn_length : float
         Its length in the layout: it stops a clearance short of the far
         edge, so the part can leave its end
-        (:func:`feederplan.planning.layout.drawn_fence_length`).
+        (:func:`feederplan.planning.belt.drawn_fence_length`).
     tau_range : (float, float)
         Effective force directions over the friction range.
     orientations : tuple of float
@@ -168,6 +182,10 @@ class ConveyorStep:
     margin : float
         Smallest distance from a possible orientation to a funnel boundary
         (inf for the first fence, which takes any orientation).
+    tail : bool
+        The fence ends in a curved tail that turns it to run with the belt
+        (:mod:`feederplan.planning.belt`): the part leaves with its resting
+        edge along the belt.
     """
 
     side: str
@@ -177,6 +195,7 @@ class ConveyorStep:
     tau_range: tuple
     orientations: tuple = ()
     margin: float = np.inf
+    tail: bool = False
 
     direction_margin = np.inf
 
@@ -184,6 +203,21 @@ class ConveyorStep:
     def offset(self) -> float:
         """World angle (radians) of the fence's frame: pi - beta (left), beta (right)."""
         return float(np.pi - self.beta if self.side == "left" else self.beta)
+
+    @property
+    def exit_offset(self) -> float:
+        """World angle (radians) of the frame the part leaves the fence in: its own
+        (:attr:`offset`) for a straight fence; with a tail, that of a fence along the
+        belt (pi on the left, 0 on the right)."""
+        if not self.tail:
+            return self.offset
+        return float(np.pi if self.side == "left" else 0.0)
+
+    @property
+    def tail_turn(self) -> float:
+        """The rotation (radians, anticlockwise positive) the tail gives the part: +beta on
+        the left, -beta on the right, 0 without a tail."""
+        return float(wrap(self.exit_offset - self.offset + np.pi) - np.pi)
 
     @property
     def push_direction(self) -> float:
@@ -201,9 +235,12 @@ class ConveyorStep:
 
     def to_dict(self) -> dict:
         """The fence in a plan file (degrees; lengths in the part's units)."""
-        return {"side": self.side, "beta_deg": deg(self.beta), "fence_length": float(self.fence_length),
-                "drawn_length": float(self.drawn_length),
-                "orientations_deg": [deg(o) for o in self.orientations], "margin_deg": deg(self.margin)}
+        d = {"side": self.side, "beta_deg": deg(self.beta), "fence_length": float(self.fence_length),
+             "drawn_length": float(self.drawn_length),
+             "orientations_deg": [deg(o) for o in self.orientations], "margin_deg": deg(self.margin)}
+        if self.tail:
+            d["tail"] = True
+        return d
 
     @classmethod
     def from_dict(cls, data: dict, *, where: str, friction: Friction, belt_width: float,
@@ -218,7 +255,10 @@ class ConveyorStep:
         if not 0 < beta < 0.5 * np.pi:
             raise ConfigError(f"{where}.beta_deg: expected an angle strictly between 0 and 90, "
                               f"got {np.degrees(beta):g}")
-        return cls.make(side, beta, friction, belt_width, part_size,
+        tail = data.get("tail", False)
+        if not isinstance(tail, bool):
+            raise ConfigError(f"{where}.tail: expected true or false, got {tail!r:.40}")
+        return cls.make(side, beta, friction, belt_width, part_size, tail=tail,
                         orientations=orientations_from_dict(data, where))
 
 
@@ -237,7 +277,8 @@ class ConveyorModel(FeederModel):
     step_type = ConveyorStep
     settings = (Setting("beta_deg", "beta_range", "angle range", (0.0, 90.0)),
                 Setting("alternate", "alternate", "bool"),
-                Setting("belt_width", "belt_width", "length"))
+                Setting("belt_width", "belt_width", "length"),
+                Setting("tails", "tails", "bool"))
     bitmap = True
     uses_belt = True
     range_search_exhaustive = False
@@ -250,7 +291,8 @@ class ConveyorModel(FeederModel):
     def search(self, part, vote, friction, spec, *, where="feeder", bounds=None):
         sides = self._sides(part, vote, friction, spec, bounds)
         try:
-            fp = fence_plan(sides, alternate=spec.alternate, min_margin=spec.min_margin, max_length=spec.max_length)
+            fp = fence_plan(sides, alternate=spec.alternate, min_margin=spec.min_margin, max_length=spec.max_length,
+                            exits=tail_exits(spec))
         except NoPlanError as err:
             if friction.is_range and err.reason == "stuck":
                 # the union over the range may hold orientations no single mu reaches: arcs are
@@ -265,12 +307,13 @@ class ConveyorModel(FeederModel):
             beta = np.pi - st.offset if st.side == "left" else st.offset
             steps.append(ConveyorStep.make(st.side, beta, friction, spec.belt_width, part.size,
                                            orientations=tuple(float(v) for v in st.orientations),
-                                           margin=st.margin))
+                                           margin=st.margin, tail=spec.tails))
         return ModelPlan(tuple(steps), part.period, float(steps[-1].orientations[0]))
 
     def shortest(self, part, vote, friction, spec, *, bounds=None):
         sides = self._sides(part, vote, friction, spec, bounds)
-        return fence_plan(sides, alternate=spec.alternate, min_margin=spec.min_margin, lengths_only=True).length
+        return fence_plan(sides, alternate=spec.alternate, min_margin=spec.min_margin, lengths_only=True,
+                          exits=tail_exits(spec)).length
 
     def _sides(self, part, vote, friction, spec, bounds):
         return fence_sides(vote, part.period, friction, spec.beta_range, 0.0 if bounds is None else bounds.tau,
@@ -278,10 +321,10 @@ class ConveyorModel(FeederModel):
 
     def bitmap_step(self, part, action, friction, spec):
         side, beta = action
-        return ConveyorStep.make(side, beta, friction, spec.belt_width, part.size)
+        return ConveyorStep.make(side, beta, friction, spec.belt_width, part.size, tail=spec.tails)
 
     def shift(self, previous, step):
-        return (0.0 if previous is None else previous.offset) - step.offset
+        return (0.0 if previous is None else previous.exit_offset) - step.offset
 
     def step_function(self, part, vote, step, mu):
         theta = math.atan(mu)
@@ -299,8 +342,8 @@ class ConveyorModel(FeederModel):
         return (*resting_edge(vote, period, final, *step.tau_range, tol), None)
 
     def world_orientation(self, plan) -> float:
-        """The part's world orientation after the last fence (radians)."""
-        return float(wrap(plan.final + plan.steps[-1].offset))
+        """The part's world orientation after the last fence (radians), its tail included."""
+        return float(wrap(plan.final + plan.steps[-1].exit_offset))
 
     def columns(self, plan):
         return (Column("side", 5, lambda s: s.side), Column("beta", 8, lambda s: f"{np.degrees(s.beta):.2f}"),
@@ -316,4 +359,22 @@ class ConveyorModel(FeederModel):
         return {"world_orientation_deg": deg(self.world_orientation(plan))}
 
     def plan_extras(self, plan):
-        return {"belt_width": float(plan.belt_width)}
+        return {"belt_width": float(plan.belt_width), "belt": self.belt_check(plan).to_dict()}
+
+    def belt_check(self, plan):
+        """The design against the belt: departures, push distances, belt width (:mod:`feederplan.planning.belt`)."""
+        from .belt import belt_check
+
+        return belt_check(plan)
+
+    def warnings(self, plan):
+        chk = self.belt_check(plan)
+        lines = chk.warnings(plan.part.units)
+        from .belt import tails
+
+        tl = [t for t in tails(plan) if t is not None]
+        if tl:
+            lines.append("curved tails (radius, arc length): " + ", ".join(
+                f"fence {k + 1}: {t.radius:.4g}, {t.length:.4g} {plan.part.units}".rstrip()
+                for k, t in enumerate(tails(plan)) if t is not None))
+        return tuple(lines)

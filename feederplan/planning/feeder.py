@@ -49,7 +49,7 @@ def feeder_keys() -> tuple:
     Examples
     --------
     >>> feeder_keys()
-    ('model', 'delta_deg', 'beta_deg', 'alternate', 'belt_width', 'max_length', 'min_margin_deg')
+    ('model', 'delta_deg', 'beta_deg', 'alternate', 'belt_width', 'tails', 'max_length', 'min_margin_deg')
     """
     keys = [COMMON_KEYS[0]]
     for m in registered_models():
@@ -110,6 +110,9 @@ class FeederSpec:
         Conveyor fences alternate left/right.
     belt_width : float or None
         Belt width in the part's units (default: 4 x the part's size).
+    tails : bool
+        Conveyor fences end in curved tails that turn the part, aligned,
+        until its resting edge runs with the belt (:mod:`feederplan.planning.belt`).
     max_length : int or None
         Longest plan wanted; None (the default) for no limit: the optimum
         decides the length.
@@ -132,6 +135,7 @@ class FeederSpec:
     beta_range: tuple | None = None
     alternate: bool = True
     belt_width: float | None = None
+    tails: bool = False
     max_length: int | None = None
     min_margin: float = 0.0
 

@@ -74,6 +74,18 @@ margin required, so the best margin of a state is not one number. The
 fence angles along the chosen design are then set by a second bisection
 that maximises its smallest shift margin.
 
+Curved tails
+------------
+A fence with a curved tail (:mod:`feederplan.planning.belt`) does not leave
+the part aligned with itself: the tail turns until it runs with the belt
+and the part, kept aligned, leaves with its resting edge along the belt.
+The part then leaves every fence of a side at one exit offset (pi on the
+left, 0 on the right), whatever that fence's angle, and the shift into
+fence k is ``exit_{k-1} - o_k``: each offset takes part in one shift only.
+The search is the same with F replaced by the exit offset in each
+transition (so a state's own offsets no longer constrain what follows),
+and every argument above holds unchanged.
+
 References
 ----------
 .. [1] R.-P. Berretty, K. Goldberg, M. H. Overmars, A. F. van der Stappen,
@@ -222,7 +234,7 @@ class _Graph:
     (arc, shift).
     """
 
-    def __init__(self, sides: dict, alternate: bool):
+    def __init__(self, sides: dict, alternate: bool, exits: Optional[dict] = None):
         self.sides = list(sides.values())
         self.names = [s.name for s in self.sides]
         self.ns = len(self.sides)
@@ -231,6 +243,8 @@ class _Graph:
         self.alternate = alternate
         self.O0 = np.array([s.offsets[0] for s in self.sides])
         self.O1 = np.array([s.offsets[1] for s in self.sides])
+        #: with curved tails, the offset each side's fence leaves the part at (None: its own offset)
+        self.exits = None if exits is None else np.array([exits[s.name] for s in self.sides])
         self.thin = bool(np.all(self.O1 - self.O0 <= OFFSET_TOL))
         n_arcs = self.ns * self.N * self.N * self.ns
         self.seg_start = np.full(n_arcs, -1, np.int64)
@@ -340,6 +354,18 @@ class _Graph:
         return row, c0, c1, na - shift, nb - shift
 
     # ---- transitions
+    def _leaving(self, front: KeyedIntervals, rows) -> tuple:
+        """(lo, hi) of the offsets the part leaves the fences of ``front[rows]`` at.
+
+        A straight fence leaves the part aligned with itself: its own offsets.
+        A fence with a curved tail turns the part until the resting edge runs
+        with the belt, whatever the fence's angle: the side's exit offset.
+        """
+        if self.exits is None:
+            return front.lo[rows], front.hi[rows]
+        e = self.exits[front.key[rows] // (self.N * self.N)]
+        return e, e.copy()
+
     def expand(self, front: KeyedIntervals, margin: float, goals_only: bool = False) -> _Children:
         """Every transition of every interval of ``front`` to the next fence, shifts ``margin`` inside their cells.
 
@@ -364,7 +390,7 @@ class _Graph:
             self._ensure(arc)
         P = self.P
         O0, O1 = self.O0[d], self.O1[d]
-        f0, f1 = front.lo[i], front.hi[i]
+        f0, f1 = self._leaving(front, i)
         A0, A1 = f0 - O1, f1 - O0
         kmin = np.floor(A0 / P).astype(np.int64) - 1
         kmax = np.floor(A1 / P).astype(np.int64)
@@ -384,8 +410,9 @@ class _Graph:
         u1 = np.minimum(c1 + base - margin, A1)
         row = r[w]
         ii, dd = i[row], d[row]
-        g0 = np.maximum(self.O0[dd], front.lo[ii] - u1)
-        g1 = np.minimum(self.O1[dd], front.hi[ii] - u0)
+        f0, f1 = f0[row], f1[row]
+        g0 = np.maximum(self.O0[dd], f0 - u1)
+        g1 = np.minimum(self.O1[dd], f1 - u0)
         keep = (u1 >= u0) & ((g1 - g0 > OFFSET_TOL) | (self.thin & (g1 >= g0)))
         goal = na == nb
         if goals_only:
@@ -453,8 +480,11 @@ def _prune(graph: _Graph, layers: _Layers) -> list:
         ch, front = layers.children[d], layers.fronts[d]
         x, row, _ = intersect(ch.offsets, useful[d + 1], thin=thin)
         p = ch.parent[row]
-        lo = np.maximum(front.lo[p], x.lo + ch.u0[row])
-        hi = np.minimum(front.hi[p], x.hi + ch.u1[row])
+        if graph.exits is None:
+            lo = np.maximum(front.lo[p], x.lo + ch.u0[row])
+            hi = np.minimum(front.hi[p], x.hi + ch.u1[row])
+        else:       # a tail: every offset of the fence leaves the part alike
+            lo, hi = front.lo[p], front.hi[p]
         ok = (hi - lo > OFFSET_TOL) | (thin & (hi >= lo))
         useful[d] = union(keyed(front.key[p[ok]], lo[ok], hi[ok]), thin=thin)
     return useful
@@ -486,8 +516,14 @@ def _path(graph: _Graph, fronts: list, children: list):
         ch, front = children[d], fronts[d]
         rows = np.flatnonzero(ch.key == key)
         p = ch.parent[rows]
-        lo = np.maximum(front.lo[p], o + ch.u0[rows])
-        hi = np.minimum(front.hi[p], o + ch.u1[rows])
+        if graph.exits is None:
+            lo = np.maximum(front.lo[p], o + ch.u0[rows])
+            hi = np.minimum(front.hi[p], o + ch.u1[rows])
+        else:       # a tail: the shift is exit - o whatever this fence's offset
+            e = graph.exits[front.key[p] // (graph.N * graph.N)]
+            inside = (e - ch.u1[rows] <= o) & (o <= e - ch.u0[rows])
+            lo = np.where(inside, front.lo[p], np.inf)
+            hi = np.where(inside, front.hi[p], -np.inf)
         if not len(rows) or not np.any(hi >= lo):
             raise InternalError("the fence search lost the path to its goal")
         best = int(np.argmax(hi - lo))
@@ -501,17 +537,31 @@ def _path(graph: _Graph, fronts: list, children: list):
 
 
 def _path_offsets(graph: _Graph, sides: list, cells: list):
-    return path_offsets([(graph.O0[s], graph.O1[s]) for s in sides], cells)
+    exits = None if graph.exits is None else [float(graph.exits[s]) for s in sides]
+    return path_offsets([(graph.O0[s], graph.O1[s]) for s in sides], cells, exits)
 
 
-def path_offsets(O: list, cells: list):
+def path_offsets(O: list, cells: list, exits: Optional[list] = None):
     """Concrete offsets along a path, maximising the smallest shift margin (bisection).
 
     ``O`` holds each fence's allowed offsets (lo, hi), ``cells`` each shift's
     event-free cell (lo, hi) (the first is unused); returns (offsets,
-    shifts, margins), the first margin inf.
+    shifts, margins), the first margin inf. With curved tails, ``exits``
+    holds the offset each fence leaves the part at (the shift into fence k
+    is then ``exits[k - 1] - o_k``, and each offset is set on its own).
+
+    Examples
+    --------
+    >>> o, a, m = path_offsets([(0.1, 0.5), (0.2, 0.6)], [(0, 0), (-0.3, 0.1)], exits=[0.0, 0.0])
+    >>> [round(v, 6) for v in o], round(a[1], 6), round(m[1], 6)
+    ([0.3, 0.2], -0.2, 0.1)
     """
     n = len(O)
+
+    def leaving(R, k):
+        if exits is None:
+            return R[k]
+        return exits[k], exits[k]
 
     def forward(mm):
         R = [O[0]]
@@ -519,8 +569,9 @@ def path_offsets(O: list, cells: list):
             c0, c1 = cells[k][0] + mm, cells[k][1] - mm
             if c1 < c0:
                 return None
-            lo = max(R[-1][0] - c1, O[k][0])
-            hi = min(R[-1][1] - c0, O[k][1])
+            f0, f1 = leaving(R, k - 1)
+            lo = max(f0 - c1, O[k][0])
+            hi = min(f1 - c0, O[k][1])
             if hi < lo:
                 return None
             R.append((lo, hi))
@@ -545,16 +596,21 @@ def path_offsets(O: list, cells: list):
     o[-1] = 0.5 * (R[-1][0] + R[-1][1])
     for k in range(n - 1, 0, -1):
         c0, c1 = cells[k][0] + mm, cells[k][1] - mm
-        lo = max(R[k - 1][0], o[k] + c0)
-        hi = min(R[k - 1][1], o[k] + c1)
+        if exits is None:
+            lo = max(R[k - 1][0], o[k] + c0)
+            hi = min(R[k - 1][1], o[k] + c1)
+        else:
+            lo, hi = R[k - 1]
         o[k - 1] = 0.5 * (lo + hi)
-    alphas = [0.0] + [o[k - 1] - o[k] for k in range(1, n)]
+    left = o if exits is None else exits
+    alphas = [0.0] + [left[k - 1] - o[k] for k in range(1, n)]
     margins = [np.inf] + [min(alphas[k] - cells[k][0], cells[k][1] - alphas[k]) for k in range(1, n)]
     return o, alphas, margins
 
 
 def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
-               max_length: Optional[int] = None, lengths_only: bool = False) -> FencePlan:
+               max_length: Optional[int] = None, lengths_only: bool = False,
+               exits: Optional[dict] = None) -> FencePlan:
     """The shortest fence design with the largest smallest margin.
 
     Parameters
@@ -572,6 +628,10 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
         Longest design wanted (None: no limit, the optimum decides).
     lengths_only : bool
         Stop at the length: return a :class:`~feederplan.planning.arcs.PlanLength`.
+    exits : dict, optional
+        ``{"left": o, "right": o}``: fences with curved tails, which leave the
+        part at the offset o of their side whatever their own (see
+        :mod:`feederplan.planning.belt`); None for straight fences.
 
     Raises
     ------
@@ -594,7 +654,7 @@ def fence_plan(sides: dict, *, alternate: bool = True, min_margin: float = 0.0,
     if not S:
         raise NoPlanError("no plan exists: the part rolls along every fence (no stable orientation)",
                           reason="rolls")
-    graph = _Graph(S, alternate)
+    graph = _Graph(S, alternate, exits)
     floor = max(float(min_margin), MARGIN_EPS)
     layers, found = _search(graph, floor, max_length)
     explored = layers.explored

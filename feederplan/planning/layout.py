@@ -30,6 +30,7 @@ import numpy as np
 
 from ..mechanics.funnels import push_function
 from ..mechanics.vote import vote_curve, wrap
+from .belt import drawn_fence_length, fence_clearance, tails
 
 __all__ = ["START_ORIENTATION", "rotation", "fence_clearance", "drawn_fence_length", "layout_geometry"]
 
@@ -50,39 +51,73 @@ def rotation(angle):
     return np.array([[c, -s], [s, c]])
 
 
-def fence_clearance(part_size: float, belt_width: float) -> float:
-    """How far short of the far edge of the belt a fence stops (the part's units), so the part can leave its end."""
-    return float(min(max(1.3 * part_size, 0.12 * belt_width), 0.45 * belt_width))
+#: Points per radian of a curved tail's polyline.
+TAIL_POINTS_PER_RAD = 24
 
 
-def drawn_fence_length(beta: float, belt_width: float, part_size: float) -> float:
-    """A fence's length in the layout: from its edge of the belt to a clearance short of the far edge.
+def tail_polyline(end, d, n, radius: float, turn: float) -> np.ndarray:
+    """The points (k, 2) of a curved tail after a fence's straight ``end``: a circular arc of
+    ``radius`` tangent to the fence direction ``d`` there, turning by ``turn`` (radians,
+    anticlockwise positive) away from the part's side ``n``; ``end`` itself is not included.
 
     Examples
     --------
-    >>> round(drawn_fence_length(np.pi / 2, 8.0, 2.0), 6)     # a 2-unit part on a belt 8 wide
-    5.4
+    >>> p = tail_polyline(np.array([0.0, 0.0]), np.array([0.0, -1.0]), np.array([-1.0, 0.0]), 1.0, np.pi / 2)
+    >>> p[-1].round(12).tolist()                 # a quarter turn from heading -y to heading +x
+    [1.0, -1.0]
     """
-    return float((belt_width - fence_clearance(part_size, belt_width)) / np.sin(beta))
+    k = max(2, int(np.ceil(abs(turn) * TAIL_POINTS_PER_RAD)))
+    centre = np.asarray(end, float) - radius * np.asarray(n, float)
+    psi = np.linspace(0.0, turn, k + 1)[1:]
+    c, s = np.cos(psi), np.sin(psi)
+    nx, ny = n
+    return centre + radius * np.column_stack([c * nx - s * ny, s * nx + c * ny])
 
 
 def _fence_geometry(plan, gap):
-    """Start, end, direction, upstream normal and drawn length of every fence."""
+    """Start, end, direction, upstream normal, drawn length and curved tail of every fence.
+
+    Each fence is a dict: ``start``, ``end`` (its straight section), ``d``
+    (unit, downstream), ``n`` (unit normal to the part's side), ``length``
+    (straight), ``sgn`` (+1 left, -1 right), ``tail`` (k, 2) points of its
+    curved tail after ``end`` (k = 0 without), ``turn`` (the tail's signed
+    turn, radians), ``radius`` and ``centre`` of the tail's arc.
+
+    A fence with a tail (:mod:`feederplan.planning.belt`) keeps its reach
+    across the belt: its straight section is shortened by the tail's drop
+    across the belt, and the tail's arc follows it.
+    """
     W = float(plan.belt_width)
     half = 0.5 * W
     x = 0.0
     out = []
-    for st in plan.steps:
+    tls = _tails(plan)
+    for st, tl in zip(plan.steps, tls):
         b = float(st.beta)
         sgn = 1.0 if st.side == "left" else -1.0
         length = float(st.drawn_length)
+        if tl is not None:
+            length = max(length - tl.drop / np.sin(b), 0.0)
         start = np.array([x, sgn * half])
         d = np.array([np.cos(b), -sgn * np.sin(b)])          # along the fence, downstream
         normal = np.array([-np.sin(b), -sgn * np.cos(b)])    # the side the part is on
         end = start + length * d
-        out.append(dict(start=start, end=end, d=d, n=normal, length=length, sgn=sgn))
-        x = float(end[0]) + gap
+        if tl is None:
+            tail, turn, radius = np.zeros((0, 2)), 0.0, 0.0
+        else:
+            tail, turn, radius = tail_polyline(end, d, normal, tl.radius, tl.turn), tl.turn, tl.radius
+        last = tail[-1] if len(tail) else end
+        out.append(dict(start=start, end=end, d=d, n=normal, length=length, sgn=sgn, tail=tail, turn=turn,
+                        radius=radius, centre=end - radius * normal))
+        x = float(last[0]) + gap
     return out
+
+
+def _tails(plan):
+    """Each step's tail (None without one)."""
+    if not any(getattr(st, "tail", False) for st in plan.steps):
+        return [None] * len(plan.steps)
+    return list(tails(plan))
 
 
 def layout_geometry(plan, start):
@@ -120,7 +155,15 @@ def layout_geometry(plan, start):
         com = line0 + s_end * f["d"]
         path += [tuple(line0 + s_hit * f["d"]), tuple(com)]
         ghosts.append((omega, com))
+        if len(f["tail"]):      # the tail turns the part, aligned, to run with the belt
+            omega = float(wrap(omega + f["turn"]))
+            q = body @ rotation(omega).T
+            n_out = np.array([0.0, -f["sgn"]])
+            height = -float((q @ n_out).min())
+            com = f["tail"][-1] + height * n_out - np.array([float(q[:, 0].max()) + 0.04 * size, 0.0])
+            path.append(tuple(com))
+            ghosts.append((omega, com))
         y = float(com[1])
-    x_exit = float(max(f["end"][0] for f in fences)) + 2.2 * size
+    x_exit = float(max(f["tail"][-1][0] if len(f["tail"]) else f["end"][0] for f in fences)) + 2.2 * size
     path.append((x_exit, y))
     return fences, np.array(path), ghosts, (x0 - 1.8 * size, x_exit + 1.6 * size)

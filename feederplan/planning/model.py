@@ -237,6 +237,10 @@ class FeederModel(abc.ABC):
         """Model-specific top-level keys of the plan's JSON."""
         return {}
 
+    def warnings(self, plan) -> tuple:
+        """Model-specific warnings about the plan in the hardware (lines ``solve`` prints)."""
+        return ()
+
     def step_from_dict(self, data: dict, *, where: str, friction, belt_width: float, part_size: float):
         """A typed step from its ``to_dict`` form (raises ConfigError naming the key ``where``)."""
         return self.step_type.from_dict(data, where=where, friction=friction, belt_width=belt_width,
