@@ -560,15 +560,17 @@ def _conveyor_plan(vote, friction, spec, k, P, h, beta_step, cap, grid):
     betas = jb * h
     tl, th = friction.theta_lo, friction.theta_hi
     ext = _extrema(vote)
-    sides, maps, offs = [], [], []
-    for side, (t0, t1), off in (("left", (0.5 * np.pi - th, 0.5 * np.pi - tl), (n // 2 - jb) % P),
-                                ("right", (0.5 * np.pi + tl, 0.5 * np.pi + th), jb % P)):
+    sides, maps, offs, outs = [], [], [], []
+    for side, (t0, t1), off, out in (("left", (0.5 * np.pi - th, 0.5 * np.pi - tl), (n // 2 - jb) % P, n // 2),
+                                     ("right", (0.5 * np.pi + tl, 0.5 * np.pi + th), jb % P, 0)):
         taus, sweeps = _tau_samples(vote, ext, t0, t1, h)
         mp = _action_map(vote, taus, k, P, sweeps)
         if mp is not None:
             sides.append(side)
             maps.append(mp)
             offs.append(off)
+            # the part leaves a straight fence aligned with it, a curved tail along the belt
+            outs.append(np.full(len(jb), out % P) if spec.tails else off)
     if not maps:
         raise NoPlanError("bitmap planner: every fence rolls the part (or never turns it)", reason="rolls")
     mid = len(jb) // 2
@@ -588,7 +590,7 @@ def _conveyor_plan(vote, friction, spec, k, P, h, beta_step, cap, grid):
     order = np.argsort(np.abs(np.arange(B) - mid), kind="stable")       # central betas first
     for i, mp in enumerate(maps):
         for s0, c0 in zip(*mp.first_arcs()):                              # every gap
-            w = (s0 + offs[i][order]) % P
+            w = (s0 + outs[i][order]) % P
             u, first = np.unique(w, return_index=True)
             new = c0 < best[i, u]
             u, first = u[new], first[new]
@@ -620,7 +622,7 @@ def _conveyor_plan(vote, friction, spec, k, P, h, beta_step, cap, grid):
                 break
             lo = widest.lo[i][rel]
             cnt = np.minimum(widest.hi[i][end] - lo + 1, P)
-            start = (lo + offs[i][None, :]) % P
+            start = (lo + outs[i][None, :]) % P
             # the smallest arc per world start cell
             flat_s, flat_c = start.ravel(), cnt.ravel()
             order = np.lexsort((flat_c, flat_s))
