@@ -16,16 +16,16 @@ from dataclasses import replace
 
 import numpy as np
 import pytest
+from shared import ROOT, assert_one_line_error
 
 import feederplan as fp
 from feederplan.geometry.tolerance import Tolerance
 from feederplan.mechanics.funnels import push_function
-from feederplan.planning.belt import FIRST_MARGIN, belt_check, departures, push_lengths, tails
+from feederplan.planning.belt import FIRST_MARGIN, TAIL_END, belt_check, departures, push_lengths, tails
+from feederplan.planning.conveyor import tail_exits_offset
 from feederplan.planning.layout import START_ORIENTATION, layout_geometry
 from feederplan.readwrite.config import load_part_file
 from feederplan.readwrite.plan_file import plan_from_dict
-
-from shared import ROOT, assert_one_line_error
 
 POLYGONS = ("rectangle", "l-bracket", "right-triangle", "trapezoid", "off-centre", "hexagon", "thin-l")
 
@@ -47,7 +47,7 @@ def _world_trip(plan, omegas):
     for st in plan.steps:
         p = push_function(vote, float(st.tau_range[0]))
         o = math.pi - st.beta if st.side == "left" else st.beta
-        out = (math.pi if st.side == "left" else 0.0) if st.tail else o
+        out = tail_exits_offset(st.side) if st.tail else o
         w = np.mod(p(np.mod(w - o, 2 * math.pi)) + out, 2 * math.pi)
     return w
 
@@ -58,7 +58,8 @@ def _brute_length(part, mu, beta_range, limit, step_deg=0.5):
     theta = math.atan(mu)
     P = part.period
     funcs = {"left": push_function(vote, 0.5 * math.pi - theta), "right": push_function(vote, 0.5 * math.pi + theta)}
-    exits = {"left": math.pi, "right": 0.0}
+    exits = {side: tail_exits_offset(side) for side in funcs}
+    floor = 0.5 * TAIL_END          # the exit is known to within TAIL_END / 2
     betas = np.radians(np.arange(math.degrees(beta_range[0]), math.degrees(beta_range[1]) + 1e-9, step_deg))
 
     def key(values):
@@ -78,7 +79,10 @@ def _brute_length(part, mu, beta_range, limit, step_deg=0.5):
                     continue
                 offs = math.pi - betas if new == "left" else betas
                 for o in offs:
-                    out = funcs[new](np.mod(np.asarray(world) - o, 2 * math.pi)) + exits[new]
+                    rel = np.mod(np.asarray(world) - o, 2 * math.pi)
+                    if np.any(funcs[new].margin(rel) < floor):
+                        continue
+                    out = funcs[new](rel) + exits[new]
                     k = (new, key(out))
                     if k not in seen:
                         seen.add(k)
@@ -87,8 +91,11 @@ def _brute_length(part, mu, beta_range, limit, step_deg=0.5):
     return None
 
 
-@pytest.mark.parametrize("name", ["rectangle", "l-bracket", "trapezoid", "off-centre", "hexagon"])
-@pytest.mark.parametrize("mu", [0.0, 0.3])
+TAILED = [("rectangle", 0.0), ("rectangle", 0.3), ("l-bracket", 0.0), ("trapezoid", 0.0), ("trapezoid", 0.3),
+          ("off-centre", 0.0), ("off-centre", 0.3), ("hexagon", 0.3), ("right-triangle", 0.0)]
+
+
+@pytest.mark.parametrize("name, mu", TAILED)
 def test_tailed_designs_orient_every_start(name, mu):
     plan = _plan(name, mu)
     assert all(st.tail for st in plan.steps)
@@ -100,8 +107,7 @@ def test_tailed_designs_orient_every_start(name, mu):
     assert np.mean(np.abs(d) < 1e-6) > 0.995
 
 
-@pytest.mark.parametrize("name", ["rectangle", "l-bracket", "trapezoid", "off-centre"])
-@pytest.mark.parametrize("mu", [0.0, 0.3])
+@pytest.mark.parametrize("name, mu", [t for t in TAILED if t[0] != "hexagon"])
 def test_tailed_length_is_the_shortest(name, mu):
     """No design on a 0.5 deg grid of fence angles is shorter than the exact planner's, and the grid
     finds one as short (the planner's windows are wide enough here)."""
@@ -113,20 +119,23 @@ def test_tailed_length_is_the_shortest(name, mu):
 
 
 def test_tails_change_the_exit_and_agree_with_the_bitmap_planner():
-    part, spec = _spec("l-bracket")
+    part, spec = _spec("trapezoid")
     exact = fp.solve(part, fp.Friction(0.3), spec, n_starts=1000, tolerance=Tolerance())
     grid = fp.solve(part, fp.Friction(0.3), spec, n_starts=1000, planner="bitmap", tolerance=Tolerance())
     assert exact.length == grid.length
-    # a tail leaves the part with its resting edge along the belt: the exit is pi + final on the left
+    # a tail leaves the part with its resting edge TAIL_END / 2 from the belt's motion, on average
     last = exact.steps[-1]
-    want = (math.pi if last.side == "left" else 0.0) + exact.final
+    want = tail_exits_offset(last.side) + exact.final
     assert abs(math.remainder(exact.feeder.world_orientation(exact) - want, 2 * math.pi)) < 1e-9
 
 
-def test_a_part_with_no_tailed_design_says_so():
-    part, spec = _spec("thin-l")
+@pytest.mark.parametrize("name, mu", [("thin-l", 0.3), ("l-bracket", 0.3), ("right-triangle", 0.3)])
+def test_a_part_with_no_tailed_design_says_so(name, mu):
+    """Tails fix each side's exit, so fewer shifts are possible: the search proves there is none."""
+    part, spec = _spec(name)
     with pytest.raises(fp.NoPlanError, match="no plan exists"):
-        fp.solve(part, fp.Friction(0.3), spec, n_starts=1000, tolerance=Tolerance())
+        fp.solve(part, fp.Friction(mu), spec, n_starts=1000, tolerance=Tolerance())
+    assert _brute_length(part, mu, spec.usable_beta_range(fp.Friction(mu))[0], 6) is None
 
 
 @pytest.mark.parametrize("name", ["rectangle", "l-bracket", "trapezoid", "right-triangle"])
@@ -150,9 +159,17 @@ def test_departure_room_is_what_the_next_funnels_hold(name, mu):
         assert d.covered == (d.room >= st.beta)
 
 
-def test_tails_have_no_departure_interval():
+def test_tails_leave_a_small_known_departure():
     plan = _plan("rectangle", 0.3)
-    assert [d.bound for d in departures(plan)] == [0.0, 0.0]
+    deps = departures(plan)
+    for d, st in zip(deps, plan.steps):
+        assert d.bound == pytest.approx(TAIL_END)
+        assert d.turn == pytest.approx(st.beta - TAIL_END)
+        lo, hi = d.interval           # from beta - TAIL_END to beta, in the fence's sense
+        assert (lo, hi) == pytest.approx(tuple(sorted((d.sense * (st.beta - TAIL_END), d.sense * st.beta))))
+    # the planner keeps every later fence TAIL_END / 2 inside its funnels, so the departure is covered
+    assert all(d.covered for d in deps)
+    assert all(st.margin >= 0.5 * TAIL_END - 1e-9 for st in plan.steps[1:])
 
 
 def test_the_narrowest_belt_is_enough_and_no_narrower_one():
@@ -180,25 +197,40 @@ def test_push_distance_grows_near_a_funnel_boundary():
 
 
 @pytest.mark.parametrize("mu", [0.0, 0.3])
-def test_layout_tails_turn_the_fence_to_run_with_the_belt(mu):
+def test_layout_tails_turn_the_fence_towards_the_belt(mu):
     plan = _plan("rectangle", mu)
     fences, path, ghosts, _ = layout_geometry(plan, START_ORIENTATION)
     for st, f, tl in zip(plan.steps, fences, tails(plan)):
-        tail = f["tail"]
-        assert len(tail) >= 2
-        # tangent to the fence at its straight end, along the belt at the tail's end
-        first = (tail[0] - f["end"]) / np.linalg.norm(tail[0] - f["end"])
-        last = (tail[-1] - tail[-2]) / np.linalg.norm(tail[-1] - tail[-2])
-        assert float(first @ f["d"]) > 0.99
-        assert last[0] > 0.999
-        # on the arc of the tail's radius, inside the belt
-        r = np.linalg.norm(tail - f["centre"], axis=1)
-        assert np.allclose(r, tl.radius)
+        tail = np.vstack([f["end"], f["tail"]])
+        seg = np.diff(tail, axis=0)
+        ang = np.arctan2(seg[:, 1], seg[:, 0]) * (1.0 if st.side == "right" else -1.0)   # angle to +x
+        # tangent to the fence at its straight end, turning steadily to TAIL_END
+        assert ang[0] == pytest.approx(st.beta, abs=0.05)
+        assert ang[-1] == pytest.approx(TAIL_END, abs=0.02)
+        assert np.all(np.diff(ang) < 1e-12)
+        # its length is the closed form's, and it stays inside the belt
+        assert np.linalg.norm(seg, axis=1).sum() == pytest.approx(tl.length, rel=2e-3)
         assert np.all(np.abs(tail[:, 1]) < 0.5 * plan.belt_width)
-        assert f["turn"] == pytest.approx(st.tail_turn)
+        assert f["turn"] == pytest.approx(tl.turn)
     # the part's exit orientation in the layout is the plan's
     P = plan.part.period
     assert abs(math.remainder(ghosts[-1][0] - plan.feeder.world_orientation(plan), P)) < 1e-9
+
+
+def test_a_tail_is_the_curve_the_part_is_sure_to_follow():
+    """Along the tail, the turn per unit slide equals the slowest rate times the advance per slide."""
+    from feederplan.planning.belt import tail_shape
+
+    beta, rate, theta = math.radians(50.0), 0.3, math.atan(0.3)
+    pts, length = tail_shape(beta, rate, theta)
+    pts = np.vstack([[0.0, 0.0], pts])
+    seg = np.diff(pts, axis=0)
+    ang = np.arctan2(seg[:, 1], seg[:, 0])
+    ds = np.linalg.norm(seg, axis=1)
+    mid = 0.5 * (ang[1:] + ang[:-1])
+    curvature = -np.diff(ang) / (0.5 * (ds[1:] + ds[:-1]))
+    want = rate * np.sin(mid) * math.cos(theta) / np.cos(mid + theta)
+    assert np.allclose(curvature, want, rtol=0.03)
 
 
 def test_plan_file_keeps_the_tails(tmp_path):
@@ -220,8 +252,8 @@ def test_solve_tails_cli(tmp_path):
     r = _run("solve", "configs/parts/rectangle.yaml", "--model", "conveyor", "--mu", "0.3", "--tails",
              "--layout", str(tmp_path / "l.dxf"))
     assert r.returncode == 0, r.stderr
-    assert "curved tails (radius, arc length)" in r.stdout
-    assert (tmp_path / "l.dxf").read_text().count("ARC") >= 2
+    assert "curved tails (length, reach across the belt" in r.stdout
+    assert (tmp_path / "l.dxf").read_text().count("SPLINE") >= 2
     r = _run("solve", "configs/parts/rectangle.yaml", "--model", "conveyor", "--mu", "0.3")
     assert "straight tip can turn the part up to 59.2 deg" in r.stdout
     r = _run("solve", "configs/parts/rectangle.yaml", "--tails")

@@ -21,18 +21,21 @@ funnel must hold the whole of that interval, one-sided; :func:`departures`
 measures the room it leaves.
 
 **Curved tails.** A tail (Brokowski, Peshkin and Goldberg 1995) continues the
-fence in a circular arc that turns it, tangentially, until it runs with the
-belt. The part's resting edge stays tangent to the arc and leaves along the
-belt, so the departure is no longer an interval but one known rotation
-(beta), which the planner takes into account (:attr:`ConveyorStep.exit_offset
-<feederplan.planning.conveyor.ConveyorStep.exit_offset>`). The arc must be
-gentle enough that the part turns with it without pivoting off the end of
-its edge: turning at the rate 1 / R per unit of slide needs the fence's
-force at a distance c from the centre of mass of at least a^2 / R (the
-slowest rotation over all support pressures within the radius a, Peshkin and
-Sanderson 1988), and that point must stay on the resting edge, upstream of
-where the force meets it. So R >= a^2 / d, d the length of resting edge
-upstream of that point (:func:`tail_radius`).
+fence in a curve that turns it, tangentially, towards the belt's motion.
+The part's resting edge stays tangent to the curve as long as the curve
+turns no faster than the part is sure to: at least c / (a^2 + c^2) per unit
+the fence advances into it, c the distance from the centre of mass to where
+the force meets the edge, which is at most d, the length of edge upstream of
+that point (Peshkin and Sanderson 1988; :func:`tail_rate`). The belt
+advances the fence into the part less and less as the fence turns towards
+its motion, so the shortest such curve (:func:`tail_shape`) can only end at
+an angle above 0: ``TAIL_END`` (5 deg). The part leaves it with its resting
+edge at ``TAIL_END`` to the belt and then turns by at most that much more
+(as off a straight tip), so its orientation after the fence is known to
+within ``TAIL_END``: the planner takes the middle of that interval as the
+fence's exit (:attr:`ConveyorStep.exit_offset
+<feederplan.planning.conveyor.ConveyorStep.exit_offset>`) and keeps every
+later fence at least ``TAIL_END / 2`` inside its funnel.
 
 **Push distance.** A fence must be long enough for the part to finish
 turning before its tip. From orientation phi the part turns at least
@@ -85,8 +88,9 @@ import numpy as np
 from ..mechanics.vote import TWO_PI, vote_curve, wrap
 from .actions import tau_set
 
-__all__ = ["fence_clearance", "drawn_fence_length", "Departure", "FenceLength", "Tail", "BeltCheck", "belt_check", "departures", "push_lengths",
-           "tail_radius", "tails", "support_radius", "INFEED", "FIRST_MARGIN"]
+__all__ = ["fence_clearance", "drawn_fence_length", "Departure", "FenceLength", "Tail", "BeltCheck",
+           "belt_check", "departures", "push_lengths", "tail_rate", "tail_shape", "tails", "support_radius",
+           "TAIL_END", "INFEED", "FIRST_MARGIN"]
 
 #: Parts arrive in this fraction of the belt's width on the first fence's side.
 INFEED = 0.5
@@ -95,6 +99,11 @@ INFEED = 0.5
 FIRST_MARGIN = np.radians(2.0)
 #: Integration step (radians) of the push distance.
 STEP = np.radians(0.05)
+#: A curved tail ends at this angle to the belt's motion (radians): turning all the way to 0 would
+#: take an infinite curve, since the belt presses the part against it less and less.
+TAIL_END = np.radians(5.0)
+#: Points of a tail's polyline.
+TAIL_POINTS = 48
 
 
 @dataclass(frozen=True)
@@ -108,11 +117,15 @@ class Departure:
     sense : int
         +1 anticlockwise (a left fence), -1 clockwise (a right fence).
     bound : float
-        The largest rotation: beta off a straight tip; 0 off a tail (whose
-        known turn the plan includes).
+        The largest rotation off the fence's end: beta off a straight tip,
+        ``TAIL_END`` off a tail.
     room : float
         How far the next fence's funnels let the part turn in ``sense``
-        and still end where the plan says (inf after the last fence).
+        from where the fence's end leaves it and still end where the plan
+        says (inf after the last fence).
+    turn : float
+        The tail's turn, beta - ``TAIL_END`` (0 for a straight fence): the
+        part turns by ``turn`` along the tail, then by up to ``bound``.
     covered : bool
         ``room >= bound``.
     """
@@ -121,10 +134,18 @@ class Departure:
     sense: int
     bound: float
     room: float
+    turn: float = 0.0
 
     @property
     def covered(self) -> bool:
         return bool(self.room >= self.bound)
+
+    @property
+    def interval(self) -> tuple:
+        """The rotation (radians, signed) from the orientation at the fence's straight end to the
+        next fence: ``sense * [turn, turn + bound]``, ordered."""
+        a, b = self.sense * self.turn, self.sense * (self.turn + self.bound)
+        return (min(a, b), max(a, b))
 
 
 @dataclass(frozen=True)
@@ -155,27 +176,44 @@ class FenceLength:
 
 @dataclass(frozen=True)
 class Tail:
-    """A fence's curved tail: a circular arc tangent to the fence at its straight end.
+    """A fence's curved tail: the shortest curve along which the part surely stays aligned.
+
+    The tail starts tangent to the fence at its straight end (angle beta to
+    the belt's motion) and turns towards the belt's motion until its angle
+    is ``TAIL_END``, its curvature at angle gamma the largest the part is
+    sure to follow (:func:`tail_shape`).
 
     Attributes
     ----------
-    radius : float
-        The arc's radius (the part's units).
-    turn : float
-        Signed rotation of the fence along the arc (radians; +beta on the left).
+    beta : float
+        The fence's angle (radians).
+    rate : float
+        The slowest turn per unit advance the part is sure of while aligned
+        (1 / length; :func:`tail_rate`).
+    points : ndarray, shape (k, 2)
+        The curve from its start (excluded), in the fence's local frame:
+        x along the belt's motion, y across the belt towards the far edge.
+    length : float
+        The curve's length.
+    sense : int
+        +1 it turns anticlockwise (a left fence), -1 clockwise.
     """
 
-    radius: float
-    turn: float
-
-    @property
-    def length(self) -> float:
-        return float(self.radius * abs(self.turn))
+    beta: float
+    rate: float
+    points: np.ndarray
+    length: float
+    sense: int
 
     @property
     def drop(self) -> float:
-        """How far the arc reaches further across the belt than the fence's straight end."""
-        return float(self.radius * (1.0 - math.cos(self.turn)))
+        """How far the tail reaches further across the belt than the fence's straight end."""
+        return float(self.points[-1, 1])
+
+    @property
+    def turn(self) -> float:
+        """The tail's signed turn (radians): from beta to ``TAIL_END``."""
+        return float(self.sense * (self.beta - TAIL_END))
 
 
 @dataclass(frozen=True)
@@ -233,7 +271,8 @@ class BeltCheck:
             return None if not math.isfinite(x) else round(float(np.degrees(x)), 6)
 
         return {"departures": [{"fence": d.index + 1, "sense": d.sense, "bound_deg": deg(d.bound),
-                                "room_deg": deg(d.room), "covered": d.covered} for d in self.departures],
+                                "turn_deg": deg(d.turn), "room_deg": deg(d.room), "covered": d.covered}
+                               for d in self.departures],
                 "lengths": [{"fence": f.index + 1, "advance": round(f.advance, 6), "needed": round(f.needed, 6),
                              "available": round(f.available, 6), "enough": f.enough} for f in self.lengths],
                 "belt_width": self.belt_width,
@@ -311,28 +350,32 @@ def _stable_at(pf, phi):
     return None
 
 
-def tail_radius(part, vote, step, friction) -> float:
-    """The smallest radius of a tail on ``step`` that keeps the part aligned, for every
-    orientation it may rest in after the step.
+def tail_rate(part, vote, step, friction) -> float:
+    """The slowest turn per unit advance a part aligned against a curved fence is sure of.
 
-    For each resting edge: d is the length of edge upstream of where the
-    fence's force meets it (the friction tilts that point downstream by h
-    tan theta, h the height of the centre of mass; the smallest theta is the
-    worst), and R = a^2 / d (see the module's docstring).
+    While the part stays aligned, the fence's force meets its resting edge
+    at a distance c from the centre of mass, and the part turns at least at
+    c / (a^2 + c^2) per unit advance (Peshkin and Sanderson). If the part
+    lags behind the curve, that point moves upstream along the edge, up to
+    its end at d, the length of edge upstream of where the force meets it
+    (the friction tilts that point downstream by h tan theta; the smallest
+    theta is the worst). The rate is sure up to c = min(d, a), so the part
+    keeps up with a curve turning at most min(d, a) / (a^2 + min(d, a)^2)
+    per unit advance, for every orientation it may rest in after the step.
 
     Examples
     --------
     >>> import feederplan as fp
     >>> rect = fp.make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
     >>> plan = fp.solve(rect, fp.Friction(0.0), fp.FeederSpec("conveyor", tails=True), n_starts=500)
-    >>> round(tail_radius(rect, fp.vote_curve(rect), plan.steps[-1], plan.friction), 4)  # a^2 = 1.25, d = 1
-    1.25
+    >>> round(tail_rate(rect, fp.vote_curve(rect), plan.steps[-1], plan.friction), 4)   # a^2 = 1.25, d = 1
+    0.4444
     """
     a = support_radius(part)
     theta = friction.theta_lo
     side = step.side
     downstream = -1.0 if side == "left" else 1.0       # the fence frame's x runs upstream on the left
-    worst = 0.0
+    rate = 1.0 / (2.0 * a)
     for phi in step.orientations:
         for pf in _functions(vote, step):
             so = _stable_at(pf, phi)
@@ -343,21 +386,57 @@ def tail_radius(part, vote, step, friction) -> float:
             on = np.abs(q[:, 1] + h) < 1e-9 * max(part.size, 1.0) + 1e-12
             xs = q[on, 0]
             foot = downstream * h * math.tan(theta)
-            up = float((xs.max() - foot) if side == "left" else (foot - xs.min()))
-            worst = max(worst, a * a / max(up, 1e-12))
-    return float(worst) if worst > 0 else float(a)
+            d = min(max(float((xs.max() - foot) if side == "left" else (foot - xs.min())), 1e-12), a)
+            rate = min(rate, d / (a * a + d * d))
+    return float(rate)
+
+
+def tail_shape(beta: float, rate: float, theta: float, end: float = TAIL_END, n: int = TAIL_POINTS):
+    """(points, length): the shortest curve turning from beta to ``end`` that the part follows.
+
+    At angle gamma to the belt's motion the belt advances the fence into the
+    part by sin(gamma) cos(theta) / cos(gamma + theta) per unit slide along
+    it (the slide is cot(gamma) - tan(theta) per unit advance), so a part
+    sure to turn ``rate`` per unit advance follows a curvature of ``rate``
+    times that. The shortest tail has exactly that curvature: with l the
+    length along it, dl / dgamma = cos(gamma + theta) / (rate cos(theta)
+    sin(gamma)), and its length is (ln(sin(beta) / sin(end)) - tan(theta)
+    (beta - end)) / rate. The points (x along the belt's motion, y across it
+    towards the far edge) are integrated in gamma.
+
+    Examples
+    --------
+    >>> pts, L = tail_shape(np.radians(40.0), 0.5, 0.0)
+    >>> round(L, 4), round(float(2 * np.log(np.sin(np.radians(40)) / np.sin(np.radians(5)))), 4)
+    (3.9962, 3.9962)
+    >>> bool(np.all(np.diff(pts[:, 0]) > 0)), pts.shape
+    (True, (48, 2))
+    """
+    g = np.linspace(beta, end, 8 * n + 1)
+    dl = np.cos(g + theta) / (rate * math.cos(theta) * np.sin(g))
+    # trapezoidal integration of the arc length and of its x and y in gamma (gamma decreasing)
+    dg = g[0] - g[1]
+    cx = 0.5 * (dl[1:] * np.cos(g[1:]) + dl[:-1] * np.cos(g[:-1])) * dg
+    cy = 0.5 * (dl[1:] * np.sin(g[1:]) + dl[:-1] * np.sin(g[:-1])) * dg
+    x, y = np.concatenate([[0.0], np.cumsum(cx)]), np.concatenate([[0.0], np.cumsum(cy)])
+    pick = np.linspace(0, len(g) - 1, n + 1).round().astype(int)[1:]
+    length = (math.log(math.sin(beta) / math.sin(end)) - math.tan(theta) * (beta - end)) / rate
+    return np.column_stack([x[pick], y[pick]]), float(length)
 
 
 def tails(plan) -> tuple:
     """Each fence's :class:`Tail` (None for a straight fence)."""
     part, vote = plan.part, vote_curve(plan.part)
+    theta = plan.friction.theta_lo
     out = []
     for st in plan.steps:
         if not getattr(st, "tail", False):
             out.append(None)
             continue
-        r = tail_radius(part, vote, st, plan.friction)
-        out.append(Tail(radius=r, turn=st.tail_turn))
+        rate = tail_rate(part, vote, st, plan.friction)
+        pts, length = tail_shape(float(st.beta), rate, theta)
+        out.append(Tail(beta=float(st.beta), rate=rate, points=pts, length=length,
+                        sense=1 if st.side == "left" else -1))
     return tuple(out)
 
 
@@ -386,14 +465,17 @@ def departures(plan) -> tuple:
     out = []
     for k, st in enumerate(steps):
         sense = 1 if st.side == "left" else -1
-        bound = 0.0 if getattr(st, "tail", False) else float(st.beta)
+        tail = getattr(st, "tail", False)
+        bound = TAIL_END if tail else float(st.beta)
+        turn = float(st.beta) - TAIL_END if tail else 0.0
         if k + 1 == len(steps):
             room = np.inf
         else:
             nxt = steps[k + 1]
-            phis = [float(wrap(o + st.exit_offset - nxt.offset)) for o in st.orientations]
+            leave = st.offset + sense * turn           # the frame the fence's end leaves the part in
+            phis = [float(wrap(o + leave - nxt.offset)) for o in st.orientations]
             room = _room(_functions(vote, nxt), phis, sense)
-        out.append(Departure(k, sense, bound, room))
+        out.append(Departure(k, sense, bound, room, turn))
     return tuple(out)
 
 
@@ -419,7 +501,9 @@ def _advances(plan, deps) -> list:
                 starts = []
                 for o in prev.orientations:
                     phi = float(wrap(o + prev.exit_offset - st.offset))
-                    ends = [phi] if not d.covered or d.bound == 0 else [phi, phi + d.sense * d.bound]
+                    ends = [phi] if not d.covered else [phi - 0.5 * d.sense * d.bound, phi + 0.5 * d.sense * d.bound]
+                    if not getattr(prev, "tail", False) and d.covered:
+                        ends = [phi, phi + d.sense * d.bound]
                     for e in ends:
                         so = pf.orientations[int(pf.funnel_index(e))]
                         lo, hi = so.funnel
@@ -454,7 +538,7 @@ def push_lengths(plan, width=None, deps=None, tls=None, advances=None) -> tuple:
     out = []
     for k, st in enumerate(plan.steps):
         slide = 1.0 / math.tan(st.beta) - math.tan(theta)
-        drop = 0.0 if tls[k] is None else tls[k].drop
+        drop = 0.0 if tls[k] is None else tls[k].drop      # the tail's reach across comes off the straight part
         out.append(FenceLength(k, advances[k], advances[k] * max(slide, 0.0), _available(plan, k, width, drop)))
     return tuple(out)
 

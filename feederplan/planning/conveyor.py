@@ -27,8 +27,8 @@ from ..mechanics.vote import VoteCurve, wrap
 from ..tolerances import FINAL_TOL
 from .actions import cached_push_function, resting_edge, tau_functions, tau_map, tau_set
 from .arcs import StepMap
+from .belt import TAIL_END, drawn_fence_length
 from .fences import fence_plan
-from .belt import drawn_fence_length
 from .model import Column, FeederModel, ModelPlan, NotProved, Setting, deg, number, orientations_from_dict
 
 __all__ = ["FenceSide", "ConveyorStep", "ConveyorModel", "fence_sides", "fence_taus", "usable_beta_range", "tail_exits",
@@ -99,18 +99,38 @@ def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: 
     return out
 
 
+def tail_exits_offset(side: str) -> float:
+    """The exit offset of a fence with a curved tail on ``side`` (radians): the tail ends at
+    TAIL_END to the belt and the part turns by up to that much more as it leaves, so the
+    middle, TAIL_END / 2 short of a fence along the belt (:mod:`feederplan.planning.belt`).
+
+    Examples
+    --------
+    >>> round(math.degrees(tail_exits_offset("left")), 6), round(math.degrees(tail_exits_offset("right")), 6)
+    (177.5, 2.5)
+    """
+    half = 0.5 * TAIL_END
+    return float(np.pi - half if side == "left" else half)
+
+
 def tail_exits(spec) -> Optional[dict]:
     """The exit offset of each side's fences when they have curved tails (None without).
 
     Examples
     --------
     >>> from feederplan.planning.feeder import FeederSpec
-    >>> tail_exits(FeederSpec("conveyor")) is None, tail_exits(FeederSpec("conveyor", tails=True))
-    (True, {'left': 3.141592653589793, 'right': 0.0})
+    >>> tail_exits(FeederSpec("conveyor")) is None, sorted(tail_exits(FeederSpec("conveyor", tails=True)))
+    (True, ['left', 'right'])
     """
     if not spec.tails:
         return None
-    return {"left": float(np.pi), "right": 0.0}
+    return {side: tail_exits_offset(side) for side in SIDES}
+
+
+def tail_margin(spec) -> float:
+    """The smallest margin of every fence after the first: the spec's, and with tails at least
+    TAIL_END / 2 (the uncertainty of the exit the planner takes)."""
+    return max(spec.min_margin, 0.5 * TAIL_END) if spec.tails else spec.min_margin
 
 
 def usable_beta_range(beta_range: Optional[tuple], friction: Friction, *, where: str = "feeder") -> tuple:
@@ -207,16 +227,17 @@ class ConveyorStep:
     @property
     def exit_offset(self) -> float:
         """World angle (radians) of the frame the part leaves the fence in: its own
-        (:attr:`offset`) for a straight fence; with a tail, that of a fence along the
-        belt (pi on the left, 0 on the right)."""
+        (:attr:`offset`) for a straight fence; with a tail, the middle of where the tail
+        leaves it, TAIL_END / 2 short of a fence along the belt (pi - TAIL_END / 2 on the
+        left, TAIL_END / 2 on the right; :mod:`feederplan.planning.belt`)."""
         if not self.tail:
             return self.offset
-        return float(np.pi if self.side == "left" else 0.0)
+        return tail_exits_offset(self.side)
 
     @property
     def tail_turn(self) -> float:
-        """The rotation (radians, anticlockwise positive) the tail gives the part: +beta on
-        the left, -beta on the right, 0 without a tail."""
+        """The rotation (radians, anticlockwise positive) the planner takes the tail to give the
+        part: beta - TAIL_END / 2 on the left, minus that on the right, 0 without a tail."""
         return float(wrap(self.exit_offset - self.offset + np.pi) - np.pi)
 
     @property
@@ -291,8 +312,8 @@ class ConveyorModel(FeederModel):
     def search(self, part, vote, friction, spec, *, where="feeder", bounds=None):
         sides = self._sides(part, vote, friction, spec, bounds)
         try:
-            fp = fence_plan(sides, alternate=spec.alternate, min_margin=spec.min_margin, max_length=spec.max_length,
-                            exits=tail_exits(spec))
+            fp = fence_plan(sides, alternate=spec.alternate, min_margin=tail_margin(spec),
+                            max_length=spec.max_length, exits=tail_exits(spec))
         except NoPlanError as err:
             if friction.is_range and err.reason == "stuck":
                 # the union over the range may hold orientations no single mu reaches: arcs are
@@ -312,7 +333,7 @@ class ConveyorModel(FeederModel):
 
     def shortest(self, part, vote, friction, spec, *, bounds=None):
         sides = self._sides(part, vote, friction, spec, bounds)
-        return fence_plan(sides, alternate=spec.alternate, min_margin=spec.min_margin, lengths_only=True,
+        return fence_plan(sides, alternate=spec.alternate, min_margin=tail_margin(spec), lengths_only=True,
                           exits=tail_exits(spec)).length
 
     def _sides(self, part, vote, friction, spec, bounds):
@@ -374,7 +395,8 @@ class ConveyorModel(FeederModel):
 
         tl = [t for t in tails(plan) if t is not None]
         if tl:
-            lines.append("curved tails (radius, arc length): " + ", ".join(
-                f"fence {k + 1}: {t.radius:.4g}, {t.length:.4g} {plan.part.units}".rstrip()
-                for k, t in enumerate(tails(plan)) if t is not None))
+            lines.append(f"curved tails (length, reach across the belt; each ends {np.degrees(TAIL_END):g} deg "
+                         "to the belt's motion): " + ", ".join(
+                             f"fence {k + 1}: {t.length:.4g}, {t.drop:.4g} {plan.part.units}".rstrip()
+                             for k, t in enumerate(tails(plan)) if t is not None))
         return tuple(lines)

@@ -51,37 +51,14 @@ def rotation(angle):
     return np.array([[c, -s], [s, c]])
 
 
-#: Points per radian of a curved tail's polyline.
-TAIL_POINTS_PER_RAD = 24
-
-
-def tail_polyline(end, d, n, radius: float, turn: float) -> np.ndarray:
-    """The points (k, 2) of a curved tail after a fence's straight ``end``: a circular arc of
-    ``radius`` tangent to the fence direction ``d`` there, turning by ``turn`` (radians,
-    anticlockwise positive) away from the part's side ``n``; ``end`` itself is not included.
-
-    Examples
-    --------
-    >>> p = tail_polyline(np.array([0.0, 0.0]), np.array([0.0, -1.0]), np.array([-1.0, 0.0]), 1.0, np.pi / 2)
-    >>> p[-1].round(12).tolist()                 # a quarter turn from heading -y to heading +x
-    [1.0, -1.0]
-    """
-    k = max(2, int(np.ceil(abs(turn) * TAIL_POINTS_PER_RAD)))
-    centre = np.asarray(end, float) - radius * np.asarray(n, float)
-    psi = np.linspace(0.0, turn, k + 1)[1:]
-    c, s = np.cos(psi), np.sin(psi)
-    nx, ny = n
-    return centre + radius * np.column_stack([c * nx - s * ny, s * nx + c * ny])
-
-
 def _fence_geometry(plan, gap):
     """Start, end, direction, upstream normal, drawn length and curved tail of every fence.
 
     Each fence is a dict: ``start``, ``end`` (its straight section), ``d``
     (unit, downstream), ``n`` (unit normal to the part's side), ``length``
     (straight), ``sgn`` (+1 left, -1 right), ``tail`` (k, 2) points of its
-    curved tail after ``end`` (k = 0 without), ``turn`` (the tail's signed
-    turn, radians), ``radius`` and ``centre`` of the tail's arc.
+    curved tail after ``end`` (k = 0 without) and ``turn`` (the tail's
+    signed turn, radians: from beta to ``belt.TAIL_END``).
 
     A fence with a tail (:mod:`feederplan.planning.belt`) keeps its reach
     across the belt: its straight section is shortened by the tail's drop
@@ -103,12 +80,11 @@ def _fence_geometry(plan, gap):
         normal = np.array([-np.sin(b), -sgn * np.cos(b)])    # the side the part is on
         end = start + length * d
         if tl is None:
-            tail, turn, radius = np.zeros((0, 2)), 0.0, 0.0
-        else:
-            tail, turn, radius = tail_polyline(end, d, normal, tl.radius, tl.turn), tl.turn, tl.radius
+            tail, turn = np.zeros((0, 2)), 0.0
+        else:       # the tail's local frame: x along the belt, y across towards the far edge
+            tail, turn = end + tl.points * np.array([1.0, -sgn]), tl.turn
         last = tail[-1] if len(tail) else end
-        out.append(dict(start=start, end=end, d=d, n=normal, length=length, sgn=sgn, tail=tail, turn=turn,
-                        radius=radius, centre=end - radius * normal))
+        out.append(dict(start=start, end=end, d=d, n=normal, length=length, sgn=sgn, tail=tail, turn=turn))
         x = float(last[0]) + gap
     return out
 
@@ -155,10 +131,11 @@ def layout_geometry(plan, start):
         com = line0 + s_end * f["d"]
         path += [tuple(line0 + s_hit * f["d"]), tuple(com)]
         ghosts.append((omega, com))
-        if len(f["tail"]):      # the tail turns the part, aligned, to run with the belt
-            omega = float(wrap(omega + f["turn"]))
+        if len(f["tail"]):      # the tail turns the part, aligned, towards the belt's motion
+            omega = float(wrap(omega + st.tail_turn))
             q = body @ rotation(omega).T
-            n_out = np.array([0.0, -f["sgn"]])
+            g = np.arctan2(*(f["tail"][-1] - f["tail"][-2])[::-1])       # the part rests on the tail's end
+            n_out = np.array([-np.sin(g), np.cos(g)]) * (1.0 if f["sgn"] < 0 else -1.0)
             height = -float((q @ n_out).min())
             com = f["tail"][-1] + height * n_out - np.array([float(q[:, 0].max()) + 0.04 * size, 0.0])
             path.append(tuple(com))

@@ -105,12 +105,9 @@ def layout_document(plan, *, start=None):
     for k, (st, f) in enumerate(zip(plan.steps, fences), start=1):
         a, b = f["start"], f["end"]
         msp.add_line(tuple(a), tuple(b), dxfattribs={"layer": "FENCES"})
-        if len(f["tail"]):      # the curved tail: a true arc, tangent to the fence at its straight end
-            radius, centre = f["radius"], f["centre"]
-            a0 = float(np.degrees(np.arctan2(*(b - centre)[::-1])))
-            a1 = a0 + float(np.degrees(f["turn"]))
-            lo, hi = (a0, a1) if a1 >= a0 else (a1, a0)
-            msp.add_arc(tuple(centre), radius, lo, hi, dxfattribs={"layer": "FENCES"})
+        if len(f["tail"]):      # the curved tail: a spline through its points, tangent to the fence
+            pts = [tuple(map(float, b))] + [tuple(map(float, q)) for q in f["tail"]]
+            msp.add_spline(pts, dxfattribs={"layer": "FENCES"})
         beta = float(np.degrees(st.beta))
         label = f"{k}: {st.side}, beta = {beta:.2f} deg, length {f['length']:.4g} {units}"
         y = f["sgn"] * (half + 0.8 * h) - (h if f["sgn"] < 0 else 0.0)
