@@ -91,7 +91,8 @@ def _brute_length(part, mu, beta_range, limit, step_deg=0.5):
     return None
 
 
-TAILED = [("rectangle", 0.0), ("rectangle", 0.3), ("l-bracket", 0.0), ("trapezoid", 0.0), ("trapezoid", 0.3),
+TAILED = [("rectangle", 0.0), ("rectangle", 0.3), ("l-bracket", 0.0), ("l-bracket", 0.3), ("trapezoid", 0.0),
+          ("trapezoid", 0.3),
           ("off-centre", 0.0), ("off-centre", 0.3), ("hexagon", 0.3), ("right-triangle", 0.0)]
 
 
@@ -129,7 +130,7 @@ def test_tails_change_the_exit_and_agree_with_the_bitmap_planner():
     assert abs(math.remainder(exact.feeder.world_orientation(exact) - want, 2 * math.pi)) < 1e-9
 
 
-@pytest.mark.parametrize("name, mu", [("thin-l", 0.3), ("l-bracket", 0.3), ("right-triangle", 0.3)])
+@pytest.mark.parametrize("name, mu", [("thin-l", 0.0), ("thin-l", 0.3), ("right-triangle", 0.3)])
 def test_a_part_with_no_tailed_design_says_so(name, mu):
     """Tails fix each side's exit, so fewer shifts are possible: the search proves there is none."""
     part, spec = _spec(name)

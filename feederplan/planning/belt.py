@@ -29,7 +29,7 @@ the force meets the edge, which is at most d, the length of edge upstream of
 that point (Peshkin and Sanderson 1988; :func:`tail_rate`). The belt
 advances the fence into the part less and less as the fence turns towards
 its motion, so the shortest such curve (:func:`tail_shape`) can only end at
-an angle above 0: ``TAIL_END`` (5 deg). The part leaves it with its resting
+an angle above 0: ``TAIL_END`` (2 deg). The part leaves it with its resting
 edge at ``TAIL_END`` to the belt and then turns by at most that much more
 (as off a straight tip), so its orientation after the fence is known to
 within ``TAIL_END``: the planner takes the middle of that interval as the
@@ -100,8 +100,10 @@ FIRST_MARGIN = np.radians(2.0)
 #: Integration step (radians) of the push distance.
 STEP = np.radians(0.05)
 #: A curved tail ends at this angle to the belt's motion (radians): turning all the way to 0 would
-#: take an infinite curve, since the belt presses the part against it less and less.
-TAIL_END = np.radians(5.0)
+#: take an infinite curve, since the belt presses the part against it less and less. 2 deg is within
+#: what a resting edge tilts on a rigid body (docs/simulation.md); 5 deg left the L-bracket at mu = 0.3
+#: without a tailed design.
+TAIL_END = np.radians(2.0)
 #: Points of a tail's polyline.
 TAIL_POINTS = 48
 
@@ -407,8 +409,8 @@ def tail_shape(beta: float, rate: float, theta: float, end: float = TAIL_END, n:
     Examples
     --------
     >>> pts, L = tail_shape(np.radians(40.0), 0.5, 0.0)
-    >>> round(L, 4), round(float(2 * np.log(np.sin(np.radians(40)) / np.sin(np.radians(5)))), 4)
-    (3.9962, 3.9962)
+    >>> round(L, 4), round(float(2 * np.log(np.sin(np.radians(40)) / np.sin(TAIL_END))), 4)
+    (5.8267, 5.8267)
     >>> bool(np.all(np.diff(pts[:, 0]) > 0)), pts.shape
     (True, (48, 2))
     """

@@ -107,7 +107,7 @@ def tail_exits_offset(side: str) -> float:
     Examples
     --------
     >>> round(math.degrees(tail_exits_offset("left")), 6), round(math.degrees(tail_exits_offset("right")), 6)
-    (177.5, 2.5)
+    (179.0, 1.0)
     """
     half = 0.5 * TAIL_END
     return float(np.pi - half if side == "left" else half)
