@@ -15,6 +15,7 @@ References
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, replace
 from typing import Optional
@@ -97,6 +98,13 @@ def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: 
         m = tau_map(vote, period, ts, label=side, grow=grow)
         out[side] = FenceSide(side, m, (float(O[0]), float(O[1])), ts.lo, ts.hi)
     return out
+
+
+@functools.lru_cache(maxsize=8)
+def _belt_check(plan):
+    from .belt import belt_check
+
+    return belt_check(plan)
 
 
 def tail_exits_offset(side: str) -> float:
@@ -383,10 +391,11 @@ class ConveyorModel(FeederModel):
         return {"belt_width": float(plan.belt_width), "belt": self.belt_check(plan).to_dict()}
 
     def belt_check(self, plan):
-        """The design against the belt: departures, push distances, belt width (:mod:`feederplan.planning.belt`)."""
-        from .belt import belt_check
+        """The design against the belt: departures, push distances, belt width (:mod:`feederplan.planning.belt`).
 
-        return belt_check(plan)
+        Kept per plan (a plan is never changed), so its table and its JSON share one check.
+        """
+        return _belt_check(plan)
 
     def warnings(self, plan):
         chk = self.belt_check(plan)
