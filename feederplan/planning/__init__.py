@@ -36,15 +36,17 @@ plan, solver
     The :class:`Plan` result, and :func:`solve`, which ties the above together.
 """
 
-from . import registry  # noqa: F401  (registers the four models)
-from .conveyor import ConveyorStep
-from .feeder import FeederSpec
-from .jaws import PushGraspStep, SqueezeStep
-from .model import FeederModel, feeder_model, model_names, registered_models
-from .plan import Plan
-from .push import PushStep
-from .solver import FrictionHint, shorter_friction, shortest_length, solve
-from .verify import Proof, Verification, prove_plan, verify_plan
+from .._lazy import lazy_exports
+
+# every name loads its module on first use, and a model's module when the model is first asked for
+# (planning.registry): a push plan imports neither the fence search nor the jaws
+__getattr__, __dir__, _ = lazy_exports(__name__, {
+    "ConveyorStep": "conveyor", "FeederSpec": "feeder", "PushGraspStep": "jaws", "SqueezeStep": "jaws",
+    "FeederModel": "model", "feeder_model": "model", "model_names": "model", "registered_models": "model",
+    "Plan": "plan", "PushStep": "push",
+    "FrictionHint": "solver", "shorter_friction": "solver", "shortest_length": "solver", "solve": "solver",
+    "Proof": "verify", "Verification": "verify", "prove_plan": "verify", "verify_plan": "verify",
+})
 
 __all__ = ["ConveyorStep", "FeederModel", "FeederSpec", "FrictionHint", "Plan", "Proof", "PushGraspStep",
            "PushStep", "SqueezeStep", "Verification", "feeder_model", "model_names", "prove_plan",

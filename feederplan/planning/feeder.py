@@ -30,7 +30,6 @@ import numpy as np
 from ..errors import ConfigError
 from ..mechanics.friction import Friction
 from ..tolerances import MAX_MIN_MARGIN_DEG
-from .conveyor import usable_beta_range
 from .model import check_model_name, feeder_model, registered_models
 
 __all__ = ["FeederSpec", "DEFAULT_DELTA_DEG", "MAX_LENGTH_LIMIT", "COMMON_KEYS", "feeder_keys",
@@ -157,6 +156,8 @@ class FeederSpec:
         >>> np.degrees(r).round(2).tolist(), note
         ([10.0, 71.3], None)
         """
+        from .conveyor import usable_beta_range  # the conveyor's module only when a conveyor is planned
+
         return usable_beta_range(self.beta_range, friction, where=where)
 
     def checked_beta_range(self, friction: Friction, *, where: str = "feeder") -> tuple:

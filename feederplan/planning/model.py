@@ -39,8 +39,9 @@ from typing import Callable, Optional
 import numpy as np
 
 from ..errors import ConfigError, close_matches
+from .registry import MODELS, load_model
 
-__all__ = ["FeederModel", "Setting", "Column", "ModelPlan", "NotProved", "register_model", "feeder_model",
+__all__ = ["FeederModel", "Setting", "Column", "ModelPlan", "NotProved", "feeder_model",
            "model_names", "registered_models", "check_model_name", "deg", "number", "orientations_from_dict"]
 
 
@@ -243,34 +244,23 @@ class FeederModel(abc.ABC):
                                         part_size=part_size)
 
 
-_REGISTRY: dict = {}
-
-
-def register_model(model: FeederModel) -> FeederModel:
-    """Add ``model`` to the registry (its name must be new)."""
-    if not model.name or model.name in _REGISTRY:
-        raise ValueError(f"register_model: a model needs a new name, got {model.name!r}")
-    _REGISTRY[model.name] = model
-    return model
-
-
 def model_names() -> tuple:
     """The registered models' names, in registration order."""
-    return tuple(_REGISTRY)
+    return tuple(MODELS)
 
 
 def registered_models() -> tuple:
-    """The registered model objects, in registration order."""
-    return tuple(_REGISTRY.values())
+    """The registered model objects, in registration order (every model's module is imported)."""
+    return tuple(load_model(name) for name in MODELS)
 
 
 def check_model_name(name, where: str = "feeder.model") -> str:
     """``name`` if it names a registered model, else a ConfigError with a did-you-mean."""
-    if isinstance(name, str) and name in _REGISTRY:
+    if isinstance(name, str) and name in MODELS:
         return name
-    near = close_matches(str(name), list(_REGISTRY), n=1)
+    near = close_matches(str(name), list(MODELS), n=1)
     hint = f" (did you mean {near[0]!r}?)" if near else ""
-    raise ConfigError(f"{where}: expected one of {', '.join(repr(m) for m in _REGISTRY)}, got {name!r}{hint}")
+    raise ConfigError(f"{where}: expected one of {', '.join(repr(m) for m in MODELS)}, got {name!r}{hint}")
 
 
 def feeder_model(name, where: str = "feeder.model") -> FeederModel:
@@ -278,7 +268,6 @@ def feeder_model(name, where: str = "feeder.model") -> FeederModel:
 
     Examples
     --------
-    >>> import feederplan.planning
     >>> feeder_model("conveyor").nouns
     ('fence', 'fences')
     >>> feeder_model("pushh")
@@ -288,7 +277,7 @@ def feeder_model(name, where: str = "feeder.model") -> FeederModel:
     """
     if isinstance(name, FeederModel):
         return name
-    return _REGISTRY[check_model_name(name, where)]
+    return load_model(check_model_name(name, where))
 
 
 def deg(x) -> Optional[float]:

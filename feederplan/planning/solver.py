@@ -34,7 +34,6 @@ from ..geometry.tolerance import Tolerance, tolerant_part
 from ..mechanics.friction import Friction
 from ..mechanics.vote import vote_curve, wrap
 from ..tolerances import FINAL_TOL
-from . import registry  # noqa: F401  (the models register themselves there)
 from .feeder import FeederSpec
 from .plan import Plan
 from .verify import CLASS_END_TOL, CLASS_STARTS, N_MU, N_STARTS, Proof, Verification, check_class, verify_plan

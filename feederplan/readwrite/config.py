@@ -72,8 +72,6 @@ OUTLINE_KEYS = ("polygon", "path", "svg", "dxf", "svg_file")
 #: the part's tolerance class).
 CAD_OPTIONS = {"dxf": ("layer", "block", "handle", "join_gap", "tolerance"), "svg_file": ("id", "join_gap", "tolerance")}
 FRICTION_KEYS = ("mu",)
-#: The ``feeder:`` keys: those every model reads and each registered model's own.
-FEEDER_KEYS = feeder_keys()
 UNITS = ("mm", "cm", "m", "in", "um")
 
 
@@ -295,7 +293,7 @@ def _setting(setting, value, where):
 def _feeder(data, where):
     if not isinstance(data, dict):
         raise ConfigError(f"{where}: expected a mapping, got {data!r:.60}")
-    _unknown(data, FEEDER_KEYS, where)
+    _unknown(data, feeder_keys(), where)     # every model's keys: each model's module is imported
     kw = {}
     if "model" in data:
         kw["model"] = check_model_name(data["model"], f"{where}.model")
