@@ -2,6 +2,7 @@
 
 Run:  python benchmarks/bench_fences.py [--sizes 200,1000,5000] [--seeds 1,2,3] [--against 8fe64a0]
                                         [--against-sizes 200,1000,5000] [--no-cli]
+      python benchmarks/bench_fences.py --startup-only --against d8a2d88 [--startup-repeat 7]
 
 This machine's speed drifts by 2x between days, so every figure is timed
 against the commit before the array fence search (``--against``, checked
@@ -19,9 +20,11 @@ the drawing taken as exact:
   planning, proof, 10000-start re-simulation, printing), best of 3;
 * **start-up**: ``python -c "import numpy, shapely"`` against ``python -m
   feederplan solve`` on the bundled rectangle (whose planning takes a few
-  milliseconds), best of 5, with bytecode written to a private cache (as
-  after ``pip install``); and, from ``python -X importtime``, every module
-  that ``solve`` imports beyond numpy and shapely, with its own time.
+  milliseconds), this checkout's and the ``--against`` commit's, the three
+  interleaved, best of 7 (``--startup-repeat``), with bytecode written to a
+  private cache (as after ``pip install``); and, from ``python -X
+  importtime``, every module that ``solve`` imports beyond numpy and
+  shapely, with its own time. ``--startup-only`` prints only this.
 
 Targets (issue 17): fence designs at least 25x faster than the earlier
 commit at 1000 vertices and 50x at 5000, push plans no slower; ``solve`` with
@@ -96,11 +99,11 @@ def run_worker(checkout, sizes, seeds, repeat_big):
     return {(r["n"], r["seed"]): r for r in map(json.loads, out.stdout.splitlines())}
 
 
-def _best_wall(cmd, repeat, env=None):
+def _best_wall(cmd, repeat, env=None, cwd=None):
     best = float("inf")
     for _ in range(repeat):
         t = time.perf_counter()
-        subprocess.run(cmd, capture_output=True, check=False, env=env)
+        subprocess.run(cmd, capture_output=True, check=False, env=env, cwd=cwd)
         best = min(best, time.perf_counter() - t)
     return best
 
@@ -121,19 +124,35 @@ def cli_times(tmp):
           f"pushes {pushes:.3f} s, ratio {fences / pushes:.2f} (target <= 1.3)")
 
 
-def startup(tmp):
+def startup(tmp, against=None, repeat=7):
+    """The start-up figure, and the modules ``solve`` imports beyond numpy and shapely.
+
+    ``against`` is ``(label, checkout)`` of an earlier commit, timed in the same rounds: each round
+    runs the bare import, this checkout's ``solve`` and the earlier one's once, so that the
+    machine's drift falls on all three alike.
+    """
     env = {k: v for k, v in os.environ.items() if k != "PYTHONDONTWRITEBYTECODE"}
     env["PYTHONPYCACHEPREFIX"] = os.path.join(tmp, "pycache")
     rect = os.path.join(ROOT, "configs", "parts", "rectangle.yaml")
     solve = [sys.executable, "-m", "feederplan", "solve", rect, "--tolerance", "0", "--com-tolerance", "0"]
-    subprocess.run(solve, capture_output=True, env=env, check=False)      # writes the bytecode
-    bare = _best_wall([sys.executable, "-c", "import numpy, shapely"], 5, env)
-    full = _best_wall(solve, 5, env)
-    print(f"\nstart-up (bytecode cached, best of 5): python -c 'import numpy, shapely' {bare:.3f} s; "
-          f"feederplan solve rectangle {full:.3f} s: {full - bare:.3f} s beyond (target <= 0.1)")
+    # (label, command, checkout): ``-m`` puts the working directory first on sys.path, so each runs in its own
+    runs = [("python -c 'import numpy, shapely'", [sys.executable, "-c", "import numpy, shapely"], ROOT),
+            ("feederplan solve rectangle, this checkout", solve, ROOT)]
+    if against is not None:
+        runs.append((f"feederplan solve rectangle, {against[0]}", solve, against[1]))
+    for _, cmd, tree in runs:
+        subprocess.run(cmd, capture_output=True, env=dict(env, PYTHONPATH=tree), cwd=tree)   # writes the bytecode
+    best = [float("inf")] * len(runs)
+    for _ in range(repeat):
+        for k, (_, cmd, tree) in enumerate(runs):
+            best[k] = min(best[k], _best_wall(cmd, 1, dict(env, PYTHONPATH=tree), tree))
+    print(f"\nstart-up (bytecode cached, best of {repeat}, the runs interleaved):")
+    for k, ((label, _, _), t) in enumerate(zip(runs, best)):
+        print(f"  {label} {t:.3f} s" + (f": {t - best[0]:.3f} s beyond (target <= 0.1)" if k else ""))
+
     def imported(cmd):
         err = subprocess.run([sys.executable, "-X", "importtime"] + cmd, capture_output=True, text=True,
-                             env=env).stderr
+                             env=dict(env, PYTHONPATH=ROOT), cwd=ROOT).stderr
         out = {}
         for line in err.splitlines():
             if "|" in line and "cumulative" not in line:
@@ -153,6 +172,27 @@ def startup(tmp):
         print(f"  {label} ({len(group)}, {total:.1f} ms): {names}")
 
 
+def in_process(sizes, seeds, against, tree, old_sizes):
+    """The fence designs and push plans of this checkout, and of ``against`` (checked out at ``tree``)."""
+    now = run_worker(ROOT, sizes, seeds, 3)
+    old = run_worker(tree, old_sizes, seeds, 1) if tree else {}
+    print(f"fence designs and push plans in process, random star polygons, mu = 0 "
+          f"(this checkout{' against ' + against if against else ''}):")
+    print(f"{'vertices':>8} {'seed':>4} {'fences':>6} {'margin deg':>10} {'fence s':>9} {'push s':>8} "
+          f"{'fence/push':>10}" + (f" {'then s':>8} {'then m':>8} {'speed-up':>8} {'push then':>9}"
+                                   if old else ""))
+    for key in sorted(now):
+        r = now[key]
+        row = (f"{r['n']:8d} {r['seed']:4d} {r['fences']:6d} {r['margin_deg']:10.4f} {r['fence_s']:9.4f} "
+               f"{r['push_s']:8.4f} {r['fence_s'] / r['push_s']:10.1f}")
+        o = old.get(key)
+        if o is not None:
+            same = "" if o["fences"] == r["fences"] else f" (then {o['fences']} fences!)"
+            row += (f" {o['fence_s']:8.3f} {o['margin_deg']:8.4f} {o['fence_s'] / r['fence_s']:7.0f}x "
+                    f"{o['push_s']:9.4f}{same}")
+        print(row, flush=True)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", default="200,1000,5000")
@@ -160,6 +200,8 @@ def main(argv=None):
     ap.add_argument("--against", default=BASELINE, help="the commit to compare with ('' for none)")
     ap.add_argument("--against-sizes", default=None, help="sizes timed on the earlier commit (default: --sizes)")
     ap.add_argument("--no-cli", action="store_true")
+    ap.add_argument("--startup-only", action="store_true", help="only the start-up figure (against --against)")
+    ap.add_argument("--startup-repeat", type=int, default=7, help="rounds of the start-up figure (best of)")
     ap.add_argument("--worker", action="store_true", help=argparse.SUPPRESS)
     ap.add_argument("--repeat-big", type=int, default=3, help=argparse.SUPPRESS)
     a = ap.parse_args(argv)
@@ -167,36 +209,22 @@ def main(argv=None):
     seeds = [int(v) for v in a.seeds.split(",")]
     if a.worker:
         return worker(sizes, seeds, a.repeat_big)
-    now = run_worker(ROOT, sizes, seeds, 3)
-    old = {}
     with tempfile.TemporaryDirectory() as tmp:
+        tree = None
         if a.against:
             tree = os.path.join(tmp, "against")
             subprocess.run(["git", "-C", ROOT, "worktree", "add", "--detach", tree, a.against],
                            check=True, capture_output=True)
-            try:
+        try:
+            if not a.startup_only:
                 old_sizes = sizes if a.against_sizes is None else [int(v) for v in a.against_sizes.split(",")]
-                old = run_worker(tree, old_sizes, seeds, 1)
-            finally:
+                in_process(sizes, seeds, a.against, tree, old_sizes)
+                if not a.no_cli:
+                    cli_times(tmp)
+            startup(tmp, (a.against, tree) if tree else None, a.startup_repeat)
+        finally:
+            if tree:
                 subprocess.run(["git", "-C", ROOT, "worktree", "remove", "--force", tree], capture_output=True)
-        print(f"fence designs and push plans in process, random star polygons, mu = 0 "
-              f"(this checkout{' against ' + a.against if a.against else ''}):")
-        print(f"{'vertices':>8} {'seed':>4} {'fences':>6} {'margin deg':>10} {'fence s':>9} {'push s':>8} "
-              f"{'fence/push':>10}" + (f" {'then s':>8} {'then m':>8} {'speed-up':>8} {'push then':>9}"
-                                       if old else ""))
-        for key in sorted(now):
-            r = now[key]
-            row = (f"{r['n']:8d} {r['seed']:4d} {r['fences']:6d} {r['margin_deg']:10.4f} {r['fence_s']:9.4f} "
-                   f"{r['push_s']:8.4f} {r['fence_s'] / r['push_s']:10.1f}")
-            o = old.get(key)
-            if o is not None:
-                same = "" if o["fences"] == r["fences"] else f" (then {o['fences']} fences!)"
-                row += (f" {o['fence_s']:8.3f} {o['margin_deg']:8.4f} {o['fence_s'] / r['fence_s']:7.0f}x "
-                        f"{o['push_s']:9.4f}{same}")
-            print(row, flush=True)
-        if not a.no_cli:
-            cli_times(tmp)
-        startup(tmp)
     shutil.rmtree(os.path.join(ROOT, "benchmarks", "__pycache__"), ignore_errors=True)
 
 
