@@ -24,7 +24,6 @@ feederplan.errors.ConfigError: --grid: expected a whole number from 2 to 200, go
 
 from __future__ import annotations
 
-import json
 import math
 import os
 
@@ -175,7 +174,12 @@ def _cmd_com_map(args):
         from ..drawing.com_map import plot_com_map
         from ..drawing.save import figure_bytes
         picture = figure_bytes(plot_com_map(m), os.path.splitext(args.output)[1][1:].lower())
-    text = json.dumps(m.to_dict(), indent=2) if args.json else _map_text(m)
+    if args.json:
+        import json
+
+        text = json.dumps(m.to_dict(), indent=2)
+    else:
+        text = _map_text(m)
     if picture is not None:
         write_atomic(args.output, picture)
         report_written(f"CoM map of {pf.part.name}", args.output)
@@ -199,6 +203,8 @@ def _run_region(args, pf, rays, jobs):
              "plan": {"file": os.fspath(args.plan), "model": plan.model, "mu": plan.friction.to_json(),
                       "length": plan.length, "final_deg": math.degrees(plan.final)},
              "current": {"com": [float(v) for v in pf.part.com]}, "region": r.to_dict()}
+        import json
+
         text = json.dumps(d, indent=2)
     else:
         text = _region_text(r, plan, args.plan)

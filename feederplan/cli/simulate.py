@@ -8,7 +8,6 @@ MuJoCo set-up is described in docs/simulation.md.
 
 from __future__ import annotations
 
-import json
 import os
 
 import numpy as np
@@ -58,6 +57,8 @@ def _cmd_simulate(args):
         sim.write_movie(pf.part, report.first_failure or report.runs[0], args.movie)
         report_written(f"movie of a {pf.part.name} run", args.movie)
     if args.json:
+        import json
+
         d = report.to_dict()
         d["plan"] = plan.to_dict()
         print(json.dumps(d, indent=2))

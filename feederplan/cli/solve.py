@@ -6,7 +6,6 @@ none (exit code 1), :func:`no_plan_json`'s object saying why.
 
 from __future__ import annotations
 
-import json
 import sys
 
 import numpy as np
@@ -64,6 +63,8 @@ def no_plan_json(part_name: str, model: str, friction, err: NoPlanError) -> str:
       "message": "no plan of at most 2 steps"
     }
     """
+    import json
+
     return json.dumps({"part": part_name, "model": model, "mu": friction.to_json(), "plan": None,
                        "length": None, "reason": err.reason, "message": str(err)}, indent=2)
 

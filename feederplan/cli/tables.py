@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import json
-
 import numpy as np
 
 from ..errors import ConfigError
@@ -13,6 +11,8 @@ __all__ = ["register"]
 
 
 def _cmd_critical(args):
+    import json
+
     from ..mechanics.vote import vote_curve
     from ..readwrite.report import critical_dict, critical_table
 
@@ -23,6 +23,8 @@ def _cmd_critical(args):
 
 
 def _cmd_stable(args):
+    import json
+
     from ..mechanics.funnels import effective_direction, push_function
     from ..mechanics.vote import vote_curve
     from ..readwrite.report import stable_dict, stable_table

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 import os
 
 import numpy as np
@@ -257,6 +256,8 @@ def plan_table(plan: Plan, hint=None) -> str:
 
 
 def plan_json(plan: Plan) -> str:
+    import json
+
     return json.dumps(plan.to_dict(), indent=2)
 
 
