@@ -54,7 +54,7 @@ from ..planning.feeder import FeederSpec, check_max_length, check_min_margin, fe
 from ..planning.model import check_model_name, registered_models
 from .cad_checks import describe_kind, dwg_error, sniff_file
 
-__all__ = ["PartFile", "load_part_file", "part_file_from_mapping", "strict_loader", "MAX_FILE_BYTES",
+__all__ = ["PartFile", "load_part_file", "part_file_from_mapping", "read_yaml", "strict_loader", "MAX_FILE_BYTES",
            "MAX_POINTS", "DEFAULT_MU"]
 
 #: Larger files are not parts.
@@ -400,13 +400,20 @@ def part_file_from_mapping(data, where: str = "part", *, base_dir: str | None = 
                     tolerance=tolerance)
 
 
-def strict_loader():
-    """A safe YAML loader that reads 1e-3 as a number and refuses duplicate keys."""
+def strict_loader(base=None):
+    """A safe YAML loader that reads 1e-3 as a number and refuses duplicate keys.
+
+    Parameters
+    ----------
+    base : type, optional
+        The safe loader it extends: ``yaml.SafeLoader`` (the default), or
+        ``yaml.CSafeLoader``, whose parser is libyaml's (see :func:`read_yaml`).
+    """
     import re
 
     import yaml
 
-    class Loader(yaml.SafeLoader):
+    class Loader(base or yaml.SafeLoader):
         pass
 
     float_re = re.compile(r"""^[-+]?(?:[0-9][0-9_]*(?:\.[0-9_]*)?|\.[0-9_]+)[eE][-+]?[0-9]+$""")
@@ -425,6 +432,42 @@ def strict_loader():
 
     Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
     return Loader
+
+
+def read_yaml(text: str):
+    """The YAML document ``text``, read by :func:`strict_loader`.
+
+    When PyYAML has libyaml, its parser reads the document (a 1000-vertex
+    outline in a tenth of the pure-Python parser's time); the resolver and
+    the constructors are the same, so is the result. A document it refuses
+    is read again by the pure-Python parser, so that what is refused, and
+    every error message, is PyYAML's own with or without libyaml.
+
+    Raises
+    ------
+    yaml.YAMLError
+        Not YAML, or a duplicate key.
+
+    Examples
+    --------
+    >>> read_yaml("mu: 1e-3")
+    {'mu': 0.001}
+    >>> read_yaml("{mu: 1, mu: 2}")
+    Traceback (most recent call last):
+    ...
+    yaml.constructor.ConstructorError: duplicate key 'mu' (each key may appear once)
+      in "<unicode string>", line 1, column 9:
+        {mu: 1, mu: 2}
+                ^
+    """
+    import yaml
+
+    if yaml.__with_libyaml__:
+        try:
+            return yaml.load(text, Loader=strict_loader(yaml.CSafeLoader))
+        except Exception:  # noqa: BLE001 - whatever libyaml refuses, the pure-Python reader decides below
+            pass
+    return yaml.load(text, Loader=strict_loader())
 
 
 #: Suffixes of part files: a YAML syntax error in one is reported as such.
@@ -489,7 +532,7 @@ def load_part_file(path) -> PartFile:
     except OSError as err:
         raise ConfigError(f"{path}: cannot read file ({err.strerror})") from None
     try:
-        data = yaml.load(text, Loader=strict_loader())
+        data = read_yaml(text)
     except yaml.MarkedYAMLError as err:
         mark = err.problem_mark
         loc = f"line {mark.line + 1}, column {mark.column + 1}: " if mark is not None else ""
