@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ..errors import ConfigError
+from .common import other_command
 
 __all__ = ["register"]
 
@@ -23,12 +24,11 @@ def _cmd_app(args):
 
 def register(sub) -> None:
     """Add ``app`` to the subparsers ``sub``."""
+    help_ = "an interactive designer in the browser (needs feederplan[app])"
+    if other_command(sub, "app", help_):
+        return
     from ..app import DEFAULT_HOST, DEFAULT_PORT
 
-    help_ = "an interactive designer in the browser (needs feederplan[app])"
-    if getattr(sub, "only", None) not in (None, "app"):
-        sub.add_parser("app", help=help_, description=help_)
-        return
     s = sub.add_parser("app", help=help_, description=help_)
     s.add_argument("parts", nargs="*", metavar="part",
                    help="part files (YAML, DXF, SVG) offered besides the bundled ones")

@@ -14,8 +14,8 @@ import numpy as np
 
 from ..errors import ConfigError
 
-__all__ = ["PICTURE_SUFFIXES", "add_part_command", "add_tolerance_options", "check_output", "load_part", "parse_mu",
-           "report_written", "save_picture", "tolerance_for"]
+__all__ = ["PICTURE_SUFFIXES", "add_part_command", "add_tolerance_options", "check_output", "load_part",
+           "other_command", "parse_mu", "report_written", "save_picture", "tolerance_for"]
 
 PICTURE_SUFFIXES = (".png", ".svg", ".pdf")
 
@@ -151,15 +151,27 @@ class _Unused:
         return None
 
 
+def other_command(sub, name: str, help: str) -> bool:
+    """Whether ``sub.only`` names a command other than ``name`` (the one on the command line).
+
+    If so, ``name`` is only noted with its help in ``sub.unbuilt``: the caller
+    builds none of its parser, and :mod:`feederplan.cli.main` lists the noted
+    commands when the command line names none of the commands built (a
+    mistyped command), so that the error can offer them. Start-up pays for
+    one command's parser, not a dozen.
+    """
+    if getattr(sub, "only", None) in (None, name):
+        return False
+    sub.unbuilt.append((name, help))
+    return True
+
+
 def add_part_command(sub, name: str, help: str, func):
     """Add the subcommand ``name`` that reads one part file (or CAD drawing) and runs ``func``.
 
-    When ``sub.only`` names another command (the one on the command line),
-    ``name`` is listed with its help but its options are not built: start-up
-    pays for one command's parser, not a dozen.
+    When another command is run, ``name``'s parser is not built (:func:`other_command`).
     """
-    if getattr(sub, "only", None) not in (None, name):
-        sub.add_parser(name, help=help, description=help)
+    if other_command(sub, name, help):
         return _Unused()
     s = sub.add_parser(name, help=help, description=help)
     s.add_argument("part", help="part file (YAML), or a DXF or SVG drawing of the part")

@@ -14,6 +14,7 @@ import sys
 
 from ..errors import FeederplanError, InternalError, NoPlanError
 from . import app, com_map, import_cad, pictures, simulate, solve, tables
+from .common import other_command
 
 __all__ = ["main"]
 
@@ -34,23 +35,30 @@ def _command(argv) -> str | None:
 
 
 def _parser(command: str | None = None) -> argparse.ArgumentParser:
-    """The parser; only ``command``'s options are built when it is given (all when None)."""
+    """The parser; only ``command``'s parser is built when it names one (all when None).
+
+    The other commands are listed (without their options) only when
+    ``command`` names none of them, for the error to offer them.
+    """
     p = _Parser(prog="feederplan", description="Sensorless part-orienting plans from push-stability diagrams.")
     p.add_argument("--version", action="version", version="feederplan 0.1.0")
     sub = p.add_subparsers(dest="command", required=True, parser_class=_Parser)
-    sub.only = command
-    sweep = command == "sweep"
+    sub.only, sub.unbuilt = command, []     # see common.other_command
 
     for module in (pictures, tables, solve, com_map, import_cad, simulate, app):
         module.register(sub)
     help_ = "plan length, margin and stability across a friction grid; a recommended fence friction"
-    s = sub.add_parser("sweep", help=help_, description=help_)
-    if sweep:   # its module is imported only when it is the command
-        from . import sweep as sw
-        sw.add_arguments(s)
-        s.set_defaults(func=sw.run)
-    else:
-        s.add_argument("parts", nargs="+", metavar="part")
+    if not other_command(sub, "sweep", help_):
+        s = sub.add_parser("sweep", help=help_, description=help_)
+        if command == "sweep":   # its module is imported only when it is the command
+            from . import sweep as sw
+            sw.add_arguments(s)
+            s.set_defaults(func=sw.run)
+        else:
+            s.add_argument("parts", nargs="+", metavar="part")
+    if command not in sub.choices:   # a mistyped command: the error lists every command
+        for name, text in sub.unbuilt:
+            sub.add_parser(name, help=text, description=text)
     return p
 
 
