@@ -137,3 +137,111 @@ def write_movie(part: Part, run, path, *, fps: int = 20, dpi: int = 80,
                 com_dot.set_data([x], [y])
                 writer.grab_frame()
     return path
+
+
+#: Most frames drawn for a whole belt run.
+BELT_MOVIE_FRAMES = 240
+
+
+def write_belt_movie(part: Part, plan, run, path, *, fps: int = 20, dpi: int = 80,
+                     frames: int = BELT_MOVIE_FRAMES):
+    """Animate one start of the belt rig (:func:`feederplan.sim.belt.run_belt`) seen from above.
+
+    Drawn in the layout's frame (the belt moving right under still fences,
+    as ``--layout`` draws it): the belt's edges, every fence (with its tail,
+    if any) as the rig has it, and the part's true outline moving along its
+    recorded path; the title names the fence the part touches and its
+    orientation relative to that fence.
+
+    Parameters
+    ----------
+    part : Part
+    plan : Plan
+        The conveyor design the run is of.
+    run : BeltRun
+        With its poses (``keep_poses=True``).
+    path : str or path-like
+        ``.gif`` (Pillow) or ``.mp4`` (ffmpeg).
+    fps, dpi, frames : int
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    FeederplanError
+        An unknown suffix, ``.mp4`` without ffmpeg, or a run without poses.
+    """
+    from pathlib import Path
+
+    from ..planning.layout import START_ORIENTATION, layout_geometry
+    from .belt import FENCE_THICKNESS, PART_SIZE, _segments
+
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in (".gif", ".mp4"):
+        raise FeederplanError(f"movie: expected a .gif or .mp4 file name, got {str(path)!r}")
+    if run.poses is None or not len(run.poses):
+        raise FeederplanError("movie: expected a run with recorded poses, got none")
+    from matplotlib import animation
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Polygon as PolygonPatch
+
+    if suffix == ".mp4":
+        if not animation.writers.is_available("ffmpeg"):
+            raise FeederplanError(f"movie: writing {str(path)!r} needs ffmpeg on the PATH; "
+                                  "install it or write a .gif")
+        writer = animation.FFMpegWriter(fps=fps)
+    else:
+        writer = animation.PillowWriter(fps=fps)
+    fences = layout_geometry(plan, START_ORIENTATION)[0]
+    th = FENCE_THICKNESS * part.size / PART_SIZE
+    P = run.poses
+    half = 0.5 * float(plan.belt_width)
+    x_lo, x_hi = float(P[:, 1].min()) - part.size, float(P[:, 1].max()) + part.size
+    rings = [np.asarray(part.outline, float) - part.com] + [np.asarray(h, float) - part.com for h in part.holes]
+    fig = Figure(figsize=(8.0, 8.0 * min(1.0, (2 * half + 2 * th) / (x_hi - x_lo)) + 1.2))
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    ax.set_aspect("equal")
+    ax.set_xlim(x_lo, x_hi)
+    ax.set_ylim(-half - 2 * th, half + 2 * th)
+    ax.set_xlabel(f"x ({part.units}, belt motion to the right)")
+    ax.set_ylabel(f"y ({part.units})")
+    for sgn in (1.0, -1.0):
+        ax.fill_between([x_lo, x_hi], sgn * half, sgn * (half + 2 * th), color="0.75")
+    for i, f in enumerate(fences):
+        for a, b, n in _segments(f):
+            box = [a, b, b - th * n, a - th * n]
+            ax.add_patch(PolygonPatch(box, closed=True, facecolor="0.55", edgecolor="0.25"))
+        ax.annotate(str(i + 1), f["start"] + 0.5 * f["length"] * f["d"] - 1.5 * th * f["n"], ha="center",
+                    va="center", fontsize=8)
+    shell = PolygonPatch(np.zeros((3, 2)), closed=True, facecolor="tab:blue", alpha=0.6, edgecolor="navy")
+    holes = [PolygonPatch(np.zeros((3, 2)), closed=True, facecolor="white", edgecolor="navy") for _ in part.holes]
+    for patch in (shell, *holes):
+        ax.add_patch(patch)
+    (trail,) = ax.plot([], [], "k-", lw=0.6, alpha=0.5)
+    title = ax.set_title("\n", fontsize=10)
+    offsets = [float(st.offset) for st in plan.steps]
+    spans = [(f.first_contact, f.last_contact) if f.touched else (math.inf, -math.inf) for f in run.fences]
+    idx = np.unique(np.linspace(0, len(P) - 1, min(frames, len(P))).astype(int))
+    verdict = "ok" if run.matched else "FAIL"
+    with writer.saving(fig, str(path), dpi):
+        for i in idx:
+            t, x, y, a = P[i]
+            c, sn = math.cos(a), math.sin(a)
+            rot = np.array([[c, -sn], [sn, c]])
+            placed = [r @ rot.T + (x, y) for r in rings]
+            shell.set_xy(placed[0])
+            for patch, h in zip(holes, placed[1:]):
+                patch.set_xy(h)
+            trail.set_data(P[:i + 1, 1], P[:i + 1, 2])
+            k = next((j for j, (t0, t1) in enumerate(spans) if t0 <= t <= t1), None)
+            where = (f"at fence {k + 1}: {np.degrees((a - offsets[k]) % (2 * math.pi)):.1f} deg to it"
+                     if k is not None else f"world {np.degrees(a % (2 * math.pi)):.1f} deg")
+            title.set_text(f"{part.name} on the belt, start {np.degrees(run.start_orientation):.1f} deg "
+                           f"({verdict})\nt = {t:.1f} s, {where}")
+            writer.grab_frame()
+    return path
