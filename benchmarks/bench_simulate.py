@@ -12,6 +12,16 @@ Run:  python benchmarks/bench_simulate.py [--starts N] [--jobs J]
   rectangle, and the rectangle's 2-step squeeze plan from N starts.
 * One cached rig shared by threads (rigs are reentrant): wall seconds for
   the same pushes run one after the other and from J threads.
+* The belt rig (feederplan.sim.belt): CPU seconds per start of the
+  L-bracket's 4-fence design at mu = 0.3 (N starts, default belt speed).
+
+Run:  python benchmarks/bench_simulate.py --belt-sweep [--starts 50] [--jobs 2] [--parts a,b] [--speed V]
+
+* Only the belt rig's sweep: every bundled polygon part's conveyor design at
+  mu = 0 and 0.3 (as ``feederplan solve PART --model conveyor --mu M`` prints
+  it) run from N starts; success fractions (the orientation at the last
+  fence's tip within 3 deg of the plan's, modulo symmetry), per-fence
+  departure rotations and finished fractions, the exit spread, CPU per start.
 """
 
 from __future__ import annotations
@@ -50,8 +60,15 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--starts", type=int, default=6)
     ap.add_argument("--jobs", type=int, default=1)
+    ap.add_argument("--belt-sweep", action="store_true", help="only the belt rig's sweep of the bundled parts")
+    ap.add_argument("--parts", default=",".join(BELT_PARTS), help="parts of the belt sweep (comma-separated)")
+    ap.add_argument("--speed", type=float, default=None, help="belt speed (m/s) of the belt figures")
+    ap.add_argument("--json", help="with --belt-sweep: also write the reports (without runs) to this file")
     args = ap.parse_args(argv)
     sim.require_mujoco()
+    if args.belt_sweep:
+        belt_sweep(args.parts.split(","), args.starts, args.jobs, args.speed, args.json)
+        return
     rng = np.random.default_rng(0)
     parts = {
         "rectangle 2x1": make_part([[0, 0], [2, 0], [2, 1], [0, 1]]),
@@ -86,6 +103,65 @@ def main(argv=None):
 
     squeeze_rows(args.starts, parts)
     threaded_rows(parts["rectangle 2x1"], max(2, args.jobs))
+    belt_rows(args.starts, args.jobs, args.speed)
+
+
+#: The bundled polygon parts of the belt rig's benchmark.
+BELT_PARTS = ("hexagon", "l-bracket", "off-centre", "rectangle", "right-triangle", "thin-l", "trapezoid")
+
+
+def _belt_design(name, mu):
+    part = load_part_file(os.path.join(ROOT, "configs/parts", f"{name}.yaml")).part
+    return part, solve(part, Friction(mu), FeederSpec("conveyor"))
+
+
+def belt_rows(starts, jobs, speed=None):
+    """CPU per start of a 4-fence design (the L-bracket at mu = 0.3) on the belt rig."""
+    from feederplan.sim import belt
+
+    speed = belt.BELT_SPEED if speed is None else speed
+    part, plan = _belt_design("l-bracket", 0.3)
+    t0 = time.process_time()
+    belt.make_belt_rig(part, plan)
+    compile_s = time.process_time() - t0
+    rep = belt.simulate_belt(part, plan, starts=starts, mu=0.3, jobs=jobs, speed=speed, keep_poses=False)
+    cpu = np.array([r.cpu_time for r in rep.runs])
+    print(f"\nbelt rig ({speed:g} m/s): {part.name}, {plan.length} fences at mu = 0.3, {starts} starts: "
+          f"{cpu.mean():.2f} s CPU per start (max {cpu.max():.2f}, compile {compile_s:.2f} s), "
+          f"{rep.wall_time:.1f} s wall, {rep.successes}/{rep.starts} ended in the plan's orientation")
+
+
+def belt_sweep(parts, starts, jobs, speed=None, json_path=None):
+    """Every bundled polygon part's conveyor design at mu = 0 and 0.3 on the belt rig."""
+    import json
+
+    from feederplan.sim import belt
+
+    speed = belt.BELT_SPEED if speed is None else speed
+    print(f"belt rig, {starts} starts per design, belt {speed:g} m/s, jobs={jobs}")
+    print(f"  {'part':>15} {'mu':>4} {'fences':>6} {'success':>8}  "
+          f"{'per fence: departure median/max deg, finished':<50} {'exit spread':>11} {'lateral':>8} {'CPU/start':>9}")
+    out = []
+    for name in parts:
+        for mu in (0.0, 0.3):
+            part, plan = _belt_design(name, mu)
+            rep = belt.simulate_belt(part, plan, starts=starts, mu=mu, jobs=jobs, speed=speed, keep_poses=False)
+            d = rep.to_dict(runs=False)
+            d["design"] = [{"side": st.side, "beta_deg": round(float(np.degrees(st.beta)), 3),
+                            "drawn_length": round(float(st.drawn_length), 3)} for st in plan.steps]
+            out.append(d)
+            fences = " ".join(f"{f['departure_rotation_deg']['median'] or 0:.0f}/"
+                              f"{f['departure_rotation_deg']['max'] or 0:.0f},{f['finished_fraction']:.0%}"
+                              for f in d["fences"])
+            ex = d["exit"]
+            spread = ex["orientation_deg"]["spread"]
+            lat = ex["lateral"]["spread"]
+            print(f"  {name:>15} {mu:4.1f} {plan.length:6d} {d['success_fraction']:8.0%}  {fences:<50} "
+                  f"{'-' if spread is None else f'{spread:.1f}':>11} {'-' if lat is None else f'{lat:.2f}':>8} "
+                  f"{d['cpu_seconds_per_start']:8.2f}s", flush=True)
+            if json_path:
+                with open(json_path, "w") as fh:
+                    json.dump(out, fh, indent=1)
 
 
 def threaded_rows(part, threads, pushes=4):

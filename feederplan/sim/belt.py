@@ -46,7 +46,7 @@ import numpy as np
 from ..errors import ConfigError, FeederplanError
 from ..geometry.part import Part
 from ..mechanics.vote import TWO_PI, wrap
-from ..planning.layout import START_ORIENTATION, layout_geometry, rotation
+from ..planning.layout import START_ORIENTATION, layout_geometry
 from .loop import angle_diff, quat_yaw
 from .pieces import convex_pieces
 from .rig import (
@@ -90,9 +90,11 @@ EXIT_DISTANCE = 2.0
 #: The part starts this many part sizes (beyond its radius) upstream of the first fence.
 START_CLEARANCE = 0.3
 #: A run stops (jammed) when the part advanced less than JAM_ADVANCE part sizes along the belt
-#: while the belt moved JAM_TRAVEL part sizes.
-JAM_ADVANCE = 0.05
-JAM_TRAVEL = 3.0
+#: while the belt moved JAM_TRAVEL part sizes. A fence close to the jamming angle is slow, not
+#: jammed: the part slides along it at V cos(beta + theta) / cos(theta) (3.6% of the belt's speed
+#: at beta = 71.3 deg, mu = 0.3), so these are generous, and the time limit allows for it.
+JAM_ADVANCE = 0.01
+JAM_TRAVEL = 10.0
 #: Poses are recorded every this many seconds (kept with each run for movies).
 BELT_RECORD_EVERY = 0.02
 
@@ -518,8 +520,9 @@ class BeltReport:
         fences = []
         for i in range(self.n_fences):
             dep = np.degrees(self.departure(i))
+            med = None if not len(dep) else round(float(np.median(dep)), 4)
             fences.append({"fence": i + 1,
-                           "departure_rotation_deg": {"median": None if not len(dep) else round(float(np.median(dep)), 4),
+                           "departure_rotation_deg": {"median": med,
                                                       "max": None if not len(dep) else round(float(dep.max()), 4)},
                            "finished_fraction": self.finished_fraction(i),
                            "touched_fraction": sum(1 for r in self.runs if r.fences[i].touched) / len(self.runs)})
@@ -656,7 +659,10 @@ def run_belt(part: Part, plan, mu: float, omega0: float, y0: float, *, rig: Opti
     fence_of = rig.fence_of_geom
     every = max(1, int(round(record_every / (IMPOSE_EVERY * dt))))
     path_len = (rig.exit_x - rig.start_x) * s
-    t_max = 4.0 * path_len / speed + 1.0
+    theta = math.atan(max(float(mu), 0.0))
+    slides = sum(f["length"] * s / max(math.cos(float(st.beta) + theta) / math.cos(theta), 0.01)
+                 for f, st in zip(rig.fences, plan.steps))
+    t_max = 2.0 * (path_len + slides) / speed + 1.0
     jam_dt = JAM_TRAVEL * size * s / speed
     rows, touch, belt = [], [], []
     hist_t, hist_x = [], []
@@ -728,12 +734,11 @@ def _episode_model(rig: BeltRig, mu: float):
 
 def belt_starts(rig: BeltRig, starts: int, seed: int) -> list:
     """``starts`` (world orientation, lateral y) pairs from ``np.random.default_rng(seed)``: orientations
-    uniform on [0, 2 pi), y uniform on the belt less the part's radius on each side."""
-    rng = np.random.default_rng(seed)
-    omega = rng.uniform(0.0, TWO_PI, int(starts))
+    uniform on [0, 2 pi), y uniform on the belt less the part's radius on each side. The first k
+    starts are the same for any ``starts >= k``."""
+    u = np.random.default_rng(seed).random((int(starts), 2))      # row i is start i, whatever ``starts``
     half = max(0.5 * rig.belt_width - rig.radius, 0.0)
-    y = rng.uniform(-half, half, int(starts))
-    return [(float(a), float(b)) for a, b in zip(omega, y)]
+    return [(float(TWO_PI * a), float(half * (2.0 * b - 1.0))) for a, b in u]
 
 
 def _run_one(part, plan, mu, omega0, y0, speed, tol, keep_poses):
