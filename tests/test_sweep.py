@@ -20,6 +20,7 @@ import numpy as np
 import pytest
 from shared import RECT_VERTICES, bundled_path, rect_part
 
+from feederplan import backends
 from feederplan import studies as sw
 from feederplan.cli import sweep as cli_sweep
 from feederplan.drawing import htmlreport
@@ -27,7 +28,6 @@ from feederplan.drawing import sweep as sweep_pictures
 from feederplan.errors import ConfigError
 from feederplan.readwrite.config import load_part_file
 from feederplan.readwrite.sweep_report import sweep_csv, sweep_json, sweep_table
-from feederplan.studies import backends
 
 RECT = str(bundled_path("rectangle"))
 TRIANGLE = str(bundled_path("right-triangle"))
@@ -308,12 +308,12 @@ def test_dask_missing_names_the_extra(monkeypatch):
 
 def test_progress_bar_only_when_asked_or_on_a_terminal():
     buf = io.StringIO()
-    bar = backends._Progress(4, stream=buf)             # a StringIO is not a terminal
+    bar = backends.Progress(4, stream=buf)             # a StringIO is not a terminal
     bar.update(4)
     bar.close()
     assert buf.getvalue() == ""
     buf = io.StringIO()
-    bar = backends._Progress(4, enabled=True, stream=buf, delay=0.0)
+    bar = backends.Progress(4, enabled=True, stream=buf, delay=0.0)
     for _ in range(4):
         bar.update()
     bar.close()

@@ -139,9 +139,9 @@ def _region_text(r, plan, path) -> str:
 
 
 def _cmd_com_map(args):
+    from ..backends import check_dask
     from ..planning.feeder import check_min_margin
     from ..readwrite.report import write_atomic
-    from ..studies.backends import check_dask
     from ..studies.friction_sweep import check_count, sweep_models
 
     check_output(args.output, PICTURE_SUFFIXES, "-o")

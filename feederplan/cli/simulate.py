@@ -52,6 +52,13 @@ def _cmd_simulate(args):
         plan = plan_from_dict(pf.part, data, where=args.plan, belt_width=pf.feeder.belt_width)
     else:
         spec = pf.feeder.with_model(args.model) if args.model else pf.feeder
+        if args.tails:
+            if not spec.feeder.uses_belt:
+                raise ConfigError(f"--tails: curved tails end conveyor fences, got model {spec.model!r} "
+                                  "(add --model conveyor)")
+            from dataclasses import replace
+
+            spec = replace(spec, tails=True)
         if args.belt:
             _check_belt_model(spec.model, f"{args.part}: feeder.model")
         plan = solve(pf.part, friction, spec, where=f"{args.part}: feeder", tolerance=tolerance_for(args, pf))
@@ -94,7 +101,7 @@ def _check_belt_flags(args) -> None:
     if args.dask is not None and args.jobs > 1:
         raise ConfigError(f"--dask: expected either --jobs or --dask, got both (--jobs {args.jobs} --dask {args.dask})")
     if args.dask is not None:
-        from ..studies.backends import check_dask
+        from ..backends import check_dask
 
         check_dask()
 
@@ -121,6 +128,8 @@ def _belt(args, pf, plan, friction) -> int:
         movie.write_belt_movie(pf.part, plan, report.first_failure or report.runs[0], args.movie)
         report_written(f"movie of a {pf.part.name} belt run", args.movie)
     if args.json:
+        import json
+
         d = report.to_dict()
         d["plan"] = plan.to_dict()
         print(json.dumps(d, indent=2))
@@ -191,6 +200,7 @@ def register(sub) -> None:
     s = add_part_command(sub, "simulate", "run a plan on a rigid body in MuJoCo (needs feederplan[sim])", _cmd_simulate)
     s.add_argument("--plan", help="plan file from 'solve -o' (default: solve the part first)")
     s.add_argument("--model", choices=model_names(), help="action model when solving")
+    s.add_argument("--tails", action="store_true", help="when solving a conveyor: fences with curved tails")
     s.add_argument("--mu", help="fence friction: a value or a range MIN:MAX (overrides the file)")
     add_tolerance_options(s)
     s.add_argument("--starts", type=int, default=20, help="random initial orientations (default 20)")

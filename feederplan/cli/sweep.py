@@ -22,12 +22,13 @@ from __future__ import annotations
 import math
 import os
 
+from ..backends import check_dask
 from ..errors import ConfigError
 from ..planning.feeder import check_min_margin
 from ..readwrite.config import load_part_file
 from ..readwrite.report import write_atomic
 from ..readwrite.sweep_report import sweep_csv, sweep_json, sweep_table
-from ..studies import DEFAULT_MU_GRID, DEFAULT_STARTS, MIN_MARGIN, check_dask, parse_mu_grid, sweep
+from ..studies import DEFAULT_MU_GRID, DEFAULT_STARTS, MIN_MARGIN, parse_mu_grid, sweep
 from ..studies.friction_sweep import check_count, sweep_models
 from .common import PICTURE_SUFFIXES, check_output, report_written
 

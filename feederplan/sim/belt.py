@@ -43,7 +43,7 @@ from typing import Optional
 
 import numpy as np
 
-from ..errors import ConfigError, FeederplanError
+from ..errors import FeederplanError
 from ..geometry.part import Part
 from ..mechanics.vote import TWO_PI, wrap
 from ..planning.layout import START_ORIENTATION, layout_geometry
@@ -282,8 +282,8 @@ class BeltRig:
 
 
 def _layout_key(plan) -> tuple:
-    return (float(plan.belt_width), tuple((st.side, round(float(st.beta), 12), round(float(st.drawn_length), 12))
-                                          for st in plan.steps))
+    return (float(plan.belt_width), tuple((st.side, round(float(st.beta), 12), round(float(st.drawn_length), 12),
+                                           bool(getattr(st, "tail", False))) for st in plan.steps))
 
 
 @functools.lru_cache(maxsize=8)
@@ -733,12 +733,21 @@ def _episode_model(rig: BeltRig, mu: float):
 # ---------------------------------------------------------------------------
 
 def belt_starts(rig: BeltRig, starts: int, seed: int) -> list:
-    """``starts`` (world orientation, lateral y) pairs from ``np.random.default_rng(seed)``: orientations
-    uniform on [0, 2 pi), y uniform on the belt less the part's radius on each side. The first k
-    starts are the same for any ``starts >= k``."""
+    """``starts`` (world orientation, lateral y) pairs from ``np.random.default_rng(seed)``.
+
+    Orientations are uniform on [0, 2 pi). The lateral position is uniform over the infeed lane the
+    planner assumes (:data:`feederplan.planning.belt.INFEED`: the part of the belt on the first
+    fence's side, as an infeed guide leaves it), less the part's radius from the belt's edge. The
+    first k starts are the same for any ``starts >= k``.
+    """
+    from ..planning.belt import INFEED
+
     u = np.random.default_rng(seed).random((int(starts), 2))      # row i is start i, whatever ``starts``
-    half = max(0.5 * rig.belt_width - rig.radius, 0.0)
-    return [(float(TWO_PI * a), float(half * (2.0 * b - 1.0))) for a, b in u]
+    W = rig.belt_width
+    sgn = 1.0 if rig.plan.steps[0].side == "left" else -1.0       # the first fence's edge
+    near = max(0.5 * W - rig.radius, 0.0)                         # from the centre line to that edge
+    far = 0.5 * W - INFEED * W                                    # the lane's other side
+    return [(float(TWO_PI * a), float(sgn * (far + (near - far) * b))) for a, b in u]
 
 
 def _run_one(part, plan, mu, omega0, y0, speed, tol, keep_poses):
@@ -746,44 +755,11 @@ def _run_one(part, plan, mu, omega0, y0, speed, tol, keep_poses):
 
 
 def _map(tasks: list, jobs: int, dask: Optional[str]) -> list:
-    """Run ``_run_one(*task)`` for every task, in order: here, in ``jobs`` processes, or on a dask cluster.
+    """Run ``_run_one(*task)`` for every task, in order: here, in ``jobs`` processes, or on a dask
+    cluster (:func:`feederplan.backends.run_tasks`, the sweep's back-ends)."""
+    from ..backends import run_tasks
 
-    The layer contract keeps ``sim`` from importing ``studies`` (its back-ends,
-    ``feederplan.studies.backends``, are private to it): this is the same
-    choice of start method and the same one-line errors, written for the
-    belt's starts.
-    """
-    if dask is not None:
-        try:
-            from distributed import Client
-        except ImportError:
-            raise ConfigError("--dask: running on a dask cluster needs dask.distributed: "
-                              "pip install 'feederplan[dask]'") from None
-        try:
-            client = Client(dask, timeout="10s", set_as_default=False)
-        except (OSError, TimeoutError, ValueError, TypeError) as err:
-            raise ConfigError(f"--dask {dask}: cannot connect to the dask scheduler "
-                              f"({type(err).__name__}: {str(err).splitlines()[0] if str(err) else ''})") from None
-        try:
-            futures = [client.submit(_run_one, *t, pure=False) for t in tasks]
-            return client.gather(futures)
-        finally:
-            client.close()
-    if jobs == 1:
-        return [_run_one(*t) for t in tasks]
-    import multiprocessing
-    import threading
-    from concurrent.futures import ProcessPoolExecutor
-
-    methods = multiprocessing.get_all_start_methods()
-    if "fork" in methods and threading.active_count() == 1:
-        ctx = multiprocessing.get_context("fork")
-    elif "forkserver" in methods:
-        ctx = multiprocessing.get_context("forkserver")
-    else:
-        ctx = multiprocessing.get_context("spawn")
-    with ProcessPoolExecutor(max_workers=int(jobs), mp_context=ctx) as pool:
-        return list(pool.map(_run_one, *zip(*tasks)))
+    return run_tasks(_run_one, tasks, jobs=jobs, dask=dask)
 
 
 def simulate_belt(part: Part, plan, *, starts: int = 20, mu=None, seed: int = 0, speed: float = BELT_SPEED,

@@ -13,8 +13,9 @@ widest friction interval one plan covers. Modules:
   shortest plan covers, re-verified at every grid mu in it.
 - :mod:`~feederplan.studies.results` -- the result dataclasses (:class:`ModelPoint`, :class:`SweepRow`,
   :class:`Recommendation`, :class:`PartSweep`, :class:`SweepResult`).
-- :mod:`~feederplan.studies.backends` -- where the tasks run (this process, worker processes, a dask
-  cluster) and the progress bar.
+
+Where the tasks run (this process, worker processes, a dask cluster) is
+:mod:`feederplan.backends`, shared with the belt rig.
 
 This package reads and writes no files: part files are loaded by
 :func:`feederplan.readwrite.config.load_part_file`, the table, CSV and JSON
@@ -36,7 +37,6 @@ Examples
 from .._lazy import lazy_exports
 
 _EXPORTS = {
-    "check_dask": "backends",
     "sweep": "friction_sweep",
     "CRITICAL_MATCH_TOL": "grid",
     "DEFAULT_MU_GRID": "grid",

@@ -64,7 +64,7 @@ Parallel runs
 -------------
 ``jobs > 1`` spreads the cells (or rays) over worker processes, ``dask=ADDRESS``
 over a dask.distributed cluster, as a friction sweep does
-(:mod:`feederplan.studies.backends`); results do not depend on where they ran.
+(:mod:`feederplan.backends`); results do not depend on where they ran.
 
 References
 ----------
@@ -95,6 +95,7 @@ from typing import Optional
 
 import numpy as np
 
+from ..backends import NoBar, Progress, backend_for, run_all
 from ..errors import ConfigError, GeometryError, NoPlanError
 from ..geometry.part import Part
 from ..mechanics.friction import Friction
@@ -102,7 +103,6 @@ from ..mechanics.vote import TWO_PI, vote_curve, wrap
 from ..planning.feeder import FeederSpec
 from ..planning.model import deg, feeder_model
 from ..tolerances import FINAL_TOL, INSIDE_TOL
-from .backends import _Dask, _Local, _Progress, _run_all, _Serial
 from .friction_sweep import check_count, sweep_models
 from .recommendation import MIN_MARGIN
 
@@ -567,15 +567,6 @@ class ComMap:
         }
 
 
-def _backend(jobs: int, dask: Optional[str]):
-    if dask is not None:
-        b = _Dask(dask)
-        return b, max(1, sum(b.client.nthreads().values()))
-    if jobs > 1:
-        return _Local(jobs), jobs
-    return _Serial(), 1
-
-
 def _deal(n: int, workers: int) -> list:
     """Index arrays dealing n items round-robin to about TASKS_PER_WORKER tasks per worker (one task serially):
     neighbouring cells (or rays) cost alike, so dealing them out balances the workers."""
@@ -592,25 +583,17 @@ def _undeal(hands: list, results: list, n: int) -> list:
     return out
 
 
-class _NoBar:
-    def update(self):
-        pass
-
-    def close(self):
-        pass
-
-
 def _progress(total: int, progress: Optional[bool], label: str):
     """The progress bar of :mod:`~feederplan.studies.backends`, or none at all for ``progress=False``: tqdm
     then is not even made (its monitor thread would make later process pools start from a fork server)."""
-    return _NoBar() if progress is False else _Progress(total, enabled=progress, label=label)
+    return NoBar() if progress is False else Progress(total, enabled=progress, label=label)
 
 
 def _run_tasks(backend, tasks: list, progress: Optional[bool], label: str) -> list:
     """The tasks' results in order, on ``backend`` (closed afterwards), with a progress bar."""
     bar = _progress(len(tasks), progress, label)
     try:
-        return _run_all(backend, tasks, bar)
+        return run_all(backend, tasks, bar)
     finally:
         bar.close()
         backend.close()
@@ -685,7 +668,7 @@ def com_map(part: Part, friction: Friction, *, models=("push", "conveyor"), spec
     J, I = np.nonzero(inside)
     points = np.column_stack([x[I], y[J]])
     thetas = _thetas(friction)
-    backend, workers = _backend(jobs, dask)
+    backend, workers = backend_for(jobs, dask)
     hands = _deal(len(points), workers)
     tasks = [(_cells_task, (part, points[idx], specs, friction, tolerance, thetas)) for idx in hands]
     tasks.append((_cells_task, (part, part.com[None, :], specs, friction, tolerance, thetas)))
@@ -931,7 +914,7 @@ def com_region(part: Part, plan, *, rays: int = REGION_RAYS, step: float = REGIO
     if not here:
         z = np.zeros(rays)
         return ComRegion(part, directions, z, z, False, method, proved, step * part.size, tol * part.size)
-    backend, workers = _backend(jobs, dask)
+    backend, workers = backend_for(jobs, dask)
     hands = _deal(rays, workers)
     tasks = [(_rays_task, (part, com, directions[idx], model.name, steps, final, period, friction, step, tol,
                            n_starts)) for idx in hands]

@@ -91,12 +91,12 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..backends import Progress, backend_for, run_all
 from ..errors import ConfigError
 from ..geometry.part import Part
 from ..mechanics.critical import critical_mu
 from ..planning.feeder import FeederSpec
 from ..planning.model import model_names
-from .backends import _Dask, _Local, _Progress, _run_all, _Serial
 from .grid import DEFAULT_MU_GRID, _grid
 from .recommendation import MIN_MARGIN, _recommend_task
 from .results import PartSweep, SweepResult
@@ -282,13 +282,7 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
     crits = [tuple(float(c) for c in critical_mu(_vote(pf.part))) for pf in pfs]
     wheres = [f"{pf.path or pf.part.name}: feeder" for pf in pfs]
 
-    if dask is not None:
-        backend = _Dask(dask)
-        workers = max(1, sum(backend.client.nthreads().values()))
-    elif jobs > 1:
-        backend, workers = _Local(jobs), jobs
-    else:
-        backend, workers = _Serial(), 1
+    backend, workers = backend_for(jobs, dask)
     per_part = max(1, math.ceil(GRID_TASKS_PER_WORKER * workers / len(pfs)))
     chunk = 1 if workers == 1 else max(1, math.ceil(len(grid) / per_part))
     items = list(enumerate(float(m) for m in grid))
@@ -306,17 +300,17 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
     # recommendations' range solves then find the part's push functions in the same worker's caches
     whole = recommend_plans and workers > 1 and len(grid_tasks) == len(pfs)
     n_rec = len(pfs) * len(ms) if recommend_plans and not whole else 0
-    bar = _Progress(len(grid_tasks) + n_rec, enabled=progress)
+    bar = Progress(len(grid_tasks) + n_rec, enabled=progress)
     try:
         rows = [[] for _ in pfs]
         recs = [{} for _ in pfs]
         if whole:
             tasks = [(_part_task, args + (mu_grid, min_margin)) for _, args in grid_tasks]
-            for k, (res, rec) in enumerate(_run_all(backend, tasks, bar, order=lambda t: -cost[owner[t]])):
+            for k, (res, rec) in enumerate(run_all(backend, tasks, bar, order=lambda t: -cost[owner[t]])):
                 rows[owner[k]].extend(res)
                 recs[owner[k]] = rec
         else:
-            chunks = _run_all(backend, grid_tasks, bar, order=lambda t: -cost[owner[t]])
+            chunks = run_all(backend, grid_tasks, bar, order=lambda t: -cost[owner[t]])
             for t, res in enumerate(chunks):
                 rows[owner[t]].extend(res)
         if recommend_plans and not whole:
@@ -327,7 +321,7 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
                                                         *_lengths_margins(rows[k], m),
                                                         n_starts, min_margin, crits[k], pf.tolerance)))
                     keys.append((k, m))
-            done = _run_all(backend, rec_tasks, bar, order=lambda t: -cost[keys[t][0]])
+            done = run_all(backend, rec_tasks, bar, order=lambda t: -cost[keys[t][0]])
             for (k, m), rec in zip(keys, done):
                 recs[k][m] = rec
     finally:

@@ -1,13 +1,17 @@
-"""Where a sweep's tasks run: in this process, on local cores, or on a dask cluster; the progress bar.
+"""Where independent tasks run: in this process, on local cores, or on a dask cluster; the progress bar.
+
+The sweeps and CoM maps of :mod:`feederplan.studies` and the belt rig's starts
+(:mod:`feederplan.sim.belt`) run their tasks here; it imports no other module
+of the package but :mod:`feederplan.errors`, so every layer may use it.
 
 A backend submits ``(fn, args)`` tasks and hands their results back as they
-complete: ``_Serial`` runs them in this process, ``_Local`` in a
+complete: ``Serial`` runs them in this process, ``Local`` in a
 :class:`concurrent.futures.ProcessPoolExecutor` (forked workers, or a fork
-server when this process runs threads), ``_Dask`` on an existing
+server when this process runs threads), ``Dask`` on an existing
 ``dask.distributed`` scheduler (the optional extra ``feederplan[dask]``;
-:func:`check_dask` says early when it is missing). ``_run_all`` puts the
+:func:`check_dask` says early when it is missing). ``run_all`` puts the
 results back in task order, so they do not depend on how they were
-computed. ``_Progress`` is the tqdm bar on stderr. tqdm, multiprocessing and
+computed. ``Progress`` is the tqdm bar on stderr. tqdm, multiprocessing and
 dask are imported inside the functions that use them.
 
 Examples
@@ -15,7 +19,7 @@ Examples
 >>> class Bar:
 ...     def update(self):
 ...         pass
->>> _run_all(_Serial(), [(pow, (2, 3)), (pow, (3, 2))], Bar(), order=lambda t: -t)
+>>> run_all(Serial(), [(pow, (2, 3)), (pow, (3, 2))], Bar(), order=lambda t: -t)
 [8, 9]
 """
 
@@ -23,15 +27,16 @@ from __future__ import annotations
 
 import sys
 
-from ..errors import ConfigError
+from .errors import ConfigError
 
-__all__ = ["PROGRESS_DELAY", "check_dask"]
+__all__ = ["PROGRESS_DELAY", "Progress", "Serial", "Local", "Dask", "NoBar", "check_dask", "backend_for", "run_all",
+           "run_tasks"]
 
 #: Show the progress bar only for runs longer than this (seconds).
 PROGRESS_DELAY = 1.0
 
 
-def _Progress(total, enabled=None, stream=None, delay=PROGRESS_DELAY, label="sweep"):
+def Progress(total, enabled=None, stream=None, delay=PROGRESS_DELAY, label="sweep"):
     """A tqdm bar on `stream` (stderr), shown once the run has taken more than `delay` seconds.
 
     ``enabled=None`` shows it only on a terminal (tqdm's ``disable=None``); a
@@ -46,7 +51,7 @@ def _Progress(total, enabled=None, stream=None, delay=PROGRESS_DELAY, label="swe
                 bar_format="{desc} [{bar:30}] {n_fmt}/{total_fmt} {elapsed} (eta {remaining})")
 
 
-class _Serial:
+class Serial:
     key = staticmethod(id)
 
     def submit(self, fn, *args):
@@ -63,7 +68,7 @@ class _Serial:
         pass
 
 
-class _Local:
+class Local:
     """Worker processes: forked when this process runs no other thread (fast, no
     re-import of ``__main__``), else started from a fork server."""
 
@@ -98,7 +103,7 @@ class _Local:
         self.pool.shutdown(wait=True, cancel_futures=True)
 
 
-class _Dask:
+class Dask:
     def __init__(self, address):
         try:
             from distributed import Client
@@ -138,7 +143,7 @@ def check_dask() -> None:
                           "pip install 'feederplan[dask]'") from None
 
 
-def _run_all(backend, tasks, progress, order=None):
+def run_all(backend, tasks, progress, order=None):
     """Run (fn, args) tasks, submitted sorted by ``order(task index)``; results in task order."""
     seq = sorted(range(len(tasks)), key=order) if order is not None else range(len(tasks))
     handles, index = [], {}
@@ -152,3 +157,38 @@ def _run_all(backend, tasks, progress, order=None):
         out[index[backend.key(h)]] = backend.result(h)
         progress.update()
     return out
+
+
+def backend_for(jobs: int, dask=None):
+    """(backend, workers): a dask cluster at ``dask``, ``jobs`` worker processes, or this process."""
+    if dask is not None:
+        b = Dask(dask)
+        return b, max(1, sum(b.client.nthreads().values()))
+    if jobs > 1:
+        return Local(jobs), jobs
+    return Serial(), 1
+
+
+class NoBar:
+    """A progress bar that shows nothing."""
+
+    def update(self):
+        pass
+
+    def close(self):
+        pass
+
+
+def run_tasks(fn, args_list, *, jobs: int = 1, dask=None) -> list:
+    """``[fn(*args) for args in args_list]``, run here, in ``jobs`` processes or on a dask cluster.
+
+    Examples
+    --------
+    >>> run_tasks(pow, [(2, 3), (3, 2)])
+    [8, 9]
+    """
+    backend, _ = backend_for(jobs, dask)
+    try:
+        return run_all(backend, [(fn, tuple(a)) for a in args_list], NoBar())
+    finally:
+        backend.close()
