@@ -64,10 +64,13 @@ def main(argv=None):
     ap.add_argument("--parts", default=",".join(BELT_PARTS), help="parts of the belt sweep (comma-separated)")
     ap.add_argument("--speed", type=float, default=None, help="belt speed (m/s) of the belt figures")
     ap.add_argument("--json", help="with --belt-sweep: also write the reports (without runs) to this file")
+    ap.add_argument("--tails", action="store_true", help="with --belt-sweep: the designs with curved tails")
+    ap.add_argument("--width", choices=("file", "needed"), default="file",
+                    help="with --belt-sweep: the part file's belt, or the narrowest the planner says suffices")
     args = ap.parse_args(argv)
     sim.require_mujoco()
     if args.belt_sweep:
-        belt_sweep(args.parts.split(","), args.starts, args.jobs, args.speed, args.json)
+        belt_sweep(args.parts.split(","), args.starts, args.jobs, args.speed, args.json, args.tails, args.width)
         return
     rng = np.random.default_rng(0)
     parts = {
@@ -110,9 +113,21 @@ def main(argv=None):
 BELT_PARTS = ("hexagon", "l-bracket", "off-centre", "rectangle", "right-triangle", "thin-l", "trapezoid")
 
 
-def _belt_design(name, mu):
-    part = load_part_file(os.path.join(ROOT, "configs/parts", f"{name}.yaml")).part
-    return part, solve(part, Friction(mu), FeederSpec("conveyor"))
+def _belt_design(name, mu, tails=False, width="file"):
+    """The part and ``solve``'s conveyor design at ``mu``: with curved tails if asked, on the part
+    file's belt (``width="file"``) or on the narrowest belt the planner says suffices (``"needed"``)."""
+    from dataclasses import replace
+
+    from feederplan.planning.belt import belt_check
+
+    pf = load_part_file(os.path.join(ROOT, "configs/parts", f"{name}.yaml"))
+    spec = replace(pf.feeder.with_model("conveyor"), tails=tails)
+    plan = solve(pf.part, Friction(mu), spec)
+    if width == "needed":
+        chk = belt_check(plan)
+        if chk.narrow:
+            plan = solve(pf.part, Friction(mu), replace(spec, belt_width=float(np.ceil(chk.width_needed * 1.01))))
+    return pf.part, plan
 
 
 def belt_rows(starts, jobs, speed=None):
@@ -131,20 +146,30 @@ def belt_rows(starts, jobs, speed=None):
           f"{rep.wall_time:.1f} s wall, {rep.successes}/{rep.starts} ended in the plan's orientation")
 
 
-def belt_sweep(parts, starts, jobs, speed=None, json_path=None):
+def belt_sweep(parts, starts, jobs, speed=None, json_path=None, tails=False, width="file"):
     """Every bundled polygon part's conveyor design at mu = 0 and 0.3 on the belt rig."""
     import json
 
+    from feederplan.errors import NoPlanError
+    from feederplan.planning.belt import belt_check
     from feederplan.sim import belt
 
     speed = belt.BELT_SPEED if speed is None else speed
-    print(f"belt rig, {starts} starts per design, belt {speed:g} m/s, jobs={jobs}")
-    print(f"  {'part':>15} {'mu':>4} {'fences':>6} {'success':>8}  "
+    print(f"belt rig, {starts} starts per design, belt {speed:g} m/s, jobs={jobs}, "
+          f"{'curved tails' if tails else 'straight fences'}, belt width: "
+          f"{'the narrowest the planner says suffices' if width == 'needed' else 'the part file' + chr(39) + 's'}")
+    print(f"  {'part':>15} {'mu':>4} {'fences':>6} {'belt':>7} {'flag':>4} {'success':>8}  "
           f"{'per fence: departure median/max deg, finished':<50} {'exit spread':>11} {'lateral':>8} {'CPU/start':>9}")
     out = []
     for name in parts:
         for mu in (0.0, 0.3):
-            part, plan = _belt_design(name, mu)
+            try:
+                part, plan = _belt_design(name, mu, tails, width)
+            except NoPlanError:
+                print(f"  {name:>15} {mu:4.1f}   none   (no {'tailed ' if tails else ''}design)", flush=True)
+                continue
+            chk = belt_check(plan)
+            flag = ("D" if chk.uncovered else "") + ("W" if chk.narrow else "")
             rep = belt.simulate_belt(part, plan, starts=starts, mu=mu, jobs=jobs, speed=speed, keep_poses=False)
             d = rep.to_dict(runs=False)
             d["design"] = [{"side": st.side, "beta_deg": round(float(np.degrees(st.beta)), 3),
@@ -156,7 +181,9 @@ def belt_sweep(parts, starts, jobs, speed=None, json_path=None):
             ex = d["exit"]
             spread = ex["orientation_deg"]["spread"]
             lat = ex["lateral"]["spread"]
-            print(f"  {name:>15} {mu:4.1f} {plan.length:6d} {d['success_fraction']:8.0%}  {fences:<50} "
+            d["belt_check"] = chk.to_dict()
+            print(f"  {name:>15} {mu:4.1f} {plan.length:6d} {plan.belt_width:7.4g} {flag or '-':>4} "
+                  f"{d['success_fraction']:8.0%}  {fences:<50} "
                   f"{'-' if spread is None else f'{spread:.1f}':>11} {'-' if lat is None else f'{lat:.2f}':>8} "
                   f"{d['cpu_seconds_per_start']:8.2f}s", flush=True)
             if json_path:

@@ -115,7 +115,9 @@ def _pair_friction(normal, mu: float) -> tuple:
 
 def _segments(f: dict) -> list:
     """The straight pieces (a, b, n) of a fence (its straight section, then its tail), in part units."""
-    out = [(np.asarray(f["start"], float), np.asarray(f["end"], float), np.asarray(f["n"], float))]
+    a0, b0 = np.asarray(f["start"], float), np.asarray(f["end"], float)
+    # a tail may take the whole reach of a fence on a narrow belt: no straight box then
+    out = [(a0, b0, np.asarray(f["n"], float))] if float(np.hypot(*(b0 - a0))) > 1e-9 else []
     tail = f.get("tail")
     if tail is not None and len(tail):
         pts = np.vstack([np.asarray(f["end"], float), np.asarray(tail, float)])
@@ -386,7 +388,9 @@ class BeltRun:
     mu : float
     fences : tuple of FenceRecord
     final : float
-        Orientation at the last fence's tip relative to it (NaN if the part never reached it).
+        Orientation at the last fence's tip relative to it (NaN if the part never reached it); for
+        a last fence with a curved tail, the exit orientation relative to the frame the plan says
+        the tail leaves the part in (``exit_offset``).
     target : float
         The plan's final orientation.
     period : float
@@ -704,7 +708,13 @@ def run_belt(part: Part, plan, mu: float, omega0: float, y0: float, *, rig: Opti
     touch = np.array(touch, dtype=np.int64)
     exit_yaw = float(yaw) if exited else math.nan
     records = _fence_records(rig, plan, poses, touch, exit_yaw)
-    final = records[-1].at_tip if records[-1].touched else math.nan
+    last = plan.steps[-1]
+    if getattr(last, "tail", False):
+        # a tail turns the part on: it is judged where it leaves the tail, in the frame the plan says
+        # it leaves in (within TAIL_END / 2 of where it does)
+        final = float(exit_yaw - last.exit_offset) if exited else math.nan
+    else:
+        final = records[-1].at_tip if records[-1].touched else math.nan
     period = part.period
     err = _mod_distance(final, float(plan.final), period) if math.isfinite(final) else math.inf
     return BeltRun(start_orientation=float(omega0), start_y=float(y0), mu=float(mu), fences=tuple(records),
@@ -819,8 +829,7 @@ def simulate_belt(part: Part, plan, *, starts: int = 20, mu=None, seed: int = 0,
     wall0, cpu0 = time.perf_counter(), time.process_time()
     runs = _map(tasks, int(jobs), dask)
     cpu = time.process_time() - cpu0 if (jobs == 1 and dask is None) else sum(r.cpu_time for r in runs)
-    last = rig.fences[-1]
-    planned = float(wrap(float(plan.final) + float(plan.steps[-1].offset) + float(last.get("turn", 0.0))))
+    planned = float(wrap(plan.feeder.world_orientation(plan)))
     return BeltReport(part_name=part.name, starts=int(starts), mu=mus, seed=int(seed), speed=float(speed),
                       runs=tuple(runs), planned_exit=planned, period=part.period, belt_width=rig.belt_width,
                       units=part.units, tol=tol, cpu_time=cpu, wall_time=time.perf_counter() - wall0)
