@@ -204,6 +204,20 @@ def test_plan_animation_start_and_jaws(plans):
         F.plan_animation(plan, vote, frames_per_step=1)
 
 
+@pytest.mark.parametrize("model", ["push", "conveyor", "squeeze"])
+def test_plan_animation_first_frame_alone(plans, model):
+    plan = plans[model]
+    vote = fp.vote_curve(plan.part)
+    full = F.plan_animation(plan, vote, frames_per_step=6, as_dict=True)
+    first = F.plan_animation(plan, vote, frames_per_step=6, as_dict=True, frames=False)
+    assert first["frames"] == [] and full["frames"]
+    assert first["data"] == full["frames"][0]["data"] == full["data"]
+    assert first["layout"]["title"] == full["layout"]["title"] == full["frames"][0]["layout"]["title"]
+    assert first["layout"].get("annotations") == full["layout"].get("annotations")
+    assert "updatemenus" not in first["layout"] and "sliders" not in first["layout"]
+    assert first["layout"]["xaxis"] == full["layout"]["xaxis"] and first["layout"]["yaxis"] == full["layout"]["yaxis"]
+
+
 def go_figure(data):
     import plotly.graph_objects as go
 

@@ -706,8 +706,83 @@ def _direction_arrow(delta: Optional[float], reach: float) -> list:
                  showarrow=False, xanchor="right", yanchor="top", font=dict(color=PLAN_COLOR, size=11))]
 
 
+def _animation_entries(plan, vote, x: float, frames_per_step: int, jaws: bool, reach: float):
+    """The animation's frames, lazily: (orientation, meta, title, annotations) for each.
+
+    A step's function is asked for only when its frames are wanted, so the first frame alone
+    costs no push function.
+    """
+    part = plan.part
+    model = plan.feeder
+    mu = float(plan.friction.mu_lo)
+    if not plan.steps:
+        yield x, dict(step=0, phase="push", exact=True), "nothing to orient: every orientation is the same", []
+    previous = None
+    turn_frames = max(2, frames_per_step // 3)
+    for k, st in enumerate(plan.steps, start=1):
+        head = _step_text(plan, k, st)
+        arrow = _direction_arrow(_push_direction(plan, st), reach)
+        shift = float(model.shift(previous, st))
+        turn = float(wrap(shift + np.pi) - np.pi)          # the shorter way round, for display
+        if abs(turn) > 1e-12:
+            for j in range(turn_frames):
+                yield (x + turn * j / turn_frames, dict(step=k, phase="turn", exact=j == 0),
+                       f"{head}: the part turns by {math.degrees(shift):.1f}° relative to the "
+                       f"{'jaws' if jaws else 'fence'}", arrow)
+        start = float(wrap(x + shift))
+        fn = model.step_function(part, vote, st, mu)
+        if fn is None:
+            yield start, dict(step=k, phase="push", exact=True), f"{head}: the fence jams the part at μ = {mu:g}", arrow
+            return
+        out, _ = fn.outcome_and_margin(np.array([start]))
+        end = float(out[0])
+        if not np.isfinite(end):
+            yield start, dict(step=k, phase="push", exact=True), f"{head}: the part rolls", arrow
+            return
+        lifted = float(lifted_outcome(fn, np.array([start]))[0])
+        # the real turn ends at the exact outcome: lift the outcome next to the lifted one
+        path_end = end + TWO_PI * round((lifted - end) / TWO_PI)
+        for j in range(frames_per_step):
+            t = j / (frames_per_step - 1)
+            o = start if j == 0 else end if j == frames_per_step - 1 else start + t * (path_end - start)
+            yield o, dict(step=k, phase="push", exact=j in (0, frames_per_step - 1)), head, arrow
+        x = end
+        previous = st
+
+
+def _animation_frame(plan, i: int, entry, jaws: bool, reach: float) -> dict:
+    """Animation frame ``i`` of ``entry`` (:func:`_animation_entries`), as a plain dict."""
+    o, meta, head, arrow = entry
+    o_wrapped = float(wrap(o))
+    meta = dict(meta, role="part", orientation=o_wrapped, orientation_deg=math.degrees(o_wrapped))
+    label = f"{head}, orientation {math.degrees(o_wrapped):.1f}°"
+    return dict(name=f"frame {i}", data=_frame_traces(plan, o_wrapped, jaws, meta, reach),
+                layout=dict(title=dict(text=label), annotations=arrow))
+
+
+def _animation_controls(frames: list) -> dict:
+    """Play/Pause buttons and a slider over ``frames``, as layout keys."""
+    slider_steps = []
+    for i, fr in enumerate(frames):
+        step = fr["data"][2]["meta"]["step"]
+        first = i == 0 or frames[i - 1]["data"][2]["meta"]["step"] != step
+        slider_steps.append(dict(method="animate", label=str(step) if first else "",
+                                 args=[[fr["name"]], dict(mode="immediate", frame=dict(duration=0, redraw=False),
+                                                          transition=dict(duration=0))]))
+    play = dict(frame=dict(duration=FRAME_MS, redraw=False), transition=dict(duration=0), fromcurrent=True,
+                mode="immediate")
+    pause = dict(frame=dict(duration=0, redraw=False), transition=dict(duration=0), mode="immediate")
+    return dict(
+        updatemenus=[dict(type="buttons", direction="left", x=0.0, y=-0.08, xanchor="left", yanchor="top",
+                          showactive=False,
+                          buttons=[dict(label="▶ Play", method="animate", args=[None, play]),
+                                   dict(label="❚❚ Pause", method="animate", args=[[None], pause])])],
+        sliders=[dict(active=0, steps=slider_steps, x=0.18, len=0.82, y=-0.04, yanchor="top",
+                      currentvalue=dict(prefix="step ", visible=False), ticklen=2, pad=dict(t=10))])
+
+
 def plan_animation(plan, vote, *, start_deg: Optional[float] = None, frames_per_step: int = 24,
-                   as_dict: bool = False):
+                   as_dict: bool = False, frames: bool = True):
     """A plan step by step as a Plotly animation: the part turning on the fence or between the jaws.
 
     For each step the part's exact orientation before the push is the previous outcome plus the
@@ -729,10 +804,17 @@ def plan_animation(plan, vote, *, start_deg: Optional[float] = None, frames_per_
     frames_per_step : int
         Frames of each push (or squeeze); a step whose shift turns the part first gets
         ``max(2, frames_per_step // 3)`` more frames of that turn before them.
+    as_dict : bool
+        Return a plain dict (``data``, ``layout``, ``frames``), which the page sends as it is:
+        building the frames as plotly objects took most of a second.
+    frames : bool
+        False: only the first frame's picture, with an empty ``frames`` list and no Play/Pause
+        buttons or slider (what the page shows until Play is pressed; a small fraction of the
+        whole animation to make and to send). Its ``data`` and title are the first frame's.
 
     Returns
     -------
-    go.Figure
+    go.Figure or dict
         With ``frames``, Play/Pause buttons and a slider (:data:`FRAME_MS` per frame). Every frame
         holds the traces ``"fence"`` (y = 0; the bottom jaw), ``"top jaw"`` (empty for pushes),
         ``"part"``, ``"holes"``, ``"com"``, the part drawn in the fence's (jaws') frame at that
@@ -741,8 +823,6 @@ def plan_animation(plan, vote, *, start_deg: Optional[float] = None, frames_per_
         the first and last ``"push"`` frame of each step are the exact start and outcome
         (``exact`` True). Each frame's title is its label ("step 2 of 3: push at δ = 104.0°,
         α = 86.8°, orientation 126.9°"). A step that jams the part ends the animation there.
-        With ``as_dict`` the same figure as a plain dict (``data``, ``layout``, ``frames``), which
-        the page sends as it is: building the frames as plotly objects took most of a second.
 
     Examples
     --------
@@ -752,86 +832,31 @@ def plan_animation(plan, vote, *, start_deg: Optional[float] = None, frames_per_
     >>> fig = plan_animation(plan, fp.vote_curve(rect), frames_per_step=4)
     >>> [f.data[2].meta["phase"] for f in fig.frames].count("push")
     8
+    >>> first = plan_animation(plan, fp.vote_curve(rect), frames_per_step=4, frames=False)
+    >>> len(first.frames), first.data[2].meta == fig.frames[0].data[2].meta
+    (0, True)
     """
     if isinstance(frames_per_step, bool) or int(frames_per_step) < 2:
         raise ConfigError(f"frames_per_step: expected a whole number of at least 2, got {frames_per_step!r}")
-    frames_per_step = int(frames_per_step)
     part = plan.part
-    model = plan.feeder
-    mu = float(plan.friction.mu_lo)
     x = float(np.radians(start_deg)) if start_deg is not None else float(START_ORIENTATION)
     jaws = any(getattr(st, "action", None) in ("squeeze", "push-grasp") for st in plan.steps)
     reach = float(np.max(np.hypot(*(part.hull - part.com).T)))
-    entries = []          # (orientation, meta, title, annotations)
-    if not plan.steps:
-        entries.append((x, dict(step=0, phase="push", exact=True), "nothing to orient: every orientation is the same",
-                        []))
-    previous = None
-    turn_frames = max(2, frames_per_step // 3)
-    for k, st in enumerate(plan.steps, start=1):
-        head = _step_text(plan, k, st)
-        arrow = _direction_arrow(_push_direction(plan, st), reach)
-        shift = float(model.shift(previous, st))
-        turn = float(wrap(shift + np.pi) - np.pi)          # the shorter way round, for display
-        if abs(turn) > 1e-12:
-            for j in range(turn_frames):
-                o = x + turn * j / turn_frames
-                entries.append((o, dict(step=k, phase="turn", exact=j == 0),
-                                f"{head}: the part turns by {math.degrees(shift):.1f}° relative to the "
-                                f"{'jaws' if jaws else 'fence'}", arrow))
-        start = float(wrap(x + shift))
-        fn = model.step_function(part, vote, st, mu)
-        if fn is None:
-            entries.append((start, dict(step=k, phase="push", exact=True),
-                            f"{head}: the fence jams the part at μ = {mu:g}", arrow))
-            break
-        out, _ = fn.outcome_and_margin(np.array([start]))
-        end = float(out[0])
-        if not np.isfinite(end):
-            entries.append((start, dict(step=k, phase="push", exact=True), f"{head}: the part rolls", arrow))
-            break
-        lifted = float(lifted_outcome(fn, np.array([start]))[0])
-        # the real turn ends at the exact outcome: lift the outcome next to the lifted one
-        path_end = end + TWO_PI * round((lifted - end) / TWO_PI)
-        for j in range(frames_per_step):
-            t = j / (frames_per_step - 1)
-            o = start if j == 0 else end if j == frames_per_step - 1 else start + t * (path_end - start)
-            entries.append((o, dict(step=k, phase="push", exact=j in (0, frames_per_step - 1)), head, arrow))
-        x = end
-        previous = st
-
-    frames = []
-    slider_steps = []
-    for i, (o, meta, head, arrow) in enumerate(entries):
-        o_wrapped = float(wrap(o))
-        meta = dict(meta, role="part", orientation=o_wrapped, orientation_deg=math.degrees(o_wrapped))
-        label = f"{head}, orientation {math.degrees(o_wrapped):.1f}°"
-        name = f"frame {i}"
-        frames.append(dict(name=name, data=_frame_traces(plan, o_wrapped, jaws, meta, reach),
-                           layout=dict(title=dict(text=label), annotations=arrow)))
-        first = i == 0 or entries[i - 1][1]["step"] != meta["step"]
-        slider_steps.append(dict(method="animate", label=str(meta["step"]) if first else "",
-                                 args=[[name], dict(mode="immediate", frame=dict(duration=0, redraw=False),
-                                                    transition=dict(duration=0))]))
-    fig = go.Figure(data=frames[0]["data"])
-    play = dict(frame=dict(duration=FRAME_MS, redraw=False), transition=dict(duration=0), fromcurrent=True,
-                mode="immediate")
-    pause = dict(frame=dict(duration=0, redraw=False), transition=dict(duration=0), mode="immediate")
-    top = 2.2 * reach
+    entries = _animation_entries(plan, vote, x, int(frames_per_step), jaws, reach)
+    if frames:
+        shown = [_animation_frame(plan, i, e, jaws, reach) for i, e in enumerate(entries)]
+    else:
+        shown = [_animation_frame(plan, 0, next(entries), jaws, reach)]
+    fig = go.Figure(data=shown[0]["data"])
     fig.update_layout(
-        title=frames[0]["layout"]["title"], annotations=frames[0]["layout"]["annotations"],
-        updatemenus=[dict(type="buttons", direction="left", x=0.0, y=-0.08, xanchor="left", yanchor="top",
-                          showactive=False,
-                          buttons=[dict(label="▶ Play", method="animate", args=[None, play]),
-                                   dict(label="❚❚ Pause", method="animate", args=[[None], pause])])],
-        sliders=[dict(active=0, steps=slider_steps, x=0.18, len=0.82, y=-0.04, yanchor="top",
-                      currentvalue=dict(prefix="step ", visible=False), ticklen=2, pad=dict(t=10))],
+        title=shown[0]["layout"]["title"], annotations=shown[0]["layout"]["annotations"],
+        **(_animation_controls(shown) if frames else {}),
         showlegend=False, uirevision=f"plan:{part.name}", plot_bgcolor="white", margin=dict(l=60, r=20, t=60, b=110))
-    _geometry_axes(fig, part.units, (-1.25 * reach, -0.45 * reach), (1.25 * reach, top))
+    _geometry_axes(fig, part.units, (-1.25 * reach, -0.45 * reach), (1.25 * reach, 2.2 * reach))
     fig.update_xaxes(autorange=False)
     fig.update_yaxes(autorange=False)
     d = fig.to_plotly_json()
-    d["frames"] = frames
+    d["frames"] = shown if frames else []
     return d if as_dict else go.Figure(d)
 
 
