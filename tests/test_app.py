@@ -187,6 +187,89 @@ def test_a_bundled_part_and_the_friction(server, page):
     assert "mu=0.9" in page.url
 
 
+_PLAN_GD = "document.querySelector('#plan-graph .js-plotly-plot')"
+
+
+def _frames_on_page(pg) -> int:
+    """How many animation frames the plan's graph holds."""
+    return pg.evaluate(f"({_PLAN_GD}._transitionData || {{}})._frames?.length ?? 0")
+
+
+def _type_friction(pg, mu: str) -> None:
+    box = pg.locator("#mu-box input").first
+    box.fill(mu)
+    box.press("Enter")
+    box.blur()
+
+
+def test_a_knob_change_is_one_round_trip(server, page):
+    page.goto(f"{server}/?part=l-bracket&model=push&mu=0.3")
+    _length(page, _solve_text("l-bracket", "push", 0.3))
+    seen = []
+    page.on("response", lambda r: seen.append(r) if "_dash-update-component" in r.url else None)
+    want = _solve_text("l-bracket", "push", 0.9)
+    _type_friction(page, "0.9")
+    _length(page, want)
+    page.wait_for_timeout(300)
+    page.remove_listener("response", seen.append)
+    by_mu = [r for r in seen if "mu.value" in r.request.post_data_json.get("changedPropIds", [])]
+    assert len(by_mu) == 1          # one request for the change: the knobs, the address and the views
+    answer = by_mu[0].json()["response"]
+    assert "mu=0.9" in answer["url"]["search"] and answer["knobs"]["data"] == answer["url"]["search"]
+    assert answer["plan-length"]["children"] == want and answer["err-knobs"]["data"] == ""
+    assert answer["plan-graph"]["figure"]["frames"] == []         # the animation's frames wait for Play
+    assert "mu=0.9" in page.url
+
+
+def test_play_fetches_the_frames_and_the_animation_runs(server, page):
+    from feederplan.app import figures
+    from feederplan.app.page import FRAMES_PER_STEP
+    from feederplan.mechanics.vote import vote_curve
+
+    page.goto(f"{server}/?part=l-bracket&model=conveyor&mu=0.3")
+    _length(page, _solve_text("l-bracket", "conveyor", 0.3))
+    plan = compute.view(compute.Sources(), Knobs(part="l-bracket", model="conveyor", mu=0.3)).plan
+    want = figures.plan_animation(plan, vote_curve(plan.part), frames_per_step=FRAMES_PER_STEP, as_dict=True)
+    # before Play: the first frame, exactly, and no frames
+    part = page.evaluate(f"[{_PLAN_GD}.data[2].x, {_PLAN_GD}.data[2].y]")
+    first = want["frames"][0]["data"][2]
+    assert part[0] == pytest.approx(first["x"]) and part[1] == pytest.approx(first["y"])
+    assert _frames_on_page(page) == 0 and page.locator("#plan-play").is_visible()
+    page.locator("#plan-play").click()
+    page.wait_for_function(f"({_PLAN_GD}._transitionData || {{}})._frames?.length === {len(want['frames'])}")
+    page.wait_for_function(f"parseInt(({_PLAN_GD}._transitionData._currentFrame || {{name: 'frame 0'}}).name"
+                           ".split(' ')[1]) >= 3")          # the animation runs
+    assert not page.locator("#plan-play").is_visible()
+    assert page.locator("#plan-graph .updatemenu-button").count() == 2      # its own Play and Pause
+    # a knob change: the new plan's first frame, the frames dropped, Play back
+    _type_friction(page, "0.5")
+    _length(page, _solve_text("l-bracket", "conveyor", 0.5))
+    page.locator("#plan-play").wait_for()
+    assert _frames_on_page(page) == 0
+
+
+def test_a_slow_answer_shows_the_busy_indicator(server, page):
+    # a curved part; the answers are held back a second in the page, so the indicator is seen however fast
+    # the machine is
+    page.goto(f"{server}/?part=rounded-rectangle&model=push&mu=0.3")
+    _length(page, _solve_text("rounded-rectangle", "push", 0.3))
+    spinner = page.locator("#plan-box .dash-spinner")
+    assert spinner.count() == 0
+    page.evaluate("""() => {
+        window.__fetch = window.__fetch || window.fetch;
+        window.fetch = (url, opts) => window.__fetch(url, opts).then(r => String(url).includes('_dash-update')
+            ? new Promise(done => setTimeout(() => done(r), 1000)) : r);
+    }""")
+    try:
+        _type_friction(page, "0.8")
+        spinner.first.wait_for(state="visible")
+        want = _solve_text("rounded-rectangle", "push", 0.8)
+        assert _length(page, want) == want
+        spinner.first.wait_for(state="detached")
+    finally:
+        page.evaluate("() => { window.fetch = window.__fetch; }")
+
+
 def test_switch_models(server, page):
     page.goto(f"{server}/?part=l-bracket&model=push&mu=0.3")
     _length(page, _solve_text("l-bracket", "push", 0.3))

@@ -1,14 +1,25 @@
 """The page: Dash layout, callbacks, and the download routes.
 
-One store holds the view's knobs as a query string
-(:mod:`feederplan.app.state`); every control writes it, the address bar
-follows it (so a URL reproduces the view), and the pictures are drawn from
-it by :mod:`feederplan.app.figures` out of :func:`feederplan.app.compute.view`.
-The trade-off table and the CoM map have callbacks of their own, so that
-the plan and its pictures never wait for them. Every error is shown as the
-one line the CLI prints; a callback never lets one escape (the server keeps
-serving). The routes ``/api/plan.json`` and ``/download/<what>`` answer a
-query string like the page's address, for scripts and for sharing.
+A change of a control is one round trip: one callback reads the controls,
+checks them as an address typed by hand (:mod:`feederplan.app.state`), and
+answers with the knobs' query string (kept in a store, and in the address
+bar, so a URL reproduces the view), the error line and the pictures, drawn
+by :mod:`feederplan.app.figures` out of :func:`feederplan.app.compute.view`.
+Only what changed is sent: the open tab's figure, the part figure and the
+plan's picture when they differ from what the page shows, the slider marks
+when they move. The plan's picture is its first frame; the animation's
+frames are made and sent when Play is pressed (Play is an input of the
+same callback, so that a knob changed meanwhile drops them), and played
+in the browser once Plotly holds them. An address typed or opened sets
+the controls (a clientside check skips the address the page itself just
+wrote); the error line and the friction's two sliders are switched in the
+browser. The trade-off table and the CoM map are polled for while the
+worker process makes them, and the poll rests once they are shown, so
+that the plan and its pictures never wait for them. Every error is shown
+as the one line the CLI prints; a callback never lets one escape (the
+server keeps serving). The routes ``/api/plan.json`` and
+``/download/<what>`` answer a query string like the page's address, for
+scripts and for sharing.
 
 Element ids the tests and the README rely on: ``part``, ``upload``,
 ``model``, ``mu-mode``, ``mu``, ``mu-range``, ``beta``, ``belt``,
@@ -16,12 +27,14 @@ Element ids the tests and the README rely on: ``part``, ``upload``,
 ``error``, ``share``, ``share-note``, ``part-graph``, ``plan-graph``,
 ``psd-graph``, ``vote-graph``, ``epsd-graph``, ``layout-graph``,
 ``plan-table``, ``tradeoff``, ``com-map-graph``, ``draw-graph``,
-``use-drawn``, ``com-reset``.
+``use-drawn``, ``com-reset``, ``plan-box``, ``plan-play``.
 """
 
 from __future__ import annotations
 
 import base64
+import hashlib
+import json
 import math
 
 from dash import Dash, Input, Output, State, ctx, dcc, html, no_update
@@ -109,6 +122,23 @@ def _graph(gid, title):
                      dcc.Loading(dcc.Graph(id=gid, style=_GRAPH, config=_CONFIG), delay_show=300)], style=_BOX)
 
 
+#: The Play button of the plan's first frame, where the animation's own buttons come once its frames are here.
+_PLAY = {"position": "absolute", "left": "60px", "bottom": "62px", "zIndex": 2, "fontSize": "12px",
+         "padding": "3px 10px", "color": "#2a3f5f", "background": "#f4fafe", "border": "1px solid #bec8d9",
+         "borderRadius": "3px", "cursor": "pointer"}
+_HIDDEN = {"display": "none"}
+
+
+def _plan_box():
+    """The plan's picture (its first frame) with a Play button that fetches the animation's frames."""
+    return html.Div([
+        html.Div("The plan, step by step", style={"fontWeight": "600"}),
+        html.Div([dcc.Loading(dcc.Graph(id="plan-graph", style=_GRAPH, config=_CONFIG), delay_show=300),
+                  html.Button("▶ Play", id="plan-play", n_clicks=0, style=_HIDDEN)],
+                 style={"position": "relative"}),
+    ], id="plan-box", style=_BOX)
+
+
 def _views():
     return html.Div([
         html.Div([
@@ -116,7 +146,7 @@ def _views():
                       dcc.Loading(dcc.Graph(id="part-graph", style=_GRAPH,
                                             config={**_CONFIG, "edits": {"shapePosition": True}}), delay_show=300)],
                      style=_BOX),
-            _graph("plan-graph", "The plan, step by step"),
+            _plan_box(),
         ], style={"display": "grid", "gridTemplateColumns": "1fr 1fr", "gap": "10px"}),
         html.Div([html.Div("Plan", style={"fontWeight": "600"}),
                   html.Pre(id="plan-table", style={"fontSize": "0.8em", "overflowX": "auto"})], style=_BOX),
@@ -141,11 +171,15 @@ def _views():
 def _layout(sources):
     return html.Div([
         dcc.Location(id="url", refresh=False),
+        dcc.Store(id="address"),
         dcc.Store(id="knobs"),
         dcc.Store(id="com-store"),
         dcc.Store(id="poly-store"),
         dcc.Store(id="shown"),
         dcc.Store(id="part-key"),
+        dcc.Store(id="plan-key"),
+        dcc.Store(id="plan-frames"),
+        dcc.Store(id="plan-started"),
         *[dcc.Store(id=f"err-{what}", data="") for what in ("knobs", "input", "address", "view")],
         dcc.Interval(id="poll", interval=700),
         html.Div([
@@ -186,94 +220,213 @@ def _knobs(part, model, mode, mu, mu_range, beta, belt, margin, tol, comtol, com
     return knobs_from_query(query_from_knobs(k))      # the same checks as an address typed by hand
 
 
+#: Clientside: the address, unless it is the one the page itself just wrote (its knobs); a new list each time,
+#: so that going back to an address seen before is a change too.
+_ADDRESS_JS = """
+function(search, knobs) {
+    const s = search || "";
+    if (knobs !== null && knobs !== undefined && s === knobs) { return window.dash_clientside.no_update; }
+    return [s, Date.now()];
+}"""
+
+#: Clientside: the one error line, the first of a control's, an upload's or drawing's, the address's, the plan's.
+_ERROR_JS = """
+function(...lines) { return lines.find(line => line) || ""; }"""
+
+#: Clientside: the friction's slider or range slider.
+_FRICTION_MODE_JS = """
+function(mode) { return mode === "range" ? [{"display": "none"}, {}] : [{}, {"display": "none"}]; }"""
+
+#: Clientside: play the animation once its frames are in the plan's graph (Plotly adds them after the figure).
+_AUTOPLAY_JS = """
+function(info) {
+    if (!info) { return window.dash_clientside.no_update; }
+    let tries = 0;
+    const play = () => {
+        const gd = document.querySelector("#plan-graph .js-plotly-plot");
+        const frames = gd && gd._transitionData && gd._transitionData._frames;
+        if (frames && frames.length === info.n) {
+            window.Plotly.animate(gd, null, {frame: {duration: info.ms, redraw: false}, transition: {duration: 0},
+                                             mode: "immediate"});
+        } else if (tries++ < 200) {
+            setTimeout(play, 25);
+        }
+    };
+    play();
+    return info.t;
+}"""
+
+#: The controls that make the knobs, in :func:`_knobs`'s order.
+_CONTROLS = (("part", "value"), ("model", "value"), ("mu-mode", "value"), ("mu", "value"), ("mu-range", "value"),
+             ("beta", "value"), ("belt", "value"), ("margin", "value"), ("tol", "value"), ("comtol", "value"),
+             ("com-store", "data"), ("poly-store", "data"))
+
+#: What :func:`render_view` answers, in its order.
+_VIEW_OUTPUTS = (("part-graph", "figure"), ("plan-graph", "figure"), ("psd-graph", "figure"),
+                 ("vote-graph", "figure"), ("epsd-graph", "figure"), ("layout-graph", "figure"),
+                 ("plan-length", "children"), ("plan-proved", "children"), ("plan-table", "children"),
+                 ("mu", "marks"), ("mu-range", "marks"), ("share", "href"), ("share", "children"),
+                 ("share-note", "children"), ("err-view", "data"), ("part-key", "data"), ("plan-key", "data"),
+                 ("plan-play", "style"))
+
+
 def build_app(sources, *, title: str = "feederplan designer") -> Dash:
     """The Dash app over ``sources`` (:class:`~feederplan.app.compute.Sources`)."""
-    from . import figures
-
     app = Dash(__name__, title=title, update_title=None)
     app.layout = _layout(sources)
-    server = app.server
+    _address_callbacks(app)
+    _update_callback(app, sources)
+    _background_callback(app, sources)
+    _part_callbacks(app, sources)
+    _routes(app, sources)
+    return app
 
-    @app.callback(Output("part", "value"), Output("model", "value"), Output("mu-mode", "value"),
-                  Output("mu", "value"), Output("mu-range", "value"), Output("beta", "value"),
-                  Output("belt", "value"), Output("margin", "value"), Output("tol", "value"),
-                  Output("comtol", "value"), Output("com-store", "data"), Output("poly-store", "data"),
-                  Output("err-address", "data"), Input("url", "search"), State("knobs", "data"))
-    def from_address(search, current):
-        if current is not None and (search or "") == current:
-            return (no_update,) * 13
-        try:
-            k = knobs_from_query(search or "")
-        except FeederplanError as err:
-            k, msg = Knobs(), compute.error_line(err)
-        else:
-            msg = ""
-        r = k.friction_range
-        mode = "range" if r is not None and r[1] > r[0] else "value"
-        mu = 0.3 if r is None else r[0]
-        mu_range = [0.2, 0.4] if r is None or r[1] <= r[0] else list(r)
-        return (k.part, k.model, mode, mu, mu_range, list(k.beta or (10, 75)), k.belt, k.margin, k.tol, k.comtol,
-                list(k.com) if k.com else None, [list(p) for p in k.poly] if k.poly else None, msg)
 
-    @app.callback(Output("error", "children"), Input("err-knobs", "data"), Input("err-input", "data"),
-                  Input("err-address", "data"), Input("err-view", "data"))
-    def error(*lines):
-        """One error line: a control's, an upload's or drawing's, the address's, then the plan's."""
-        return next((line for line in lines if line), "")
+def _address_callbacks(app) -> None:
+    """An address opened or typed sets the controls; the error line and the friction's slider, in the browser."""
+    app.clientside_callback(_ADDRESS_JS, Output("address", "data"), Input("url", "search"), State("knobs", "data"))
+    app.clientside_callback(_ERROR_JS, Output("error", "children"), Input("err-knobs", "data"),
+                            Input("err-input", "data"), Input("err-address", "data"), Input("err-view", "data"))
+    app.clientside_callback(_FRICTION_MODE_JS, Output("mu-box", "style"), Output("mu-range-box", "style"),
+                            Input("mu-mode", "value"))
 
-    @app.callback(Output("mu-box", "style"), Output("mu-range-box", "style"), Input("mu-mode", "value"))
-    def friction_mode(mode):
-        return ({"display": "none"}, {}) if mode == "range" else ({}, {"display": "none"})
-
-    @app.callback(Output("knobs", "data"), Output("url", "search"), Output("err-knobs", "data"),
-                  Output("err-address", "data", allow_duplicate=True),
-                  Output("err-input", "data", allow_duplicate=True),
-                  Input("part", "value"), Input("model", "value"), Input("mu-mode", "value"), Input("mu", "value"),
-                  Input("mu-range", "value"), Input("beta", "value"), Input("belt", "value"),
-                  Input("margin", "value"), Input("tol", "value"), Input("comtol", "value"),
-                  Input("com-store", "data"), Input("poly-store", "data"), prevent_initial_call=True)
-    def to_knobs(*values):
-        # a person changed one control: the address's error (if any) is old news; the address itself
-        # sets all of them at once, and keeps its error
-        address = "" if len(ctx.triggered) == 1 else no_update
-        try:
-            k = _knobs(*values)
-        except FeederplanError as err:
-            return no_update, no_update, compute.error_line(err), address, address
-        q = query_from_knobs(k)
-        return q, (q if k.shareable else no_update), "", address, address
-
-    @app.callback(Output("part-graph", "figure"), Output("plan-graph", "figure"), Output("psd-graph", "figure"),
-                  Output("vote-graph", "figure"), Output("epsd-graph", "figure"), Output("layout-graph", "figure"),
-                  Output("plan-length", "children"), Output("plan-proved", "children"),
-                  Output("plan-table", "children"), Output("mu", "marks"), Output("mu-range", "marks"),
-                  Output("share", "href"), Output("share", "children"), Output("share-note", "children"),
-                  Output("err-view", "data"), Output("part-key", "data"),
-                  Input("knobs", "data"), Input("views-tab", "value"), State("mu", "marks"), State("part-key", "data"),
+    @app.callback(*[Output(i, p) for i, p in _CONTROLS], Output("err-address", "data"), Input("address", "data"),
                   prevent_initial_call=True)
-    def render(query, tab, marks_now, part_key):
-        out = list(render_view(sources, query, tab=tab, part_key=part_key))
-        if out[9] is not no_update and _same_marks(out[9], marks_now):
-            out[9] = out[10] = no_update        # the slider is not drawn again when its marks stay
-        return tuple(out)
+    def from_address(address):
+        return controls_from_query(address[0] if address else "")
+
+
+def controls_from_query(search: str) -> tuple:
+    """The controls' values (:data:`_CONTROLS`' order) and the address's error line for a query string.
+
+    A bad address gives the default knobs and the line the CLI would print for it.
+    """
+    try:
+        k = knobs_from_query(search or "")
+    except FeederplanError as err:
+        k, msg = Knobs(), compute.error_line(err)
+    else:
+        msg = ""
+    r = k.friction_range
+    mode = "range" if r is not None and r[1] > r[0] else "value"
+    mu = 0.3 if r is None else r[0]
+    mu_range = [0.2, 0.4] if r is None or r[1] <= r[0] else list(r)
+    return (k.part, k.model, mode, mu, mu_range, list(k.beta or (10, 75)), k.belt, k.margin, k.tol, k.comtol,
+            list(k.com) if k.com else None, [list(p) for p in k.poly] if k.poly else None, msg)
+
+
+#: What the page's one callback answers: the knobs, the address, three error lines, :func:`render_view`'s
+#: answer, whether the background poll may rest, and what the animation's autoplay needs.
+_UPDATE_OUTPUTS = (("knobs", "data"), ("url", "search"), ("err-knobs", "data"), ("err-address", "data"),
+                   ("err-input", "data"), *_VIEW_OUTPUTS, ("poll", "disabled"), ("plan-frames", "data"))
+#: Of those, the ones other callbacks write too.
+_SHARED = ("err-address.data", "err-input.data")
+#: The Play button's input, as ``ctx.triggered`` names it.
+_PLAY_INPUT = "plan-play.n_clicks"
+
+
+def _answer(values: dict) -> tuple:
+    """The update callback's outputs (:data:`_UPDATE_OUTPUTS`' order): ``values`` by ``"id.prop"``, else no_update."""
+    return tuple(values.get(f"{i}.{p}", no_update) for i, p in _UPDATE_OUTPUTS)
+
+
+def _update_callback(app, sources) -> None:
+    """The one callback of a change of a control, of the open tab, or of Play.
+
+    Play is an input of this callback rather than a callback of its own, so that a knob changed
+    while the frames are on their way drops them (the page keeps only a callback's latest answer).
+    """
+
+    @app.callback(*[Output(i, p, allow_duplicate=f"{i}.{p}" in _SHARED) for i, p in _UPDATE_OUTPUTS],
+                  *[Input(i, p) for i, p in _CONTROLS], Input("views-tab", "value"), Input("plan-play", "n_clicks"),
+                  State("url", "search"), State("mu", "marks"), State("part-key", "data"), State("plan-key", "data"),
+                  prevent_initial_call=True)
+    def update(*args):
+        values, (tab, n_play, search, marks_now, part_key, plan_key) = args[:len(_CONTROLS)], args[len(_CONTROLS):]
+        triggered = [t["prop_id"] for t in ctx.triggered]
+        if triggered == [_PLAY_INPUT]:
+            return _answer(play_view(sources, values, n_play))
+        return _answer(update_view(sources, values, tab=tab, search=search, marks_now=marks_now, part_key=part_key,
+                                   plan_key=plan_key, triggered=triggered))
+
+    app.clientside_callback(_AUTOPLAY_JS, Output("plan-started", "data"), Input("plan-frames", "data"),
+                            prevent_initial_call=True)
+
+
+def update_view(sources, values, *, tab=None, search=None, marks_now=None, part_key=None, plan_key=None,
+                triggered=()) -> dict:
+    """What the page's one callback answers for the controls' ``values`` (:data:`_CONTROLS`' order), by ``"id.prop"``.
+
+    The knobs' query string, the address (when it changes and can be shared), the controls' error
+    line, the address's and the input's error lines (cleared when a person changed one control:
+    the address itself sets them all at once, and keeps its error), :func:`render_view`'s answer,
+    and that the background poll is to run. Bad controls leave the views as they are and give
+    the line the CLI would print.
+    """
+    by_hand = len(triggered) == 1 and triggered[0] != "views-tab.value"
+    cleared = {"err-address.data": "", "err-input.data": ""} if by_hand else {}
+    try:
+        k = _knobs(*values)
+    except FeederplanError as err:
+        return {"err-knobs.data": compute.error_line(err), **cleared}
+    q = query_from_knobs(k)
+    out = dict(zip((f"{i}.{p}" for i, p in _VIEW_OUTPUTS),
+                   render_view(sources, q, tab=tab, part_key=part_key, plan_key=plan_key)))
+    if out["mu.marks"] is not no_update and _same_marks(out["mu.marks"], marks_now):
+        out["mu.marks"] = out["mu-range.marks"] = no_update     # the slider is not drawn again when its marks stay
+    if k.shareable and q != (search or ""):
+        out["url.search"] = q
+    return {**out, "knobs.data": q, "err-knobs.data": "", **cleared, "poll.disabled": False}
+
+
+def play_view(sources, values, n_play) -> dict:
+    """What Play answers, by ``"id.prop"``: the plan's whole animation, its key, the Play button hidden (the
+    animation's own buttons take its place), and what the autoplay waits for (how many frames, how long each).
+
+    Nothing when the controls are bad or there is no plan to animate (the page says why already).
+    """
+    from .figures import FRAME_MS
+
+    try:
+        q = query_from_knobs(_knobs(*values))
+    except FeederplanError:
+        return {}
+    fig = plan_frames(sources, q)
+    if fig is None:
+        return {}
+    return {"plan-graph.figure": fig, "plan-key.data": _frames_key(q), "plan-play.style": _HIDDEN,
+            "plan-frames.data": {"n": len(fig["frames"]), "ms": FRAME_MS, "t": n_play}}
+
+
+def _background_callback(app, sources) -> None:
+    """The trade-off table and the CoM map, polled for until they are shown (then the poll rests)."""
+    from . import figures
 
     @app.callback(Output("tradeoff", "children"), Output("com-map-graph", "figure"), Output("shown", "data"),
+                  Output("poll", "disabled", allow_duplicate=True),
                   Input("poll", "n_intervals"), State("knobs", "data"), State("shown", "data"),
                   prevent_initial_call=True)
     def knobs_in_background(_n, query, shown):
         """The slow knobs, polled: a request that waited for them would hold back the page's next change."""
-        if not query or query == shown:
-            return no_update, no_update, no_update
+        if not query:
+            return no_update, no_update, no_update, no_update
+        if query == shown:
+            return no_update, no_update, no_update, True
         try:
             k = knobs_from_query(query)
             t = compute.background_result(sources, k, "tradeoff")
             cmap = compute.background_result(sources, k, "com-map")
         except FeederplanError as err:
             line = compute.error_line(err)
-            return html.Div(line, style={"color": "#cf222e"}), _message_figure(line), query
+            return html.Div(line, style={"color": "#cf222e"}), _message_figure(line), query, True
         if t is None or cmap is None:
-            return no_update, no_update, no_update
-        return tradeoff_table(t), figures.com_map_figure(cmap, k.model), query
+            return no_update, no_update, no_update, no_update
+        return tradeoff_table(t), figures.com_map_figure(cmap, k.model), query, True
+
+
+def _part_callbacks(app, sources) -> None:
+    """The centre of mass dragged or reset, the drawing canvas, the drawn outline, an upload, the downloads."""
+    from . import figures
 
     @app.callback(Output("com-store", "data", allow_duplicate=True), Input("part-graph", "relayoutData"),
                   Input("com-reset", "n_clicks"), State("knobs", "data"), prevent_initial_call=True)
@@ -332,6 +485,11 @@ def build_app(sources, *, title: str = "feederplan designer") -> Dash:
         text = content.decode() if isinstance(content, bytes) else content
         return {"content": text, "filename": f"{_stem(sources, query)}-{name}"}
 
+
+def _routes(app, sources) -> None:
+    """``/api/plan.json`` and ``/download/<name>``: the page's query string, for scripts and for sharing."""
+    server = app.server
+
     @server.route("/api/plan.json")
     def api_plan():
         from flask import Response, request
@@ -340,7 +498,6 @@ def build_app(sources, *, title: str = "feederplan designer") -> Dash:
             k = knobs_from_query(request.query_string.decode())
             content, mime = downloadable(sources, k, "plan.json")
         except FeederplanError as err:
-            import json
             return Response(json.dumps({"error": compute.error_line(err)}), status=422, mimetype="application/json")
         return Response(content, mimetype=mime)
 
@@ -357,8 +514,6 @@ def build_app(sources, *, title: str = "feederplan designer") -> Dash:
             return Response(compute.error_line(err) + "\n", status=422, mimetype="text/plain")
         return Response(content, mimetype=mime,
                         headers={"Content-Disposition": f"attachment; filename={_stem(sources, '')}-{name}"})
-
-    return app
 
 
 def tradeoff_table(t):
@@ -381,15 +536,18 @@ def tradeoff_table(t):
 TABS = {"psd": 2, "vote": 3, "epsd": 4, "layout": 5}
 
 
-def render_view(sources, query: str, *, tab: str | None = None, part_key: str | None = None) -> tuple:
-    """What the page's main callback returns for a query string.
+def render_view(sources, query: str, *, tab: str | None = None, part_key: str | None = None,
+                plan_key: str | None = None) -> tuple:
+    """What the page's views show for a query string: the server's whole work for one change of a knob.
 
-    The six figures (part, plan animation, PSD, vote curve, extended PSD, fence layout), the
-    plan's length, "proved", the plan table, the slider marks (twice), the share link (twice), the
-    share note, the error, and the part figure's key. With ``tab`` only that tab's figure is
-    made (the other tabs' are ``no_update``: a tab draws its figure when it is opened); with
-    ``part_key`` equal to the part figure's key, the part is not sent again. The server's whole
-    work for one change of a knob (the benchmark times it).
+    The six figures (part, the plan's first frame, PSD, vote curve, extended PSD, fence layout),
+    the plan's length, "proved", the plan table, the slider marks (twice), the share link (twice),
+    the share note, the error, the part figure's key, the plan picture's key and the Play
+    button's style. With ``tab`` only that tab's figure is made (the other tabs' are
+    ``no_update``: a tab draws its figure when it is opened). With ``part_key`` equal to the part
+    figure's key the part is not sent again, and with ``plan_key`` equal to the plan picture's key
+    (or to the key of the animation of the same knobs, Play having been pressed) neither is the
+    plan's picture. The benchmark times this.
     """
     from . import figures
 
@@ -410,13 +568,10 @@ def render_view(sources, query: str, *, tab: str | None = None, part_key: str | 
                                else _message_figure(v.error or "nothing to orient")),
         }
         tabs = {t: (f() if tab is None or t == tab else no_update) for t, f in made.items()}
-        if v.plan is not None and v.plan.length > 0:
-            plan_fig = figures.plan_animation(v.plan, _vote(v.plan.part), frames_per_step=FRAMES_PER_STEP,
-                                              as_dict=True)
-        else:
-            plan_fig = _message_figure(v.error or "nothing to orient")
+        plan_fig, new_plan_key, play = _plan_picture(v, query_from_knobs(k), plan_key)
     except FeederplanError as err:
-        return (none,) * 6 + ("", "", "", no_update, no_update, "", "", "", compute.error_line(err), None)
+        return (none,) * 6 + ("", "", "", no_update, no_update, "", "", "", compute.error_line(err), None, None,
+                              _HIDDEN)
     compute.start_background(sources, k)        # the trade-off table and the CoM map, polled for
     marks = _marks(v.critical)
     share = query_from_knobs(k) if k.shareable else ""
@@ -424,7 +579,55 @@ def render_view(sources, query: str, *, tab: str | None = None, part_key: str | 
                                    "give it to `feederplan app` on the command line")
     return (part_fig, plan_fig, tabs["psd"], tabs["vote"], tabs["epsd"], tabs["layout"], v.length_text,
             "proved" if v.proved else "", v.table or (v.error or ""), marks, marks,
-            share, share, note, v.error or "", key)
+            share, share, note, v.error or "", key, new_plan_key, play)
+
+
+def _animated(v) -> bool:
+    return v.plan is not None and v.plan.length > 0
+
+
+def _frames_key(query: str) -> str:
+    """The plan picture's key once the animation of ``query``'s knobs is on the page."""
+    return "frames:" + (query or "")
+
+
+def _plan_picture(v, query: str, plan_key):
+    """(figure or no_update, its key, the Play button's style): the plan's first frame, or why there is none.
+
+    The key is a digest of the picture, so a knob that leaves the plan's first frame as it was
+    (the plan did not change) sends nothing; the animation of the same knobs stays.
+    """
+    from . import figures
+
+    if plan_key == _frames_key(query):
+        return no_update, no_update, no_update
+    if _animated(v):
+        fig = figures.plan_animation(v.plan, _vote(v.plan.part), frames_per_step=FRAMES_PER_STEP, as_dict=True,
+                                     frames=False)
+        play = {**_PLAY}
+    else:
+        fig = _message_figure(v.error or "nothing to orient").to_plotly_json()
+        play = _HIDDEN
+    key = hashlib.sha1(json.dumps(fig, sort_keys=True, default=str).encode()).hexdigest()
+    return (no_update, key, no_update) if key == plan_key else (fig, key, play)
+
+
+def plan_frames(sources, query: str):
+    """The plan's whole animation for ``query`` (a dict with its frames), or None when there is no plan to animate.
+
+    What Play fetches. Bad knobs give None as well: the page shows their line already.
+    """
+    from . import figures
+
+    try:
+        k = knobs_from_query(query or "")
+        v = compute.view(sources, k)
+    except FeederplanError:
+        return None
+    if not _animated(v):
+        return None
+    return sources.cache.get(("plan-frames", k), lambda: figures.plan_animation(
+        v.plan, _vote(v.plan.part), frames_per_step=FRAMES_PER_STEP, as_dict=True))
 
 
 def _message_figure(text: str):
