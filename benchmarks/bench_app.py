@@ -3,19 +3,23 @@
 Run:  python benchmarks/bench_app.py [--browser] [--steps 12]
 
 1. Server side: the whole work of one change of a knob (``feederplan.app.page.render_view``: the
-   plan as ``solve`` computes it, with its proof and a 2000-start re-simulation, and the six
-   figures), for friction values the cache has not seen, on a bundled polygon part (the
-   L-bracket, push and conveyor) and a curved one (the rounded rectangle). The aims (issue "An
-   interactive designer"): 300 ms for a polygon, 1.5 s for a curved part. The friction trade-off
-   table and the CoM map, computed in their own requests, are timed too.
-2. With ``--browser``: the time from opening an address to the plan's length on the page, and
-   from typing a new friction into the slider's box to the new length on the page, in Debian's
-   chromium driven by Playwright, with the server on the loopback.
+   plan as ``solve`` computes it, with its proof and a 2000-start re-simulation, the part, the
+   plan's first frame and the open tab's figure), for friction values the cache has not seen, on a
+   bundled polygon part (the L-bracket, push and conveyor) and a curved one (the rounded
+   rectangle). The aims (issue "An interactive designer"): 300 ms for a polygon, 1.5 s for a curved
+   part. The animation's frames (made when Play is pressed), the friction trade-off table and the
+   CoM map (computed in the background) are timed too.
+2. With ``--browser``: in Debian's chromium driven by Playwright, with the server on the loopback,
+   the time from opening an address to the plan's length on the page; from typing a new friction
+   into the slider's box to the new plan's table on the page, and to the pictures drawn (no output
+   of a callback still loading, no graph still plotting, then two animation frames of the
+   browser); the same on the curved part; and from pressing Play to the animation running.
 """
 
 from __future__ import annotations
 
 import argparse
+import logging
 import os
 import shutil
 import statistics
@@ -30,11 +34,22 @@ sys.path.insert(0, ROOT)
 from feederplan.app import compute, create_app
 from feederplan.app.page import render_view
 
+#: In the page: resolves once no callback output is loading, no graph is plotting, and the browser has painted.
+SETTLED_JS = """async () => {
+    const busy = () => document.querySelector('[data-dash-is-loading="true"], .dash-graph--pending');
+    while (busy()) { await new Promise(r => setTimeout(r, 5)); }
+    await new Promise(r => requestAnimationFrame(() => requestAnimationFrame(r)));
+}"""
+
+
+def _ms(times) -> str:
+    return f"median {statistics.median(times) * 1e3:.0f} ms, max {max(times) * 1e3:.0f} ms"
+
 
 def server_side(steps: int) -> None:
     src = compute.Sources()
-    print("server side, one knob change (plan, proof, 2000-start re-simulation, the part, the animation and the "
-          "open tab's figure):")
+    print("server side, one knob change (plan, proof, 2000-start re-simulation, the part, the plan's first frame "
+          "and the open tab's figure):")
     for part, model, top in (("l-bracket", "push", 1.2), ("l-bracket", "conveyor", 1.0),
                              ("rounded-rectangle", "push", 1.2), ("rounded-rectangle", "conveyor", 1.0)):
         times = []
@@ -44,12 +59,12 @@ def server_side(steps: int) -> None:
             out = render_view(src, f"?part={part}&model={model}&mu={mu}", tab="psd")
             times.append(time.perf_counter() - t)
         aim = 1.5 if "rounded" in part else 0.3
-        print(f"  {part:<18} {model:<9} median {statistics.median(times) * 1e3:7.1f} ms, max "
-              f"{max(times) * 1e3:7.1f} ms over {steps} friction values (aim <= {aim * 1e3:.0f} ms); "
+        print(f"  {part:<18} {model:<9} {_ms(times)} over {steps} friction values (aim <= {aim * 1e3:.0f} ms); "
               f"last: {out[6]}")
         t = time.perf_counter()
         render_view(src, f"?part={part}&model={model}&mu={mu}", tab="psd")
         print(f"  {'':<18} {'':<9} the same again (cached): {(time.perf_counter() - t) * 1e3:.1f} ms")
+        _time_frames(src, f"?part={part}&model={model}&mu={mu}")
     from feederplan.app.state import knobs_from_query
     for q in ("?part=l-bracket&model=push&mu=0.3", "?part=l-bracket&model=conveyor&mu=0.3"):
         k = knobs_from_query(q)
@@ -62,6 +77,63 @@ def server_side(steps: int) -> None:
               f"CoM map (16 x 16) {t2 - t1:.2f} s")
 
 
+def _time_frames(src, query: str) -> None:
+    """The animation's frames, as Play asks for them (the page of an older checkout has no Play: skipped)."""
+    from feederplan.app import page
+
+    if not hasattr(page, "plan_frames"):
+        return
+    t = time.perf_counter()
+    fig = page.plan_frames(src, query)
+    if fig is not None:
+        print(f"  {'':<18} {'':<9} Play, the animation's {len(fig['frames'])} frames: "
+              f"{(time.perf_counter() - t) * 1e3:.0f} ms")
+
+
+def _type_friction(page, mu: str, *, settle: bool) -> tuple:
+    """Seconds from typing ``mu`` to the new plan's table on the page, and to the pictures drawn."""
+    before = page.locator("#plan-table").inner_text()
+    box = page.locator("#mu-box input").first
+    t = time.perf_counter()
+    box.fill(mu)
+    box.press("Enter")
+    box.blur()
+    page.wait_for_function("(b) => document.querySelector('#plan-table').innerText !== b", arg=before)
+    table = time.perf_counter() - t
+    if settle:
+        page.evaluate(SETTLED_JS)
+    return table, time.perf_counter() - t
+
+
+def _frictions(page, part: str, steps: int, top: float) -> None:
+    tables, drawn = [], []
+    for k in range(steps):
+        a, b = _type_friction(page, f"{0.05 + top * k / steps:.3f}", settle=True)
+        tables.append(a)
+        drawn.append(b)
+    print(f"browser: a new friction typed ({part}, push), over {steps} values: to the new plan's table "
+          f"{_ms(tables)}; to the pictures drawn {_ms(drawn)}")
+
+
+def _play(page, steps: int) -> None:
+    """Seconds from pressing Play to the animation's second frame on the page, for new frictions."""
+    if page.locator("#plan-play").count() == 0:
+        print("browser: no Play button of the page's own (the frames come with every knob change)")
+        return
+    times = []
+    for k in range(steps):
+        _type_friction(page, f"{0.07 + 1.1 * k / steps:.3f}", settle=True)
+        if not page.locator("#plan-play").is_visible():
+            continue
+        t = time.perf_counter()
+        page.locator("#plan-play").click()
+        page.wait_for_function("(document.querySelector('#plan-graph .js-plotly-plot')._transitionData || {})"
+                               "._currentFrame?.name === 'frame 1'", polling="raf")
+        times.append(time.perf_counter() - t)
+    print(f"browser: Play pressed to the animation's second frame (L-bracket, push): {_ms(times)} over "
+          f"{len(times)} plans")
+
+
 def browser(steps: int) -> None:
     from playwright.sync_api import sync_playwright
     from werkzeug.serving import make_server
@@ -70,6 +142,7 @@ def browser(steps: int) -> None:
     if chromium is None:
         print("browser: no chromium; skipped")
         return
+    logging.getLogger("werkzeug").setLevel(logging.ERROR)       # one line a request otherwise
     srv = make_server("127.0.0.1", 0, create_app().server, threaded=True)
     threading.Thread(target=srv.serve_forever, daemon=True).start()
     base = f"http://127.0.0.1:{srv.server_port}"
@@ -82,19 +155,13 @@ def browser(steps: int) -> None:
             page.goto(f"{base}/?part=l-bracket&model=push&mu=0.3")
             page.wait_for_function("document.querySelector('#plan-length')?.innerText.length > 0")
             print(f"browser: address to the plan's length on the page: {time.perf_counter() - t:.2f} s (first load)")
-            times = []
-            for k in range(steps):
-                mu = f"{0.05 + 1.1 * k / steps:.3f}"
-                before = page.locator("#plan-table").inner_text()
-                box = page.locator("#mu-box input").first
-                t = time.perf_counter()
-                box.fill(mu)
-                box.press("Enter")
-                box.blur()
-                page.wait_for_function("(b) => document.querySelector('#plan-table').innerText !== b", arg=before)
-                times.append(time.perf_counter() - t)
-            print(f"browser: a new friction typed to the new plan on the page (L-bracket, push): median "
-                  f"{statistics.median(times) * 1e3:.0f} ms, max {max(times) * 1e3:.0f} ms over {steps} values")
+            page.evaluate(SETTLED_JS)
+            _frictions(page, "L-bracket", steps, 1.1)
+            _play(page, max(3, steps // 2))
+            page.goto(f"{base}/?part=rounded-rectangle&model=push&mu=0.3")
+            page.wait_for_function("document.querySelector('#plan-length')?.innerText.length > 0")
+            page.evaluate(SETTLED_JS)
+            _frictions(page, "rounded rectangle", max(3, steps // 2), 1.0)
             b.close()
     finally:
         srv.shutdown()
