@@ -84,6 +84,26 @@ def test_view_is_what_solve_prints():
     assert v.plan is None and v.error.startswith("feederplan: no plan: ") and v.length_text == "no plan"
 
 
+def test_a_dead_background_worker_is_a_line_and_then_replaced():
+    import os
+    import time
+
+    src = compute.Sources()
+    k = Knobs(part="l-bracket", model="push", mu=0.3)
+    compute._submit(os._exit, 1)            # the worker process dies, with the table's job queued behind
+    compute.start_background(src, k)
+    deadline = time.monotonic() + 120
+    with pytest.raises(FeederplanError, match="^tradeoff: the background worker process stopped"):
+        while time.monotonic() < deadline and compute.background_result(src, k, "tradeoff") is None:
+            time.sleep(0.05)
+    with pytest.raises(FeederplanError, match="stopped"):        # not tried again for those knobs
+        compute.background_result(src, k, "tradeoff")
+    k2, t = k.with_(mu=0.4), None            # the next knobs get a new worker, and their table
+    while time.monotonic() < deadline and (t := compute.background_result(src, k2, "tradeoff")) is None:
+        time.sleep(0.05)
+    assert t is not None and t.rows
+
+
 # --------------------------------------------------------------------------
 # the routes and a load test
 

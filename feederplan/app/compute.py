@@ -294,6 +294,28 @@ def _background():
         return _POOL
 
 
+def _submit(task, *args):
+    """A future of ``task(*args)`` in the worker process; a worker that has died is replaced first.
+
+    Raises
+    ------
+    FeederplanError
+        No worker process could be started.
+    """
+    from concurrent.futures.process import BrokenProcessPool
+
+    global _POOL
+    for _ in range(2):
+        pool = _background()
+        try:
+            return pool.submit(task, *args)
+        except BrokenProcessPool:
+            with _POOL_LOCK:
+                if _POOL is pool:
+                    _POOL = None
+    raise FeederplanError("the background worker process could not be started")
+
+
 def _tradeoff_task(pf, knobs, mu_range):
     from ..planning.tradeoff import tradeoff
 
@@ -332,11 +354,10 @@ def start_background(sources: Sources, knobs: Knobs) -> None:
             if key in sources.jobs:
                 continue
             try:
-                pf = sources.part_file(kk)
+                sources.jobs[key] = _submit(task, sources.part_file(kk), kk, arg)
             except FeederplanError as err:
                 sources.jobs[key] = err
                 continue
-            sources.jobs[key] = _background().submit(task, pf, kk, arg)
             if len(sources.jobs) > CACHE_SIZE:
                 sources.jobs.pop(next(iter(sources.jobs)))
 
@@ -347,7 +368,8 @@ def background_result(sources: Sources, knobs: Knobs, what: str):
     Raises
     ------
     FeederplanError
-        What the computation raised.
+        What the computation raised, or that the worker process died while making it (those knobs
+        are then not tried again; the next knobs get a new worker).
     """
     key = (what, knobs, TRADEOFF_RANGE) if what == "tradeoff" else (what, knobs.with_(com=None), COM_MAP_GRID)
     with sources.lock:
@@ -359,7 +381,15 @@ def background_result(sources: Sources, knobs: Knobs, what: str):
         raise job
     if not job.done():
         return None
-    return job.result()
+    from concurrent.futures.process import BrokenProcessPool
+
+    try:
+        return job.result()
+    except BrokenProcessPool:
+        err = FeederplanError(f"{what}: the background worker process stopped while making it")
+        with sources.lock:
+            sources.jobs[key] = err
+        raise err from None
 
 
 def tradeoff_view(sources: Sources, knobs: Knobs, mu_range=TRADEOFF_RANGE):
