@@ -1,5 +1,7 @@
 """The app's Plotly figures (feederplan.app.figures): their data, not their pixels."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -241,6 +243,22 @@ def test_layout_figure_has_one_line_per_fence(plans):
     assert fig.layout.shapes[0].name == "belt" and fig.layout.yaxis.scaleanchor == "x"
     other = F.layout_figure(plans["push"])
     assert not other.data and "conveyor" in other.layout.title.text
+
+
+def test_layout_figure_draws_the_curved_tails(bracket):
+    from dataclasses import replace
+
+    from feederplan.planning.belt import tails
+
+    plan = fp.solve(bracket, fp.Friction(0.3), replace(FeederSpec("conveyor"), tails=True), n_starts=1000)
+    fig = F.layout_figure(plan)
+    drawn = F.traces_by_role(fig, "fence tail")
+    assert [tr.meta["k"] for tr in drawn] == list(range(1, plan.length + 1))
+    for tr, f, tl in zip(drawn, F.traces_by_role(fig, "fence"), tails(plan)):
+        x, y = np.asarray(tr.x, float), np.asarray(tr.y, float)
+        assert (x[0], y[0]) == pytest.approx((f.x[1], f.y[1]))          # from the straight section's end
+        assert np.hypot(np.diff(x), np.diff(y)).sum() == pytest.approx(tl.length, rel=2e-3)
+        assert abs(math.atan2(y[-1] - y[-2], x[-1] - x[-2])) < math.radians(3.0)    # ends along the belt
 
 
 def test_com_map_figure_holds_the_map():

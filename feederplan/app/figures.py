@@ -923,6 +923,11 @@ def layout_figure(plan, *, start: float = START_ORIENTATION) -> go.Figure:
                                        "length": float(f["length"])},
                                  hovertemplate=(f"fence {k}: {st.side}, β = {beta:.2f}°<br>length "
                                                 f"{f['length']:.4g} {units}<extra></extra>")))
+        if len(f["tail"]):          # the curved tail, to scale
+            arc = np.vstack([f["end"], f["tail"]])
+            fig.add_trace(go.Scatter(x=arc[:, 0], y=arc[:, 1], mode="lines", line=dict(color=FENCE_COLOR, width=4),
+                                     showlegend=False, legendgroup="fences", meta={"role": "fence tail", "k": k},
+                                     hovertemplate=f"fence {k}: curved tail<extra></extra>"))
     lx = [float(f["start"][0]) for f in fences]
     ly = [float(f["sgn"] * (half + 0.08 * W)) for f in fences]
     fig.add_trace(go.Scatter(x=lx, y=ly, mode="text", text=[f"{k}: {st.side}, β = {math.degrees(st.beta):.1f}°"
