@@ -195,3 +195,73 @@ def test_cli_belt_table_json_and_movie(run_cli, tmp_path):
                               "--belt", "--belt-speed", FAST, "--starts", "1"])
     assert code == 0, err
     assert "belt rig" in out and "departure" in out and "exit" in out and "s per start" in out
+
+
+# --- the planner's belt bounds against the rig ---------------------------------------------------
+
+def _belt_design(name, mu, *, tails, width=None):
+    from dataclasses import replace
+
+    pf = load_part_file(bundled_path(name))
+    spec = replace(pf.feeder.with_model("conveyor"), tails=tails)
+    if width is not None:
+        spec = replace(spec, belt_width=float(width))
+    return pf.part, solve(pf.part, Friction(mu), spec)
+
+
+#: The rig's resolution for a rotation: a resting edge sits tilted by up to half a degree, and the
+#: part is read at samples of the belt's travel (docs/simulation.md).
+ROTATION_TOL = math.radians(1.5)
+
+
+@pytest.mark.parametrize("name, mu, tails, width", [("rectangle", 0.3, False, None), ("rectangle", 0.3, True, 16),
+                                                    ("trapezoid", 0.3, True, None)])
+def test_departures_lie_within_the_planners_bound(name, mu, tails, width):
+    """The rotation from a fence's end to the next fence is inside ``Departure.interval``: 0 to beta off a
+    straight tip, beta - TAIL_END to beta along a tail (wherever the fence had finished turning the part)."""
+    pytest.importorskip("mujoco")
+    from feederplan.planning.belt import departures
+    from feederplan.sim.belt import simulate_belt
+
+    part, plan = _belt_design(name, mu, tails=tails, width=width)
+    deps = departures(plan)
+    rep = simulate_belt(part, plan, starts=6, mu=mu, seed=3, speed=FAST, keep_poses=False)
+    seen = 0
+    for run in rep.runs:
+        for rec, dep in zip(run.fences[:-1], deps[:-1]):
+            if not (rec.finished and math.isfinite(rec.departure)):
+                continue
+            lo, hi = dep.interval
+            assert lo - ROTATION_TOL <= rec.departure <= hi + ROTATION_TOL, (rec.index, rec.departure, dep.interval)
+            seen += 1
+    assert seen >= 3
+
+
+def test_a_belt_narrower_than_the_planner_says_fails_and_the_suggested_one_works():
+    pytest.importorskip("mujoco")
+    from feederplan.planning.belt import belt_check
+    from feederplan.sim.belt import simulate_belt
+
+    part, narrow = _belt_design("rectangle", 0.3, tails=True, width=3.0)
+    chk = belt_check(narrow)
+    assert chk.narrow and any("too narrow" in w for w in chk.warnings())
+    bad = simulate_belt(part, narrow, starts=6, mu=0.3, seed=0, speed=FAST, keep_poses=False)
+    assert bad.success_fraction < 1.0
+    part, wide = _belt_design("rectangle", 0.3, tails=True, width=math.ceil(chk.width_needed))
+    assert not belt_check(wide).narrow
+    good = simulate_belt(part, wide, starts=6, mu=0.3, seed=0, speed=FAST, keep_poses=False)
+    assert good.success_fraction == 1.0
+
+
+def test_tails_shrink_the_exit_spread():
+    """Off a straight last fence the part leaves anywhere in its departure interval; off a tail, within
+    TAIL_END of the planned exit."""
+    pytest.importorskip("mujoco")
+    from feederplan.sim.belt import simulate_belt
+
+    spreads = {}
+    for tails in (False, True):
+        part, plan = _belt_design("rectangle", 0.3, tails=tails, width=16)
+        rep = simulate_belt(part, plan, starts=6, mu=0.3, seed=2, speed=FAST, keep_poses=False)
+        spreads[tails] = rep.to_dict(runs=False)["exit"]["orientation_deg"]["spread"]
+    assert spreads[True] < 1.0 < spreads[False]
