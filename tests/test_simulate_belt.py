@@ -8,6 +8,7 @@ to about a minute. The >= 95% benchmark over all bundled parts is
 
 import json
 import math
+import os
 
 import numpy as np
 import pytest
@@ -265,3 +266,34 @@ def test_tails_shrink_the_exit_spread():
         rep = simulate_belt(part, plan, starts=6, mu=0.3, seed=2, speed=FAST, keep_poses=False)
         spreads[tails] = rep.to_dict(runs=False)["exit"]["orientation_deg"]["spread"]
     assert spreads[True] < 1.0 < spreads[False]
+
+
+def _on_the_suggested_belt(name, mu):
+    """``solve --tails``'s design, on the narrowest belt the planner says suffices."""
+    from feederplan.planning.belt import belt_check
+
+    part, plan = _belt_design(name, mu, tails=True)
+    chk = belt_check(plan)
+    if chk.narrow:
+        part, plan = _belt_design(name, mu, tails=True, width=math.ceil(chk.width_needed * 1.01))
+    return part, plan
+
+
+#: A few starts per tailed design in the suite; the >= 95% benchmark runs 50
+#: (``bench_simulate.py --belt-sweep --tails --width needed``, docs/simulation.md).
+TAILED_STARTS = 4 if os.environ.get("FEEDERPLAN_SIM_FULL") else 2
+
+
+@pytest.mark.parametrize("name, mu", [("rectangle", 0.0), ("rectangle", 0.3), ("hexagon", 0.3),
+                                      ("trapezoid", 0.3), ("right-triangle", 0.0)])
+def test_tailed_designs_orient_the_part_on_the_belt(name, mu):
+    pytest.importorskip("mujoco")
+    from feederplan.planning.belt import belt_check
+    from feederplan.sim.belt import simulate_belt
+
+    part, plan = _on_the_suggested_belt(name, mu)
+    chk = belt_check(plan)
+    assert not chk.uncovered and not chk.narrow            # the planner has nothing left to flag
+    rep = simulate_belt(part, plan, starts=TAILED_STARTS, mu=mu, seed=5, speed=FAST, keep_poses=False)
+    assert rep.success_fraction == 1.0, [r.to_dict() for r in rep.runs]
+    assert all(r.exited for r in rep.runs)
