@@ -503,8 +503,11 @@ def _advances(plan, deps) -> list:
                 starts = []
                 for o in prev.orientations:
                     phi = float(wrap(o + prev.exit_offset - st.offset))
-                    ends = [phi] if not d.covered else [phi - 0.5 * d.sense * d.bound, phi + 0.5 * d.sense * d.bound]
-                    if not getattr(prev, "tail", False) and d.covered:
+                    if not d.covered:           # the fence may get anything: only the planned start counts
+                        ends = [phi]
+                    elif getattr(prev, "tail", False):      # the plan takes the middle of the tail's exit
+                        ends = [phi - 0.5 * d.sense * d.bound, phi + 0.5 * d.sense * d.bound]
+                    else:                       # a straight tip: from no turn to a turn of beta
                         ends = [phi, phi + d.sense * d.bound]
                     for e in ends:
                         so = pf.orientations[int(pf.funnel_index(e))]
