@@ -269,3 +269,12 @@ def test_solve_json_has_the_belt_check():
     belt = d["belt"]
     assert [x["fence"] for x in belt["departures"]] == [1, 2, 3, 4]
     assert belt["width_needed"] > 0 and belt["belt_width"] == d["belt_width"]
+
+
+def test_many_uncovered_departures_make_one_warning():
+    plan = _plan("l-bracket", 0.3, tails_on=False)
+    chk = belt_check(plan)
+    assert len(chk.uncovered) == 3
+    lines = [w for w in chk.warnings("mm") if "straight tip" in w]
+    assert len(lines) == 1 and "3 of 4 fences" in lines[0]
+    assert all(f"{d.index + 1}: {math.degrees(d.bound):.1f}/" in lines[0] for d in chk.uncovered)

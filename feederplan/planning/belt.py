@@ -256,10 +256,17 @@ class BeltCheck:
         """One line per problem, as ``solve`` prints them."""
         u = f" {units}" if units else ""
         out = []
-        for d in self.uncovered:
-            out.append(f"fence {d.index + 1}'s straight tip can turn the part up to {np.degrees(d.bound):.1f} deg "
-                       f"as it leaves, but fence {d.index + 2} holds only {np.degrees(d.room):.1f} deg of that: "
-                       "on a belt the design may fail; curved tails (--tails) leave the part aligned")
+        bad = self.uncovered
+        if len(bad) <= 2:
+            for d in bad:
+                out.append(f"fence {d.index + 1}'s straight tip can turn the part up to {np.degrees(d.bound):.1f} "
+                           f"deg as it leaves, but fence {d.index + 2} holds only {np.degrees(d.room):.1f} deg of "
+                           "that: on a belt the design may fail; curved tails (--tails) leave the part aligned")
+        else:       # one line for many
+            pairs = ", ".join(f"{d.index + 1}: {np.degrees(d.bound):.1f}/{np.degrees(d.room):.1f}" for d in bad)
+            out.append(f"the straight tips of {len(bad)} of {len(self.departures)} fences can turn the part as it "
+                       "leaves by more than the next fence holds (fence: up to / holds, deg: "
+                       f"{pairs}): on a belt the design may fail; curved tails (--tails) leave the part aligned")
         if self.narrow:
             short = ", ".join(f"fence {f.index + 1} needs {f.needed:.3g}{u} and has "
                               + (f"{f.available:.3g}{u}" if f.available > 0 else "none")
