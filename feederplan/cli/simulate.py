@@ -71,15 +71,7 @@ def _cmd_simulate(args):
     if args.movie:
         sim.write_movie(pf.part, report.first_failure or report.runs[0], args.movie)
         report_written(f"movie of a {pf.part.name} run", args.movie)
-    if args.json:
-        import json
-
-        d = report.to_dict()
-        d["plan"] = plan.to_dict()
-        print(json.dumps(d, indent=2))
-    else:
-        print(_simulation_table(plan, report))
-    return 0
+    return _print_report(args, plan, report, _simulation_table)
 
 
 def _check_belt_flags(args) -> None:
@@ -106,6 +98,19 @@ def _check_belt_flags(args) -> None:
         check_dask()
 
 
+def _print_report(args, plan, report, table) -> int:
+    """Print a simulation report: its JSON with the plan (``--json``), else ``table(plan, report)``."""
+    if args.json:
+        import json
+
+        d = report.to_dict()
+        d["plan"] = plan.to_dict()
+        print(json.dumps(d, indent=2))
+    else:
+        print(table(plan, report))
+    return 0
+
+
 def _check_belt_model(model: str, where: str) -> None:
     from ..planning.model import feeder_model
     from ..planning.registry import CONVEYOR
@@ -127,15 +132,7 @@ def _belt(args, pf, plan, friction) -> int:
     if args.movie:
         movie.write_belt_movie(pf.part, plan, report.first_failure or report.runs[0], args.movie)
         report_written(f"movie of a {pf.part.name} belt run", args.movie)
-    if args.json:
-        import json
-
-        d = report.to_dict()
-        d["plan"] = plan.to_dict()
-        print(json.dumps(d, indent=2))
-    else:
-        print(_belt_table(plan, report))
-    return 0
+    return _print_report(args, plan, report, _belt_table)
 
 
 def _belt_table(plan, report) -> str:

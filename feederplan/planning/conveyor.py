@@ -397,15 +397,13 @@ class ConveyorModel(FeederModel):
         """
         return _belt_check(plan)
 
-    def warnings(self, plan):
-        chk = self.belt_check(plan)
-        lines = chk.warnings(plan.part.units)
+    def remarks(self, plan):
         from .belt import tails
 
-        tl = [t for t in tails(plan) if t is not None]
+        lines = [("warning", w) for w in self.belt_check(plan).warnings(plan.part.units)]
+        tl = [(k, t) for k, t in enumerate(tails(plan)) if t is not None]
         if tl:
-            lines.append(f"curved tails (length, reach across the belt; each ends {np.degrees(TAIL_END):g} deg "
-                         "to the belt's motion): " + ", ".join(
-                             f"fence {k + 1}: {t.length:.4g}, {t.drop:.4g} {plan.part.units}".rstrip()
-                             for k, t in enumerate(tails(plan)) if t is not None))
+            lines.append(("note", f"curved tails (length, reach across the belt; each ends {np.degrees(TAIL_END):g} "
+                          "deg to the belt's motion): " + ", ".join(
+                              f"fence {k + 1}: {t.length:.4g}, {t.drop:.4g} {plan.part.units}".rstrip() for k, t in tl)))
         return tuple(lines)

@@ -238,8 +238,9 @@ class FeederModel(abc.ABC):
         """Model-specific top-level keys of the plan's JSON."""
         return {}
 
-    def warnings(self, plan) -> tuple:
-        """Model-specific warnings about the plan in the hardware (lines ``solve`` prints)."""
+    def remarks(self, plan) -> tuple:
+        """Model-specific lines about the plan in the hardware, as ``solve`` prints them:
+        ``(kind, text)`` pairs, kind ``"warning"`` or ``"note"``."""
         return ()
 
     def step_from_dict(self, data: dict, *, where: str, friction, belt_width: float, part_size: float):

@@ -234,7 +234,7 @@ def plan_table(plan: Plan, hint=None) -> str:
     for note in plan.notes:
         lines.append(f"note: {note}")
     if plan.length:
-        lines += [f"{'note' if w.startswith('curved tails') else 'warning'}: {w}" for w in model.warnings(plan)]
+        lines += [f"{kind}: {text}" for kind, text in model.remarks(plan)]
     if plan.length >= LONG_PLAN:
         lines.append(f"warning: {plan.length} {noun} is a long plan (it is the shortest at this friction)")
     if np.isfinite(plan.margin) and plan.margin < SMALL_MARGIN:

@@ -49,6 +49,7 @@ from ..mechanics.vote import TWO_PI, wrap
 from ..planning.layout import START_ORIENTATION, layout_geometry
 from .loop import angle_diff, quat_yaw
 from .pieces import convex_pieces
+from .report import Outcomes
 from .rig import (
     FENCE_MASS,
     IMPOSE_EVERY,
@@ -450,7 +451,7 @@ def _round(d: dict, k: int = 4) -> dict:
 
 
 @dataclass(frozen=True, eq=False)
-class BeltReport:
+class BeltReport(Outcomes):
     """A design run on the belt rig from many starts.
 
     Attributes
@@ -482,18 +483,6 @@ class BeltReport:
     tol: float = MATCH_TOL
     cpu_time: float = 0.0
     wall_time: float = 0.0
-
-    @property
-    def successes(self) -> int:
-        return sum(1 for r in self.runs if r.matched)
-
-    @property
-    def success_fraction(self) -> float:
-        return self.successes / len(self.runs) if self.runs else 0.0
-
-    @property
-    def first_failure(self) -> Optional[BeltRun]:
-        return next((r for r in self.runs if not r.matched), None)
 
     @property
     def n_fences(self) -> int:

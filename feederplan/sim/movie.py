@@ -33,6 +33,30 @@ def _step_title(plan_model: str, k: int, n: int, s: StepRun) -> str:
     return f"{head}\nfrom {np.degrees(s.phi_in):.1f} deg {meas}{pred}"
 
 
+def _movie_writer(path, fps: int):
+    """(path, writer) of a movie file: Pillow for ``.gif``, ffmpeg for ``.mp4``.
+
+    Raises
+    ------
+    FeederplanError
+        Another suffix, or ``.mp4`` without ffmpeg on the PATH.
+    """
+    from pathlib import Path
+
+    path = Path(path)
+    suffix = path.suffix.lower()
+    if suffix not in (".gif", ".mp4"):
+        raise FeederplanError(f"movie: expected a .gif or .mp4 file name, got {str(path)!r}")
+    from matplotlib import animation
+
+    if suffix == ".gif":
+        return path, animation.PillowWriter(fps=fps)
+    if not animation.writers.is_available("ffmpeg"):
+        raise FeederplanError(f"movie: writing {str(path)!r} needs ffmpeg on the PATH; "
+                              "install it or write a .gif")
+    return path, animation.FFMpegWriter(fps=fps)
+
+
 def write_movie(part: Part, run, path, *, fps: int = 20, dpi: int = 80,
                 frames_per_step: int = MOVIE_FRAMES_PER_STEP):
     """Animate a simulated run seen from above (GIF or MP4).
@@ -65,24 +89,10 @@ def write_movie(part: Part, run, path, *, fps: int = 20, dpi: int = 80,
     FeederplanError
         An unknown suffix, ``.mp4`` without ffmpeg, or a run without poses.
     """
-    from pathlib import Path
-
-    path = Path(path)
-    suffix = path.suffix.lower()
-    if suffix not in (".gif", ".mp4"):
-        raise FeederplanError(f"movie: expected a .gif or .mp4 file name, got {str(path)!r}")
-    from matplotlib import animation
+    path, writer = _movie_writer(path, fps)
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from matplotlib.patches import Polygon as PolygonPatch
-
-    if suffix == ".mp4":
-        if not animation.writers.is_available("ffmpeg"):
-            raise FeederplanError(f"movie: writing {str(path)!r} needs ffmpeg on the PATH; "
-                                  "install it or write a .gif")
-        writer = animation.FFMpegWriter(fps=fps)
-    else:
-        writer = animation.PillowWriter(fps=fps)
 
     if isinstance(run, PushResult):
         fake = StepRun(index=0, phi_in=run.phi0, delta=run.delta, measured=run.phi,
@@ -173,29 +183,15 @@ def write_belt_movie(part: Part, plan, run, path, *, fps: int = 20, dpi: int = 8
     FeederplanError
         An unknown suffix, ``.mp4`` without ffmpeg, or a run without poses.
     """
-    from pathlib import Path
-
     from ..planning.layout import START_ORIENTATION, layout_geometry
     from .belt import FENCE_THICKNESS, PART_SIZE, _segments
 
-    path = Path(path)
-    suffix = path.suffix.lower()
-    if suffix not in (".gif", ".mp4"):
-        raise FeederplanError(f"movie: expected a .gif or .mp4 file name, got {str(path)!r}")
+    path, writer = _movie_writer(path, fps)
     if run.poses is None or not len(run.poses):
         raise FeederplanError("movie: expected a run with recorded poses, got none")
-    from matplotlib import animation
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
     from matplotlib.patches import Polygon as PolygonPatch
-
-    if suffix == ".mp4":
-        if not animation.writers.is_available("ffmpeg"):
-            raise FeederplanError(f"movie: writing {str(path)!r} needs ffmpeg on the PATH; "
-                                  "install it or write a .gif")
-        writer = animation.FFMpegWriter(fps=fps)
-    else:
-        writer = animation.PillowWriter(fps=fps)
     fences = layout_geometry(plan, START_ORIENTATION)[0]
     th = FENCE_THICKNESS * part.size / PART_SIZE
     P = run.poses

@@ -24,7 +24,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
-from typing import Optional
 
 import numpy as np
 
@@ -42,13 +41,43 @@ from .rig import (
     TIMESTEP,
     require_mujoco,
 )
-from .runs import PlanRun, _deg, _mod_distance, run_plan
+from .runs import _deg, _mod_distance, run_plan
 
-__all__ = ["SimulationReport", "simulate_plan"]
+__all__ = ["Outcomes", "SimulationReport", "simulate_plan"]
+
+
+class Outcomes:
+    """What a report of runs says about them: how many ended where the plan says (``runs[i].matched``)."""
+
+    runs: tuple
+
+    @property
+    def successes(self) -> int:
+        return sum(1 for r in self.runs if r.matched)
+
+    @property
+    def success_fraction(self) -> float:
+        return self.successes / len(self.runs) if self.runs else 0.0
+
+    @property
+    def first_failure(self):
+        """The first run that did not end in the plan's final orientation (None if all did).
+
+        Examples
+        --------
+        >>> from types import SimpleNamespace as Run
+        >>> rep = SimulationReport("p", "push", 3, (0.3,), 0, tuple(Run(matched=m) for m in (True, False, False)))
+        >>> rep.first_failure is rep.runs[1]
+        True
+        >>> rep = SimulationReport("p", "push", 1, (0.3,), 0, (Run(matched=True),))
+        >>> rep.first_failure is None
+        True
+        """
+        return next((r for r in self.runs if not r.matched), None)
 
 
 @dataclass(frozen=True, eq=False)
-class SimulationReport:
+class SimulationReport(Outcomes):
     """A plan simulated from many random initial orientations.
 
     Attributes
@@ -77,29 +106,6 @@ class SimulationReport:
     cpu_time: float = 0.0
     wall_time: float = 0.0
 
-    @property
-    def successes(self) -> int:
-        return sum(1 for r in self.runs if r.matched)
-
-    @property
-    def success_fraction(self) -> float:
-        return self.successes / len(self.runs) if self.runs else 0.0
-
-    @property
-    def first_failure(self) -> Optional[PlanRun]:
-        """The first run that did not end in the plan's final orientation (None if all did).
-
-        Examples
-        --------
-        >>> from types import SimpleNamespace as Run
-        >>> rep = SimulationReport("p", "push", 3, (0.3,), 0, tuple(Run(matched=m) for m in (True, False, False)))
-        >>> rep.first_failure is rep.runs[1]
-        True
-        >>> rep = SimulationReport("p", "push", 1, (0.3,), 0, (Run(matched=True),))
-        >>> rep.first_failure is None
-        True
-        """
-        return next((r for r in self.runs if not r.matched), None)
 
     @property
     def disagreements(self) -> int:
