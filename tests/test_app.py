@@ -273,7 +273,8 @@ def test_a_slow_answer_shows_the_busy_indicator(server, page):
     # the machine is
     page.goto(f"{server}/?part=rounded-rectangle&model=push&mu=0.3")
     _length(page, _solve_text("rounded-rectangle", "push", 0.3))
-    spinner = page.locator("#plan-box .dash-spinner")
+    # any view's indicator: which of the views under a loading wrapper shows it first is a race
+    spinner = page.locator(".dash-spinner")
     assert spinner.count() == 0
     page.evaluate("""() => {
         window.__fetch = window.__fetch || window.fetch;
