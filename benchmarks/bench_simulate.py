@@ -64,7 +64,9 @@ def main(argv=None):
     ap.add_argument("--parts", default=",".join(BELT_PARTS), help="parts of the belt sweep (comma-separated)")
     ap.add_argument("--speed", type=float, default=None, help="belt speed (m/s) of the belt figures")
     ap.add_argument("--json", help="with --belt-sweep: also write the reports (without runs) to this file")
-    ap.add_argument("--tails", action="store_true", help="with --belt-sweep: the designs with curved tails")
+    ap.add_argument("--tails", action=argparse.BooleanOptionalAction, default=None,
+                    help="with --belt-sweep: the designs with (--no-tails: without) curved tails "
+                         "(default: solve's, tails where a design with them exists)")
     ap.add_argument("--width", choices=("file", "needed"), default="file",
                     help="with --belt-sweep: the part file's belt, or the narrowest the planner says suffices")
     args = ap.parse_args(argv)
@@ -113,15 +115,19 @@ def main(argv=None):
 BELT_PARTS = ("hexagon", "l-bracket", "off-centre", "rectangle", "right-triangle", "thin-l", "trapezoid")
 
 
-def _belt_design(name, mu, tails=False, width="file"):
-    """The part and ``solve``'s conveyor design at ``mu``: with curved tails if asked, on the part
-    file's belt (``width="file"``) or on the narrowest belt the planner says suffices (``"needed"``)."""
+def _belt_design(name, mu, tails=None, width="file"):
+    """The part and ``solve``'s conveyor design at ``mu``: with or without curved tails if asked
+    (None: ``solve``'s default), on the part file's belt (``width="file"``: ``solve``'s, the narrowest
+    that suffices when the file gives none) or on the narrowest belt the planner says suffices
+    (``"needed"``)."""
     from dataclasses import replace
 
     from feederplan.planning.belt import belt_check
 
     pf = load_part_file(os.path.join(ROOT, "configs/parts", f"{name}.yaml"))
-    spec = replace(pf.feeder.with_model("conveyor"), tails=tails)
+    spec = pf.feeder.with_model("conveyor")
+    if tails is not None:
+        spec = replace(spec, tails=tails)
     plan = solve(pf.part, Friction(mu), spec)
     if width == "needed":
         chk = belt_check(plan)
@@ -146,7 +152,7 @@ def belt_rows(starts, jobs, speed=None):
           f"{rep.wall_time:.1f} s wall, {rep.successes}/{rep.starts} ended in the plan's orientation")
 
 
-def belt_sweep(parts, starts, jobs, speed=None, json_path=None, tails=False, width="file"):
+def belt_sweep(parts, starts, jobs, speed=None, json_path=None, tails=None, width="file"):
     """Every bundled polygon part's conveyor design at mu = 0 and 0.3 on the belt rig."""
     import json
 
@@ -155,10 +161,10 @@ def belt_sweep(parts, starts, jobs, speed=None, json_path=None, tails=False, wid
     from feederplan.sim import belt
 
     speed = belt.BELT_SPEED if speed is None else speed
-    print(f"belt rig, {starts} starts per design, belt {speed:g} m/s, jobs={jobs}, "
-          f"{'curved tails' if tails else 'straight fences'}, belt width: "
+    fences = "solve's default fences" if tails is None else "curved tails" if tails else "straight fences"
+    print(f"belt rig, {starts} starts per design, belt {speed:g} m/s, jobs={jobs}, {fences}, belt width: "
           f"{'the narrowest the planner says suffices' if width == 'needed' else 'the part file' + chr(39) + 's'}")
-    print(f"  {'part':>15} {'mu':>4} {'fences':>6} {'belt':>7} {'flag':>4} {'success':>8}  "
+    print(f"  {'part':>15} {'mu':>4} {'fences':>6} {'sides':>12} {'belt':>7} {'flag':>4} {'success':>8}  "
           f"{'per fence: departure median/max deg, finished':<50} {'exit spread':>11} {'lateral':>8} {'CPU/start':>9}")
     out = []
     for name in parts:
@@ -182,7 +188,8 @@ def belt_sweep(parts, starts, jobs, speed=None, json_path=None, tails=False, wid
             spread = ex["orientation_deg"]["spread"]
             lat = ex["lateral"]["spread"]
             d["belt_check"] = chk.to_dict()
-            print(f"  {name:>15} {mu:4.1f} {plan.length:6d} {plan.belt_width:7.4g} {flag or '-':>4} "
+            sides = "".join(st.side[0] + ("~" if st.tail else "") for st in plan.steps)
+            print(f"  {name:>15} {mu:4.1f} {plan.length:6d} {sides:>12} {plan.belt_width:7.4g} {flag or '-':>4} "
                   f"{d['success_fraction']:8.0%}  {fences:<50} "
                   f"{'-' if spread is None else f'{spread:.1f}':>11} {'-' if lat is None else f'{lat:.2f}':>8} "
                   f"{d['cpu_seconds_per_start']:8.2f}s", flush=True)

@@ -7,7 +7,9 @@ from 0 to beta towards the belt's motion, off a curved tail by at most ``TAIL_EN
 searches, breadth-first over the sets of orientations the part may be in, for the shortest design
 of alternating fences on a grid of angles whose every fence takes every orientation of that whole
 departure interval to its plan. Each fence may be straight or tailed ("mixed"), or every fence
-tailed ("tails", what ``solve --tails`` plans exactly). It uses only the push functions, none of
+tailed ("tails", what ``solve --tails`` plans exactly); the last column lets tailed fences
+follow one on the same side (a staircase, what ``solve`` falls back to when no alternating
+design exists). It uses only the push functions, none of
 the planner's search, and prints one line per part and friction: the lengths found, or "none" up
 to ``--max`` fences. A grid search can only miss designs (narrow windows of angles), never invent
 one: every design it reports holds on every orientation in the departure intervals.
@@ -59,7 +61,7 @@ def leave_frame(side: str, offset: float, tailed: bool) -> float:
     return ALONG[side] - TAIL_END if side == "left" else ALONG[side] + TAIL_END
 
 
-def shortest(part, mu: float, modes: tuple, limit: int, step_deg: float):
+def shortest(part, mu: float, modes: tuple, limit: int, step_deg: float, any_sides: bool = False):
     vote = fp.vote_curve(part)
     P = part.period
     theta = math.atan(mu)
@@ -86,7 +88,7 @@ def shortest(part, mu: float, modes: tuple, limit: int, step_deg: float):
         for side, rel, leave in frontier:
             turn = ALONG[side] - leave            # the departure: 0 .. turn, in the fence's sense
             for new in funcs:
-                if new == side:
+                if new == side and not any_sides:
                     continue
                 p = funcs[new]
                 for b in betas:
@@ -112,14 +114,16 @@ def main(argv=None) -> int:
     ap.add_argument("--step", type=float, default=1.0, help="grid of fence angles (deg, default 1)")
     args = ap.parse_args(argv)
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    print(f"{'part':<16} {'mu':>4}  {'straight':>9} {'mixed':>6} {'tails':>6}   (fences; departure intervals held)")
+    print(f"{'part':<16} {'mu':>4}  {'straight':>9} {'mixed':>6} {'tails':>6} {'tails, any sides':>17}"
+          "   (fences; departure intervals held)")
     for name in PARTS:
         part = load_part_file(os.path.join(root, "configs", "parts", f"{name}.yaml")).part
         for mu in (0.0, 0.3):
             cells = [shortest(part, mu, modes, args.max, args.step)
                      for modes in ((False,), (False, True), (True,))]
+            cells.append(shortest(part, mu, (True,), args.max, args.step, any_sides=True))
             text = ["none" if c is None else str(c) for c in cells]
-            print(f"{name:<16} {mu:>4}  {text[0]:>9} {text[1]:>6} {text[2]:>6}", flush=True)
+            print(f"{name:<16} {mu:>4}  {text[0]:>9} {text[1]:>6} {text[2]:>6} {text[3]:>17}", flush=True)
     return 0
 
 

@@ -178,6 +178,10 @@ def _rest(before, last, flat):
     return np.where(near, _wrap(flat[k]), out)
 
 
+#: Where a curved tail ends: this many degrees to the belt's motion (docs/belt.md).
+TAIL_END_DEG = 2.0
+
+
 def simulate_plan(hull, com, model, steps, mu, phi0, *, step=DEFAULT_STEP):
     """Run a plan's steps (as in its JSON output) by brute force.
 
@@ -189,7 +193,7 @@ def simulate_plan(hull, com, model, steps, mu, phi0, *, step=DEFAULT_STEP):
     steps : sequence of dict
         Free pushes ``{"alpha_deg", "delta_deg"}`` (phi_k = rest(phi_{k-1} +
         alpha_k), alpha applied at the first step too) or conveyor fences
-        ``{"side": "left" | "right", "beta_deg"}``, degrees.
+        ``{"side": "left" | "right", "beta_deg"[, "tail": True]}``, degrees.
     mu : float
         Fence friction coefficient.
     phi0 : array_like
@@ -244,5 +248,10 @@ def simulate_plan(hull, com, model, steps, mu, phi0, *, step=DEFAULT_STEP):
         res, rolled = rest_orientation(hull, com, _wrap(rel[live]), tau, step=step)
         phi[live] = res
         ok[live[rolled]] = False
+        if model == "conveyor" and st.get("tail"):
+            # a curved tail turns the part, resting edge on it, towards the belt's motion until the
+            # edge runs at TAIL_END_DEG to the belt; leaving, it turns by up to TAIL_END_DEG more:
+            # the middle of that is the world frame 180 - TAIL_END_DEG / 2 (left) or TAIL_END_DEG / 2
+            offset = np.radians(180.0 - 0.5 * TAIL_END_DEG if st["side"] == "left" else 0.5 * TAIL_END_DEG)
         x = phi + offset            # world orientation (conveyor); phi itself (push)
     return np.where(ok, phi, np.nan), ok

@@ -290,7 +290,7 @@ class ConveyorModel(_Base):
         super().__init__(vote, period, friction)
         blo, bhi = spec.checked_beta_range(friction, where=where)
         self.beta_range = (blo, bhi)
-        self.alternate = spec.alternate
+        self.alternate = spec.alternate is not False      # None: alternating (the seed paper's model)
         self.min_margin = spec.min_margin
         tl, th = friction.theta_lo, friction.theta_hi
         self.sides = {

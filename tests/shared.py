@@ -77,3 +77,16 @@ def assert_one_line_error(code, out, err, *names):
     for name in names:
         assert str(name) in err, err
     return err
+
+
+def seed_spec(model: str, **fields):
+    """A FeederSpec of the seed paper's models: a conveyor with straight fences alternating sides.
+
+    The oracle (tests/oracle.py) and the bitmap planner called directly plan that model; solve's
+    default conveyor tries curved tails and repeated sides first (docs/belt.md).
+    """
+    from feederplan.planning.feeder import FeederSpec
+
+    if model == "conveyor":
+        fields = {"tails": False, "alternate": True, **fields}
+    return FeederSpec(model, **fields)

@@ -13,6 +13,7 @@ import feederplan as fp  # noqa: E402
 from feederplan.app import figures as F  # noqa: E402
 from feederplan.errors import ConfigError  # noqa: E402
 from feederplan.mechanics.vote import wrap  # noqa: E402
+from feederplan.planning.belt import tails  # noqa: E402
 from feederplan.planning.feeder import FeederSpec  # noqa: E402
 from feederplan.planning.verify import simulate  # noqa: E402
 from feederplan.studies.com_map import com_map  # noqa: E402
@@ -231,14 +232,15 @@ def test_layout_figure_has_one_line_per_fence(plans):
     fig = F.layout_figure(plan)
     fences = F.traces_by_role(fig, "fence")
     assert len(fences) == plan.length
-    for st, tr in zip(plan.steps, fences):
+    for st, tr, tl in zip(plan.steps, fences, tails(plan)):
         x, y = np.asarray(tr.x, float), np.asarray(tr.y, float)
         slope = (y[1] - y[0]) / (x[1] - x[0])
         assert np.isclose(slope, (-1 if st.side == "left" else 1) * np.tan(st.beta))
         assert tr.meta["beta_deg"] == pytest.approx(np.degrees(st.beta)) and tr.meta["side"] == st.side
-        assert np.isclose(np.hypot(x[1] - x[0], y[1] - y[0]), st.drawn_length)
+        drop = tl.drop / np.sin(st.beta) if tl is not None else 0.0       # a tail takes its reach off the line
+        assert np.isclose(np.hypot(x[1] - x[0], y[1] - y[0]), st.drawn_length - drop)
         assert np.isclose(abs(y[0]), plan.belt_width / 2)
-    assert len(F.traces_by_role(fig, "part at fence")) == plan.length
+    assert len(F.traces_by_role(fig, "part at fence")) == plan.length + sum(st.tail for st in plan.steps)
     assert one(fig, "exit part").meta["omega_deg"] == pytest.approx(np.degrees(plan.final_world))
     assert fig.layout.shapes[0].name == "belt" and fig.layout.yaxis.scaleanchor == "x"
     other = F.layout_figure(plans["push"])

@@ -11,7 +11,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from oracle import oracle_length
-from shared import TRIANGLE_VERTICES, rect_part
+from shared import TRIANGLE_VERTICES, rect_part, seed_spec
 
 from feederplan.errors import NoPlanError
 from feederplan.geometry.part import make_part
@@ -183,7 +183,7 @@ def test_random_polygons_arc_length_equals_oracle(kind, n, seed):
     part = make_part(_polygon(kind, n, seed))
     for model in ("push", "conveyor"):
         for friction in FRICTIONS:
-            spec = FeederSpec(model)
+            spec = seed_spec(model)
             try:
                 plan = solve(part, friction, spec, n_starts=300)
                 length = plan.length
@@ -208,13 +208,13 @@ def test_conveyor_ranges_are_sound(kind, n, seed):
     part = make_part(_polygon(kind, n, seed))
     friction = Friction(0.2, 0.4)
     try:
-        plan = solve(part, friction, FeederSpec("conveyor"), n_starts=500)
+        plan = solve(part, friction, seed_spec("conveyor"), n_starts=500)
     except NoPlanError as err:
         # never a false proof: over a range the fence search says it is not exhaustive
         assert err.reason in ("not found", "rolls") and ("not a proof" in str(err) or err.reason == "rolls")
         return
     assert plan.verification.proved
-    want = oracle_length(part, friction, FeederSpec("conveyor"), max_length=plan.length, max_states=ORACLE_STATES)
+    want = oracle_length(part, friction, seed_spec("conveyor"), max_length=plan.length, max_states=ORACLE_STATES)
     assert want is None or plan.length <= want
 
 

@@ -30,13 +30,13 @@ from feederplan.readwrite.plan_file import plan_from_dict
 POLYGONS = ("rectangle", "l-bracket", "right-triangle", "trapezoid", "off-centre", "hexagon", "thin-l")
 
 
-def _spec(name, tails_on=True):
+def _spec(name, tails_on=True, alternate=True):
     pf = load_part_file(f"{ROOT}/configs/parts/{name}.yaml")
-    return pf.part, replace(pf.feeder.with_model("conveyor"), tails=tails_on)
+    return pf.part, replace(pf.feeder.with_model("conveyor"), tails=tails_on, alternate=alternate)
 
 
-def _plan(name, mu, tails_on=True):
-    part, spec = _spec(name, tails_on)
+def _plan(name, mu, tails_on=True, alternate=True):
+    part, spec = _spec(name, tails_on, alternate)
     return fp.solve(part, fp.Friction(mu), spec, n_starts=1000, tolerance=Tolerance())
 
 
@@ -52,8 +52,9 @@ def _world_trip(plan, omegas):
     return w
 
 
-def _brute_length(part, mu, beta_range, limit, step_deg=0.5):
-    """The shortest tailed design on a grid of fence angles: BFS over sets of world orientations."""
+def _brute_length(part, mu, beta_range, limit, step_deg=0.5, any_sides=False):
+    """The shortest tailed design on a grid of fence angles: BFS over sets of world orientations
+    (fences alternating sides, or on any side with ``any_sides``)."""
     vote = fp.vote_curve(part)
     theta = math.atan(mu)
     P = part.period
@@ -75,7 +76,7 @@ def _brute_length(part, mu, beta_range, limit, step_deg=0.5):
         nxt = {}
         for side, world in frontier:
             for new in ("left", "right"):
-                if new == side:
+                if new == side and not any_sides:
                     continue
                 offs = math.pi - betas if new == "left" else betas
                 for o in offs:
@@ -139,24 +140,51 @@ def test_a_part_with_no_tailed_design_says_so(name, mu):
     assert _brute_length(part, mu, spec.usable_beta_range(fp.Friction(mu))[0], 6) is None
 
 
+@pytest.mark.parametrize("name, mu", [("thin-l", 0.0), ("thin-l", 0.3), ("right-triangle", 0.3)])
+def test_without_an_alternating_design_the_fences_stand_as_a_staircase(name, mu):
+    """Left to the planner, the sides may repeat where no alternating tailed design exists: the
+    length is the brute force's over any sides, each run of fences on one side reaches further
+    across the belt, and every fence is long enough on the belt chosen."""
+    part, spec = _spec(name, tails_on=None, alternate=None)
+    plan = fp.solve(part, fp.Friction(mu), spec, n_starts=1000, tolerance=Tolerance())
+    assert all(st.tail for st in plan.steps)
+    assert any(n.startswith("no design with alternating sides: every state") for n in plan.notes)
+    rng, _ = spec.usable_beta_range(fp.Friction(mu))
+    assert _brute_length(part, mu, rng, plan.length, any_sides=True) == plan.length
+    reach = [st.drawn_length * math.sin(st.beta) for st in plan.steps]
+    for k in range(1, plan.length):
+        if plan.steps[k].side == plan.steps[k - 1].side:
+            assert reach[k] > reach[k - 1] + part.size
+    chk = belt_check(plan)
+    assert chk.same_side and all(f.enough for f in chk.lengths) and not chk.uncovered
+    final = _world_trip(plan, np.linspace(0, 2 * math.pi, 3000, endpoint=False) + 1e-4)
+    d = np.mod(final - plan.feeder.world_orientation(plan) + math.pi, 2 * math.pi) - math.pi
+    assert np.mean(np.abs(d) < 1e-6) > 0.995
+
+
 @pytest.mark.parametrize("name", ["rectangle", "l-bracket", "trapezoid", "right-triangle"])
 @pytest.mark.parametrize("mu", [0.0, 0.3])
 def test_departure_room_is_what_the_next_funnels_hold(name, mu):
-    """Turning each possible orientation by less than the room keeps the next fence's outcome; a
-    little more than the room changes it for some orientation."""
+    """Turning each possible orientation by less than the room keeps the next fence's outcomes
+    among those the plan holds after it; a little more than the room takes one outside."""
     plan = _plan(name, mu, tails_on=False)
     vote = fp.vote_curve(plan.part)
+    P = plan.part.period
+
+    def held(out, allowed):
+        return all(min(abs(math.remainder(float(v) - a, P)) for a in allowed) < 1e-6 for v in out)
+
     for d in departures(plan)[:-1]:
         st, nxt = plan.steps[d.index], plan.steps[d.index + 1]
         assert d.bound == pytest.approx(st.beta)
         assert d.sense == (1 if st.side == "left" else -1)
         p = push_function(vote, float(nxt.tau_range[0]))
         phis = np.array([o + st.offset - nxt.offset for o in st.orientations])
-        base = p(phis)
-        inside = np.linspace(0.0, d.room - 1e-4, 200)
-        for r in inside:
-            assert np.allclose(p(phis + d.sense * r), base)
-        assert not np.allclose(p(phis + d.sense * (d.room + 1e-4)), base)
+        assert held(p(phis), nxt.orientations)
+        for r in np.linspace(0.0, d.room - 1e-4, 200):
+            assert held(p(phis + d.sense * r), nxt.orientations)
+        if math.isfinite(d.room):
+            assert not held(p(phis + d.sense * (d.room + 1e-4)), nxt.orientations)
         assert d.covered == (d.room >= st.beta)
 
 
@@ -255,10 +283,14 @@ def test_solve_tails_cli(tmp_path):
     assert r.returncode == 0, r.stderr
     assert "curved tails (length, reach across the belt" in r.stdout
     assert (tmp_path / "l.dxf").read_text().count("SPLINE") >= 2
+    r = _run("solve", "configs/parts/rectangle.yaml", "--model", "conveyor", "--mu", "0.3", "--no-tails")
+    assert "straight tip can turn the part up to 59.2 deg" in r.stdout and "(--tails)" in r.stdout
     r = _run("solve", "configs/parts/rectangle.yaml", "--model", "conveyor", "--mu", "0.3")
-    assert "straight tip can turn the part up to 59.2 deg" in r.stdout
+    assert "straight tip" not in r.stdout and "curved tails (length, reach across the belt" in r.stdout
     r = _run("solve", "configs/parts/rectangle.yaml", "--tails")
     assert_one_line_error(r.returncode, r.stdout, r.stderr, "--tails", "conveyor")
+    r = _run("solve", "configs/parts/rectangle.yaml", "--no-tails")
+    assert_one_line_error(r.returncode, r.stdout, r.stderr, "--no-tails", "conveyor")
 
 
 def test_solve_json_has_the_belt_check():
@@ -275,6 +307,6 @@ def test_many_uncovered_departures_make_one_warning():
     plan = _plan("l-bracket", 0.3, tails_on=False)
     chk = belt_check(plan)
     assert len(chk.uncovered) == 3
-    lines = [w for w in chk.warnings("mm") if "straight tip" in w]
+    lines = [w for w in chk.warnings("mm") if "fences can turn the part as it leaves" in w]
     assert len(lines) == 1 and "3 of 4 fences" in lines[0]
     assert all(f"{d.index + 1}: {math.degrees(d.bound):.1f}/" in lines[0] for d in chk.uncovered)

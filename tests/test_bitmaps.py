@@ -15,7 +15,7 @@ from bruteforce import simulate_plan
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from polygons import random_star_polygon
-from shared import BUNDLED_YAML
+from shared import BUNDLED_YAML, seed_spec
 
 from feederplan.errors import NoPlanError
 from feederplan.geometry.part import make_part
@@ -259,7 +259,7 @@ def test_the_fast_searches_match_naive_arc_searches_on_coarse_grids(bundled_part
 @pytest.mark.parametrize("fr", list(FRICTIONS), ids=list(FRICTIONS))
 def test_bitmap_and_exact_planners_agree_on_bundled_parts(path, model, fr):
     part = load_part_file(path).part
-    exact = solve(part, FRICTIONS[fr], FeederSpec(model), n_starts=1000)
+    exact = solve(part, FRICTIONS[fr], seed_spec(model), n_starts=1000)
     grid = bitmap_plan(part, FRICTIONS[fr], FeederSpec(model, **NO_CAP))
     assert grid.length == exact.length
     brute_check(part, grid, FRICTIONS[fr], n_starts=1000)
@@ -274,7 +274,7 @@ def test_fences_need_every_gap_of_the_first_stable_set(bundled_part):
     bitmap planner tries every gap (as the exact planner does) and finds 4.
     """
     part = bundled_part("trapezoid")
-    exact = solve(part, Friction(0.0), FeederSpec("conveyor"), n_starts=1000)
+    exact = solve(part, Friction(0.0), seed_spec("conveyor"), n_starts=1000)
     assert exact.length == 4 and exact.margin > np.radians(2.0)
     assert len(exact.steps[0].orientations) == 4
     assert bitmap_plan(part, Friction(0.0), FeederSpec("conveyor", **NO_CAP)).length == 4
@@ -286,7 +286,7 @@ def test_bitmap_never_beats_the_exact_planner_on_random_polygons(seed, n, mu):
     part = make_part(random_star_polygon(n, seed) * 10)
     for model in ("push", "conveyor"):
         try:
-            exact = solve(part, Friction(mu), FeederSpec(model), n_starts=500)
+            exact = solve(part, Friction(mu), seed_spec(model), n_starts=500)
         except NoPlanError:
             with pytest.raises(NoPlanError):
                 bitmap_plan(part, Friction(mu), FeederSpec(model, **NO_CAP))

@@ -650,8 +650,8 @@ def test_import_bad_input(run_cli, tmp_path):
 
 def test_layout_dxf_matches_the_plan(run_cli, tmp_path):
     target = tmp_path / "fences.dxf"
-    code, out, err = run_cli(["solve", CAM, "--model", "conveyor", "--mu", "0.3", "--starts", "1000",
-                              "--layout", target, "--json"])
+    code, out, err = run_cli(["solve", CAM, "--model", "conveyor", "--mu", "0.3", "--starts", "1000", "--no-tails",
+                              "--layout", target, "--json"])     # straight fences: one LINE each, all reaching alike
     assert code == 0, err
     plan = json.loads(out)
     doc = ezdxf.readfile(target)

@@ -144,7 +144,7 @@ def test_jamming_fence_angles_are_cut_with_a_note(write_part, run_cli):
     part = write_part(JAMS)
     code, out, err = run_cli(["solve", part, "--model", "conveyor", *STARTS])
     assert code == 0, err
-    notes = [ln for ln in out.splitlines() if ln.startswith("note: ")]
+    notes = [ln for ln in out.splitlines() if ln.startswith("note: beta_deg")]
     assert notes == ["note: beta_deg cut to [10, 71.30]: steeper fences jam the part at mu = 0.3 "
                      "(it slides only below 73.3 deg)"]
     code, out, err = run_cli(["solve", part, "--model", "conveyor", "--json", *STARTS])
@@ -170,7 +170,7 @@ def test_jamming_fence_angle_from_a_mu_override(write_part, run_cli):
     part = write_part(RECT_YAML + "friction: {mu: 0.3}\nfeeder: {model: conveyor, beta_deg: [10, 70]}\n")
     code, out, err = run_cli(["solve", part, *STARTS])
     assert code == 0, err
-    assert "note:" not in out
+    assert "note: beta_deg" not in out
     code, out, err = run_cli(["solve", part, "--mu", "0.5", *STARTS])
     assert code == 0, err
     assert "note: beta_deg cut to [10, 61.43]" in out and "below 63.4 deg" in out

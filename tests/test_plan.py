@@ -12,7 +12,7 @@ from bruteforce import DEFAULT_STEP, simulate_plan
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from polygons import concave_star_polygon, strictly_convex_polygon
-from shared import BUNDLED_YAML, RECT_VERTICES, TRIANGLE_VERTICES
+from shared import BUNDLED_YAML, RECT_VERTICES, TRIANGLE_VERTICES, seed_spec
 
 from feederplan.errors import ConfigError, FeederplanError, NoPlanError
 from feederplan.geometry.part import make_part
@@ -232,7 +232,7 @@ def test_bundled_parts_are_there():
 def test_bundled_part_plan_verifies(path, model, fkey):
     part = load_part_file(path).part
     friction = FRICTIONS[fkey]
-    plan = solve(part, friction, FeederSpec(model), n_starts=N_STARTS)
+    plan = solve(part, friction, seed_spec(model), n_starts=N_STARTS)     # the seed paper's model
     assert plan.length == BUNDLED_LENGTHS[(Path(path).stem, model, fkey)]
     assert plan.verification.ok
     assert plan.verification.proved == (not part.curved)
@@ -592,7 +592,7 @@ def test_push_plan_is_shortest_with_largest_margin(name, pts, mu):
 @pytest.mark.parametrize("name, pts", [("rectangle", RECT_VERTICES), ("triangle", TRIANGLE_VERTICES)])
 def test_conveyor_plan_is_shortest(name, pts):
     part = make_part(pts)
-    plan = solve(part, Friction(0.3), FeederSpec("conveyor"), n_starts=N_STARTS)
+    plan = solve(part, Friction(0.3), seed_spec("conveyor"), n_starts=N_STARTS)
     assert exhaustive_conveyor(part, 0.3, plan.length - 1) == (None, None), (
         f"{name}: a grid conveyor plan shorter than {plan.length} exists")
     assert exhaustive_conveyor(part, 0.3, plan.length)[0] == plan.length
@@ -604,7 +604,7 @@ def test_conveyor_plan_is_shortest(name, pts):
 ])
 def test_conveyor_plan_has_largest_margin(name, pts):
     part = make_part(pts)
-    plan = solve(part, Friction(0.3), FeederSpec("conveyor"), n_starts=N_STARTS)
+    plan = solve(part, Friction(0.3), seed_spec("conveyor"), n_starts=N_STARTS)
     m = grid_arc_conveyor(part, 0.3, plan.length)
     assert m is not None
     assert m >= plan.margin - GRID_MARGIN_SLACK
@@ -637,7 +637,7 @@ def test_min_margin_too_large_says_so(rect):
 
 def test_min_margin_holds_for_conveyor_fences_too(bundled_part):
     thin_l = bundled_part("thin-l")
-    safe = solve(thin_l, Friction(0.3), FeederSpec("conveyor", min_margin=np.radians(3)), n_starts=2000)
+    safe = solve(thin_l, Friction(0.3), seed_spec("conveyor", min_margin=np.radians(3)), n_starts=2000)
     assert safe.margin >= np.radians(3) - 1e-9
     assert safe.verification.ok and safe.verification.min_margin >= np.radians(3) - 1e-6
     finals, ok = simulate_plan(thin_l.hull, thin_l.com, "conveyor", safe.to_dict()["steps"], 0.3,

@@ -442,7 +442,7 @@ def test_plot_plan_conveyor_shifts_and_final(rect, rect_conveyor_plan):
     for k in range(1, len(steps)):
         ax = fig.axes[k]
         (before,) = by_gid(ax.lines, "before")
-        alpha = offset(steps[k - 1]) - offset(steps[k])
+        alpha = steps[k - 1].exit_offset - offset(steps[k])      # a tail leaves the part along the belt
         want = copies(np.asarray(steps[k - 1].orientations) + alpha, rect)
         np.testing.assert_allclose(np.sort(before.get_xdata()), want, atol=1e-9)
         (after,) = by_gid(ax.lines, "after")
@@ -534,7 +534,12 @@ def test_plot_layout_fences_and_belt(rect_conveyor_plan, bracket_conveyor_plan):
 
 
 def test_plot_layout_parts(bracket_conveyor_plan):
-    plan = bracket_conveyor_plan
+    from feederplan import solve
+    from feederplan.planning.feeder import FeederSpec
+
+    # straight fences: each ghost rests on its fence's line (tests/test_belt.py draws tails)
+    plan = solve(bracket_conveyor_plan.part, bracket_conveyor_plan.friction, FeederSpec("conveyor", tails=False),
+                 n_starts=1000)
     part = plan.part
     ax = drawing.plot_layout(plan)
     (start,) = by_gid(ax.patches, "start part")

@@ -24,8 +24,9 @@ FAST = 0.1          # belt speed (m/s) of these tests
 
 
 def _design(name, mu):
+    """A straight design on a belt four part sizes wide: the rig's mechanics, fence by fence."""
     pf = load_part_file(bundled_path(name))
-    return pf.part, solve(pf.part, Friction(mu), FeederSpec("conveyor"))
+    return pf.part, solve(pf.part, Friction(mu), FeederSpec("conveyor", tails=False, belt_width=4 * pf.part.size))
 
 
 # --- the convex pieces (no MuJoCo needed) -------------------------------------------------------
@@ -285,8 +286,9 @@ TAILED_STARTS = 4 if os.environ.get("FEEDERPLAN_SIM_FULL") else 2
 
 
 @pytest.mark.parametrize("name, mu", [("rectangle", 0.0), ("rectangle", 0.3), ("hexagon", 0.3),
-                                      ("trapezoid", 0.3), ("right-triangle", 0.0)])
+                                      ("trapezoid", 0.3), ("right-triangle", 0.0), ("right-triangle", 0.3)])
 def test_tailed_designs_orient_the_part_on_the_belt(name, mu):
+    """Among them the right triangle at 0.3, whose fences stand as a staircase on one side."""
     pytest.importorskip("mujoco")
     from feederplan.planning.belt import belt_check
     from feederplan.sim.belt import simulate_belt

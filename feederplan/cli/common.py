@@ -151,6 +151,25 @@ class _Unused:
         return None
 
 
+def add_tails_option(parser, help: str) -> None:
+    """``--tails`` / ``--no-tails``: conveyor fences with or without curved tails (default: the planner's choice)."""
+    import argparse
+
+    parser.add_argument("--tails", action=argparse.BooleanOptionalAction, default=None, help=help)
+
+
+def tails_for(args, spec):
+    """``spec`` with the tails ``--tails`` / ``--no-tails`` asked for (unchanged without either)."""
+    if args.tails is None:
+        return spec
+    flag = "--tails" if args.tails else "--no-tails"
+    if not spec.feeder.uses_belt:
+        raise ConfigError(f"{flag}: curved tails end conveyor fences, got model {spec.model!r} (add --model conveyor)")
+    from dataclasses import replace
+
+    return replace(spec, tails=bool(args.tails))
+
+
 def other_command(sub, name: str, help: str) -> bool:
     """Whether ``sub.only`` names a command other than ``name`` (the one on the command line).
 

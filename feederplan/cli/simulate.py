@@ -17,7 +17,16 @@ import numpy as np
 
 from ..errors import ConfigError
 from ..planning.model import model_names
-from .common import add_part_command, add_tolerance_options, check_output, load_part, report_written, tolerance_for
+from .common import (
+    add_part_command,
+    add_tails_option,
+    add_tolerance_options,
+    check_output,
+    load_part,
+    report_written,
+    tails_for,
+    tolerance_for,
+)
 
 __all__ = ["register"]
 
@@ -52,13 +61,7 @@ def _cmd_simulate(args):
         plan = plan_from_dict(pf.part, data, where=args.plan, belt_width=pf.feeder.belt_width)
     else:
         spec = pf.feeder.with_model(args.model) if args.model else pf.feeder
-        if args.tails:
-            if not spec.feeder.uses_belt:
-                raise ConfigError(f"--tails: curved tails end conveyor fences, got model {spec.model!r} "
-                                  "(add --model conveyor)")
-            from dataclasses import replace
-
-            spec = replace(spec, tails=True)
+        spec = tails_for(args, spec)
         if args.belt:
             _check_belt_model(spec.model, f"{args.part}: feeder.model")
         plan = solve(pf.part, friction, spec, where=f"{args.part}: feeder", tolerance=tolerance_for(args, pf))
@@ -197,7 +200,8 @@ def register(sub) -> None:
     s = add_part_command(sub, "simulate", "run a plan on a rigid body in MuJoCo (needs feederplan[sim])", _cmd_simulate)
     s.add_argument("--plan", help="plan file from 'solve -o' (default: solve the part first)")
     s.add_argument("--model", choices=model_names(), help="action model when solving")
-    s.add_argument("--tails", action="store_true", help="when solving a conveyor: fences with curved tails")
+    add_tails_option(s, "when solving a conveyor: fences with curved tails (--no-tails: straight; "
+                        "default: tails where a design with them exists)")
     s.add_argument("--mu", help="fence friction: a value or a range MIN:MAX (overrides the file)")
     add_tolerance_options(s)
     s.add_argument("--starts", type=int, default=20, help="random initial orientations (default 20)")

@@ -16,11 +16,13 @@ from ..planning.model import model_names
 from .common import (
     PICTURE_SUFFIXES,
     add_part_command,
+    add_tails_option,
     add_tolerance_options,
     check_output,
     load_part,
     report_written,
     save_picture,
+    tails_for,
     tolerance_for,
 )
 
@@ -96,12 +98,7 @@ def _cmd_solve(args):
     if args.min_margin is not None:
         from dataclasses import replace
         spec = replace(spec, min_margin=check_min_margin(args.min_margin, "--min-margin"))
-    if args.tails:
-        if not spec.feeder.uses_belt:
-            raise ConfigError(f"--tails: curved tails end conveyor fences, got model {spec.model!r} "
-                              "(add --model conveyor)")
-        from dataclasses import replace
-        spec = replace(spec, tails=True)
+    spec = tails_for(args, spec)
     if args.layout and not spec.feeder.uses_belt:
         raise ConfigError(f"--layout: a fence layout is drawn for conveyor plans, got model {spec.model!r} "
                           "(add --model conveyor)")
@@ -174,8 +171,8 @@ def register(sub) -> None:
     s.add_argument("--min-margin", type=float, metavar="DEG",
                    help="keep every step at least DEG from a funnel boundary (may lengthen the plan)")
     add_tolerance_options(s)
-    s.add_argument("--tails", action="store_true",
-                   help="conveyor fences end in curved tails that leave the part aligned with the belt")
+    add_tails_option(s, "conveyor fences end in curved tails that leave the part aligned with the belt "
+                        "(--no-tails: straight fences; default: tails where a design with them exists)")
     s.add_argument("--starts", type=int, default=10_000, help="initial orientations verified (default 10000)")
     s.add_argument("--json", action="store_true", help="print the plan as JSON")
     s.add_argument("-o", "--output", help="write the plan (.yaml or .json)")

@@ -61,12 +61,18 @@ Examples
 --------
 >>> import feederplan as fp
 >>> rect = fp.make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
->>> plan = fp.solve(rect, fp.Friction(0.3), fp.FeederSpec("conveyor"), n_starts=500)
+>>> spec = fp.FeederSpec("conveyor", tails=False, belt_width=8.0)     # straight fences, a belt 8 wide
+>>> plan = fp.solve(rect, fp.Friction(0.3), spec, n_starts=500)
 >>> chk = belt_check(plan)
 >>> [round(float(np.degrees(d.bound)), 2) for d in chk.departures]      # up to beta, off each straight tip
 [59.15, 59.15]
 >>> chk.departures[0].covered, round(chk.width_needed, 2), plan.belt_width    # room 18.4 deg; a wider belt
 (False, 10.12, 8.0)
+>>> plan = fp.solve(rect, fp.Friction(0.3), fp.FeederSpec("conveyor"), n_starts=500)   # the default
+>>> [st.tail for st in plan.steps], [round(float(np.degrees(d.bound)), 2) for d in belt_check(plan).departures]
+([True, True], [2.0, 2.0])
+>>> plan.belt_width, belt_check(plan).narrow              # widened to what suffices, three figures
+(16.0, False)
 
 References
 ----------
@@ -88,7 +94,7 @@ import numpy as np
 from ..mechanics.vote import TWO_PI, vote_curve, wrap
 from .actions import tau_set
 
-__all__ = ["fence_clearance", "drawn_fence_length", "Departure", "FenceLength", "Tail", "BeltCheck",
+__all__ = ["fence_clearance", "fence_reaches", "drawn_fence_length", "Departure", "FenceLength", "Tail", "BeltCheck",
            "belt_check", "departures", "push_lengths", "tail_rate", "tail_shape", "tails", "support_radius",
            "TAIL_END", "INFEED", "FIRST_MARGIN"]
 
@@ -235,6 +241,9 @@ class BeltCheck:
     first_uncovered : float
         Fraction of the first fence's starts left out of its push distance
         (those within ``FIRST_MARGIN`` of a funnel boundary).
+    same_side : tuple of int
+        Indices k of fences followed by a fence on the same side: they stand
+        as a staircase (:func:`fence_reaches`), each reaching further across.
     """
 
     departures: tuple
@@ -242,6 +251,7 @@ class BeltCheck:
     belt_width: float
     width_needed: float
     first_uncovered: float
+    same_side: tuple = ()
 
     @property
     def uncovered(self) -> tuple:
@@ -252,21 +262,24 @@ class BeltCheck:
     def narrow(self) -> bool:
         return bool(self.width_needed > self.belt_width * (1.0 + 1e-9))
 
-    def warnings(self, units: str = "") -> list:
-        """One line per problem, as ``solve`` prints them."""
+    def warnings(self, units: str = "", suggest_tails: bool = True) -> list:
+        """One line per problem, as ``solve`` prints them; ``suggest_tails`` names ``--tails`` as the cure
+        (False when no design with tails exists)."""
         u = f" {units}" if units else ""
         out = []
         bad = self.uncovered
+        cure = "; curved tails (--tails) leave the part aligned" if suggest_tails else ""
         if len(bad) <= 2:
             for d in bad:
-                out.append(f"fence {d.index + 1}'s straight tip can turn the part up to {np.degrees(d.bound):.1f} "
+                end = "tail's end" if d.turn else "straight tip"
+                out.append(f"fence {d.index + 1}'s {end} can turn the part up to {np.degrees(d.bound):.1f} "
                            f"deg as it leaves, but fence {d.index + 2} holds only {np.degrees(d.room):.1f} deg of "
-                           "that: on a belt the design may fail; curved tails (--tails) leave the part aligned")
+                           f"that: on a belt the design may fail{cure if not d.turn else ''}")
         else:       # one line for many
             pairs = ", ".join(f"{d.index + 1}: {np.degrees(d.bound):.1f}/{np.degrees(d.room):.1f}" for d in bad)
-            out.append(f"the straight tips of {len(bad)} of {len(self.departures)} fences can turn the part as it "
+            out.append(f"the ends of {len(bad)} of {len(self.departures)} fences can turn the part as it "
                        "leaves by more than the next fence holds (fence: up to / holds, deg: "
-                       f"{pairs}): on a belt the design may fail; curved tails (--tails) leave the part aligned")
+                       f"{pairs}): on a belt the design may fail{cure}")
         if self.narrow:
             short = ", ".join(f"fence {f.index + 1} needs {f.needed:.3g}{u} and has "
                               + (f"{f.available:.3g}{u}" if f.available > 0 else "none")
@@ -286,7 +299,8 @@ class BeltCheck:
                              "available": round(f.available, 6), "enough": f.enough} for f in self.lengths],
                 "belt_width": self.belt_width,
                 "width_needed": None if not math.isfinite(self.width_needed) else round(self.width_needed, 6),
-                "first_uncovered": round(self.first_uncovered, 6)}
+                "first_uncovered": round(self.first_uncovered, 6),
+                "same_side": [k + 1 for k in self.same_side]}
 
 
 # ---------------------------------------------------------------------------
@@ -296,6 +310,42 @@ class BeltCheck:
 def fence_clearance(part_size: float, belt_width: float) -> float:
     """How far short of the far edge of the belt a fence stops (the part's units), so the part can leave its end."""
     return float(min(max(1.3 * part_size, 0.12 * belt_width), 0.45 * belt_width))
+
+
+def fence_reaches(sides, belt_width: float, part_size: float) -> tuple:
+    """How far across the belt each fence reaches from its own edge (the part's units), for fences on ``sides``.
+
+    A fence followed by one on the other side reaches to :func:`fence_clearance`
+    short of the far edge: the part leaves it there, next to the other
+    side's edge, where the next fence starts. A run of m fences on one side
+    is a staircase: the part leaves each where it ends, so the next one on
+    the same side must reach further. The run's reaches are spaced evenly
+    from where the part comes in (the clearance, or the far side of the
+    infeed lane for the first fence) to the clearance short of the far edge.
+
+    Examples
+    --------
+    >>> [round(r, 6) for r in fence_reaches(["left", "right"], 8.0, 2.0)]      # alternating: all the way
+    [5.4, 5.4]
+    >>> [round(r, 6) for r in fence_reaches(["left", "left", "right"], 8.0, 2.0)]  # a staircase from the infeed
+    [4.7, 5.4, 5.4]
+    """
+    W = float(belt_width)
+    c = fence_clearance(part_size, W)
+    top = W - c
+    n = len(sides)
+    out = [top] * n
+    k = 0
+    while k < n:
+        j = k
+        while j + 1 < n and sides[j + 1] == sides[k]:
+            j += 1
+        m = j - k + 1
+        base = INFEED * W if k == 0 else c
+        for i in range(m):
+            out[k + i] = float(base + (i + 1) * (top - base) / m)
+        k = j + 1
+    return tuple(out)
 
 
 def drawn_fence_length(beta: float, belt_width: float, part_size: float) -> float:
@@ -453,17 +503,32 @@ def tails(plan) -> tuple:
 # Departure, push distance, belt width
 # ---------------------------------------------------------------------------
 
-def _room(pfs, phis, sense: int) -> float:
-    """How far each of ``phis`` may turn in ``sense`` and stay in its funnel, for every push function."""
+def _room(pfs, phis, sense: int, allowed=None, period: float = TWO_PI) -> float:
+    """How far each of ``phis`` may turn in ``sense`` and still end in ``allowed``, for every push function.
+
+    Crossing into a neighbouring funnel is harmless when that funnel's
+    stable orientation is among ``allowed`` (the orientations the plan
+    holds after the fence, modulo ``period``): the plan's later fences
+    orient every one of them. ``allowed`` None: each phi must stay in its
+    own funnel.
+    """
     room = np.inf
     for pf in pfs:
         b = np.asarray(pf.breakpoints)
         if len(b) == 0:
             continue
+        stable = np.asarray(pf.stable)
         for phi in phis:
             x = float(wrap(phi))
             d = (b - x) % TWO_PI if sense > 0 else (x - b) % TWO_PI
-            room = min(room, float(d.min()))
+            order = np.argsort(d)
+            here = stable[int(pf.funnel_index(x))]
+            ok = [here] if allowed is None else list(allowed)
+            for i in order:         # cross the breakpoints in turn until a funnel ends elsewhere
+                beyond = stable[i] if sense > 0 else stable[(i - 1) % len(b)]
+                if not any(abs(float(wrap(beyond - o + 0.5 * period, period)) - 0.5 * period) < 1e-6 for o in ok):
+                    room = min(room, float(d[i]))
+                    break
     return room
 
 
@@ -483,7 +548,7 @@ def departures(plan) -> tuple:
             nxt = steps[k + 1]
             leave = st.offset + sense * turn           # the frame the fence's end leaves the part in
             phis = [float(wrap(o + leave - nxt.offset)) for o in st.orientations]
-            room = _room(_functions(vote, nxt), phis, sense)
+            room = _room(_functions(vote, nxt), phis, sense, nxt.orientations, plan.part.period)
         out.append(Departure(k, sense, bound, room, turn))
     return tuple(out)
 
@@ -527,16 +592,17 @@ def _advances(plan, deps) -> list:
     return out
 
 
-def _available(plan, k: int, width: float, tail_drop: float) -> float:
+def _available(plan, k: int, width: float, tail_drop: float, reaches=None) -> float:
     """The straight length of fence k left after the part first touches it, on a belt ``width`` wide."""
     st = plan.steps[k]
-    size = plan.part.size
-    reach = width - fence_clearance(size, width) - tail_drop       # across the belt, straight section
+    sides = [s.side for s in plan.steps]
+    reaches = fence_reaches(sides, width, plan.part.size) if reaches is None else reaches
+    reach = reaches[k] - tail_drop       # across the belt from its edge, straight section
     a = support_radius(plan.part)
     if k == 0:
         arrive = INFEED * width + a            # the far side of the infeed lane, plus the part's reach
-    else:
-        arrive = fence_clearance(size, width) + a     # it left the previous fence's tip, within the clearance
+    else:       # it left the previous fence's end: that far from this edge on the same side, else the rest
+        arrive = (reaches[k - 1] if sides[k - 1] == sides[k] else width - reaches[k - 1]) + a
     return float((reach - arrive) / math.sin(st.beta))
 
 
@@ -547,11 +613,13 @@ def push_lengths(plan, width=None, deps=None, tls=None, advances=None) -> tuple:
     tls = tails(plan) if tls is None else tls
     advances = _advances(plan, deps) if advances is None else advances
     theta = plan.friction.theta_lo
+    reaches = fence_reaches([st.side for st in plan.steps], width, plan.part.size)
     out = []
     for k, st in enumerate(plan.steps):
         slide = 1.0 / math.tan(st.beta) - math.tan(theta)
         drop = 0.0 if tls[k] is None else tls[k].drop      # the tail's reach across comes off the straight part
-        out.append(FenceLength(k, advances[k], advances[k] * max(slide, 0.0), _available(plan, k, width, drop)))
+        out.append(FenceLength(k, advances[k], advances[k] * max(slide, 0.0),
+                               _available(plan, k, width, drop, reaches)))
     return tuple(out)
 
 
@@ -585,5 +653,7 @@ def belt_check(plan) -> BeltCheck:
                 lo = mid
     vote = vote_curve(plan.part)
     n_b = max((len(pf.breakpoints) for pf in _functions(vote, plan.steps[0])), default=0)
+    same = tuple(k for k in range(len(plan.steps) - 1) if plan.steps[k].side == plan.steps[k + 1].side)
     return BeltCheck(departures=deps, lengths=push_lengths(plan, W, deps, tls, adv), belt_width=W,
-                     width_needed=float(hi), first_uncovered=float(min(1.0, 2.0 * FIRST_MARGIN * n_b / TWO_PI)))
+                     width_needed=float(hi), first_uncovered=float(min(1.0, 2.0 * FIRST_MARGIN * n_b / TWO_PI)),
+                     same_side=same)

@@ -75,7 +75,7 @@ References
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -85,6 +85,7 @@ from ..mechanics.friction import Friction
 from ..mechanics.funnels import PushFunction, push_function
 from ..mechanics.vote import TWO_PI, VoteCurve, vote_curve
 from ..tolerances import CRITICAL_TAU_TOL, ORIENT_TOL
+from .belt import TAIL_END
 from .feeder import FeederSpec
 
 __all__ = ["FunnelBitmap", "funnel_bitmap", "bitmap_plan", "BitmapPlan", "RESOLUTION"]
@@ -432,7 +433,8 @@ def bitmap_plan(part: Part, friction: Friction, spec: FeederSpec = None, *,
     ----------
     part, friction, spec
         As for :func:`feederplan.planning.plan.solve`; ``spec.max_length`` None
-        means no cap. For a friction range an action's outcome is the
+        means no cap, ``spec.tails`` None straight fences and ``spec.alternate``
+        None alternating ones. For a friction range an action's outcome is the
         union over its taus (see the module docstring).
     resolution : float
         Grid cell (radians); rounded so that a symmetry period is a whole,
@@ -468,6 +470,9 @@ def bitmap_plan(part: Part, friction: Friction, spec: FeederSpec = None, *,
     (2, True)
     """
     spec = FeederSpec() if spec is None else spec
+    # what the spec leaves to the planner is the seed paper's model here: straight, alternating
+    # fences (:func:`~feederplan.planning.solver.solve` tries the conveyor's variants in turn)
+    spec = replace(spec, tails=bool(spec.tails), alternate=spec.alternate is not False)
     vote = vote_curve(part)
     k, P, h = _grid(part, resolution)
     cap = spec.max_length
@@ -561,8 +566,9 @@ def _conveyor_plan(vote, friction, spec, k, P, h, beta_step, cap, grid):
     tl, th = friction.theta_lo, friction.theta_hi
     ext = _extrema(vote)
     sides, maps, offs, outs = [], [], [], []
-    for side, (t0, t1), off, out in (("left", (0.5 * np.pi - th, 0.5 * np.pi - tl), (n // 2 - jb) % P, n // 2),
-                                     ("right", (0.5 * np.pi + tl, 0.5 * np.pi + th), jb % P, 0)):
+    tail = int(round(0.5 * TAIL_END / h))      # a tail leaves the part TAIL_END / 2 short of the belt's motion
+    for side, (t0, t1), off, out in (("left", (0.5 * np.pi - th, 0.5 * np.pi - tl), (n // 2 - jb) % P, n // 2 - tail),
+                                     ("right", (0.5 * np.pi + tl, 0.5 * np.pi + th), jb % P, tail)):
         taus, sweeps = _tau_samples(vote, ext, t0, t1, h)
         mp = _action_map(vote, taus, k, P, sweeps)
         if mp is not None:
@@ -588,8 +594,12 @@ def _conveyor_plan(vote, friction, spec, k, P, h, beta_step, cap, grid):
     parents = []      # per depth: (S, P) arrays of parent side, parent start, beta index
     par = (np.full((S, P), -1), np.full((S, P), -1), np.full((S, P), -1))
     order = np.argsort(np.abs(np.arange(B) - mid), kind="stable")       # central betas first
+    # a tail's exit is known to TAIL_END / 2 either side: every arc it leaves is that much wider (so
+    # that the grid's plans hold over the whole exit, as the exact planner's margin floor does)
+    pad = int(np.ceil(0.5 * TAIL_END / h - 1e-9)) if spec.tails else 0
     for i, mp in enumerate(maps):
         for s0, c0 in zip(*mp.first_arcs()):                              # every gap
+            s0, c0 = s0 - pad, min(c0 + 2 * pad, P)
             w = (s0 + outs[i][order]) % P
             u, first = np.unique(w, return_index=True)
             new = c0 < best[i, u]
@@ -621,8 +631,8 @@ def _conveyor_plan(vote, friction, spec, k, P, h, beta_step, cap, grid):
                 goal = (i, fs[f], fa[f], b, int(widest.lo_i[i][rel[f, b]]))
                 break
             lo = widest.lo[i][rel]
-            cnt = np.minimum(widest.hi[i][end] - lo + 1, P)
-            start = (lo + outs[i][None, :]) % P
+            cnt = np.minimum(widest.hi[i][end] - lo + 1 + 2 * pad, P)
+            start = (lo - pad + outs[i][None, :]) % P
             # the smallest arc per world start cell
             flat_s, flat_c = start.ravel(), cnt.ravel()
             order = np.lexsort((flat_c, flat_s))

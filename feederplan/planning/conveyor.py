@@ -291,6 +291,35 @@ class ConveyorStep:
                         orientations=orientations_from_dict(data, where))
 
 
+#: The note of a design with straight fences where the spec left tails to the planner.
+STRAIGHT_NOTE = ("no design with curved tails: {why}; these fences are straight (on a belt a part may turn as it "
+                 "leaves a straight tip, see the warnings)")
+#: The note of a design with fences on one side in a row where the spec left the sides to the planner.
+SAME_SIDE_NOTE = ("no design with alternating sides: {why}; fences on one side in a row stand as a staircase, each "
+                  "reaching further across the belt")
+
+
+def _laid(steps, width: float, part_size: float) -> tuple:
+    """``steps`` with their lengths on a belt ``width`` wide, each fence reaching as far as its place allows."""
+    from .belt import fence_reaches
+
+    reaches = fence_reaches([st.side for st in steps], width, part_size)
+    return tuple(replace(st, fence_length=float(width / np.sin(st.beta)), drawn_length=float(r / np.sin(st.beta)))
+                 for st, r in zip(steps, reaches))
+
+
+def _round_up(x: float) -> float:
+    """``x`` rounded up to three significant figures.
+
+    Examples
+    --------
+    >>> _round_up(646.41), _round_up(18.07), _round_up(0.1234)
+    (647.0, 18.1, 0.124)
+    """
+    step = 10.0 ** (math.floor(math.log10(x)) - 2)
+    return float(round(math.ceil(x / step - 1e-9) * step, 12))
+
+
 class ConveyorModel(FeederModel):
     """Fixed fences over a moving belt, alternating sides (Berretty et al.'s forward search).
 
@@ -317,7 +346,84 @@ class ConveyorModel(FeederModel):
         belt = spec.belt_width or DEFAULT_BELT_FACTOR * part.size
         return replace(spec, beta_range=beta_range, belt_width=float(belt)), (() if note is None else (note,))
 
+    def lay_out(self, plan, asked):
+        """The plan's fences laid out on its belt, the narrowest that suffices when ``asked`` gives no belt width.
+
+        Fences on one side in a row stand as a staircase
+        (:func:`~feederplan.planning.belt.fence_reaches`); ``asked`` None keeps
+        the plan's belt (a plan file). The default belt (:data:`DEFAULT_BELT_FACTOR` part sizes) is widened,
+        never narrowed, to :attr:`~feederplan.planning.belt.BeltCheck.width_needed`
+        rounded up to three significant figures, with a note; a belt the user
+        gives is kept, and :meth:`remarks` warns when it is too narrow.
+        """
+        if not plan.steps:
+            return plan
+        plan = replace(plan, steps=_laid(plan.steps, plan.belt_width, plan.part.size))
+        if asked is None or asked.belt_width is not None:
+            return plan
+        need = self.belt_check(plan).width_needed
+        if not math.isfinite(need) or need <= plan.belt_width:
+            return plan
+        width = _round_up(need)
+        steps = _laid(plan.steps, width, plan.part.size)
+        u = f" {plan.part.units}" if plan.part.units else ""
+        note = (f"belt {width:g}{u} wide: the narrowest on which every fence is long enough for the part to finish "
+                f"turning in the worst case (the default, {plan.belt_width:g}{u}, is not; feeder.belt_width sets it)")
+        return replace(plan, steps=steps, belt_width=width, notes=plan.notes + (note,))
+
+    def variants(self, spec):
+        """The specs tried in turn, preferred first: what ``spec`` leaves to the planner (None) is chosen.
+
+        Curved tails before straight fences, and alternating sides before
+        fences on one side in a row (a staircase, which needs a wider belt).
+        """
+        tails = (True, False) if spec.tails is None else (spec.tails,)
+        sides = (True, False) if spec.alternate is None else (spec.alternate,)
+        return tuple(replace(spec, tails=t, alternate=a) for t in tails for a in sides)
+
+    def variant_note(self, spec, chosen, failed):
+        """Why ``chosen`` (one of :meth:`variants`) was taken: ``failed`` maps each variant tried before
+        to its search's dead end (None when ``chosen`` is what ``spec`` asks for)."""
+        words = {(v.tails, v.alternate): str(e).removeprefix("no plan exists: ") for v, e in failed.items()}
+        notes = []
+        if spec.tails is None and not chosen.tails:
+            why = words.get((True, chosen.alternate), words.get((True, True)))
+            notes.append(STRAIGHT_NOTE.format(why=why))
+        if spec.alternate is None and not chosen.alternate:
+            notes.append(SAME_SIDE_NOTE.format(why=words.get((chosen.tails, True))))
+        return "; ".join(notes) or None
+
     def search(self, part, vote, friction, spec, *, where="feeder", bounds=None):
+        """The shortest design of the first of :meth:`variants` that has one.
+
+        A later variant is taken only when the searches of those before end
+        without a design; the plan's note says why (their own words: "no
+        plan exists" is a proof that there is none).
+        """
+        variants = self.variants(spec)
+        failed = {}
+        for k, s in enumerate(variants):
+            try:
+                found = self._search(part, vote, friction, s, where=where, bounds=bounds)
+            except NoPlanError as err:
+                if k + 1 == len(variants):
+                    raise
+                failed[s] = err
+                continue
+            note = self.variant_note(spec, s, failed)
+            return found if note is None else replace(found, notes=found.notes + (note,))
+
+    def shortest(self, part, vote, friction, spec, *, bounds=None):
+        """The length of the shortest design of the first of :meth:`variants` that has one."""
+        variants = self.variants(spec)
+        for k, s in enumerate(variants):
+            try:
+                return self._shortest(part, vote, friction, s, bounds=bounds)
+            except NoPlanError:
+                if k + 1 == len(variants):
+                    raise
+
+    def _search(self, part, vote, friction, spec, *, where="feeder", bounds=None):
         sides = self._sides(part, vote, friction, spec, bounds)
         try:
             fp = fence_plan(sides, alternate=spec.alternate, min_margin=tail_margin(spec),
@@ -339,7 +445,7 @@ class ConveyorModel(FeederModel):
                                            margin=st.margin, tail=spec.tails))
         return ModelPlan(tuple(steps), part.period, float(steps[-1].orientations[0]))
 
-    def shortest(self, part, vote, friction, spec, *, bounds=None):
+    def _shortest(self, part, vote, friction, spec, *, bounds=None):
         sides = self._sides(part, vote, friction, spec, bounds)
         return fence_plan(sides, alternate=spec.alternate, min_margin=tail_margin(spec), lengths_only=True,
                           exits=tail_exits(spec)).length
@@ -400,7 +506,8 @@ class ConveyorModel(FeederModel):
     def remarks(self, plan):
         from .belt import tails
 
-        lines = [("warning", w) for w in self.belt_check(plan).warnings(plan.part.units)]
+        straight = any(STRAIGHT_NOTE.split(":")[0] in n for n in plan.notes)
+        lines = [("warning", w) for w in self.belt_check(plan).warnings(plan.part.units, suggest_tails=not straight)]
         tl = [(k, t) for k, t in enumerate(tails(plan)) if t is not None]
         if tl:
             lines.append(("note", f"curved tails (length, reach across the belt; each ends {np.degrees(TAIL_END):g} "

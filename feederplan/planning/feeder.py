@@ -105,13 +105,18 @@ class FeederSpec:
     beta_range : (float, float) or None
         Allowed fence angles (radians), conveyor model; None means the
         default [10, 75] deg, cut below the jamming angle of the friction.
-    alternate : bool
-        Conveyor fences alternate left/right.
+    alternate : bool or None
+        Conveyor fences alternate left/right (True), or may follow one on the
+        same side, standing as a staircase (False). None (the default):
+        alternating where such a design exists, else either.
     belt_width : float or None
         Belt width in the part's units (default: 4 x the part's size).
-    tails : bool
+    tails : bool or None
         Conveyor fences end in curved tails that turn the part, aligned,
         until its resting edge runs with the belt (:mod:`feederplan.planning.belt`).
+        None (the default): tails when a design with them exists, else
+        straight fences, with a note saying why; True: tails or no design;
+        False: straight fences (the seed paper's model).
     max_length : int or None
         Longest plan wanted; None (the default) for no limit: the optimum
         decides the length.
@@ -132,9 +137,9 @@ class FeederSpec:
     model: str = "push"
     delta_range: tuple = (np.radians(DEFAULT_DELTA_DEG[0]), np.radians(DEFAULT_DELTA_DEG[1]))
     beta_range: tuple | None = None
-    alternate: bool = True
+    alternate: bool | None = None
     belt_width: float | None = None
-    tails: bool = False
+    tails: bool | None = None
     max_length: int | None = None
     min_margin: float = 0.0
 

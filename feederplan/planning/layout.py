@@ -3,7 +3,9 @@
 The belt (width ``plan.belt_width``, the part's units) runs in +x with its
 centre line on y = 0; a left fence is mounted on the +y edge, a right fence
 on the -y edge, and slopes into the belt at its angle beta to the motion,
-reaching to a clearance from the far edge (so the part can leave its end).
+reaching to a clearance from the far edge (so the part can leave its end);
+fences on one side in a row stand as a staircase, each reaching further
+(:func:`feederplan.planning.belt.fence_reaches`).
 Fences follow one another along x with a gap of two part sizes. For one
 start orientation, the part's trip rests it against each fence near its
 end, as the plan's push functions say.
@@ -18,10 +20,10 @@ Examples
 >>> import feederplan as fp
 >>> plan = fp.solve(fp.make_part([[0, 0], [2, 0], [2, 1], [0, 1]]), fp.Friction(0.0), fp.FeederSpec("conveyor"))
 >>> fences, path, ghosts, belt = layout_geometry(plan, START_ORIENTATION)
->>> [st.side for st in plan.steps], [float(f["start"][1]) for f in fences]
-(['right', 'left'], [-4.0, 4.0])
->>> [round(float(f["length"]), 3) for f in fences], path.shape
-([14.111, 14.111], (6, 2))
+>>> plan.belt_width, [st.side for st in plan.steps], [float(f["start"][1]) for f in fences]
+(18.1, ['right', 'left'], [-9.05, 9.05])
+>>> [round(float(f["length"]), 3) for f in fences], [len(f["tail"]) > 0 for f in fences], path.shape
+([20.098, 20.176], [True, True], (8, 2))
 """
 
 from __future__ import annotations

@@ -89,11 +89,15 @@ class ModelPlan:
         The period (radians) of the final orientation.
     final : float
         The final orientation, relative to the last step's frame (radians).
+    notes : tuple of str
+        What the search chose and why, printed with the plan (e.g. straight
+        fences where no design with curved tails exists).
     """
 
     steps: tuple
     period: float
     final: float
+    notes: tuple = ()
 
 
 class NotProved(Exception):
@@ -152,6 +156,28 @@ class FeederModel(abc.ABC):
         The default changes nothing.
         """
         return spec, ()
+
+    def variants(self, spec) -> tuple:
+        """The specs to plan with, in order of preference: the first that has a plan is taken.
+
+        The default is ``spec`` alone; the conveyor tries curved tails before
+        straight fences when ``spec.tails`` is None, and alternating sides
+        first when ``spec.alternate`` is None.
+        """
+        return (spec,)
+
+    def variant_note(self, spec, chosen, failed) -> Optional[str]:
+        """The note of a plan made with ``chosen``, one of :meth:`variants` of ``spec``, after
+        ``failed`` (variant -> NoPlanError) had none; None when there is nothing to say."""
+        return None
+
+    def lay_out(self, plan, asked):
+        """The verified ``plan`` as laid out on the hardware; ``asked`` is the spec before :meth:`prepare`.
+
+        The default changes nothing; the conveyor widens a default belt to
+        the narrowest one on which every fence is long enough.
+        """
+        return plan
 
     # -- search -----------------------------------------------------------------------------
     @abc.abstractmethod

@@ -141,15 +141,18 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
         raise ConfigError("planner: the bitmap planner plans the drawing as exact (give --tolerance 0 "
                           "--com-tolerance 0), got a tolerance")
     vote = vote_curve(part)
+    asked = spec
     spec, notes = model.prepare(spec, friction, part, where=where)
     notes = list(notes)
     try:
         if planner == "bitmap":
-            steps, final = _plan_bitmap(model, part, friction, spec, resolution)
+            steps, final, note = _bitmap_variants(model, part, friction, spec, resolution)
             period = model.final_period(part, steps)
+            notes += [note] if note else []
         else:
             found = model.search(part, vote, friction, spec, where=where, bounds=bounds)
             steps, final, period = found.steps, found.final, found.period
+            notes += list(found.notes)
     except NoPlanError as err:
         if bounds is not None and err.reason in ("stuck", "not found", "rolls"):
             raise NoPlanError(f"{err} (for {tp.describe()}; {_largest_tolerance_hint(tp, friction, spec)})",
@@ -184,11 +187,27 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
     if planner == "bitmap":
         margin = ver.min_margin if len(steps) > 1 else np.inf
     dm = min((st.direction_margin for st in steps), default=np.inf)
-    return Plan(part=part, model=model.name, friction=friction, steps=tuple(steps), final=final,
+    plan = Plan(part=part, model=model.name, friction=friction, steps=tuple(steps), final=final,
                 final_edge=edge, final_contact=contact, margin=float(margin), direction_margin=dm,
                 verification=ver, belt_width=spec.belt_width if model.uses_belt else None,
                 planner=planner, notes=tuple(notes), final_jaws=jaws,
                 tolerance=tp if not tp.tolerance.exact else None)
+    return model.lay_out(plan, asked)
+
+
+def _bitmap_variants(model, part, friction, spec, resolution):
+    """(steps, final, note): the bitmap planner's plan for the first of the model's variants that has one."""
+    variants = model.variants(spec)
+    failed = {}
+    for k, s in enumerate(variants):
+        try:
+            steps, final = _plan_bitmap(model, part, friction, s, resolution)
+        except NoPlanError as err:
+            if k + 1 == len(variants):
+                raise
+            failed[s] = err
+            continue
+        return steps, final, model.variant_note(spec, s, failed)
 
 
 #: Bisection steps for the largest tolerance that still has a plan (to 1/256 of the tolerance asked).

@@ -94,7 +94,8 @@ def plan_from_dict(part: Part, data, *, where: str = "plan", n_starts: int = N_S
         edge, contact, jaws = model.resting(part, vote, period, final, steps[-1], max(1e-6, same))
     except InternalError:          # a hand-edited plan may end anywhere: its verification says so
         edge, contact = None, np.full(2, np.nan)
-    return Plan(part=part, model=model.name, friction=friction, steps=tuple(steps), final=final,
+    plan = Plan(part=part, model=model.name, friction=friction, steps=tuple(steps), final=final,
                 final_edge=edge, final_contact=contact, margin=float(ver.min_margin),
                 direction_margin=np.inf, verification=ver,
                 belt_width=belt if model.uses_belt else None, final_jaws=jaws, tolerance=tolerant)
+    return model.lay_out(plan, None)       # the fences as they stand on the plan's belt
