@@ -55,6 +55,8 @@ def _shortest(part, lo, hi, spec, margin, tolerance):
 
 def _check_rows(part, spec, model, t, tolerance):
     spec = spec.with_model(model)
+    assert t.spec is not None and t.spec.model == model
+    spec = t.spec           # the one kind of design the table keeps (a conveyor's tails and sides chosen)
     vote = vote_curve(tolerant_part(part, tolerance).part)
     tp = tolerant_part(part, tolerance)
     bands = critical_bands(vote, None if tp.bounds.exact else tp.bounds)
@@ -141,7 +143,7 @@ def test_no_grid_window_is_wider_than_a_row(name, model):
     pf = bundled_part_file(name)
     t = tradeoff(pf.part, pf.feeder, model, (0.0, 1.0), min_margin=MARGIN, tolerance=EXACT, n_starts=STARTS)
     grid = np.round(np.linspace(0.0, 1.0, 11), 12)
-    spec = pf.feeder.with_model(model)
+    spec = t.spec
     for r in t.rows:
         for i, a in enumerate(grid):
             for b in grid[i + 1:]:

@@ -199,6 +199,9 @@ class Tradeoff:
         Why there is no row, or why the model has no friction interval.
     evaluations : int
         Friction intervals whose shortest length was searched.
+    spec : FeederSpec or None
+        What every row was planned with (the choices a spec leaves to the
+        planner made once for the whole range; None without a search).
     """
 
     part: str
@@ -209,6 +212,7 @@ class Tradeoff:
     pick: int | None = None
     reason: str | None = None
     evaluations: int = 0
+    spec: object = None
 
     @property
     def recommended(self) -> TradeoffRow | None:
@@ -499,7 +503,11 @@ def tradeoff(part: Part, spec: FeederSpec | None, model: str, mu_range, *, min_m
     Returns
     -------
     Tradeoff
-        See the module docstring for the search and why it is exact.
+        See the module docstring for the search and why it is exact. Where
+        ``spec`` leaves a choice to the planner (a conveyor's tails and
+        sides), the table keeps one kind of design over the whole range: the
+        first of :meth:`~feederplan.planning.model.FeederModel.variants`
+        that has a plan at some friction value tried (:attr:`Tradeoff.spec`).
     """
     label = part.name if label is None else label
     fm = feeder_model(model)
@@ -518,13 +526,19 @@ def tradeoff(part: Part, spec: FeederSpec | None, model: str, mu_range, *, min_m
     else:
         bands = [(float(c), float(c)) for c in crit]
     bands = [b for b in bands if b[1] > lo and b[0] < hi]
-    F = _Feasible(part, spec.with_model(model), model, min_margin, tolerance, where)
     seeds = _seeds(lo, hi, bands)
-    point = {s: F.shortest(s, s) for s in seeds}
-    lengths = [v for v in point.values() if v is not None]
+    # one kind of design across the range (the model's first variant that has a plan at some
+    # seed): what the spec leaves to the planner must not change with friction, or a plan over a
+    # wider interval could be shorter and the windows would not be exact
+    for chosen in fm.variants(spec.with_model(model)):
+        F = _Feasible(part, chosen, model, min_margin, tolerance, where)
+        point = {s: F.shortest(s, s) for s in seeds}
+        lengths = [v for v in point.values() if v is not None]
+        if lengths:
+            break
     if not lengths:
         margin = f" with a margin of {math.degrees(min_margin):g} deg" if min_margin > 0 else ""
-        return Tradeoff(label, model, (lo, hi), min_margin, evaluations=F.evaluations,
+        return Tradeoff(label, model, (lo, hi), min_margin, evaluations=F.evaluations, spec=chosen,
                         reason=f"no plan{margin} at any friction value tried in [{lo:g}, {hi:g}]")
     rows = []
     exhaustive = fm.range_search_exhaustive
@@ -571,7 +585,7 @@ def tradeoff(part: Part, spec: FeederSpec | None, model: str, mu_range, *, min_m
                                 plan=plan, lower_bound=not exhaustive and whi > wlo))
         if kinds == ("range", "range"):
             break           # nothing is wider than the whole range
-    return Tradeoff(label, model, (lo, hi), min_margin, rows=tuple(rows), pick=pick(rows, min_margin),
+    return Tradeoff(label, model, (lo, hi), min_margin, rows=tuple(rows), pick=pick(rows, min_margin), spec=chosen,
                     evaluations=F.evaluations)
 
 
