@@ -310,3 +310,30 @@ def test_many_uncovered_departures_make_one_warning():
     lines = [w for w in chk.warnings("mm") if "fences can turn the part as it leaves" in w]
     assert len(lines) == 1 and "3 of 4 fences" in lines[0]
     assert all(f"{d.index + 1}: {math.degrees(d.bound):.1f}/" in lines[0] for d in chk.uncovered)
+
+
+def test_solve_says_what_it_chose_for_the_belt(tmp_path):
+    """By default: tails, a staircase where no alternating design exists, the belt that suffices;
+    each fallback in a note, nothing flagged, and the layout and plan file keep the staircase."""
+    import json
+
+    r = _run("solve", "configs/parts/right-triangle.yaml", "--model", "conveyor", "--mu", "0.3", "--json",
+             "-o", str(tmp_path / "plan.yaml"))
+    assert r.returncode == 0, r.stderr
+    d = json.loads(r.stdout)
+    assert [s["side"] for s in d["steps"]] == ["left"] * 3 and all(s.get("tail") for s in d["steps"])
+    assert any(n.startswith("no design with alternating sides: every state") for n in d["notes"])
+    assert any(n.startswith(f"belt {d['belt_width']:g} cm wide: the narrowest") for n in d["notes"])
+    assert d["belt"]["same_side"] == [1, 2] and d["belt"]["width_needed"] <= d["belt_width"]
+    assert all(x["covered"] for x in d["belt"]["departures"]) and all(x["enough"] for x in d["belt"]["lengths"])
+    reach = [s["drawn_length"] * math.sin(math.radians(s["beta_deg"])) for s in d["steps"]]
+    assert reach == sorted(reach) and len(set(round(x, 6) for x in reach)) == 3
+    # the plan file read back stands the same way on the same belt
+    pf = load_part_file(f"{ROOT}/configs/parts/right-triangle.yaml")
+    import yaml
+
+    back = plan_from_dict(pf.part, yaml.safe_load((tmp_path / "plan.yaml").read_text()), where="plan.yaml")
+    assert back.belt_width == d["belt_width"]
+    assert [round(st.drawn_length, 6) for st in back.steps] == [round(s["drawn_length"], 6) for s in d["steps"]]
+    r = _run("solve", "configs/parts/right-triangle.yaml", "--model", "conveyor", "--mu", "0.3", "--no-tails")
+    assert r.returncode == 0 and "straight tip" in r.stdout and "no design with" not in r.stdout
