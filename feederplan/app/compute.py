@@ -273,6 +273,16 @@ def _view(sources: Sources, knobs: Knobs) -> View:
 
 _POOL = None
 _POOL_LOCK = threading.Lock()
+#: The worker process's niceness: it yields the cores to the server answering the page (and to the browser).
+WORKER_NICENESS = 19
+
+
+def _worker_start() -> None:
+    """In the worker process: run at the lowest priority (a CoM map of a curved part takes 20 s of a core)."""
+    try:
+        os.nice(WORKER_NICENESS)
+    except (AttributeError, OSError):      # not on this platform, or not allowed: run as it is
+        pass
 
 
 def _background():
@@ -280,7 +290,8 @@ def _background():
 
     The trade-off table and the CoM map take seconds; computed in the server's threads they would
     hold the interpreter's lock against the plan the user is waiting for. In a process of their own
-    they do not.
+    they do not, and at the lowest priority (:data:`WORKER_NICENESS`) they do not take a core from
+    it either: on a machine of two cores the worker, the server and the browser share them.
     """
     global _POOL
     with _POOL_LOCK:
@@ -288,7 +299,8 @@ def _background():
             import multiprocessing
             from concurrent.futures import ProcessPoolExecutor
 
-            _POOL = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"))
+            _POOL = ProcessPoolExecutor(max_workers=1, mp_context=multiprocessing.get_context("spawn"),
+                                        initializer=_worker_start)
             import atexit
             atexit.register(_POOL.shutdown, wait=False, cancel_futures=True)
         return _POOL
