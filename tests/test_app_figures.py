@@ -108,8 +108,23 @@ def test_psd_figure_is_the_library_psd(bracket):
     assert list(fig.layout.xaxis.range) == [0.0, 360.0] and list(fig.layout.yaxis.range) == [0.0, 180.0]
     theta = np.degrees(np.arctan(0.3))
     assert np.allclose(one(fig, "cone right").y, 90 - theta) and np.allclose(one(fig, "cone left").y, 90 + theta)
-    conv = one(fig, "convergent")
-    assert len(conv.x) and np.all((np.asarray(conv.x) >= 0) & (np.asarray(conv.x) < 360))
+    # the boundaries: lines through the library's stable orientations and breakpoints, row by row, as
+    # drawing.plot_psd joins them, and markers where a point is joined to no neighbour
+    from feederplan.mechanics.funnels import effective_direction, push_function
+
+    for role, attr in (("convergent", "stable"), ("divergent", "breakpoints")):
+        line, points = one(fig, role), one(fig, f"{role} points")
+        assert line.mode == "lines" and points.mode == "markers"
+        x = np.concatenate([np.asarray(line.x, float), np.asarray(points.x, float)])
+        y = np.concatenate([np.asarray(line.y, float), np.asarray(points.y, float)])
+        ok = np.isfinite(x)
+        assert ok.sum() and np.all((x[ok] >= 0) & (x[ok] < 360))
+        got = sorted(zip(np.round(x[ok], 9), np.round(y[ok], 9)))
+        deltas = np.arange(0.5 * F.PSD_BOUNDARY_STEP_DEG, 180.0, F.PSD_BOUNDARY_STEP_DEG)
+        taus = effective_direction(np.radians(deltas), np.arctan(0.3))
+        want = sorted((round(float(v), 9), round(float(d), 9)) for d, tau in zip(deltas, taus)
+                      for v in np.degrees(getattr(push_function(vc, float(tau)), attr)))
+        assert got == want          # every point once, none added
 
 
 def test_vote_figure_is_the_library_psi(bracket):
@@ -287,3 +302,22 @@ def test_com_map_figure_marks_cells_without_a_plan(bracket):
     assert len(one(fig, "no plan").x) == int(none.sum())
     z = np.asarray(one(fig, "cells").z, float)
     assert np.isnan(z[~m.inside]).all() and np.isnan(z[none]).all()
+
+
+def test_plan_animation_of_a_curved_part_draws_what_a_pixel_shows():
+    """A sampled curve's outline is decimated for display: within DRAW_TOL of the part's reach, resting exactly."""
+    part = bundled_part_file("rounded-rectangle").part
+    plan = fp.solve(part, fp.Friction(0.3), n_starts=500)
+    fig = F.plan_animation(plan, fp.vote_curve(plan.part), frames_per_step=4)
+    drawn = plan.part
+    reach = float(np.max(np.hypot(*(drawn.hull - drawn.com).T)))
+    for fr in fig.frames:
+        x, y = np.asarray(fr.data[2].x, float), np.asarray(fr.data[2].y, float)
+        assert len(x) < len(drawn.outline) / 4
+        assert np.isclose(np.nanmin(y), 0.0, atol=1e-9)          # it rests on the fence as the exact part does
+        exact, _, _ = F._placed(drawn, fr.data[2].meta["orientation"])
+        a, b = np.column_stack([x, y])[:-1], np.column_stack([x, y])[1:]
+        d = b - a
+        t = np.clip(np.einsum("pkj,kj->pk", exact[:, None, :] - a[None], d) / np.einsum("kj,kj->k", d, d), 0, 1)
+        gap = np.min(np.hypot(*(a[None] + t[..., None] * d[None] - exact[:, None, :]).transpose(2, 0, 1)), axis=1)
+        assert gap.max() <= F.DRAW_TOL * reach * (1 + 1e-9)

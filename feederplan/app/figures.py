@@ -48,6 +48,7 @@ import numpy as np
 import plotly.graph_objects as go
 from plotly.colors import sample_colorscale
 
+from ..drawing.psd import LINK_TOL, _link_rows
 from ..drawing.style import (
     ANTICLOCKWISE_COLOR,
     BELT_FACE,
@@ -97,6 +98,19 @@ EXTREMUM_TOL = 1e-9
 _LEGEND_BELOW = dict(orientation="h", yanchor="top", y=-0.16, xanchor="left", x=0.0)
 
 
+_TEMPLATE = []
+
+
+def _figure(data: list, layout: dict, as_dict: bool):
+    """A figure of plain-dict traces and layout: as a dict (with plotly's default template, which a
+    ``go.Figure`` carries too, so that both look the same), or as a ``go.Figure``."""
+    if not as_dict:
+        return go.Figure(data=data, layout=layout)
+    if not _TEMPLATE:
+        _TEMPLATE.append(go.Figure().layout.template.to_plotly_json())
+    return {"data": data, "layout": {**layout, "template": _TEMPLATE[0]}}
+
+
 def traces_by_role(fig: go.Figure, role: str) -> list:
     """The traces of ``fig`` whose ``meta["role"]`` is ``role``, in drawing order.
 
@@ -134,6 +148,49 @@ def _segments(segs) -> tuple:
     return pts[:, 0], pts[:, 1]
 
 
+def _kept_vertices(points, tol: float) -> np.ndarray:
+    """Indices (ascending) of the vertices of the closed outline ``points`` that a drawing needs.
+
+    The others lie within ``tol`` of the polygon of the kept ones (Ramer-Douglas-Peucker): a sampled
+    curve of a thousand points drawn a few hundred pixels wide keeps what a pixel can show, a
+    polygon keeps every corner.
+    """
+    p = np.asarray(points, dtype=float)
+    n = len(p)
+    if n <= 8 or not tol > 0:
+        return np.arange(n)
+    far = int(np.argmax(np.hypot(*(p - p[0]).T)))
+    keep = np.zeros(n, dtype=bool)
+    keep[[0, far]] = True
+    stack = [(0, far), (far, n)]            # n stands for vertex 0 again (the ring closes)
+    while stack:
+        a, b = stack.pop()
+        if b - a < 2:
+            continue
+        q = p[a + 1:b]
+        u, v = p[a], p[b % n]
+        d = v - u
+        L = math.hypot(*d)
+        if L > 0:
+            dist = np.abs(d[0] * (q[:, 1] - u[1]) - d[1] * (q[:, 0] - u[0])) / L
+        else:
+            dist = np.hypot(*(q - u).T)
+        k = int(np.argmax(dist))
+        if dist[k] > tol:
+            m = a + 1 + k
+            keep[m] = True
+            stack += [(a, m), (m, b)]
+    return np.nonzero(keep)[0]
+
+
+def _polylines(lines) -> tuple:
+    """(x, y) of several polylines (each (k, 2)) in one trace, separated by NaN."""
+    if not len(lines):
+        return np.array([]), np.array([])
+    pts = np.concatenate([np.vstack([np.asarray(line, dtype=float), [[np.nan, np.nan]]]) for line in lines])[:-1]
+    return pts[:, 0], pts[:, 1]
+
+
 def _break_jumps(x, y, jump) -> tuple:
     """Insert NaN between samples whose y changes by more than ``jump`` (a jump of the curve)."""
     x = np.asarray(x, dtype=float)
@@ -142,12 +199,19 @@ def _break_jumps(x, y, jump) -> tuple:
     return np.insert(x, cut, np.nan), np.insert(y, cut, np.nan)
 
 
+def _geometry_axes_dicts(units: str, lo, hi, *, x_title: str = "x", y_title: str = "y") -> tuple:
+    """(xaxis, yaxis) of a figure drawn to scale: equal aspect, fixed ranges and unit titles."""
+    return (dict(range=[float(lo[0]), float(hi[0])], title=dict(text=f"{x_title} ({units})"), zeroline=False,
+                 constrain="domain"),
+            dict(range=[float(lo[1]), float(hi[1])], title=dict(text=f"{y_title} ({units})"), zeroline=False,
+                 scaleanchor="x", scaleratio=1, constrain="domain"))
+
+
 def _geometry_axes(fig: go.Figure, units: str, lo, hi, *, x_title: str = "x", y_title: str = "y") -> None:
     """Equal aspect, fixed ranges and unit titles for a figure drawn to scale."""
-    fig.update_xaxes(range=[float(lo[0]), float(hi[0])], title_text=f"{x_title} ({units})", zeroline=False,
-                     constrain="domain")
-    fig.update_yaxes(range=[float(lo[1]), float(hi[1])], title_text=f"{y_title} ({units})", zeroline=False,
-                     scaleanchor="x", scaleratio=1, constrain="domain")
+    xaxis, yaxis = _geometry_axes_dicts(units, lo, hi, x_title=x_title, y_title=y_title)
+    fig.update_xaxes(**xaxis)
+    fig.update_yaxes(**yaxis)
 
 
 def _friction(mu) -> Friction:
@@ -393,7 +457,7 @@ def empty_canvas_figure(size: float = 100) -> go.Figure:
 # -- the push-stability diagram and the vote curve -------------------------------------------------------
 
 
-def psd_figure(vote, mu: float, *, resolution_deg: float = 1.0) -> go.Figure:
+def psd_figure(vote, mu: float, *, resolution_deg: float = 1.0, as_dict: bool = False):
     """The push-stability diagram at friction ``mu``: phi (deg) across, push direction delta (deg) up.
 
     Parameters
@@ -403,15 +467,21 @@ def psd_figure(vote, mu: float, *, resolution_deg: float = 1.0) -> go.Figure:
         Fence friction.
     resolution_deg : float
         PSD pixel size (deg) along both axes; 1 deg is 360 x 180 pixels.
+    as_dict : bool
+        Return the figure as a plain dict (``data``, ``layout``), which the page sends as it is:
+        made as plotly objects, the figure took 20 to 40 ms, most of a knob change on the server.
 
     Returns
     -------
-    go.Figure
+    go.Figure or dict
         Traces: ``"psd"`` (the heatmap: ``z`` is ``psd.values.T``, shape (n_delta, n_phi); +1 the
         part turns anticlockwise (phi increases), -1 clockwise, 0 it translates; ``x`` and ``y``
         the pixel centres in degrees), ``"cone right"`` and ``"cone left"`` (delta = 90 -+ theta),
-        ``"convergent"`` (stable orientations, on rows of delta) and ``"divergent"`` (funnel
-        breakpoints).
+        ``"convergent"`` (stable orientations, on rows of delta, each joined to the next row's as
+        :func:`feederplan.drawing.plot_psd` joins them: solid lines, NaN between them) and
+        ``"divergent"`` (funnel breakpoints, dotted), and ``"convergent points"`` and ``"divergent
+        points"`` (markers where a row's point is joined to neither neighbouring row's). Every
+        vertex is one of the library's points.
 
     Examples
     --------
@@ -423,18 +493,19 @@ def psd_figure(vote, mu: float, *, resolution_deg: float = 1.0) -> go.Figure:
     mu = float(mu)
     psd = push_stability_diagram(vote, mu, resolution=math.radians(resolution_deg))
     theta = math.degrees(psd.theta)
-    fig = go.Figure()
+    data = []
     colours = [[0.0, CLOCKWISE_COLOR], [1 / 3, CLOCKWISE_COLOR], [1 / 3, TRANSLATION_COLOR],
                [2 / 3, TRANSLATION_COLOR], [2 / 3, ANTICLOCKWISE_COLOR], [1.0, ANTICLOCKWISE_COLOR]]
-    fig.add_trace(go.Heatmap(
-        x=np.degrees(psd.phi), y=np.degrees(psd.delta), z=np.ascontiguousarray(psd.values.T), zmin=-1.5, zmax=1.5,
+    data.append(dict(
+        type="heatmap", x=np.degrees(psd.phi), y=np.degrees(psd.delta), z=np.ascontiguousarray(psd.values.T),
+        zmin=-1.5, zmax=1.5,
         colorscale=colours,
         name="PSD", meta={"role": "psd"},
         colorbar=dict(tickvals=[-1, 0, 1], ticktext=["clockwise", "translation", "anticlockwise"],
                       len=0.6, thickness=14),
         hovertemplate="φ = %{x:.1f}°<br>δ = %{y:.1f}°<br>turn %{z} (+1 anticlockwise, -1 clockwise)<extra></extra>"))
     for role, level, dash in (("cone right", 90.0 - theta, "dashdot"), ("cone left", 90.0 + theta, "dash")):
-        fig.add_trace(go.Scatter(x=[0.0, 360.0], y=[level, level], mode="lines",
+        data.append(dict(type="scatter", x=[0.0, 360.0], y=[level, level], mode="lines",
                                  line=dict(color=CONE_COLOR, width=2, dash=dash),
                                  name=f"friction cone δ = 90° {'-' if role == 'cone right' else '+'} θ = {level:.1f}°",
                                  meta={"role": role}, hovertemplate=f"{role}: δ = {level:.2f}°<extra></extra>"))
@@ -442,26 +513,36 @@ def psd_figure(vote, mu: float, *, resolution_deg: float = 1.0) -> go.Figure:
     deltas = np.arange(0.5 * PSD_BOUNDARY_STEP_DEG, 180.0, PSD_BOUNDARY_STEP_DEG)
     taus = effective_direction(np.radians(deltas), psd.theta)
     cache = {}
-    pts = {"convergent": ([], []), "divergent": ([], [])}
-    for d, tau in zip(deltas, taus):
+    rows = {"convergent": [], "divergent": []}
+    for tau in taus:
         key = float(tau)
         if key not in cache:
             p = push_function(vote, key)
-            cache[key] = (np.degrees(p.stable), np.degrees(p.breakpoints))
+            cache[key] = (np.degrees(np.asarray(p.stable, dtype=float)),
+                          np.degrees(np.asarray(p.breakpoints, dtype=float)))
         for role, values in zip(("convergent", "divergent"), cache[key]):
-            pts[role][0].extend(values.tolist())
-            pts[role][1].extend([float(d)] * len(values))
-    for role, colour, symbol, text in (("convergent", CONVERGENT_COLOR, "circle", "stable orientation"),
-                                       ("divergent", DIVERGENT_COLOR, "diamond", "funnel breakpoint")):
-        fig.add_trace(go.Scatter(x=pts[role][0], y=pts[role][1], mode="markers",
-                                 marker=dict(color=colour, size=4, symbol=symbol), name=f"{role} ({text})",
-                                 meta={"role": role},
+            rows[role].append(values)
+    # each row's points joined to the next row's, as drawing.psd draws them: one line a boundary (a
+    # marker a point took the browser most of a PSD's drawing), the points where no line goes as markers
+    link = math.degrees(LINK_TOL)
+    for role, colour, symbol, dash, text in (("convergent", CONVERGENT_COLOR, "circle", "solid", "stable orientation"),
+                                             ("divergent", DIVERGENT_COLOR, "diamond", "dot", "funnel breakpoint")):
+        lines, lonely = _link_rows(rows[role], deltas, link)
+        lx, ly = _polylines(lines)
+        data.append(dict(type="scatter", x=lx, y=ly, mode="lines", line=dict(color=colour, width=2, dash=dash),
+                                 name=f"{role} ({text})", legendgroup=role, meta={"role": role},
                                  hovertemplate=f"{text}<br>φ = %{{x:.2f}}°<br>δ = %{{y:.1f}}°<extra></extra>"))
-    fig.update_xaxes(range=[0.0, 360.0], tickvals=list(range(0, 361, 45)), title_text="orientation φ (deg)")
-    fig.update_yaxes(range=[0.0, 180.0], tickvals=list(range(0, 181, 30)), title_text="push direction δ (deg)")
-    fig.update_layout(title=dict(text=f"Push-stability diagram, μ = {mu:g} (θ = {theta:.1f}°)"),
-                      legend=_LEGEND_BELOW, uirevision="psd", margin=dict(l=60, r=20, t=60, b=60))
-    return fig
+        data.append(dict(type="scatter", x=lonely[:, 0], y=lonely[:, 1], mode="markers",
+                                 marker=dict(color=colour, size=4, symbol=symbol), name=f"{role} ({text})",
+                                 legendgroup=role, showlegend=False, meta={"role": f"{role} points"},
+                                 hovertemplate=f"{text}<br>φ = %{{x:.2f}}°<br>δ = %{{y:.1f}}°<extra></extra>"))
+    layout = dict(xaxis=dict(range=[0.0, 360.0], tickvals=list(range(0, 361, 45)),
+                             title=dict(text="orientation φ (deg)")),
+                  yaxis=dict(range=[0.0, 180.0], tickvals=list(range(0, 181, 30)),
+                             title=dict(text="push direction δ (deg)")),
+                  title=dict(text=f"Push-stability diagram, μ = {mu:g} (θ = {theta:.1f}°)"),
+                  legend=_LEGEND_BELOW, uirevision="psd", margin=dict(l=60, r=20, t=60, b=60))
+    return _figure(data, layout, as_dict)
 
 
 def vote_figure(vote, friction) -> go.Figure:
@@ -667,12 +748,25 @@ def _push_direction(plan, step) -> Optional[float]:
     return float(step.delta)
 
 
-def _frame_traces(plan, phi: float, jaws: bool, meta: dict, reach: float) -> list:
-    """The traces of one animation frame: fence (or jaws), the part at ``phi``, its holes, its centre of mass."""
+#: An animation frame's outline leaves out the vertices within this fraction of the part's reach of the
+#: others' polygon (:func:`_kept_vertices`): a tenth of a pixel at the page's size.
+DRAW_TOL = 1e-3
+
+
+def _frame_traces(plan, phi: float, jaws: bool, meta: dict, reach: float, kept=None) -> list:
+    """The traces of one animation frame: fence (or jaws), the part at ``phi``, its holes, its centre of mass.
+
+    ``kept``: the outline's vertices drawn (:func:`_kept_vertices`; None: all), with the ones
+    that touch the fence and the top jaw at ``phi`` added, so that the part drawn rests exactly
+    where the exact one does.
+    """
     part = plan.part
     outline, holes, c = _placed(part, phi)
     top = float(outline[:, 1].max())
     span = [-1.2 * reach, 1.2 * reach]
+    if kept is not None and len(kept) < len(outline):
+        y = outline[:, 1]
+        outline = outline[np.union1d(kept, [int(np.argmin(y)), int(np.argmax(y))])]
     ring = _ring(outline)
     hx, hy = _rings(holes)
     # plain dicts: a frame's traces are not validated one by one (plotly's validation took 10 ms a frame)
@@ -750,13 +844,13 @@ def _animation_entries(plan, vote, x: float, frames_per_step: int, jaws: bool, r
         previous = st
 
 
-def _animation_frame(plan, i: int, entry, jaws: bool, reach: float) -> dict:
+def _animation_frame(plan, i: int, entry, jaws: bool, reach: float, kept=None) -> dict:
     """Animation frame ``i`` of ``entry`` (:func:`_animation_entries`), as a plain dict."""
     o, meta, head, arrow = entry
     o_wrapped = float(wrap(o))
     meta = dict(meta, role="part", orientation=o_wrapped, orientation_deg=math.degrees(o_wrapped))
     label = f"{head}, orientation {math.degrees(o_wrapped):.1f}°"
-    return dict(name=f"frame {i}", data=_frame_traces(plan, o_wrapped, jaws, meta, reach),
+    return dict(name=f"frame {i}", data=_frame_traces(plan, o_wrapped, jaws, meta, reach, kept),
                 layout=dict(title=dict(text=label), annotations=arrow))
 
 
@@ -843,19 +937,18 @@ def plan_animation(plan, vote, *, start_deg: Optional[float] = None, frames_per_
     jaws = any(getattr(st, "action", None) in ("squeeze", "push-grasp") for st in plan.steps)
     reach = float(np.max(np.hypot(*(part.hull - part.com).T)))
     entries = _animation_entries(plan, vote, x, int(frames_per_step), jaws, reach)
+    kept = _kept_vertices(part.outline, DRAW_TOL * reach)
     if frames:
-        shown = [_animation_frame(plan, i, e, jaws, reach) for i, e in enumerate(entries)]
+        shown = [_animation_frame(plan, i, e, jaws, reach, kept) for i, e in enumerate(entries)]
     else:
-        shown = [_animation_frame(plan, 0, next(entries), jaws, reach)]
-    fig = go.Figure(data=shown[0]["data"])
-    fig.update_layout(
-        title=shown[0]["layout"]["title"], annotations=shown[0]["layout"]["annotations"],
-        **(_animation_controls(shown) if frames else {}),
-        showlegend=False, uirevision=f"plan:{part.name}", plot_bgcolor="white", margin=dict(l=60, r=20, t=60, b=110))
-    _geometry_axes(fig, part.units, (-1.25 * reach, -0.45 * reach), (1.25 * reach, 2.2 * reach))
-    fig.update_xaxes(autorange=False)
-    fig.update_yaxes(autorange=False)
-    d = fig.to_plotly_json()
+        shown = [_animation_frame(plan, 0, next(entries), jaws, reach, kept)]
+    xaxis, yaxis = _geometry_axes_dicts(part.units, (-1.25 * reach, -0.45 * reach), (1.25 * reach, 2.2 * reach))
+    layout = dict(title=shown[0]["layout"]["title"], annotations=shown[0]["layout"]["annotations"],
+                  **(_animation_controls(shown) if frames else {}),
+                  showlegend=False, uirevision=f"plan:{part.name}", plot_bgcolor="white",
+                  margin=dict(l=60, r=20, t=60, b=110), xaxis={**xaxis, "autorange": False},
+                  yaxis={**yaxis, "autorange": False})
+    d = _figure(shown[0]["data"], layout, True)        # plain dicts: plotly's objects took 20 ms of a first frame
     d["frames"] = shown if frames else []
     return d if as_dict else go.Figure(d)
 
