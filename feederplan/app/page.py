@@ -560,14 +560,20 @@ def render_view(sources, query: str, *, tab: str | None = None, part_key: str | 
         key = f"{k.part}|{k.poly}|{k.com}|{v.tolerance.com}"
         part_fig = no_update if key == part_key else sources.cache.get(
             ("part-figure", key), lambda: figures.part_figure(v.part, com_tolerance=v.tolerance.com))
+        # the pictures of the part's curves depend on the part and the friction alone: kept per (part, friction)
+        # (a model or a margin changed leaves them as they were)
+        fr = (v.friction.mu_lo, v.friction.mu_hi)
         made = {
-            "psd": lambda: figures.psd_figure(vote, v.friction.mu_lo, resolution_deg=PSD_RESOLUTION_DEG),
-            "vote": lambda: figures.vote_figure(vote, v.friction),
-            "epsd": lambda: figures.epsd_figure(vote, max(1.0, v.friction.mu_hi * 1.2), mu_now),
-            "layout": lambda: (figures.layout_figure(v.plan) if v.plan is not None and v.plan.length > 0
-                               else _message_figure(v.error or "nothing to orient")),
+            "psd": (("psd-figure", key, fr[0]), lambda: figures.psd_figure(
+                vote, v.friction.mu_lo, resolution_deg=PSD_RESOLUTION_DEG, as_dict=True)),
+            "vote": (("vote-figure", key, fr), lambda: figures.vote_figure(vote, v.friction)),
+            "epsd": (("epsd-figure", key, fr), lambda: figures.epsd_figure(vote, max(1.0, v.friction.mu_hi * 1.2),
+                                                                           mu_now)),
+            "layout": (None, lambda: (figures.layout_figure(v.plan) if v.plan is not None and v.plan.length > 0
+                                      else _message_figure(v.error or "nothing to orient"))),
         }
-        tabs = {t: (f() if tab is None or t == tab else no_update) for t, f in made.items()}
+        tabs = {t: ((sources.cache.get(ck, f) if ck else f()) if tab is None or t == tab else no_update)
+                for t, (ck, f) in made.items()}
         plan_fig, new_plan_key, play = _plan_picture(v, query_from_knobs(k), plan_key)
     except FeederplanError as err:
         return (none,) * 6 + ("", "", "", no_update, no_update, "", "", "", compute.error_line(err), None, None,
