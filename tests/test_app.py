@@ -268,27 +268,78 @@ def test_play_fetches_the_frames_and_the_animation_runs(server, page):
     assert _frames_on_page(page) == 0
 
 
-def test_a_slow_answer_shows_the_busy_indicator(server, page):
-    # a curved part; the answers are held back a second in the page, so the indicator is seen however fast
-    # the machine is
+#: In the page: the answers of the page's callbacks held back, the one of a change of the friction to MU by
+#: HOLD[MU] ms (others by HOLD.other), so that what the page shows meanwhile is seen however fast the machine is.
+#: A request the page aborts meanwhile (Dash aborts the one of a change overtaken by a newer one) fails as it
+#: would have: an answer held past its abort would be an answer the page never gets from a slow server.
+_HOLD_JS = """(hold) => {
+    window.__fetch = window.__fetch || window.fetch;
+    window.fetch = (url, opts) => window.__fetch(url, opts).then(r => {
+        if (!String(url).includes('_dash-update')) { return r; }
+        const body = JSON.parse(opts.body);
+        const mu = (body.inputs || []).find(i => i.id === 'mu' && i.property === 'value');
+        const ms = (mu && hold[String(mu.value)]) || hold.other || 0;
+        const signal = opts && opts.signal;
+        return new Promise((done, fail) => {
+            const aborted = () => fail(new DOMException('The request was aborted', 'AbortError'));
+            if (signal && signal.aborted) { aborted(); return; }
+            const t = setTimeout(() => done(r), ms);
+            if (signal) { signal.addEventListener('abort', () => { clearTimeout(t); aborted(); }); }
+        });
+    });
+}"""
+
+
+def _release(pg):
+    pg.evaluate("() => { if (window.__fetch) { window.fetch = window.__fetch; } }")
+
+
+def test_the_plan_box_is_busy_while_its_answer_is_pending(server, page):
+    # a curved part: its plan takes about a second, and its answer is held back a second more
     page.goto(f"{server}/?part=rounded-rectangle&model=push&mu=0.3")
     _length(page, _solve_text("rounded-rectangle", "push", 0.3))
-    # any view's indicator: which of the views under a loading wrapper shows it first is a race
-    spinner = page.locator(".dash-spinner")
-    assert spinner.count() == 0
-    page.evaluate("""() => {
-        window.__fetch = window.__fetch || window.fetch;
-        window.fetch = (url, opts) => window.__fetch(url, opts).then(r => String(url).includes('_dash-update')
-            ? new Promise(done => setTimeout(() => done(r), 1000)) : r);
-    }""")
+    box, busy = page.locator("#plan-box"), page.locator("#plan-busy")
+    page.locator("#plan-box:not(.computing)").wait_for()
+    assert busy.is_hidden()
+    page.evaluate(_HOLD_JS, {"0.8": 1000})
     try:
         _type_friction(page, "0.8")
-        spinner.first.wait_for(state="visible")
+        page.locator("#plan-box.computing").wait_for()          # at once, in the browser
+        busy.wait_for(state="visible")                          # "computing…", once the wait passes the delay
+        assert busy.inner_text() == "computing…"
         want = _solve_text("rounded-rectangle", "push", 0.8)
         assert _length(page, want) == want
-        spinner.first.wait_for(state="detached")
+        page.locator("#plan-box:not(.computing)").wait_for()    # the answer clears it
+        busy.wait_for(state="hidden")
+        assert "computing" not in (box.get_attribute("class") or "")
     finally:
-        page.evaluate("() => { window.fetch = window.__fetch; }")
+        _release(page)
+
+
+def test_the_plan_box_stays_busy_until_the_latest_answer(server, page):
+    # two changes in a row on a curved part (its plan takes about a second): the page drops the first one's
+    # answer, so the box stays busy from the first change until the second one's plan is shown
+    page.goto(f"{server}/?part=rounded-rectangle&model=push&mu=0.3")
+    _length(page, _solve_text("rounded-rectangle", "push", 0.3))
+    page.locator("#plan-box:not(.computing)").wait_for()
+    page.evaluate("""() => {
+        window.__seen = [];
+        const box = document.querySelector('#plan-box');
+        new MutationObserver(() => window.__seen.push([box.className, document.querySelector('#share').innerText]))
+            .observe(box, {attributes: true, attributeFilter: ['class']});
+    }""")
+    _type_friction(page, "0.61")
+    page.locator("#plan-box.computing").wait_for()
+    page.wait_for_timeout(150)
+    _type_friction(page, "0.42")
+    want = _solve_text("rounded-rectangle", "push", 0.42)
+    assert _length(page, want) == want
+    page.locator("#plan-box:not(.computing)").wait_for()
+    seen = page.evaluate("() => window.__seen")
+    cleared = [share for cls, share in seen if "computing" not in cls]       # the address shown when it cleared
+    assert cleared and all("mu=0.42" in q for q in cleared)     # never idle with the first change's plan shown
+    assert "mu=0.42" in page.url
+    assert page.locator("#mu-box input").first.input_value() == "0.42"
 
 
 def test_switch_models(server, page):

@@ -27,7 +27,8 @@ Element ids the tests and the README rely on: ``part``, ``upload``,
 ``error``, ``share``, ``share-note``, ``part-graph``, ``plan-graph``,
 ``psd-graph``, ``vote-graph``, ``epsd-graph``, ``layout-graph``,
 ``plan-table``, ``tradeoff``, ``com-map-graph``, ``draw-graph``,
-``use-drawn``, ``com-reset``, ``plan-box``, ``plan-play``.
+``use-drawn``, ``com-reset``, ``plan-box`` (class ``computing`` while its answer is on its way),
+``plan-busy``, ``plan-play``.
 """
 
 from __future__ import annotations
@@ -130,13 +131,52 @@ _HIDDEN = {"display": "none"}
 
 
 def _plan_box():
-    """The plan's picture (its first frame) with a Play button that fetches the animation's frames."""
+    """The plan's picture (its first frame) with a Play button that fetches the animation's frames.
+
+    While the plan of the controls is on its way the box has the class ``computing`` (set in the
+    browser by the change itself, cleared by the answer: :data:`_BUSY_JS`), which dims the picture
+    and shows "computing…" once the wait passes :data:`BUSY_DELAY_MS`.
+    """
     return html.Div([
         html.Div("The plan, step by step", style={"fontWeight": "600"}),
-        html.Div([dcc.Loading(dcc.Graph(id="plan-graph", style=_GRAPH, config=_CONFIG), delay_show=300),
-                  html.Button("▶ Play", id="plan-play", n_clicks=0, style=_HIDDEN)],
+        html.Div([dcc.Graph(id="plan-graph", style=_GRAPH, config=_CONFIG),
+                  html.Button("▶ Play", id="plan-play", n_clicks=0, style=_HIDDEN),
+                  html.Div("computing…", id="plan-busy", className="plan-busy", role="status")],
                  style={"position": "relative"}),
-    ], id="plan-box", style=_BOX)
+    ], id="plan-box", className="", style=_BOX)
+
+
+#: The plan box's "computing…" shows after this wait (ms): a plan that comes sooner does not flash it.
+BUSY_DELAY_MS = 250
+
+#: The page's own style sheet: the plan box's busy state (:func:`_plan_box`).
+_STYLE = f"""
+#plan-box .plan-busy {{position: absolute; top: 8px; right: 10px; z-index: 3; padding: 2px 10px;
+    border: 1px solid #f0c36d; border-radius: 3px; background: #fff8e1; color: #8a5a00; font-size: 0.85em;
+    visibility: hidden; opacity: 0; pointer-events: none;}}
+#plan-box.computing .plan-busy {{visibility: visible; opacity: 1;
+    transition: visibility 0s linear {BUSY_DELAY_MS}ms, opacity 0.1s linear {BUSY_DELAY_MS}ms;}}
+#plan-box.computing #plan-graph {{opacity: 0.5; transition: opacity 0.1s linear {BUSY_DELAY_MS}ms;}}
+"""
+
+_INDEX = """<!DOCTYPE html>
+<html>
+    <head>
+        {%metas%}
+        <title>{%title%}</title>
+        {%favicon%}
+        {%css%}
+        <style>""" + _STYLE + """</style>
+    </head>
+    <body>
+        {%app_entry%}
+        <footer>
+            {%config%}
+            {%scripts%}
+            {%renderer%}
+        </footer>
+    </body>
+</html>"""
 
 
 def _views():
@@ -233,6 +273,12 @@ function(search, knobs) {
 _ERROR_JS = """
 function(...lines) { return lines.find(line => line) || ""; }"""
 
+#: Clientside: the plan box is busy (its answer is on its way). The change of a control runs this at once, in
+#: the browser, and the server's answer, which comes after it, clears it; an answer the page drops (a newer
+#: change was made meanwhile) clears nothing, so the box stays busy until the answer of the latest change.
+_BUSY_JS = """
+function() { return "computing"; }"""
+
 #: Clientside: the friction's slider or range slider.
 _FRICTION_MODE_JS = """
 function(mode) { return mode === "range" ? [{"display": "none"}, {}] : [{}, {"display": "none"}]; }"""
@@ -273,6 +319,7 @@ _VIEW_OUTPUTS = (("part-graph", "figure"), ("plan-graph", "figure"), ("psd-graph
 def build_app(sources, *, title: str = "feederplan designer") -> Dash:
     """The Dash app over ``sources`` (:class:`~feederplan.app.compute.Sources`)."""
     app = Dash(__name__, title=title, update_title=None)
+    app.index_string = _INDEX
     app.layout = _layout(sources)
     _address_callbacks(app)
     _update_callback(app, sources)
@@ -318,9 +365,10 @@ def controls_from_query(search: str) -> tuple:
 #: What the page's one callback answers: the knobs, the address, three error lines, :func:`render_view`'s
 #: answer, whether the background poll may rest, and what the animation's autoplay needs.
 _UPDATE_OUTPUTS = (("knobs", "data"), ("url", "search"), ("err-knobs", "data"), ("err-address", "data"),
-                   ("err-input", "data"), *_VIEW_OUTPUTS, ("poll", "disabled"), ("plan-frames", "data"))
+                   ("err-input", "data"), *_VIEW_OUTPUTS, ("poll", "disabled"), ("plan-frames", "data"),
+                   ("plan-box", "className"))
 #: Of those, the ones other callbacks write too.
-_SHARED = ("err-address.data", "err-input.data")
+_SHARED = ("err-address.data", "err-input.data", "plan-box.className")
 #: The Play button's input, as ``ctx.triggered`` names it.
 _PLAY_INPUT = "plan-play.n_clicks"
 
@@ -345,11 +393,16 @@ def _update_callback(app, sources) -> None:
         values, (tab, n_play, search, marks_now, part_key, plan_key) = args[:len(_CONTROLS)], args[len(_CONTROLS):]
         triggered = [t["prop_id"] for t in ctx.triggered]
         if triggered == [_PLAY_INPUT]:
-            return _answer(play_view(sources, values, n_play))
-        return _answer(update_view(sources, values, tab=tab, search=search, marks_now=marks_now, part_key=part_key,
-                                   plan_key=plan_key, triggered=triggered))
+            return _answer({**play_view(sources, values, n_play), "plan-box.className": ""})
+        return _answer({**update_view(sources, values, tab=tab, search=search, marks_now=marks_now,
+                                      part_key=part_key, plan_key=plan_key, triggered=triggered),
+                        "plan-box.className": ""})      # every answer ends the plan box's busy state
 
     app.clientside_callback(_AUTOPLAY_JS, Output("plan-started", "data"), Input("plan-frames", "data"),
+                            prevent_initial_call=True)
+    # the plan box is busy from the change of a control (or Play) until the answer, which clears it
+    app.clientside_callback(_BUSY_JS, Output("plan-box", "className", allow_duplicate=True),
+                            *[Input(i, p) for i, p in _CONTROLS], Input("plan-play", "n_clicks"),
                             prevent_initial_call=True)
 
 
