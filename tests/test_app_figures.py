@@ -198,9 +198,15 @@ def test_plan_animation_frames_are_the_exact_outcomes(plans, model):
         assert _circle_close(push[0]["orientation"], before) and _circle_close(push[-1]["orientation"], after)
     last = metas[-1]["orientation"]
     assert _circle_close(last, plan.final, plan.period, 1e-6)
-    titles = [fr.layout.title.text for fr in fig.frames]
+    titles = [F.traces_by_role(go_figure(fr.data), "label")[0].text[0] for fr in fig.frames]
     n = plan.length
     assert titles[-1].startswith(f"step {n} of {n}: ") and titles[-1].endswith(f"orientation {np.degrees(last):.1f}°")
+    # each frame's title says which step it shows (a trace: the layout's title is not changed by a frame)
+    for fr, title in zip(fig.frames, titles):
+        m = fr.data[2].meta
+        assert title.startswith(f"step {m['step']} of {n}: ") and title.endswith(f"orientation {m['orientation_deg']:.1f}°")
+        assert not fr.layout.title.text and not fr.layout.annotations
+    assert len(set(titles)) > n
     # the part rests on the fence (y = 0) in every frame, and the buttons and slider play the frames
     for fr in fig.frames:
         assert np.isclose(np.nanmin(fr.data[2].y), 0.0, atol=1e-9)
@@ -229,8 +235,8 @@ def test_plan_animation_first_frame_alone(plans, model):
     first = F.plan_animation(plan, vote, frames_per_step=6, as_dict=True, frames=False)
     assert first["frames"] == [] and full["frames"]
     assert first["data"] == full["frames"][0]["data"] == full["data"]
-    assert first["layout"]["title"] == full["layout"]["title"] == full["frames"][0]["layout"]["title"]
-    assert first["layout"].get("annotations") == full["layout"].get("annotations")
+    label = [t for t in first["data"] if t["meta"]["role"] == "label"]
+    assert len(label) == 1 and label[0]["text"][0].startswith("step 1 of ")
     assert "updatemenus" not in first["layout"] and "sliders" not in first["layout"]
     assert first["layout"]["xaxis"] == full["layout"]["xaxis"] and first["layout"]["yaxis"] == full["layout"]["yaxis"]
 

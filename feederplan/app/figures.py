@@ -787,21 +787,29 @@ def _frame_traces(plan, phi: float, jaws: bool, meta: dict, reach: float, kept=N
     ]
 
 
-def _direction_arrow(delta: Optional[float], reach: float) -> list:
-    """The annotation of the push direction delta below the fence (none for a squeeze)."""
+def _direction_traces(delta: Optional[float], label: str, reach: float) -> list:
+    """The traces of a frame's words and push direction: the label above the picture (its title, which a
+    frame can change as it plays, where a layout title would stay the first frame's), and the arrow of the
+    push direction delta below the fence (empty for a squeeze)."""
+    out = [dict(type="scatter", x=[0.0], y=[2.2 * reach], mode="text", text=[label], textposition="top center",
+                textfont=dict(size=13, color="#2a3f5f"), cliponaxis=False, name="label", showlegend=False,
+                meta={"role": "label"}, hoverinfo="skip")]
     if delta is None:
-        return []
+        return out + [dict(type="scatter", x=[], y=[], mode="lines+markers+text", text=[], name="push direction",
+                           showlegend=False, meta={"role": "push direction", "delta_deg": None}, hoverinfo="skip")]
     tail = np.array([0.0, -0.32 * reach])
     head = tail + 0.28 * reach * np.array([math.cos(delta), math.sin(delta)])
-    return [dict(x=float(head[0]), y=float(head[1]), ax=float(tail[0]), ay=float(tail[1]), xref="x", yref="y",
-                 axref="x", ayref="y", showarrow=True, arrowhead=2, arrowwidth=2, arrowcolor=PLAN_COLOR,
-                 text=""),
-            dict(x=float(tail[0]), y=float(tail[1]), xref="x", yref="y", text=f"δ = {math.degrees(delta):.1f}°",
-                 showarrow=False, xanchor="right", yanchor="top", font=dict(color=PLAN_COLOR, size=11))]
+    deg = math.degrees(delta)
+    return out + [dict(type="scatter", x=[float(tail[0]), float(head[0])], y=[float(tail[1]), float(head[1])],
+                       mode="lines+markers+text", line=dict(color=PLAN_COLOR, width=2),
+                       marker=dict(symbol=["circle", "arrow"], size=[0, 11], angleref="previous", color=PLAN_COLOR),
+                       text=[f"δ = {deg:.1f}°", ""], textposition="bottom left",
+                       textfont=dict(color=PLAN_COLOR, size=11), cliponaxis=False, name="push direction",
+                       showlegend=False, meta={"role": "push direction", "delta_deg": deg}, hoverinfo="skip")]
 
 
 def _animation_entries(plan, vote, x: float, frames_per_step: int, jaws: bool, reach: float):
-    """The animation's frames, lazily: (orientation, meta, title, annotations) for each.
+    """The animation's frames, lazily: (orientation, meta, step text, what happens, push direction) for each.
 
     A step's function is asked for only when its frames are wanted, so the first frame alone
     costs no push function.
@@ -810,28 +818,28 @@ def _animation_entries(plan, vote, x: float, frames_per_step: int, jaws: bool, r
     model = plan.feeder
     mu = float(plan.friction.mu_lo)
     if not plan.steps:
-        yield x, dict(step=0, phase="push", exact=True), "nothing to orient: every orientation is the same", []
+        yield x, dict(step=0, phase="push", exact=True), "nothing to orient", "every orientation is the same", None
     previous = None
     turn_frames = max(2, frames_per_step // 3)
     for k, st in enumerate(plan.steps, start=1):
         head = _step_text(plan, k, st)
-        arrow = _direction_arrow(_push_direction(plan, st), reach)
+        arrow = _push_direction(plan, st)
         shift = float(model.shift(previous, st))
         turn = float(wrap(shift + np.pi) - np.pi)          # the shorter way round, for display
         if abs(turn) > 1e-12:
             for j in range(turn_frames):
-                yield (x + turn * j / turn_frames, dict(step=k, phase="turn", exact=j == 0),
-                       f"{head}: the part turns by {math.degrees(shift):.1f}° relative to the "
-                       f"{'jaws' if jaws else 'fence'}", arrow)
+                yield (x + turn * j / turn_frames, dict(step=k, phase="turn", exact=j == 0), head,
+                       f"the part turns by {math.degrees(shift):.1f}° relative to the {'jaws' if jaws else 'fence'}",
+                       arrow)
         start = float(wrap(x + shift))
         fn = model.step_function(part, vote, st, mu)
         if fn is None:
-            yield start, dict(step=k, phase="push", exact=True), f"{head}: the fence jams the part at μ = {mu:g}", arrow
+            yield start, dict(step=k, phase="push", exact=True), head, f"the fence jams the part at μ = {mu:g}", arrow
             return
         out, _ = fn.outcome_and_margin(np.array([start]))
         end = float(out[0])
         if not np.isfinite(end):
-            yield start, dict(step=k, phase="push", exact=True), f"{head}: the part rolls", arrow
+            yield start, dict(step=k, phase="push", exact=True), head, "the part rolls", arrow
             return
         lifted = float(lifted_outcome(fn, np.array([start]))[0])
         # the real turn ends at the exact outcome: lift the outcome next to the lifted one
@@ -839,19 +847,19 @@ def _animation_entries(plan, vote, x: float, frames_per_step: int, jaws: bool, r
         for j in range(frames_per_step):
             t = j / (frames_per_step - 1)
             o = start if j == 0 else end if j == frames_per_step - 1 else start + t * (path_end - start)
-            yield o, dict(step=k, phase="push", exact=j in (0, frames_per_step - 1)), head, arrow
+            yield o, dict(step=k, phase="push", exact=j in (0, frames_per_step - 1)), head, "", arrow
         x = end
         previous = st
 
 
 def _animation_frame(plan, i: int, entry, jaws: bool, reach: float, kept=None) -> dict:
     """Animation frame ``i`` of ``entry`` (:func:`_animation_entries`), as a plain dict."""
-    o, meta, head, arrow = entry
+    o, meta, head, detail, delta = entry
     o_wrapped = float(wrap(o))
     meta = dict(meta, role="part", orientation=o_wrapped, orientation_deg=math.degrees(o_wrapped))
-    label = f"{head}, orientation {math.degrees(o_wrapped):.1f}°"
-    return dict(name=f"frame {i}", data=_frame_traces(plan, o_wrapped, jaws, meta, reach, kept),
-                layout=dict(title=dict(text=label), annotations=arrow))
+    label = f"{head}<br>{detail + ', ' if detail else ''}orientation {math.degrees(o_wrapped):.1f}°"
+    return dict(name=f"frame {i}", data=_frame_traces(plan, o_wrapped, jaws, meta, reach, kept)
+                + _direction_traces(delta, label, reach))
 
 
 def _animation_controls(frames: list) -> dict:
@@ -904,7 +912,7 @@ def plan_animation(plan, vote, *, start_deg: Optional[float] = None, frames_per_
     frames : bool
         False: only the first frame's picture, with an empty ``frames`` list and no Play/Pause
         buttons or slider (what the page shows until Play is pressed; a small fraction of the
-        whole animation to make and to send). Its ``data`` and title are the first frame's.
+        whole animation to make and to send). Its ``data`` are the first frame's.
 
     Returns
     -------
@@ -912,11 +920,16 @@ def plan_animation(plan, vote, *, start_deg: Optional[float] = None, frames_per_
         With ``frames``, Play/Pause buttons and a slider (:data:`FRAME_MS` per frame). Every frame
         holds the traces ``"fence"`` (y = 0; the bottom jaw), ``"top jaw"`` (empty for pushes),
         ``"part"``, ``"holes"``, ``"com"``, the part drawn in the fence's (jaws') frame at that
-        instant's orientation. The part trace's ``meta`` is ``{"role": "part", "step": k (from 1),
-        "phase": "turn" or "push", "orientation": radians, "orientation_deg": ..., "exact": bool}``:
-        the first and last ``"push"`` frame of each step are the exact start and outcome
-        (``exact`` True). Each frame's title is its label ("step 2 of 3: push at δ = 104.0°,
-        α = 86.8°, orientation 126.9°"). A step that jams the part ends the animation there.
+        instant's orientation (a sampled curve's outline without the vertices that lie within
+        :data:`DRAW_TOL` of the part's reach of the others' polygon), then ``"label"`` and ``"push
+        direction"``. The part trace's ``meta`` is ``{"role": "part", "step": k (from 1), "phase":
+        "turn" or "push", "orientation": radians, "orientation_deg": ..., "exact": bool}``: the
+        first and last ``"push"`` frame of each step are the exact start and outcome (``exact``
+        True). The ``"label"`` trace, a text above the picture, is the frame's title, in two lines
+        ("step 2 of 3: push at δ = 104.0°, α = 86.8°<br>orientation 126.9°"): a trace, because a
+        frame played without a redraw changes its traces but not the layout's title. The ``"push
+        direction"`` trace is the arrow of delta below the fence (``meta["delta_deg"]``; empty for
+        a squeeze). A step that jams the part ends the animation there.
 
     Examples
     --------
@@ -943,8 +956,7 @@ def plan_animation(plan, vote, *, start_deg: Optional[float] = None, frames_per_
     else:
         shown = [_animation_frame(plan, 0, next(entries), jaws, reach, kept)]
     xaxis, yaxis = _geometry_axes_dicts(part.units, (-1.25 * reach, -0.45 * reach), (1.25 * reach, 2.2 * reach))
-    layout = dict(title=shown[0]["layout"]["title"], annotations=shown[0]["layout"]["annotations"],
-                  **(_animation_controls(shown) if frames else {}),
+    layout = dict(**(_animation_controls(shown) if frames else {}),
                   showlegend=False, uirevision=f"plan:{part.name}", plot_bgcolor="white",
                   margin=dict(l=60, r=20, t=60, b=110), xaxis={**xaxis, "autorange": False},
                   yaxis={**yaxis, "autorange": False})
