@@ -62,6 +62,8 @@ FRAMES_PER_STEP = 14
 #: The PSD's cell on the page (deg): 2 deg sends a quarter of what 1 deg does, and reads as well.
 PSD_RESOLUTION_DEG = 2.0
 
+#: A view whose answer is on its way stays on the page, dimmed, under the spinner (not blanked by it).
+_OVERLAY = {"visibility": "visible", "opacity": 0.5}
 _BOX = {"border": "1px solid #ddd", "borderRadius": "6px", "padding": "8px", "marginBottom": "10px"}
 _GRAPH = {"height": "380px"}
 _CONFIG = {"displaylogo": False}
@@ -120,7 +122,8 @@ def _controls(sources):
 
 def _graph(gid, title):
     return html.Div([html.Div(title, style={"fontWeight": "600"}),
-                     dcc.Loading(dcc.Graph(id=gid, style=_GRAPH, config=_CONFIG), delay_show=300)], style=_BOX)
+                     dcc.Loading(dcc.Graph(id=gid, style=_GRAPH, config=_CONFIG), delay_show=300,
+                                 overlay_style=_OVERLAY)], style=_BOX)
 
 
 #: The Play button of the plan's first frame, where the animation's own buttons come once its frames are here.
@@ -184,7 +187,8 @@ def _views():
         html.Div([
             html.Div([html.Div("Part (drag the centre of mass)", style={"fontWeight": "600"}),
                       dcc.Loading(dcc.Graph(id="part-graph", style=_GRAPH,
-                                            config={**_CONFIG, "edits": {"shapePosition": True}}), delay_show=300)],
+                                            config={**_CONFIG, "edits": {"shapePosition": True}}), delay_show=300,
+                                  overlay_style=_OVERLAY)],
                      style=_BOX),
             _plan_box(),
         ], style={"display": "grid", "gridTemplateColumns": "1fr 1fr", "gap": "10px"}),
@@ -197,7 +201,7 @@ def _views():
             dcc.Tab(label="Fence layout (to scale)", value="layout", children=_graph("layout-graph", "")),
         ]), style=_BOX),
         html.Div([html.Div("Friction trade-off (mu from 0 to 1, margin at least 1 deg)", style={"fontWeight": "600"}),
-                  dcc.Loading(html.Div(id="tradeoff"), delay_show=300)], style=_BOX),
+                  dcc.Loading(html.Div(id="tradeoff"), delay_show=300, overlay_style=_OVERLAY)], style=_BOX),
         _graph("com-map-graph", "The centre of mass as a knob"),
         html.Details([html.Summary("Draw a new part"),
                       html.Div("Draw a closed outline on the canvas (click the vertices, close it on the first), "
