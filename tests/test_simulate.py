@@ -280,8 +280,7 @@ def test_run_plan_conveyor_chains_world_orientation():
     run = sim.run_plan(TRI, plan, 0.3, 1.0)
     assert run.matched
     for prev, st, s in zip(run.steps, plan.steps[1:], run.steps[1:]):
-        off_prev = math.pi - plan.steps[prev.index].beta if plan.steps[prev.index].side == "left" \
-            else plan.steps[prev.index].beta
+        off_prev = plan.steps[prev.index].exit_offset        # its own frame, or along the belt after a tail
         off = math.pi - st.beta if st.side == "left" else st.beta
         assert s.phi_in == pytest.approx((prev.measured + off_prev - off) % (2 * np.pi))
         assert s.delta == pytest.approx(st.beta if st.side == "left" else math.pi - st.beta)

@@ -24,6 +24,7 @@ Two checks, neither of which uses the planner's arcs or event cells.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import numpy as np
@@ -350,6 +351,27 @@ def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
                  f"{len(X)} orientation{'s' if len(X) != 1 else ''} ({shown} deg)")
 
 
+@functools.lru_cache(maxsize=32)
+def _class_members(drawn, tolerance, seed: int, n_parts: int, n_starts: int) -> tuple:
+    """((member, starts), ...): the random parts of a tolerance class and their start orientations.
+
+    They depend on the drawing, the tolerance and the seed only, so every
+    plan checked on the same class (a designer moving the friction) gets the
+    same parts back, and :func:`~feederplan.mechanics.vote.vote_curve`'s cache
+    with them.
+    """
+    from ..geometry.tolerance import random_member
+
+    rng = np.random.default_rng(seed)
+    out = []
+    for _ in range(n_parts):
+        member = random_member(drawn, tolerance, rng)
+        start = rng.uniform(0.0, TWO_PI, n_starts)
+        start.setflags(write=False)
+        out.append((member, start))
+    return tuple(out)
+
+
 def check_class(tolerant, model, steps, final: float, period: float, friction: Friction, *,
                 n_parts: int = CLASS_PARTS, n_starts: int = CLASS_STARTS, seed: int = 0) -> tuple:
     """(parts that ended right, parts tried): the plan re-simulated on random parts of the class.
@@ -360,16 +382,12 @@ def check_class(tolerant, model, steps, final: float, period: float, friction: F
     :data:`CLASS_END_TOL` of ``final`` modulo ``period``. The check of curved
     outlines, whose class the bounds do not prove.
     """
-    from ..geometry.tolerance import random_member
     from ..mechanics.vote import vote_curve
 
     model = feeder_model(model)
-    rng = np.random.default_rng(seed)
     good = 0
-    for _ in range(n_parts):
-        member = random_member(tolerant.drawn, tolerant.tolerance, rng)
-        vote = vote_curve(member)
-        start = rng.uniform(0.0, TWO_PI, n_starts)
+    for member, start in _class_members(tolerant.drawn, tolerant.tolerance, seed, n_parts, n_starts):
+        vote = vote_curve(member)           # cached per member: the same members come back for every plan
         ok = True
         for mu in sorted({friction.mu_lo, friction.mu_hi}):
             x, _ = simulate(vote, model, steps, float(mu), start, part=member)
