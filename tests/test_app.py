@@ -317,8 +317,9 @@ def test_the_plan_box_is_busy_while_its_answer_is_pending(server, page):
 
 
 def test_the_plan_box_stays_busy_until_the_latest_answer(server, page):
-    # two changes in a row on a curved part (its plan takes about a second): the page drops the first one's
-    # answer, so the box stays busy from the first change until the second one's plan is shown
+    # two changes in a row on a curved part, the first one's answer held back 1.5 s (a repeated class
+    # check is fast now): the page drops that answer, so the box stays busy from the first change until
+    # the second one's plan is shown
     page.goto(f"{server}/?part=rounded-rectangle&model=push&mu=0.3")
     _length(page, _solve_text("rounded-rectangle", "push", 0.3))
     page.locator("#plan-box:not(.computing)").wait_for()
@@ -328,13 +329,18 @@ def test_the_plan_box_stays_busy_until_the_latest_answer(server, page):
         new MutationObserver(() => window.__seen.push([box.className, document.querySelector('#share').innerText]))
             .observe(box, {attributes: true, attributeFilter: ['class']});
     }""")
-    _type_friction(page, "0.61")
-    page.locator("#plan-box.computing").wait_for()
-    page.wait_for_timeout(150)
-    _type_friction(page, "0.42")
-    want = _solve_text("rounded-rectangle", "push", 0.42)
-    assert _length(page, want) == want
-    page.locator("#plan-box:not(.computing)").wait_for()
+    page.evaluate(_HOLD_JS, {"0.61": 1500})
+    try:
+        _type_friction(page, "0.61")
+        page.locator("#plan-box.computing").wait_for()
+        page.wait_for_timeout(150)
+        _type_friction(page, "0.42")
+        want = _solve_text("rounded-rectangle", "push", 0.42)
+        assert _length(page, want) == want
+        page.locator("#plan-box:not(.computing)").wait_for()
+        page.wait_for_timeout(1600)             # past the held answer: it must not show the first change's plan
+    finally:
+        _release(page)
     seen = page.evaluate("() => window.__seen")
     cleared = [share for cls, share in seen if "computing" not in cls]       # the address shown when it cleared
     assert cleared and all("mu=0.42" in q for q in cleared)     # never idle with the first change's plan shown
