@@ -13,6 +13,7 @@ import threading
 import urllib.error
 import urllib.request
 from concurrent.futures import ThreadPoolExecutor
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -45,8 +46,8 @@ def _solve_text(name: str, model: str, mu) -> str:
 
 
 def test_query_round_trip():
-    k = Knobs(part="l-bracket", model="conveyor", mu=(0.2, 0.4), beta=(10.0, 60.0), belt=120.0, margin=2.0,
-              tol=0.03, comtol=0.05, com=(12.0, 7.5))
+    k = Knobs(part="l-bracket", model="conveyor", mu=(0.2, 0.4), beta=(10.0, 60.0), belt=120.0, tails="off",
+              margin=2.0, tol=0.03, comtol=0.05, com=(12.0, 7.5))
     assert knobs_from_query(query_from_knobs(k)) == k
     drawn = Knobs(part="drawn", poly=((0.0, 0.0), (4.0, 0.0), (0.0, 3.0)), mu=0.3)
     assert knobs_from_query(query_from_knobs(drawn)) == drawn
@@ -56,7 +57,7 @@ def test_query_round_trip():
 @pytest.mark.parametrize("query,key", [
     ("?mu=abc", "mu"), ("?mu=0.5:0.2", "mu"), ("?model=pushh", "model"), ("?beta=80:10", "beta"),
     ("?margin=50", "margin"), ("?part=../etc/passwd", "part"), ("?frction=0.3", "frction"),
-    ("?poly=0,0;1,1", "poly"), ("?com=1", "com"), ("?belt=-3", "belt")])
+    ("?poly=0,0;1,1", "poly"), ("?com=1", "com"), ("?belt=-3", "belt"), ("?tails=maybe", "tails")])
 def test_bad_addresses_name_their_key(query, key):
     with pytest.raises(ConfigError, match=f"^{key}: "):
         knobs_from_query(query)
@@ -127,6 +128,24 @@ def _get(url):
             return r.status, r.read()
     except urllib.error.HTTPError as err:
         return err.code, err.read()
+
+
+def test_the_tails_knob_is_solves(server):
+    """Left to the part file, tails where a design with them exists (solve's default); off, straight fences;
+    on, tails or the one-line error solve gives."""
+    pf = bundled_part_file("right-triangle")
+    for tails, flag in ((None, None), ("off", False), ("on", True)):
+        q = "" if tails is None else f"&tails={tails}"
+        status, body = _get(f"{server}/api/plan.json?part=right-triangle&model=conveyor&mu=0.3{q}")
+        spec = pf.feeder.with_model("conveyor") if flag is None else replace(pf.feeder.with_model("conveyor"), tails=flag)
+        assert status == 200, body
+        d = json.loads(body)
+        plan = solve(pf.part, Friction(0.3), spec, n_starts=1000, tolerance=pf.tolerance_class())
+        assert d["length"] == plan.length
+        assert [bool(s.get("tail")) for s in d["steps"]] == [st.tail for st in plan.steps]
+    assert [bool(s.get("tail")) for s in d["steps"]] == [True] * 3     # at 0.3 the tailed design is a staircase
+    status, body = _get(f"{server}/api/plan.json?part=right-triangle&model=conveyor&tails=maybe")
+    assert status == 422 and json.loads(body)["error"] == "feederplan: error: tails: expected on or off, got 'maybe'"
 
 
 def test_plan_route_and_downloads(server):
@@ -355,6 +374,17 @@ def test_switch_models(server, page):
     want = _solve_text("l-bracket", "conveyor", 0.3)
     assert _length(page, want) == want and "fences" in want
     assert "model=conveyor" in page.url
+
+
+def test_the_fence_ends_knob(server, page):
+    page.goto(f"{server}/?part=right-triangle&model=conveyor&mu=0.3")
+    tailed = _solve_text("right-triangle", "conveyor", 0.3)
+    assert _length(page, tailed) == tailed == "3 fences"        # a staircase of tailed fences
+    page.get_by_label("straight").check()
+    assert _length(page, "4 fences") == "4 fences"              # solve --no-tails
+    assert "tails=off" in page.url
+    page.get_by_label("tails where possible").check()
+    assert _length(page, tailed) == tailed and "tails=" not in page.url
 
 
 def test_upload_a_dxf_and_a_broken_file(server, page, tmp_path):

@@ -221,6 +221,8 @@ def _spec(knobs: Knobs, pf):
         kw["beta_range"] = (math.radians(knobs.beta[0]), math.radians(knobs.beta[1]))
     if knobs.belt is not None:
         kw["belt_width"] = float(knobs.belt)
+    if knobs.tails is not None and spec.feeder.uses_belt:
+        kw["tails"] = knobs.tails == "on"
     if knobs.margin:
         kw["min_margin"] = check_min_margin(float(knobs.margin), "margin")
     return replace(spec, **kw) if kw else spec

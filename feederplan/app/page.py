@@ -22,7 +22,7 @@ server keeps serving). The routes ``/api/plan.json`` and
 scripts and for sharing.
 
 Element ids the tests and the README rely on: ``part``, ``upload``,
-``model``, ``mu-mode``, ``mu``, ``mu-range``, ``beta``, ``belt``,
+``model``, ``mu-mode``, ``mu``, ``mu-range``, ``beta``, ``belt``, ``tails``,
 ``margin``, ``tol``, ``comtol``, ``plan-length``, ``plan-proved``,
 ``error``, ``share``, ``share-note``, ``part-graph``, ``plan-graph``,
 ``psd-graph``, ``vote-graph``, ``epsd-graph``, ``layout-graph``,
@@ -101,6 +101,10 @@ def _controls(sources):
         html.Div([
             _label("Belt width", dcc.Input(id="belt", type="number", min=0, debounce=True, placeholder="default",
                                            style={"width": "7em"})),
+            _label("Fence ends (conveyor)", dcc.RadioItems(
+                id="tails", value="auto", inline=True,
+                options=[{"label": "tails where possible", "value": "auto"}, {"label": "curved tails", "value": "on"},
+                         {"label": "straight", "value": "off"}])),
             _label("Min. margin (deg)", dcc.Input(id="margin", type="number", min=0, max=44.9, value=0,
                                                   debounce=True, style={"width": "6em"})),
         ], style={"display": "flex", "gap": "12px"}),
@@ -252,13 +256,14 @@ def _marks(crit):
     return marks
 
 
-def _knobs(part, model, mode, mu, mu_range, beta, belt, margin, tol, comtol, com, poly):
+def _knobs(part, model, mode, mu, mu_range, beta, belt, tails, margin, tol, comtol, com, poly):
     lo, hi = (float(mu_range[0]), float(mu_range[1])) if mu_range else (0.2, 0.4)
     friction = (lo, hi) if mode == "range" and hi > lo else (lo if mode == "range" else float(mu or 0.0))
     b = tuple(float(v) for v in beta) if beta else None
     k = Knobs(part=part or "l-bracket", model=model or "push", mu=friction,
               beta=None if b == (10.0, 75.0) else b,
-              belt=None if belt in (None, "") else float(belt), margin=float(margin or 0.0),
+              belt=None if belt in (None, "") else float(belt), tails=None if tails in (None, "", "auto") else tails,
+              margin=float(margin or 0.0),
               tol=None if tol in (None, "") else float(tol), comtol=None if comtol in (None, "") else float(comtol),
               com=tuple(com) if com else None, poly=tuple(tuple(p) for p in poly) if poly and part == "drawn" else None)
     return knobs_from_query(query_from_knobs(k))      # the same checks as an address typed by hand
@@ -308,7 +313,8 @@ function(info) {
 
 #: The controls that make the knobs, in :func:`_knobs`'s order.
 _CONTROLS = (("part", "value"), ("model", "value"), ("mu-mode", "value"), ("mu", "value"), ("mu-range", "value"),
-             ("beta", "value"), ("belt", "value"), ("margin", "value"), ("tol", "value"), ("comtol", "value"),
+             ("beta", "value"), ("belt", "value"), ("tails", "value"), ("margin", "value"), ("tol", "value"),
+             ("comtol", "value"),
              ("com-store", "data"), ("poly-store", "data"))
 
 #: What :func:`render_view` answers, in its order.
@@ -362,7 +368,8 @@ def controls_from_query(search: str) -> tuple:
     mode = "range" if r is not None and r[1] > r[0] else "value"
     mu = 0.3 if r is None else r[0]
     mu_range = [0.2, 0.4] if r is None or r[1] <= r[0] else list(r)
-    return (k.part, k.model, mode, mu, mu_range, list(k.beta or (10, 75)), k.belt, k.margin, k.tol, k.comtol,
+    return (k.part, k.model, mode, mu, mu_range, list(k.beta or (10, 75)), k.belt, k.tails or "auto", k.margin,
+            k.tol, k.comtol,
             list(k.com) if k.com else None, [list(p) for p in k.poly] if k.poly else None, msg)
 
 

@@ -60,6 +60,10 @@ class Knobs:
         Allowed fence angles (deg; conveyor); None: the part file's.
     belt : float or None
         Belt width (the part's units; conveyor); None: the part file's.
+    tails : {"on", "off"} or None
+        Curved tails on the fences (conveyor): "on" insists on them, "off"
+        gives straight fences; None: the part file's (by default, tails where
+        a design with them exists).
     margin : float
         Minimum margin (deg).
     tol, comtol : float or None
@@ -75,6 +79,7 @@ class Knobs:
     mu: object = None
     beta: tuple | None = None
     belt: float | None = None
+    tails: str | None = None
     margin: float = 0.0
     tol: float | None = None
     comtol: float | None = None
@@ -154,6 +159,10 @@ def knobs_from_query(query: str) -> Knobs:
             kw["beta"] = (lo, hi)
         elif key == "belt":
             kw["belt"] = _num(value, "belt", lo=1e-12, what="a belt width > 0")
+        elif key == "tails":
+            if value not in ("on", "off"):
+                raise ConfigError(f"tails: expected on or off, got {value!r:.40}")
+            kw["tails"] = value
         elif key == "margin":
             m = _num(value, "margin", lo=0.0, what="a margin in degrees from 0 to 45")
             if m >= 45:
@@ -190,6 +199,8 @@ def query_from_knobs(k: Knobs) -> str:
         v = getattr(k, key)
         if v is not None:
             items.append((key, _fmt(v)))
+    if k.tails is not None:
+        items.append(("tails", k.tails))
     if k.margin:
         items.append(("margin", _fmt(k.margin)))
     if k.com is not None:
