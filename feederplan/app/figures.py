@@ -48,7 +48,7 @@ import numpy as np
 import plotly.graph_objects as go
 from plotly.colors import sample_colorscale
 
-from ..drawing.psd import LINK_TOL, _link_rows
+from ..drawing.psd import LINK_TOL, link_rows
 from ..drawing.style import (
     ANTICLOCKWISE_COLOR,
     BELT_FACE,
@@ -527,7 +527,7 @@ def psd_figure(vote, mu: float, *, resolution_deg: float = 1.0, as_dict: bool = 
     link = math.degrees(LINK_TOL)
     for role, colour, symbol, dash, text in (("convergent", CONVERGENT_COLOR, "circle", "solid", "stable orientation"),
                                              ("divergent", DIVERGENT_COLOR, "diamond", "dot", "funnel breakpoint")):
-        lines, lonely = _link_rows(rows[role], deltas, link)
+        lines, lonely = link_rows(rows[role], deltas, link)
         lx, ly = _polylines(lines)
         data.append(dict(type="scatter", x=lx, y=ly, mode="lines", line=dict(color=colour, width=2, dash=dash),
                                  name=f"{role} ({text})", legendgroup=role, meta={"role": role},

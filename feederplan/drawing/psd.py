@@ -48,7 +48,7 @@ if TYPE_CHECKING:  # pragma: no cover
     from ..mechanics.psd import PushStabilityDiagram
     from ..mechanics.vote import VoteCurve
 
-__all__ = ["plot_psd", "plot_epsd", "plot_epsd_slices", "psd_pixel_limit", "PSD_FIGSIZE",
+__all__ = ["plot_psd", "link_rows", "plot_epsd", "plot_epsd_slices", "psd_pixel_limit", "PSD_FIGSIZE",
            "PSD_FIGSIZE_BARE"]
 
 #: Size (inches) of the figure :func:`plot_psd` makes, with its legend and without.
@@ -62,7 +62,7 @@ BOUNDARY_STEP = np.radians(0.5)
 LINK_TOL = np.radians(4.0)
 
 
-def _link_rows(rows, ys, tol):
+def link_rows(rows, ys, tol):
     """Join boundary points of neighbouring rows into polylines.
 
     Each point is joined to the nearest point of the next row when they are
@@ -259,7 +259,7 @@ def plot_psd(psd: "PushStabilityDiagram", vote: "VoteCurve | None" = None,
         tol = np.degrees(link_tol)
         for gid, rows, color, ls in (("divergent", break_rows, DIVERGENT_COLOR, ":"),
                                      ("convergent", stable_rows, CONVERGENT_COLOR, "-")):
-            segs, lonely = _link_rows(rows, deltas, tol)
+            segs, lonely = link_rows(rows, deltas, tol)
             ax.add_collection(LineCollection(segs, colors=color, linestyles=ls,
                                              linewidths=2.0, gid=gid, zorder=4,
                                              clip_on=False, capstyle="butt"),
