@@ -101,13 +101,13 @@ def _controls(sources):
         html.Div([
             _label("Belt width", dcc.Input(id="belt", type="number", min=0, debounce=True, placeholder="default",
                                            style={"width": "7em"})),
-            _label("Fence ends (conveyor)", dcc.RadioItems(
-                id="tails", value="auto", inline=True,
-                options=[{"label": "tails where possible", "value": "auto"}, {"label": "curved tails", "value": "on"},
-                         {"label": "straight", "value": "off"}])),
             _label("Min. margin (deg)", dcc.Input(id="margin", type="number", min=0, max=44.9, value=0,
                                                   debounce=True, style={"width": "6em"})),
         ], style={"display": "flex", "gap": "12px"}),
+        _label("Fence ends (conveyor)", dcc.RadioItems(
+            id="tails", value="auto", inline=True, labelStyle={"marginRight": "10px"},
+            options=[{"label": "tails where possible", "value": "auto"}, {"label": "curved tails", "value": "on"},
+                     {"label": "straight", "value": "off"}])),
         html.Div([
             _label("Tolerance", dcc.Input(id="tol", type="number", min=0, debounce=True, placeholder="file's",
                                           style={"width": "7em"})),
