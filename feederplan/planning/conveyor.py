@@ -358,18 +358,16 @@ class ConveyorModel(FeederModel):
         """
         if not plan.steps:
             return plan
-        plan = replace(plan, steps=_laid(plan.steps, plan.belt_width, plan.part.size))
-        if asked is None or asked.belt_width is not None:
-            return plan
-        need = self.belt_check(plan).width_needed
-        if not math.isfinite(need) or need <= plan.belt_width:
-            return plan
-        width = _round_up(need)
-        steps = _laid(plan.steps, width, plan.part.size)
-        u = f" {plan.part.units}" if plan.part.units else ""
-        note = (f"belt {width:g}{u} wide: the narrowest on which every fence is long enough for the part to finish "
-                f"turning in the worst case (the default, {plan.belt_width:g}{u}, is not; feeder.belt_width sets it)")
-        return replace(plan, steps=steps, belt_width=width, notes=plan.notes + (note,))
+        width, notes = plan.belt_width, plan.notes
+        if asked is not None and asked.belt_width is None:     # the check reads the belt, not the drawn lengths
+            need = self.belt_check(plan).width_needed
+            if math.isfinite(need) and need > plan.belt_width:
+                width = _round_up(need)
+                u = f" {plan.part.units}" if plan.part.units else ""
+                notes += (f"belt {width:g}{u} wide: the narrowest on which every fence is long enough for the part to "
+                          f"finish turning in the worst case (the default, {plan.belt_width:g}{u}, is not; "
+                          "feeder.belt_width sets it)",)
+        return replace(plan, steps=_laid(plan.steps, width, plan.part.size), belt_width=width, notes=notes)
 
     def variants(self, spec):
         """The specs tried in turn, preferred first: what ``spec`` leaves to the planner (None) is chosen.
@@ -394,34 +392,19 @@ class ConveyorModel(FeederModel):
         return "; ".join(notes) or None
 
     def search(self, part, vote, friction, spec, *, where="feeder", bounds=None):
-        """The shortest design of the first of :meth:`variants` that has one.
+        """The shortest design of the first of :meth:`variants` that has one (:meth:`first_variant`).
 
         A later variant is taken only when the searches of those before end
         without a design; the plan's note says why (their own words: "no
         plan exists" is a proof that there is none).
         """
-        variants = self.variants(spec)
-        failed = {}
-        for k, s in enumerate(variants):
-            try:
-                found = self._search(part, vote, friction, s, where=where, bounds=bounds)
-            except NoPlanError as err:
-                if k + 1 == len(variants):
-                    raise
-                failed[s] = err
-                continue
-            note = self.variant_note(spec, s, failed)
-            return found if note is None else replace(found, notes=found.notes + (note,))
+        found, _, note = self.first_variant(
+            spec, lambda s: self._search(part, vote, friction, s, where=where, bounds=bounds))
+        return found if note is None else replace(found, notes=found.notes + (note,))
 
     def shortest(self, part, vote, friction, spec, *, bounds=None):
         """The length of the shortest design of the first of :meth:`variants` that has one."""
-        variants = self.variants(spec)
-        for k, s in enumerate(variants):
-            try:
-                return self._shortest(part, vote, friction, s, bounds=bounds)
-            except NoPlanError:
-                if k + 1 == len(variants):
-                    raise
+        return self.first_variant(spec, lambda s: self._shortest(part, vote, friction, s, bounds=bounds))[0]
 
     def _search(self, part, vote, friction, spec, *, where="feeder", bounds=None):
         sides = self._sides(part, vote, friction, spec, bounds)

@@ -38,7 +38,7 @@ from typing import Callable, Optional
 
 import numpy as np
 
-from ..errors import ConfigError, close_matches
+from ..errors import ConfigError, NoPlanError, close_matches
 from .registry import MODELS, load_model
 
 __all__ = ["FeederModel", "Setting", "Column", "ModelPlan", "NotProved", "feeder_model",
@@ -165,6 +165,21 @@ class FeederModel(abc.ABC):
         first when ``spec.alternate`` is None.
         """
         return (spec,)
+
+    def first_variant(self, spec, attempt: Callable) -> tuple:
+        """(result, variant, note): ``attempt(variant)`` for the first of :meth:`variants` that raises no
+        NoPlanError, with :meth:`variant_note`; the last variant's NoPlanError when none has a plan."""
+        variants = self.variants(spec)
+        failed = {}
+        for k, s in enumerate(variants):
+            try:
+                result = attempt(s)
+            except NoPlanError as err:
+                if k + 1 == len(variants):
+                    raise
+                failed[s] = err
+                continue
+            return result, s, self.variant_note(spec, s, failed)
 
     def variant_note(self, spec, chosen, failed) -> Optional[str]:
         """The note of a plan made with ``chosen``, one of :meth:`variants` of ``spec``, after

@@ -146,7 +146,8 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
     notes = list(notes)
     try:
         if planner == "bitmap":
-            steps, final, note = _bitmap_variants(model, part, friction, spec, resolution)
+            (steps, final), _, note = model.first_variant(
+                spec, lambda s: _plan_bitmap(model, part, friction, s, resolution))
             period = model.final_period(part, steps)
             notes += [note] if note else []
         else:
@@ -193,21 +194,6 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
                 planner=planner, notes=tuple(notes), final_jaws=jaws,
                 tolerance=tp if not tp.tolerance.exact else None)
     return model.lay_out(plan, asked)
-
-
-def _bitmap_variants(model, part, friction, spec, resolution):
-    """(steps, final, note): the bitmap planner's plan for the first of the model's variants that has one."""
-    variants = model.variants(spec)
-    failed = {}
-    for k, s in enumerate(variants):
-        try:
-            steps, final = _plan_bitmap(model, part, friction, s, resolution)
-        except NoPlanError as err:
-            if k + 1 == len(variants):
-                raise
-            failed[s] = err
-            continue
-        return steps, final, model.variant_note(spec, s, failed)
 
 
 #: Bisection steps for the largest tolerance that still has a plan (to 1/256 of the tolerance asked).
