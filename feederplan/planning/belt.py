@@ -330,21 +330,15 @@ def fence_reaches(sides, belt_width: float, part_size: float) -> tuple:
     >>> [round(r, 6) for r in fence_reaches(["left", "left", "right"], 8.0, 2.0)]  # a staircase from the infeed
     [4.7, 5.4, 5.4]
     """
+    from itertools import groupby
+
     W = float(belt_width)
     c = fence_clearance(part_size, W)
-    top = W - c
-    n = len(sides)
-    out = [top] * n
-    k = 0
-    while k < n:
-        j = k
-        while j + 1 < n and sides[j + 1] == sides[k]:
-            j += 1
-        m = j - k + 1
-        base = INFEED * W if k == 0 else c
-        for i in range(m):
-            out[k + i] = float(base + (i + 1) * (top - base) / m)
-        k = j + 1
+    out = []
+    for _, run in groupby(sides):
+        m = len(list(run))
+        base = c if out else INFEED * W
+        out += [float(base + (i + 1) * (W - c - base) / m) for i in range(m)]
     return tuple(out)
 
 
@@ -503,14 +497,13 @@ def tails(plan) -> tuple:
 # Departure, push distance, belt width
 # ---------------------------------------------------------------------------
 
-def _room(pfs, phis, sense: int, allowed=None, period: float = TWO_PI) -> float:
+def _room(pfs, phis, sense: int, allowed, period: float) -> float:
     """How far each of ``phis`` may turn in ``sense`` and still end in ``allowed``, for every push function.
 
     Crossing into a neighbouring funnel is harmless when that funnel's
     stable orientation is among ``allowed`` (the orientations the plan
     holds after the fence, modulo ``period``): the plan's later fences
-    orient every one of them. ``allowed`` None: each phi must stay in its
-    own funnel.
+    orient every one of them.
     """
     room = np.inf
     for pf in pfs:
@@ -522,11 +515,9 @@ def _room(pfs, phis, sense: int, allowed=None, period: float = TWO_PI) -> float:
             x = float(wrap(phi))
             d = (b - x) % TWO_PI if sense > 0 else (x - b) % TWO_PI
             order = np.argsort(d)
-            here = stable[int(pf.funnel_index(x))]
-            ok = [here] if allowed is None else list(allowed)
             for i in order:         # cross the breakpoints in turn until a funnel ends elsewhere
                 beyond = stable[i] if sense > 0 else stable[(i - 1) % len(b)]
-                if not any(abs(float(wrap(beyond - o + 0.5 * period, period)) - 0.5 * period) < 1e-6 for o in ok):
+                if not any(abs(float(wrap(beyond - o + 0.5 * period, period)) - 0.5 * period) < 1e-6 for o in allowed):
                     room = min(room, float(d[i]))
                     break
     return room
