@@ -329,3 +329,78 @@ def test_plan_animation_of_a_curved_part_draws_what_a_pixel_shows():
         t = np.clip(np.einsum("pkj,kj->pk", exact[:, None, :] - a[None], d) / np.einsum("kj,kj->k", d, d), 0, 1)
         gap = np.min(np.hypot(*(a[None] + t[..., None] * d[None] - exact[:, None, :]).transpose(2, 0, 1)), axis=1)
         assert gap.max() <= F.DRAW_TOL * reach * (1 + 1e-9)
+
+
+def _decoded(spec) -> np.ndarray:
+    """A plotly.js typed-array spec decoded as plotly.js does: base64 bytes, little-endian, row-major shape."""
+    import base64
+
+    a = np.frombuffer(base64.b64decode(spec["bdata"]), dtype=np.dtype(spec["dtype"]).newbyteorder("<"))
+    return a.reshape([int(n) for n in spec["shape"].split(",")]) if "shape" in spec else a
+
+
+def _plain(value):
+    """A trace's value as plotly.js reads it: a typed array decoded, anything else as it is."""
+    return _decoded(value) if isinstance(value, dict) and "bdata" in value else value
+
+
+def _same_traces(sent: list, made: list) -> None:
+    assert len(sent) == len(made)
+    for a, b in zip(sent, made):
+        assert set(a) == set(b)
+        for key in a:
+            if isinstance(b[key], np.ndarray):
+                got, want = _plain(a[key]), b[key]
+                assert got.shape == want.shape and np.array_equal(got, want, equal_nan=True), key
+            else:
+                assert a[key] == b[key], key
+
+
+def test_for_page_keeps_the_pictures_data(bracket, plans):
+    """What the page sends: every value as it was, numeric arrays exactly (the PSD's cells as one-byte integers)."""
+    vc = fp.vote_curve(bracket)
+    psd = fp.push_stability_diagram(vc, 0.3, resolution=np.radians(2.0))
+    made = F.psd_figure(vc, 0.3, resolution_deg=2.0, as_dict=True)
+    sent = F.for_page(made)
+    heat = next(t for t in sent["data"] if t["meta"]["role"] == "psd")
+    assert heat["z"]["dtype"] == "i1" and np.array_equal(_decoded(heat["z"]), psd.values.T)
+    _same_traces(sent["data"], made["data"])        # the boundaries' NaN gaps too
+    # a go.Figure's heatmap of floats (the CoM map's lengths, NaN where no plan)
+    m = com_map(bracket, fp.Friction(0.3), models=("push",), grid=4, progress=False)
+    cells = next(t for t in F.for_page(F.com_map_figure(m, "push"))["data"] if t["meta"]["role"] == "cells")
+    assert np.array_equal(_plain(cells["z"]), m.length("push"), equal_nan=True)
+    # integers beyond one byte go as two or four, beyond four as doubles
+    for z, dtype in (([[0, 300], [-7, 2]], "i2"), ([[0, 70000]], "i4"), ([[0, 2**40]], "f8")):
+        got = F.for_page({"data": [{"type": "heatmap", "z": np.array(z)}], "layout": {}})["data"][0]["z"]
+        assert got["dtype"] == dtype and _decoded(got).tolist() == z
+    # an animation: its layout as it was, with plotly's template cut to what the figures use; its frames exact
+    anim = F.plan_animation(plans["push"], vc, frames_per_step=3, as_dict=True)
+    got = F.for_page(anim)
+    assert {k: v for k, v in got["layout"].items() if k != "template"} == \
+        {k: v for k, v in anim["layout"].items() if k != "template"}
+    assert len(got["frames"]) == len(anim["frames"])
+    for a, b in zip(got["frames"], anim["frames"]):
+        assert {k: v for k, v in a.items() if k != "data"} == {k: v for k, v in b.items() if k != "data"}
+        _same_traces(a["data"], b["data"])
+
+
+def test_the_page_template_holds_what_every_figure_draws(bracket, plans):
+    """The cut template has every trace type and layout part the figures use, each as plotly's default has it."""
+    import plotly.graph_objects as go
+
+    vc = fp.vote_curve(bracket)
+    m = com_map(bracket, fp.Friction(0.3), models=("push",), grid=3, progress=False)
+    figs = [F.part_figure(bracket, com_tolerance=0.1), F.psd_figure(vc, 0.3, resolution_deg=4.0),
+            F.vote_figure(vc, fp.Friction(0.2, 0.4)), F.epsd_figure(vc, 1.0, 0.3, n_mu=5),
+            F.epsd_figure(vc, 1.0, (0.2, 0.4), n_mu=5), F.layout_figure(plans["conveyor"]),
+            F.com_map_figure(m, "push"), go.Figure(F.plan_animation(plans["squeeze"], vc, frames_per_step=2))]
+    whole = go.Figure().layout.template.to_plotly_json()
+    for fig in figs:
+        sent = F.for_page(fig)["layout"]["template"]
+        assert {t.type for t in fig.data} <= set(sent["data"])
+        for kind, defaults in sent["data"].items():
+            assert defaults == whole["data"][kind]
+        assert {k: v for k, v in whole["layout"].items() if k in sent["layout"]} == sent["layout"]
+        used = set(fig.to_plotly_json()["layout"]) - {"template"}
+        subplots = {"xaxis", "yaxis", "scene", "polar", "ternary", "geo", "mapbox", "map"}
+        assert {k for k in used if k.rstrip("0123456789") in subplots} <= set(sent["layout"]), used

@@ -75,7 +75,8 @@ from ..planning.layout import START_ORIENTATION, layout_geometry, rotation
 
 __all__ = [
     "COM_SHAPE_INDEX", "COM_HANDLE", "FRAME_MS", "CURVE_SAMPLES", "PSD_BOUNDARY_STEP_DEG", "JUMP_DEG",
-    "traces_by_role", "part_figure", "com_from_relayout", "drawn_polygon_from_relayout", "empty_canvas_figure",
+    "traces_by_role", "for_page", "part_figure", "com_from_relayout", "drawn_polygon_from_relayout",
+    "empty_canvas_figure",
     "psd_figure", "vote_figure", "epsd_figure", "plan_animation", "layout_figure", "com_map_figure",
 ]
 
@@ -98,7 +99,24 @@ EXTREMUM_TOL = 1e-9
 _LEGEND_BELOW = dict(orientation="h", yanchor="top", y=-0.16, xanchor="left", x=0.0)
 
 
-_TEMPLATE = []
+#: The parts of plotly's default template that these figures use (the layout keys of their 2-D axes, 3-D
+#: scene and colour bars; the trace types they draw): what :func:`for_page` sends with each figure.
+_PAGE_TEMPLATE_LAYOUT = ("autotypenumbers", "colorway", "font", "hovermode", "hoverlabel", "paper_bgcolor",
+                         "plot_bgcolor", "coloraxis", "colorscale", "xaxis", "yaxis", "scene", "shapedefaults",
+                         "annotationdefaults", "title")
+_PAGE_TEMPLATE_TRACES = ("scatter", "heatmap", "surface", "mesh3d", "scatter3d")
+_TEMPLATES = {}
+
+
+def _template(kind: str) -> dict:
+    """Plotly's default template (``"whole"``, as a ``go.Figure`` carries it) or its parts these figures use."""
+    if not _TEMPLATES:
+        whole = go.Figure().layout.template.to_plotly_json()
+        _TEMPLATES["whole"] = whole
+        _TEMPLATES["page"] = {
+            "layout": {k: v for k, v in whole["layout"].items() if k in _PAGE_TEMPLATE_LAYOUT},
+            "data": {k: v for k, v in whole["data"].items() if k in _PAGE_TEMPLATE_TRACES}}
+    return _TEMPLATES[kind]
 
 
 def _figure(data: list, layout: dict, as_dict: bool):
@@ -106,9 +124,61 @@ def _figure(data: list, layout: dict, as_dict: bool):
     ``go.Figure`` carries too, so that both look the same), or as a ``go.Figure``."""
     if not as_dict:
         return go.Figure(data=data, layout=layout)
-    if not _TEMPLATE:
-        _TEMPLATE.append(go.Figure().layout.template.to_plotly_json())
-    return {"data": data, "layout": {**layout, "template": _TEMPLATE[0]}}
+    return {"data": data, "layout": {**layout, "template": _template("whole")}}
+
+
+def _typed_array(a: np.ndarray) -> dict:
+    """The numeric array ``a`` as plotly.js's typed-array spec: its bytes (little-endian) in base64.
+
+    Integers go as the smallest of one, two or four bytes that holds them (beyond, as doubles);
+    floats as doubles (single precision as singles), NaN included: plotly.js reads a NaN as a gap,
+    as it reads JSON's null.
+    """
+    import base64
+
+    a = np.asarray(a)
+    if a.dtype.kind in "iu":
+        lo, hi = (int(a.min()), int(a.max())) if a.size else (0, 0)
+        dtype = next((d for d in ("i1", "i2", "i4") if np.iinfo(d).min <= lo and hi <= np.iinfo(d).max), "f8")
+    else:
+        dtype = "f4" if a.dtype == np.float32 else "f8"
+    a = np.ascontiguousarray(a, dtype=np.dtype(dtype).newbyteorder("<"))
+    spec = {"dtype": dtype, "bdata": base64.b64encode(a.tobytes()).decode("ascii")}
+    if a.ndim == 2:
+        spec["shape"] = f"{a.shape[0]}, {a.shape[1]}"
+    return spec
+
+
+def _sendable(trace: dict) -> dict:
+    """``trace`` with its numeric arrays (``x``, ``y``, ``z``, ...; 1-D or 2-D) as typed arrays."""
+    return {k: (_typed_array(v) if isinstance(v, np.ndarray) and v.dtype.kind in "iuf" and 1 <= v.ndim <= 2
+                else v) for k, v in trace.items()}
+
+
+def for_page(fig) -> dict:
+    """``fig`` (a ``go.Figure`` or one of this module's figure dicts) as the page sends it: a dict whose
+    template holds only the parts of plotly's default these figures use, and whose traces' numeric
+    arrays (an animation's frames' too) go as typed arrays.
+
+    The same picture for about half the bytes: plotly's whole template is 7.5 KB a figure, most of it
+    for trace types and subplots drawn nowhere here; a 2 deg PSD's 16200 cells are 57 KB as JSON
+    numbers against 22 KB as base64 bytes, and a double as JSON takes up to 24 characters against
+    under 11. (A ``go.Figure`` of plotly 6 or later sends its arrays so already.)
+
+    Examples
+    --------
+    >>> d = for_page(go.Figure(go.Heatmap(z=np.array([[0, 1], [-1, 0]]), meta={"role": "psd"})))
+    >>> d["data"][0]["z"]["dtype"], d["data"][0]["z"]["shape"], sorted(d["layout"]["template"]["data"])
+    ('i1', '2, 2', ['heatmap', 'mesh3d', 'scatter', 'scatter3d', 'surface'])
+    >>> for_page({"data": [{"type": "scatter", "x": np.array([0.5, np.nan])}], "layout": {}})["data"][0]["x"]
+    {'dtype': 'f8', 'bdata': 'AAAAAAAA4D8AAAAAAAD4fw=='}
+    """
+    d = fig.to_plotly_json() if isinstance(fig, go.Figure) else dict(fig)
+    d["data"] = [_sendable(t) for t in d.get("data", [])]
+    if d.get("frames"):
+        d["frames"] = [{**fr, "data": [_sendable(t) for t in fr.get("data", [])]} for fr in d["frames"]]
+    d["layout"] = {**d.get("layout", {}), "template": _template("page")}
+    return d
 
 
 def traces_by_role(fig: go.Figure, role: str) -> list:
@@ -307,8 +377,9 @@ def part_figure(part, *, com_tolerance: float = 0.0, editable: bool = True) -> g
     title = part.name + (f" ({part.symmetry}-fold symmetric)" if part.symmetry > 1 else "")
     if editable:
         title += "<br><sup>drag the red disc to move the centre of mass</sup>"
-    fig.update_layout(title=dict(text=title), legend=_LEGEND_BELOW, uirevision=f"part:{part.name}",
-                      margin=dict(l=60, r=20, t=70, b=60), plot_bgcolor="white")
+    # the legend below the x axis's title (the plot is short in the page: -0.16 of it put the two together)
+    fig.update_layout(title=dict(text=title), legend={**_LEGEND_BELOW, "y": -0.3}, uirevision=f"part:{part.name}",
+                      margin=dict(l=60, r=20, t=70, b=95), plot_bgcolor="white")
     return fig
 
 

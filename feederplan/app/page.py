@@ -482,10 +482,10 @@ def _background_callback(app, sources) -> None:
             cmap = compute.background_result(sources, k, "com-map")
         except FeederplanError as err:
             line = compute.error_line(err)
-            return html.Div(line, style={"color": "#cf222e"}), _message_figure(line), query, True
+            return html.Div(line, style={"color": "#cf222e"}), figures.for_page(_message_figure(line)), query, True
         if t is None or cmap is None:
             return no_update, no_update, no_update, no_update
-        return tradeoff_table(t), figures.com_map_figure(cmap, k.model), query, True
+        return tradeoff_table(t), figures.for_page(figures.com_map_figure(cmap, k.model)), query, True
 
 
 def _part_callbacks(app, sources) -> None:
@@ -615,7 +615,7 @@ def render_view(sources, query: str, *, tab: str | None = None, part_key: str | 
     """
     from . import figures
 
-    none = _message_figure("")
+    none = figures.for_page(_message_figure(""))
     try:
         k = knobs_from_query(query or "")
         v = compute.view(sources, k)
@@ -623,7 +623,7 @@ def render_view(sources, query: str, *, tab: str | None = None, part_key: str | 
         mu_now = v.friction.mu_lo if not v.friction.is_range else (v.friction.mu_lo, v.friction.mu_hi)
         key = f"{k.part}|{k.poly}|{k.com}|{v.tolerance.com}"
         part_fig = no_update if key == part_key else sources.cache.get(
-            ("part-figure", key), lambda: figures.part_figure(v.part, com_tolerance=v.tolerance.com))
+            ("part-figure", key), lambda: figures.for_page(figures.part_figure(v.part, com_tolerance=v.tolerance.com)))
         # the pictures of the part's curves depend on the part and the friction alone: kept per (part, friction)
         # (a model or a margin changed leaves them as they were)
         fr = (v.friction.mu_lo, v.friction.mu_hi)
@@ -636,6 +636,7 @@ def render_view(sources, query: str, *, tab: str | None = None, part_key: str | 
             "layout": (None, lambda: (figures.layout_figure(v.plan) if v.plan is not None and v.plan.length > 0
                                       else _message_figure(v.error or "nothing to orient"))),
         }
+        made = {t: (ck, lambda f=f: figures.for_page(f())) for t, (ck, f) in made.items()}
         tabs = {t: ((sources.cache.get(ck, f) if ck else f()) if tab is None or t == tab else no_update)
                 for t, (ck, f) in made.items()}
         plan_fig, new_plan_key, play = _plan_picture(v, query_from_knobs(k), plan_key)
@@ -672,11 +673,11 @@ def _plan_picture(v, query: str, plan_key):
     if plan_key == _frames_key(query):
         return no_update, no_update, no_update
     if _animated(v):
-        fig = figures.plan_animation(v.plan, _vote(v.plan.part), frames_per_step=FRAMES_PER_STEP, as_dict=True,
-                                     frames=False)
+        fig = figures.for_page(figures.plan_animation(v.plan, _vote(v.plan.part), frames_per_step=FRAMES_PER_STEP,
+                                                      as_dict=True, frames=False))
         play = {**_PLAY}
     else:
-        fig = _message_figure(v.error or "nothing to orient").to_plotly_json()
+        fig = figures.for_page(_message_figure(v.error or "nothing to orient"))
         play = _HIDDEN
     key = hashlib.sha1(json.dumps(fig, sort_keys=True, default=str).encode()).hexdigest()
     return (no_update, key, no_update) if key == plan_key else (fig, key, play)
@@ -696,8 +697,8 @@ def plan_frames(sources, query: str):
         return None
     if not _animated(v):
         return None
-    return sources.cache.get(("plan-frames", k), lambda: figures.plan_animation(
-        v.plan, _vote(v.plan.part), frames_per_step=FRAMES_PER_STEP, as_dict=True))
+    return sources.cache.get(("plan-frames", k), lambda: figures.for_page(figures.plan_animation(
+        v.plan, _vote(v.plan.part), frames_per_step=FRAMES_PER_STEP, as_dict=True)))
 
 
 def _message_figure(text: str):
