@@ -105,6 +105,24 @@ def test_a_dead_background_worker_is_a_line_and_then_replaced():
     assert t is not None and t.rows
 
 
+def test_a_request_while_the_server_shuts_down_is_a_line(monkeypatch):
+    """After the worker pool has been shut down (the interpreter exiting), a plan's request still gets its
+    plan, and the background work a line instead of a traceback."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    stopped = ProcessPoolExecutor(max_workers=1)
+    stopped.shutdown()
+    monkeypatch.setattr(compute, "_POOL", stopped)
+    with pytest.raises(FeederplanError, match="^the server is shutting down"):
+        compute._submit(len, ())
+    src = compute.Sources()
+    k = Knobs(part="l-bracket", model="push", mu=0.3)
+    compute.start_background(src, k)
+    with pytest.raises(FeederplanError, match="^the server is shutting down"):
+        compute.background_result(src, k, "tradeoff")
+    assert compute.view(src, k).length_text == _solve_text("l-bracket", "push", 0.3)
+
+
 # --------------------------------------------------------------------------
 # the routes and a load test
 

@@ -314,7 +314,8 @@ def _submit(task, *args):
     Raises
     ------
     FeederplanError
-        No worker process could be started.
+        No worker process could be started, or the server is shutting down (the worker has been
+        told to stop; a request still arriving gets this line, not a traceback).
     """
     from concurrent.futures.process import BrokenProcessPool
 
@@ -327,6 +328,8 @@ def _submit(task, *args):
             with _POOL_LOCK:
                 if _POOL is pool:
                     _POOL = None
+        except RuntimeError:        # "cannot schedule new futures after shutdown" (the interpreter is exiting)
+            raise FeederplanError("the server is shutting down: no background work is started") from None
     raise FeederplanError("the background worker process could not be started")
 
 
