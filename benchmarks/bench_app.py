@@ -10,10 +10,14 @@ Run:  python benchmarks/bench_app.py [--browser] [--steps 12]
    part. The animation's frames (made when Play is pressed), the friction trade-off table and the
    CoM map (computed in the background) are timed too.
 2. With ``--browser``: in Debian's chromium driven by Playwright, with the server on the loopback,
-   the time from opening an address to the plan's length on the page; from typing a new friction
-   into the slider's box to the new plan's table on the page, and to the pictures drawn (no output
-   of a callback still loading, no graph still plotting, then two animation frames of the
-   browser); the same on the curved part; and from pressing Play to the animation running.
+   the time from opening an address to the plan's length on the page; from a new friction, typed
+   into the slider's box (Enter) or set by dragging the slider's thumb (let go), to the answer on
+   the page (the plan's table and share link), and to the pictures drawn (no output of a callback
+   still loading, no graph still plotting, then two animation frames of the browser); the same on
+   the curved part; and from pressing Play to the animation running. Times start at the user's
+   action as the page stamps it (the key press's or the pointer release's event time); the time
+   from the test driver's first call, which adds Playwright's own round trips (30 to 80 ms), is
+   printed beside them.
 """
 
 from __future__ import annotations
@@ -90,29 +94,81 @@ def _time_frames(src, query: str) -> None:
               f"{(time.perf_counter() - t) * 1e3:.0f} ms")
 
 
-def _type_friction(page, mu: str, *, settle: bool) -> tuple:
-    """Seconds from typing ``mu`` to the new plan's table on the page, and to the pictures drawn."""
-    before = page.locator("#plan-table").inner_text()
-    box = page.locator("#mu-box input").first
+#: In the page: note the time stamp of the next Enter key press and of the next pointer release, as the
+#: browser stamps those events (the same clock as ``performance.now()``).
+WATCH_JS = """() => {
+    window.__fp = {};
+    for (const [type, key] of [["keydown", "key"], ["pointerup", "up"]]) {
+        document.addEventListener(type, e => {
+            if (type === "pointerup" || e.key === "Enter") { window.__fp[key] = e.timeStamp; }
+        }, {capture: true, once: type === "pointerup"});
+    }
+}"""
+#: In the page: resolves once the share link (the answer's query string) differs from ``before``.
+ANSWERED_JS = "(before) => document.querySelector('#share').getAttribute('href') !== before"
+
+
+def _timed(page, act, stamp: str) -> tuple:
+    """(ms from the user's action to the answer on the page, ms to the pictures drawn, ms from the driver's call)
+    for ``act()``, an action stamped by the page as ``stamp`` (``"key"`` or ``"up"``)."""
+    before = page.locator("#share").get_attribute("href")
+    page.evaluate(WATCH_JS)
     t = time.perf_counter()
-    box.fill(mu)
-    box.press("Enter")
-    box.blur()
-    page.wait_for_function("(b) => document.querySelector('#plan-table').innerText !== b", arg=before)
-    table = time.perf_counter() - t
-    if settle:
-        page.evaluate(SETTLED_JS)
-    return table, time.perf_counter() - t
+    act()
+    page.wait_for_function(ANSWERED_JS, arg=before, polling="raf")
+    answered = page.evaluate("performance.now()")
+    page.evaluate(SETTLED_JS)
+    drawn = page.evaluate("performance.now()")
+    driver = time.perf_counter() - t
+    t0 = page.evaluate(f"window.__fp.{stamp}")
+    return (answered - t0) / 1e3, (drawn - t0) / 1e3, driver
+
+
+def _type_friction(page, mu: str) -> tuple:
+    """:func:`_timed` for typing ``mu`` into the slider's box and pressing Enter."""
+    box = page.locator("#mu-box input").first
+
+    def act():
+        box.fill(mu)
+        box.press("Enter")
+        box.blur()
+    return _timed(page, act, "key")
+
+
+def _drag_slider(page, fraction: float) -> tuple:
+    """:func:`_timed` for dragging the friction slider's thumb to ``fraction`` of its track and letting go."""
+    track = page.locator("#mu .dash-slider-track").bounding_box()
+    thumb = page.locator("#mu .dash-slider-thumb").bounding_box()
+
+    def act():
+        page.mouse.move(thumb["x"] + thumb["width"] / 2, thumb["y"] + thumb["height"] / 2)
+        page.mouse.down()
+        x = track["x"] + fraction * track["width"]
+        page.mouse.move(x, track["y"] + track["height"] / 2, steps=4)
+        page.mouse.up()
+    return _timed(page, act, "up")
+
+
+def _report(what: str, runs: list) -> None:
+    answered, drawn, driver = zip(*runs)
+    print(f"browser: {what}, over {len(runs)} values: to the new plan on the page {_ms(answered)}; "
+          f"to the pictures drawn {_ms(drawn)}, 90th percentile {_p90(drawn)}  "
+          f"[from the test driver's first call: {_ms(driver)}]")
+
+
+def _p90(times) -> str:
+    return f"{sorted(times)[int(0.9 * (len(times) - 1))] * 1e3:.0f} ms"
 
 
 def _frictions(page, part: str, steps: int, top: float) -> None:
-    tables, drawn = [], []
-    for k in range(steps):
-        a, b = _type_friction(page, f"{0.05 + top * k / steps:.3f}", settle=True)
-        tables.append(a)
-        drawn.append(b)
-    print(f"browser: a new friction typed ({part}, push), over {steps} values: to the new plan's table "
-          f"{_ms(tables)}; to the pictures drawn {_ms(drawn)}")
+    runs = [_type_friction(page, f"{0.05 + top * k / steps:.3f}") for k in range(steps)]
+    _report(f"a new friction typed ({part}, push)", runs)
+
+
+def _slider(page, part: str, steps: int) -> None:
+    # places on the track (mu from 0 to 2) that are new every time (the golden ratio's multiples), mu 0.1 ... 1.2
+    runs = [_drag_slider(page, 0.05 + 0.55 * ((k * 0.6180339887) % 1.0)) for k in range(1, steps + 1)]
+    _report(f"the friction slider dragged ({part}, push)", runs)
 
 
 def _play(page, steps: int) -> None:
@@ -122,7 +178,7 @@ def _play(page, steps: int) -> None:
         return
     times = []
     for k in range(steps):
-        _type_friction(page, f"{0.07 + 1.1 * k / steps:.3f}", settle=True)
+        _type_friction(page, f"{0.07 + 1.1 * k / steps:.3f}")
         if not page.locator("#plan-play").is_visible():
             continue
         t = time.perf_counter()
@@ -157,11 +213,13 @@ def browser(steps: int) -> None:
             print(f"browser: address to the plan's length on the page: {time.perf_counter() - t:.2f} s (first load)")
             page.evaluate(SETTLED_JS)
             _frictions(page, "L-bracket", steps, 1.1)
+            _slider(page, "L-bracket", steps)
             _play(page, max(3, steps // 2))
             page.goto(f"{base}/?part=rounded-rectangle&model=push&mu=0.3")
             page.wait_for_function("document.querySelector('#plan-length')?.innerText.length > 0")
             page.evaluate(SETTLED_JS)
             _frictions(page, "rounded rectangle", max(3, steps // 2), 1.0)
+            _slider(page, "rounded rectangle", max(3, steps // 2))
             b.close()
     finally:
         srv.shutdown()
