@@ -244,6 +244,25 @@ def test_a_bundled_part_and_the_friction(server, page):
     assert "mu=0.9" in page.url
 
 
+def test_dragging_the_friction_slider(server, page):
+    """The slider's thumb dragged with the mouse and let go: the plan is solve's for the value it shows."""
+    page.goto(f"{server}/?part=l-bracket&model=push&mu=0.3")
+    _length(page, _solve_text("l-bracket", "push", 0.3))
+    track = page.locator("#mu .dash-slider-track").bounding_box()
+    thumb = page.locator("#mu .dash-slider-thumb").bounding_box()
+    page.mouse.move(thumb["x"] + thumb["width"] / 2, thumb["y"] + thumb["height"] / 2)
+    page.mouse.down()
+    page.mouse.move(track["x"] + 0.45 * track["width"], track["y"] + track["height"] / 2, steps=5)
+    page.mouse.up()
+    page.wait_for_function("!document.querySelector('#share').getAttribute('href').includes('mu=0.3&') && "
+                           "!document.querySelector('#share').getAttribute('href').endsWith('mu=0.3')")
+    mu = float(page.locator("#mu .dash-slider-thumb").get_attribute("aria-valuenow"))
+    assert 0.7 < mu < 1.1                       # about 0.45 of the track's 0 to 2
+    want = _solve_text("l-bracket", "push", mu)
+    assert _length(page, want) == want
+    assert f"mu={mu:g}" in page.locator("#share").get_attribute("href") and f"mu={mu:g}" in page.url
+
+
 _PLAN_GD = "document.querySelector('#plan-graph .js-plotly-plot')"
 
 
