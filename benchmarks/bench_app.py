@@ -13,29 +13,29 @@ Run:  python benchmarks/bench_app.py [--browser] [--steps 12]
    the time from opening an address to the plan's length on the page; from a new friction, typed
    into the slider's box (Enter) or set by dragging the slider's thumb (let go), to the answer on
    the page (the plan's table and share link), and to the pictures drawn (no output of a callback
-   still loading, no graph still plotting, then two animation frames of the browser); the same on
-   the curved part; and from pressing Play to the animation running. Times start at the user's
-   action as the page stamps it (the key press's or the pointer release's event time); the time
-   from the test driver's first call, which adds Playwright's own round trips (30 to 80 ms), is
-   printed beside them.
+   still loading, no graph still plotting, then two animation frames of the browser), on the
+   L-bracket; typed again with 1.5 s between the values, so that the trade-off table and the CoM
+   map of each are made (in the worker process) and drawn meanwhile; the same on the curved part;
+   and from pressing Play to the animation running. Times start at the user's action as the page
+   stamps it (the key press's or the pointer release's event time); the time from the test
+   driver's first call, which adds Playwright's own round trips (30 to 80 ms), is printed beside
+   them.
 """
 
 from __future__ import annotations
 
 import argparse
-import logging
 import os
 import shutil
 import statistics
 import sys
-import threading
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, ROOT)
 
-from feederplan.app import compute, create_app
+from feederplan.app import compute
 from feederplan.app.page import render_view
 
 #: In the page: resolves once no callback output is loading, no graph is plotting, and the browser has painted.
@@ -156,13 +156,26 @@ def _report(what: str, runs: list) -> None:
           f"[from the test driver's first call: {_ms(driver)}]")
 
 
+def _background_shown(page) -> None:
+    """Wait for the first address's trade-off table and CoM map (the worker idle again), then for the page to settle.
+
+    The runs of new frictions that follow time the slider alone; the run with pauses times it with the
+    worker busy."""
+    page.wait_for_function("document.querySelector('#tradeoff table') !== null || "
+                           "document.querySelector('#tradeoff').innerText.length > 0", timeout=300_000)
+    page.evaluate(SETTLED_JS)
+
+
 def _p90(times) -> str:
     return f"{sorted(times)[int(0.9 * (len(times) - 1))] * 1e3:.0f} ms"
 
 
-def _frictions(page, part: str, steps: int, top: float) -> None:
-    runs = [_type_friction(page, f"{0.05 + top * k / steps:.3f}") for k in range(steps)]
-    _report(f"a new friction typed ({part}, push)", runs)
+def _frictions(page, part: str, steps: int, top: float, pause: float = 0.0) -> None:
+    runs = []
+    for k in range(steps):
+        time.sleep(pause)
+        runs.append(_type_friction(page, f"{0.05 + top * k / steps:.3f}"))
+    _report(f"a new friction typed ({part}, push{f', {pause:g} s after the last' if pause else ''})", runs)
 
 
 def _slider(page, part: str, steps: int) -> None:
@@ -190,18 +203,42 @@ def _play(page, steps: int) -> None:
           f"{len(times)} plans")
 
 
+def _serve():
+    """``feederplan app`` as a user runs it, in a process of its own on a free loopback port.
+
+    Returns (its address, the process). A server in this process would share its interpreter with
+    the test driver."""
+    import socket
+    import subprocess
+    import urllib.request
+
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        port = sock.getsockname()[1]
+    env = {**os.environ, "PYTHONPATH": ROOT + os.pathsep + os.environ.get("PYTHONPATH", "")}
+    proc = subprocess.Popen([sys.executable, "-m", "feederplan.cli.main", "app", "--port", str(port)], cwd=ROOT,
+                            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    base = f"http://127.0.0.1:{port}"
+    deadline = time.monotonic() + 120
+    while True:
+        try:
+            with urllib.request.urlopen(base + "/", timeout=5):
+                return base, proc
+        except OSError:
+            if proc.poll() is not None or time.monotonic() > deadline:
+                proc.kill()
+                raise SystemExit(f"feederplan app did not start (exit code {proc.poll()})") from None
+            time.sleep(0.2)
+
+
 def browser(steps: int) -> None:
     from playwright.sync_api import sync_playwright
-    from werkzeug.serving import make_server
 
     chromium = shutil.which("chromium") or shutil.which("chromium-browser")
     if chromium is None:
         print("browser: no chromium; skipped")
         return
-    logging.getLogger("werkzeug").setLevel(logging.ERROR)       # one line a request otherwise
-    srv = make_server("127.0.0.1", 0, create_app().server, threaded=True)
-    threading.Thread(target=srv.serve_forever, daemon=True).start()
-    base = f"http://127.0.0.1:{srv.server_port}"
+    base, srv = _serve()
     try:
         with sync_playwright() as p:
             b = p.chromium.launch(executable_path=chromium, args=["--no-sandbox", "--disable-gpu"])
@@ -211,18 +248,22 @@ def browser(steps: int) -> None:
             page.goto(f"{base}/?part=l-bracket&model=push&mu=0.3")
             page.wait_for_function("document.querySelector('#plan-length')?.innerText.length > 0")
             print(f"browser: address to the plan's length on the page: {time.perf_counter() - t:.2f} s (first load)")
-            page.evaluate(SETTLED_JS)
+            _background_shown(page)
             _frictions(page, "L-bracket", steps, 1.1)
             _slider(page, "L-bracket", steps)
+            # with a pause, the trade-off table and the CoM map of each friction are made (in the worker) and
+            # drawn meanwhile, as when a person looks before moving on
+            _frictions(page, "L-bracket", max(3, steps // 2), 1.1, pause=1.5)
             _play(page, max(3, steps // 2))
             page.goto(f"{base}/?part=rounded-rectangle&model=push&mu=0.3")
             page.wait_for_function("document.querySelector('#plan-length')?.innerText.length > 0")
-            page.evaluate(SETTLED_JS)
+            _background_shown(page)
             _frictions(page, "rounded rectangle", max(3, steps // 2), 1.0)
             _slider(page, "rounded rectangle", max(3, steps // 2))
             b.close()
     finally:
-        srv.shutdown()
+        srv.terminate()
+        srv.wait(timeout=30)
 
 
 def main(argv=None):

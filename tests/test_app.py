@@ -105,6 +105,27 @@ def test_a_dead_background_worker_is_a_line_and_then_replaced():
     assert t is not None and t.rows
 
 
+def test_background_work_waits_until_the_knobs_stay(monkeypatch):
+    """Knobs the page has just shown start no background work until they have stayed BACKGROUND_AFTER_S; then
+    the poll starts it, and knobs the page never showed (the API, a study) start at once."""
+    clock = [1000.0]
+    monkeypatch.setattr(compute.time, "monotonic", lambda: clock[0])
+    started = []
+    monkeypatch.setattr(compute, "start_background", lambda src, k: started.append(k))
+    src = compute.Sources()
+    k = Knobs(part="l-bracket", model="push", mu=0.3)
+    compute.knobs_shown(src, k)
+    clock[0] += 0.9 * compute.BACKGROUND_AFTER_S             # a slider still moving: nothing starts
+    assert compute.background_result(src, k, "tradeoff") is None and started == []
+    compute.knobs_shown(src, k)                                # shown again: the wait starts again
+    clock[0] += 0.9 * compute.BACKGROUND_AFTER_S
+    assert compute.background_result(src, k, "com-map") is None and started == []
+    clock[0] += 0.2 * compute.BACKGROUND_AFTER_S             # it stayed: the poll starts it
+    assert compute.background_result(src, k, "tradeoff") is None and started == [k]
+    other = k.with_(mu=0.5)                                    # never shown on the page
+    assert compute.background_result(src, other, "tradeoff") is None and started == [k, other]
+
+
 def test_a_request_while_the_server_shuts_down_is_a_line(monkeypatch):
     """After the worker pool has been shut down (the interpreter exiting), a plan's request still gets its
     plan, and the background work a line instead of a traceback."""

@@ -19,6 +19,7 @@ import math
 import os
 import tempfile
 import threading
+import time
 from collections import OrderedDict
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -28,8 +29,8 @@ from ..mechanics.friction import Friction
 from .state import MU_MAX, Knobs
 
 __all__ = ["BUNDLED_DIR", "MAX_UPLOAD_BYTES", "Sources", "View", "bundled_names", "error_line", "view",
-           "tradeoff_view", "com_map_view", "start_background", "background_result", "N_STARTS", "CACHE_SIZE",
-           "TRADEOFF_RANGE", "COM_MAP_GRID"]
+           "tradeoff_view", "com_map_view", "knobs_shown", "start_background", "background_result", "N_STARTS",
+           "CACHE_SIZE", "TRADEOFF_RANGE", "COM_MAP_GRID", "BACKGROUND_AFTER_S"]
 
 #: The bundled parts (``configs/parts`` beside the package).
 BUNDLED_DIR = Path(__file__).resolve().parents[2] / "configs" / "parts"
@@ -90,6 +91,7 @@ class Sources:
         self.loaded = [load_part_file(f) for f in self.files]     # a bad file stops the server at start
         self.uploads: dict = {}
         self.jobs: dict = {}        # (what, knobs, arg) -> Future of the worker process, or the error
+        self.shown: dict = {}       # knobs -> when the page last showed them (time.monotonic())
         self.lock = threading.RLock()
         self.cache = _Cache()
 
@@ -353,6 +355,21 @@ TRADEOFF_RANGE = (0.0, 1.0)
 COM_MAP_GRID = 16
 
 
+#: Seconds the page's knobs must stay as they are before their background work starts: a slider being
+#: moved starts none (the worker's seconds of work on a position already left would take CPU from the
+#: plans of the next positions; on two cores even at the lowest priority, 20 to 30 ms a change).
+BACKGROUND_AFTER_S = 0.5
+
+
+def knobs_shown(sources: Sources, knobs: Knobs) -> None:
+    """Note that the page shows ``knobs`` now: their background work waits :data:`BACKGROUND_AFTER_S` from here."""
+    with sources.lock:
+        sources.shown.pop(knobs, None)
+        sources.shown[knobs] = time.monotonic()
+        if len(sources.shown) > CACHE_SIZE:
+            sources.shown.pop(next(iter(sources.shown)))
+
+
 def start_background(sources: Sources, knobs: Knobs) -> None:
     """Start the trade-off table and the CoM map of ``knobs`` in the worker process; return at once.
 
@@ -382,6 +399,10 @@ def start_background(sources: Sources, knobs: Knobs) -> None:
 def background_result(sources: Sources, knobs: Knobs, what: str):
     """The trade-off table (``what="tradeoff"``) or CoM map (``"com-map"``) of ``knobs`` if ready, else None.
 
+    Their work is started here (:func:`start_background`) once the knobs have stayed as the page
+    last showed them (:func:`knobs_shown`) for :data:`BACKGROUND_AFTER_S`; knobs never shown start
+    at once.
+
     Raises
     ------
     FeederplanError
@@ -392,7 +413,10 @@ def background_result(sources: Sources, knobs: Knobs, what: str):
     with sources.lock:
         job = sources.jobs.get(key)
     if job is None:
-        start_background(sources, knobs)
+        with sources.lock:
+            since = sources.shown.get(knobs)
+        if since is None or time.monotonic() - since >= BACKGROUND_AFTER_S:
+            start_background(sources, knobs)
         return None
     if isinstance(job, FeederplanError):
         raise job

@@ -643,7 +643,7 @@ def render_view(sources, query: str, *, tab: str | None = None, part_key: str | 
     except FeederplanError as err:
         return (none,) * 6 + ("", "", "", no_update, no_update, "", "", "", compute.error_line(err), None, None,
                               _HIDDEN)
-    compute.start_background(sources, k)        # the trade-off table and the CoM map, polled for
+    compute.knobs_shown(sources, k)     # the trade-off table and the CoM map: started by the poll once they stay
     marks = _marks(v.critical)
     share = query_from_knobs(k) if k.shareable else ""
     note = "" if k.shareable else ("an uploaded file cannot be shared by its address: share the file, or "
