@@ -56,6 +56,11 @@ def server_side(steps: int) -> None:
           "and the open tab's figure):")
     for part, model, top in (("l-bracket", "push", 1.2), ("l-bracket", "conveyor", 1.0),
                              ("rounded-rectangle", "push", 1.2), ("rounded-rectangle", "conveyor", 1.0)):
+        # the part's first view (its file read, its vote curve and tolerance class made, as when a page
+        # opens it), then new friction values: the slider moved
+        t = time.perf_counter()
+        render_view(src, f"?part={part}&model={model}&mu=0.3", tab="psd")
+        first = time.perf_counter() - t
         times = []
         for k in range(steps):
             mu = round(0.013 + top * k / steps, 4)      # values the cache has not seen
@@ -63,8 +68,8 @@ def server_side(steps: int) -> None:
             out = render_view(src, f"?part={part}&model={model}&mu={mu}", tab="psd")
             times.append(time.perf_counter() - t)
         aim = 1.5 if "rounded" in part else 0.3
-        print(f"  {part:<18} {model:<9} {_ms(times)} over {steps} friction values (aim <= {aim * 1e3:.0f} ms); "
-              f"last: {out[6]}")
+        print(f"  {part:<18} {model:<9} {_ms(times)} over {steps} new friction values (aim <= {aim * 1e3:.0f} ms); "
+              f"last: {out[6]}; the first view of the part and model: {first * 1e3:.0f} ms")
         t = time.perf_counter()
         render_view(src, f"?part={part}&model={model}&mu={mu}", tab="psd")
         print(f"  {'':<18} {'':<9} the same again (cached): {(time.perf_counter() - t) * 1e3:.1f} ms")
