@@ -1,6 +1,7 @@
 """Speed of the designer in the browser (prints it; asserts nothing).
 
 Run:  python benchmarks/bench_app.py [--browser] [--steps 12]
+      python benchmarks/bench_app.py --every-part [--steps 12]
 
 1. Server side: the whole work of one change of a knob (``feederplan.app.page.render_view``: the
    plan as ``solve`` computes it, with its proof and a 2000-start re-simulation, the part, the
@@ -20,6 +21,8 @@ Run:  python benchmarks/bench_app.py [--browser] [--steps 12]
    stamps it (the key press's or the pointer release's event time); the time from the test
    driver's first call, which adds Playwright's own round trips (30 to 80 ms), is printed beside
    them.
+3. With ``--every-part`` (alone): the slider dragged on every bundled polygon part, for each
+   model, to the pictures drawn.
 """
 
 from __future__ import annotations
@@ -271,11 +274,51 @@ def browser(steps: int) -> None:
         srv.wait(timeout=30)
 
 
+def every_polygon_part(steps: int) -> None:
+    """In the browser, the friction slider dragged ``steps`` times on every bundled polygon part and model."""
+    from playwright.sync_api import sync_playwright
+
+    from feederplan.app.compute import Sources, bundled_names
+    from feederplan.app.state import knobs_from_query
+
+    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
+    if chromium is None:
+        print("browser: no chromium; skipped")
+        return
+    src = Sources()
+    parts = [n for n in bundled_names() if not src.part_file(knobs_from_query(f"?part={n}")).part.curved]
+    base, srv = _serve()
+    try:
+        with sync_playwright() as p:
+            b = p.chromium.launch(executable_path=chromium, args=["--no-sandbox", "--disable-gpu"])
+            page = b.new_page(viewport={"width": 1500, "height": 1100})
+            page.set_default_timeout(120_000)
+            print(f"browser: the friction slider dragged {steps} times, to the pictures drawn (aim 300 ms):")
+            for part in parts:
+                for model in ("push", "conveyor", "squeeze", "push-grasp"):
+                    page.goto(f"{base}/?part={part}&model={model}&mu=0.3")
+                    page.wait_for_function("document.querySelector('#plan-length')?.innerText.length > 0")
+                    _background_shown(page)
+                    runs = [_drag_slider(page, 0.05 + 0.55 * ((k * 0.6180339887) % 1.0)) for k in range(1, steps + 1)]
+                    drawn = [r[1] for r in runs]
+                    print(f"  {part:<16} {model:<10} {_ms(drawn)}, 90th percentile {_p90(drawn)}; "
+                          f"the last plan: {page.locator('#plan-length').inner_text()}", flush=True)
+            b.close()
+    finally:
+        srv.terminate()
+        srv.wait(timeout=30)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--steps", type=int, default=12)
     ap.add_argument("--browser", action="store_true")
+    ap.add_argument("--every-part", action="store_true",
+                    help="only the browser's slider, on every bundled polygon part and model")
     a = ap.parse_args(argv)
+    if a.every_part:
+        every_polygon_part(a.steps)
+        return
     server_side(a.steps)
     if a.browser:
         browser(a.steps)
