@@ -76,6 +76,22 @@ def test_sources_never_open_a_path_from_the_browser(tmp_path):
         src.add_upload("broken.yaml", b"outline: {polygon: [[0, 0], [1, 0]]}\n")
 
 
+def test_the_bundled_parts_are_installed_with_the_package():
+    """The designer's bundled parts are package data (any install has them); the checkout's configs/parts is them."""
+    import fnmatch
+    tomllib = pytest.importorskip("tomllib")
+    from importlib import resources
+
+    shipped = resources.files("feederplan") / "parts"
+    names = sorted(p.name for p in Path(str(shipped)).iterdir())
+    assert compute.BUNDLED_DIR == Path(str(shipped)).resolve()
+    assert {f"{n}.yaml" for n in compute.bundled_names()} <= set(names)
+    assert {"l-bracket.yaml", "rounded-rectangle.yaml", "bracket.dxf", "cam.svg"} <= set(names)
+    globs = tomllib.loads((ROOT / "pyproject.toml").read_text())["tool"]["setuptools"]["package-data"]["feederplan"]
+    assert all(any(fnmatch.fnmatch(f"parts/{n}", g) for g in globs) for n in names)       # every file goes in a wheel
+    assert sorted(p.name for p in (ROOT / "configs" / "parts").iterdir()) == names
+
+
 def test_view_is_what_solve_prints():
     src = compute.Sources()
     for model in ("push", "conveyor", "squeeze", "push-grasp"):

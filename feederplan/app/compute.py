@@ -32,8 +32,8 @@ __all__ = ["BUNDLED_DIR", "MAX_UPLOAD_BYTES", "Sources", "View", "bundled_names"
            "tradeoff_view", "com_map_view", "knobs_shown", "start_background", "background_result", "N_STARTS",
            "CACHE_SIZE", "TRADEOFF_RANGE", "COM_MAP_GRID", "BACKGROUND_AFTER_S"]
 
-#: The bundled parts (``configs/parts`` beside the package).
-BUNDLED_DIR = Path(__file__).resolve().parents[2] / "configs" / "parts"
+#: The bundled parts: the package's ``parts`` (installed with it; the checkout's ``configs/parts`` links to it).
+BUNDLED_DIR = Path(__file__).resolve().parents[1] / "parts"
 #: The largest upload accepted (bytes).
 MAX_UPLOAD_BYTES = 5 * 1024 * 1024
 #: Starts of the re-simulation behind every plan shown (the proof decides; ``solve`` uses 10000).
