@@ -28,6 +28,7 @@ Run:  python benchmarks/bench_app.py [--browser] [--steps 12]
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import shutil
 import statistics
@@ -239,74 +240,75 @@ def _serve():
             time.sleep(0.2)
 
 
-def browser(steps: int) -> None:
+@contextlib.contextmanager
+def _in_chromium():
+    """(the served app's address, a page of Debian's chromium), or None when there is no chromium."""
     from playwright.sync_api import sync_playwright
 
     chromium = shutil.which("chromium") or shutil.which("chromium-browser")
     if chromium is None:
         print("browser: no chromium; skipped")
+        yield None
         return
-    base, srv = _serve()
-    try:
-        with sync_playwright() as p:
-            b = p.chromium.launch(executable_path=chromium, args=["--no-sandbox", "--disable-gpu"])
-            page = b.new_page(viewport={"width": 1500, "height": 1100})
-            page.set_default_timeout(60_000)
-            t = time.perf_counter()
-            page.goto(f"{base}/?part=l-bracket&model=push&mu=0.3")
-            page.wait_for_function("document.querySelector('#plan-length')?.innerText.length > 0")
-            print(f"browser: address to the plan's length on the page: {time.perf_counter() - t:.2f} s (first load)")
-            _background_shown(page)
-            _frictions(page, "L-bracket", steps, 1.1)
-            _slider(page, "L-bracket", steps)
-            # with a pause, the trade-off table and the CoM map of each friction are made (in the worker) and
-            # drawn meanwhile, as when a person looks before moving on
-            _frictions(page, "L-bracket", max(3, steps // 2), 1.1, pause=1.5)
-            _play(page, max(3, steps // 2))
-            page.goto(f"{base}/?part=rounded-rectangle&model=push&mu=0.3")
-            page.wait_for_function("document.querySelector('#plan-length')?.innerText.length > 0")
-            _background_shown(page)
-            _frictions(page, "rounded rectangle", max(3, steps // 2), 1.0)
-            _slider(page, "rounded rectangle", max(3, steps // 2))
-            b.close()
-    finally:
-        srv.terminate()
-        srv.wait(timeout=30)
-
-
-def every_polygon_part(steps: int) -> None:
-    """In the browser, the friction slider dragged ``steps`` times on every bundled polygon part and model."""
-    from playwright.sync_api import sync_playwright
-
-    from feederplan.app.compute import Sources, bundled_names
-    from feederplan.app.state import knobs_from_query
-
-    chromium = shutil.which("chromium") or shutil.which("chromium-browser")
-    if chromium is None:
-        print("browser: no chromium; skipped")
-        return
-    src = Sources()
-    parts = [n for n in bundled_names() if not src.part_file(knobs_from_query(f"?part={n}")).part.curved]
     base, srv = _serve()
     try:
         with sync_playwright() as p:
             b = p.chromium.launch(executable_path=chromium, args=["--no-sandbox", "--disable-gpu"])
             page = b.new_page(viewport={"width": 1500, "height": 1100})
             page.set_default_timeout(120_000)
-            print(f"browser: the friction slider dragged {steps} times, to the pictures drawn (aim 300 ms):")
-            for part in parts:
-                for model in ("push", "conveyor", "squeeze", "push-grasp"):
-                    page.goto(f"{base}/?part={part}&model={model}&mu=0.3")
-                    page.wait_for_function("document.querySelector('#plan-length')?.innerText.length > 0")
-                    _background_shown(page)
-                    runs = [_drag_slider(page, 0.05 + 0.55 * ((k * 0.6180339887) % 1.0)) for k in range(1, steps + 1)]
-                    drawn = [r[1] for r in runs]
-                    print(f"  {part:<16} {model:<10} {_ms(drawn)}, 90th percentile {_p90(drawn)}; "
-                          f"the last plan: {page.locator('#plan-length').inner_text()}", flush=True)
+            yield base, page
             b.close()
     finally:
         srv.terminate()
         srv.wait(timeout=30)
+
+
+def _open(page, address: str) -> None:
+    page.goto(address)
+    page.wait_for_function("document.querySelector('#plan-length')?.innerText.length > 0")
+
+
+def browser(steps: int) -> None:
+    with _in_chromium() as got:
+        if got is None:
+            return
+        base, page = got
+        t = time.perf_counter()
+        _open(page, f"{base}/?part=l-bracket&model=push&mu=0.3")
+        print(f"browser: address to the plan's length on the page: {time.perf_counter() - t:.2f} s (first load)")
+        _background_shown(page)
+        _frictions(page, "L-bracket", steps, 1.1)
+        _slider(page, "L-bracket", steps)
+        # with a pause, the trade-off table and the CoM map of each friction are made (in the worker) and
+        # drawn meanwhile, as when a person looks before moving on
+        _frictions(page, "L-bracket", max(3, steps // 2), 1.1, pause=1.5)
+        _play(page, max(3, steps // 2))
+        _open(page, f"{base}/?part=rounded-rectangle&model=push&mu=0.3")
+        _background_shown(page)
+        _frictions(page, "rounded rectangle", max(3, steps // 2), 1.0)
+        _slider(page, "rounded rectangle", max(3, steps // 2))
+
+
+def every_polygon_part(steps: int) -> None:
+    """In the browser, the friction slider dragged ``steps`` times on every bundled polygon part and model."""
+    from feederplan.app.compute import Sources, bundled_names
+    from feederplan.app.state import knobs_from_query
+
+    src = Sources()
+    parts = [n for n in bundled_names() if not src.part_file(knobs_from_query(f"?part={n}")).part.curved]
+    with _in_chromium() as got:
+        if got is None:
+            return
+        base, page = got
+        print(f"browser: the friction slider dragged {steps} times, to the pictures drawn (aim 300 ms):")
+        for part in parts:
+            for model in ("push", "conveyor", "squeeze", "push-grasp"):
+                _open(page, f"{base}/?part={part}&model={model}&mu=0.3")
+                _background_shown(page)
+                runs = [_drag_slider(page, 0.05 + 0.55 * ((k * 0.6180339887) % 1.0)) for k in range(1, steps + 1)]
+                drawn = [r[1] for r in runs]
+                print(f"  {part:<16} {model:<10} {_ms(drawn)}, 90th percentile {_p90(drawn)}; "
+                      f"the last plan: {page.locator('#plan-length').inner_text()}", flush=True)
 
 
 def main(argv=None):
