@@ -160,7 +160,7 @@ def for_page(fig) -> dict:
     template holds only the parts of plotly's default these figures use, and whose traces' numeric
     arrays (an animation's frames' too) go as typed arrays.
 
-    The same picture for about half the bytes: plotly's whole template is 7.5 KB a figure, most of it
+    The same picture for about half the bytes: plotly's whole template is 7.1 KB a figure, half of it
     for trace types and subplots drawn nowhere here; a 2 deg PSD's 16200 cells are 57 KB as JSON
     numbers against 22 KB as base64 bytes, and a double as JSON takes up to 24 characters against
     under 11. (A ``go.Figure`` of plotly 6 or later sends its arrays so already.)
