@@ -357,7 +357,7 @@ COM_MAP_GRID = 16
 
 #: Seconds the page's knobs must stay as they are before their background work starts: a slider being
 #: moved starts none (the worker's seconds of work on a position already left would take CPU from the
-#: plans of the next positions; on two cores even at the lowest priority, 20 to 30 ms a change).
+#: plans of the next positions; on two cores even at the lowest priority, 20 to 40 ms a change).
 BACKGROUND_AFTER_S = 0.5
 
 
