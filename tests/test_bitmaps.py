@@ -11,7 +11,7 @@ import os
 
 import numpy as np
 import pytest
-from bruteforce import simulate_plan
+from feederplan.testing.brute import simulate_plan
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from polygons import random_star_polygon

@@ -9,7 +9,7 @@ feederplan's vote/funnels/psd modules).
 
 import numpy as np
 import pytest
-from bruteforce import DEFAULT_STEP, effective_tau, rest_orientation, simulate_plan
+from feederplan.testing.brute import DEFAULT_STEP, effective_tau, rest_orientation, simulate_plan
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from polygons import random_convex_part, random_star_part

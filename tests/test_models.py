@@ -12,9 +12,9 @@ import math
 
 import numpy as np
 import pytest
-from bruteforce import rest_orientation, simulate_plan
+from feederplan.testing.brute import rest_orientation, simulate_plan
 from shared import PARTS as PARTS_DIR
-from test_squeeze import BruteSqueeze
+from feederplan.testing.brute import BruteSqueeze
 
 import feederplan as fp
 from feederplan.planning.model import FeederModel, feeder_model, model_names, registered_models

@@ -8,7 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from bruteforce import DEFAULT_STEP, simulate_plan
+from feederplan.testing.brute import DEFAULT_STEP, simulate_plan
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from polygons import concave_star_polygon, strictly_convex_polygon

@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 import pytest
-from bruteforce import rest_orientation
+from feederplan.testing.brute import BruteSqueeze, rest_orientation
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from polygons import random_part
@@ -49,39 +49,6 @@ def circ(a, b, period=TWO_PI):
 
 # --------------------------------------------------------------------------
 # brute force (no feederplan code: points, sin/cos, max - min, walk downhill)
-
-
-class BruteSqueeze:
-    """Width on a fine grid of rotations and the downhill walk on it.
-
-    With ``stall`` the part moves on only while the width falls by more than
-    ``STALL`` per radian (a finite jaw force against table friction): it
-    stops where d is stationary, at a tie as at a minimum. Without, it
-    walks on while d falls at all (Goldberg's model).
-    """
-
-    def __init__(self, points, step=GRID, stall=True):
-        pts = np.asarray(points, dtype=float)
-        self.n = int(round(TWO_PI / step))
-        self.step = TWO_PI / self.n
-        self.phi = np.arange(self.n) * self.step
-        y = np.outer(np.sin(self.phi), pts[:, 0]) + np.outer(np.cos(self.phi), pts[:, 1])
-        self.d = y.max(axis=1) - y.min(axis=1)
-        size = np.ptp(pts, axis=0).max()
-        fall = (STALL * size * self.step) if stall else 0.0
-        i = np.arange(self.n)
-        left, right = np.roll(self.d, 1), np.roll(self.d, -1)
-        go_left = (self.d - left > fall) & (left <= right)
-        go_right = (self.d - right > fall) & ~go_left
-        nxt = np.where(go_left, i - 1, np.where(go_right, i + 1, i))
-        nxt = np.mod(nxt, self.n)
-        for _ in range(int(np.ceil(np.log2(self.n))) + 1):   # pointer jumping to the minimum
-            nxt = nxt[nxt]
-        self.sink = nxt
-
-    def __call__(self, phi0):
-        k = np.mod(np.rint(np.asarray(phi0) / self.step).astype(int), self.n)
-        return self.phi[self.sink[k]]
 
 
 # --------------------------------------------------------------------------

@@ -33,13 +33,19 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["effective_tau", "rest_orientation", "simulate_plan", "DEFAULT_STEP"]
+__all__ = ["effective_tau", "rest_orientation", "simulate_plan", "BruteSqueeze", "DEFAULT_STEP", "SQUEEZE_STEP",
+           "SQUEEZE_STALL", "TAIL_END_DEG"]
 
 TWO_PI = 2.0 * np.pi
 #: Default rotation step of the integration (radians; 0.05 degree).
 DEFAULT_STEP = float(np.radians(0.05))
 #: Slack (radians) when deciding whether a flat orientation lies in the last step.
 SNAP_SLACK = 1e-9
+#: Default grid step (radians) of the squeeze's width walk.
+SQUEEZE_STEP = float(np.radians(0.005))
+#: The squeeze walk's part stalls where the width falls by less than this (times the part's size) per
+#: grid step, in radians: a finite jaw force against table friction.
+SQUEEZE_STALL = 2 * SQUEEZE_STEP
 
 
 def effective_tau(delta, mu):
@@ -255,3 +261,51 @@ def simulate_plan(hull, com, model, steps, mu, phi0, *, step=DEFAULT_STEP):
             offset = np.radians(180.0 - 0.5 * TAIL_END_DEG if st["side"] == "left" else 0.5 * TAIL_END_DEG)
         x = phi + offset            # world orientation (conveyor); phi itself (push)
     return np.where(ok, phi, np.nan), ok
+
+
+class BruteSqueeze:
+    """Width on a fine grid of rotations and the downhill walk on it (parallel jaws).
+
+    The jaws close along the fence frame's y axis; at orientation phi the
+    opening is ``max(y) - min(y)`` of the rotated points. With ``stall`` the
+    part moves on only while the width falls by more than
+    :data:`SQUEEZE_STALL` per radian (a finite jaw force against table
+    friction): it stops where the width is stationary, at a tie as at a
+    minimum. Without, it walks on while the width falls at all (Goldberg's
+    model). It shares no code with :mod:`feederplan.mechanics.squeeze`.
+
+    Examples
+    --------
+    >>> rect = np.array([[0, 0], [2, 0], [2, 1], [0, 1]], float)
+    >>> np.degrees(BruteSqueeze(rect, step=np.radians(0.1))(np.radians([10, 80]))).round(6).tolist()
+    [0.0, 90.0]
+    """
+
+    def __init__(self, points, step=SQUEEZE_STEP, stall=True):
+        pts = np.asarray(points, dtype=float)
+        self.n = int(round(TWO_PI / step))
+        self.step = TWO_PI / self.n
+        self.phi = np.arange(self.n) * self.step
+        y = np.outer(np.sin(self.phi), pts[:, 0]) + np.outer(np.cos(self.phi), pts[:, 1])
+        self.d = y.max(axis=1) - y.min(axis=1)
+        size = np.ptp(pts, axis=0).max()
+        fall = (SQUEEZE_STALL * size * self.step) if stall else 0.0
+        i = np.arange(self.n)
+        left, right = np.roll(self.d, 1), np.roll(self.d, -1)
+        go_left = (self.d - left > fall) & (left <= right)
+        go_right = (self.d - right > fall) & ~go_left
+        nxt = np.where(go_left, i - 1, np.where(go_right, i + 1, i))
+        nxt = np.mod(nxt, self.n)
+        for _ in range(int(np.ceil(np.log2(self.n))) + 1):   # pointer jumping to the minimum
+            nxt = nxt[nxt]
+        self.sink = nxt
+
+    def __call__(self, phi0):
+        k = np.mod(np.rint(np.asarray(phi0) / self.step).astype(int), self.n)
+        return self.phi[self.sink[k]]
+
+    def maxima(self) -> np.ndarray:
+        """Grid orientations (radians) where the width is a strict local maximum: the squeeze's
+        divergent boundaries."""
+        left, right = np.roll(self.d, 1), np.roll(self.d, -1)
+        return self.phi[(self.d > left) & (self.d >= right)]
