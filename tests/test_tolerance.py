@@ -13,9 +13,9 @@ import os
 
 import numpy as np
 import pytest
-from bruteforce import rest_orientation, simulate_plan
+from feederplan.testing.brute import rest_orientation, simulate_plan
 from shared import BUNDLED_YAML
-from test_squeeze import BruteSqueeze
+from feederplan.testing.brute import BruteSqueeze
 
 import feederplan as fp
 from feederplan.geometry.tolerance import DEFAULT_RELATIVE_TOLERANCE, Tolerance, default_tolerance, tolerant_part

@@ -56,10 +56,7 @@ from ..errors import ConfigError
 from .part import Part, make_part
 
 __all__ = ["Tolerance", "TolerantPart", "ToleranceBounds", "DEFAULT_RELATIVE_TOLERANCE", "default_tolerance",
-           "tolerant_part", "tolerance_bounds", "check_tolerance", "random_member", "WOBBLE_TERMS"]
-
-#: Fourier terms of the smooth wobble that moves a random part of a class off its drawing.
-WOBBLE_TERMS = 6
+           "tolerant_part", "tolerance_bounds", "check_tolerance", "random_member"]
 
 #: The default tolerance of part files and the CLI, relative to the part's size (for both the
 #: outline and the centre of mass). Rounding coordinates to 3 significant decimals of the size moves
@@ -296,10 +293,16 @@ def tolerant_part(part: Part, tolerance: Optional[Tolerance]) -> TolerantPart:
     lengths = np.hypot(edges[:, 0], edges[:, 1])
     t = np.clip(np.einsum("ij,ij->i", com - hull, edges) / np.maximum(lengths ** 2, 1e-300), 0.0, 1.0)
     r_in = float(np.min(np.hypot(*(hull + t[:, None] * edges - com).T)))
-    nothing = float(r.max()) - r_in <= 2.0 * (eps + eps_c)
+    # nothing to orient: the hull lies within the class of a circle about the centre of mass and has no
+    # flat edge a part of the class could rest on (a polygon always has: its edges stay rests)
+    flat = ~np.asarray(part.hull_curved, dtype=bool) if part.curved else np.ones(len(hull), bool)
+    rests = bool(np.any(flat & (lengths > 2.0 * (eps + eps_c))))
+    nothing = not rests and float(r.max()) - r_in <= 2.0 * (eps + eps_c)
     n_merged, grown, new = 0, eps, part
     if not part.curved:
-        h2, n_merged, deviation = _merge_hull(hull, eps)
+        # a vertex within twice the tolerance of its neighbours' chord may lie inside it on a part of the
+        # class: the hull planned on is the one without it (it stays a candidate, see tolerance_bounds)
+        h2, n_merged, deviation = _merge_hull(hull, 2.0 * eps)
         k_hull, h3, k, c3 = _symmetry_within(h2, com, eps + deviation, eps_c)
         if k < part.symmetry:        # merging broke the drawing's exact symmetry: keep the drawn hull
             h2, n_merged, deviation = hull, 0, 0.0
@@ -307,11 +310,11 @@ def tolerant_part(part: Part, tolerance: Optional[Tolerance]) -> TolerantPart:
         # a hull already k-fold as drawn stays as drawn (its mean of turned copies only adds float noise)
         moved = float(np.max(np.hypot(*(h3 - h2).T))) if len(h3) == len(h2) else 0.0
         if n_merged or k != part.symmetry or k_hull > 1 and moved > 1e-9 * part.size:
-            grown = eps + deviation + float(np.max(np.hypot(*(h3 - h2).T)))
+            grown = eps + float(np.max(np.hypot(*(h3 - h2).T)))
             eps_c += float(np.hypot(*(np.asarray(c3) - com)))
             new = replace(part, hull=h3, com=np.asarray(c3, dtype=float), symmetry=int(k),
                           hull_curved=np.zeros(len(h3), bool), hull_segment=np.full(len(h3), -1),
-                          outline_symmetry=_outline_symmetry_within(part, c3, int(k), grown))
+                          outline_symmetry=_outline_symmetry_within(part, c3, int(k), grown + deviation))
     tp = TolerantPart(new, part, tol, grown, eps_c, n_merged, bool(nothing), ToleranceBounds())
     return replace(tp, bounds=tolerance_bounds(tp))
 
@@ -332,60 +335,126 @@ def _outline_symmetry_within(part: Part, centre, k: int, eps: float) -> int:
     return 1
 
 
+def _candidates(tp: TolerantPart, e: float) -> list:
+    """(p, i, distance) of every drawn outline vertex p that is no vertex of the planned hull but lies
+    within ``2 e`` of its edge i: a part of the class may have it as a hull vertex (a vertex merged
+    away, a reflex or straight corner next to the hull)."""
+    hull = tp.part.hull
+    pts = np.asarray(tp.drawn.outline, dtype=float)
+    edges = np.roll(hull, -1, axis=0) - hull
+    lengths = np.maximum(np.hypot(edges[:, 0], edges[:, 1]), 1e-300)
+    normals = np.stack([edges[:, 1], -edges[:, 0]], axis=1) / lengths[:, None]     # outward (anticlockwise hull)
+    rel = pts[:, None, :] - hull[None, :, :]
+    depth = -np.einsum("pij,ij->pi", rel, normals)                                # >= 0 inside
+    along = np.einsum("pij,ij->pi", rel, edges) / lengths ** 2
+    vertex = np.min(np.hypot(*(pts[:, None, :] - hull[None, :, :]).transpose(2, 0, 1)), axis=1)
+    out = []
+    for p in range(len(pts)):
+        if vertex[p] <= e:          # a hull vertex (as planned: merged, symmetrised) or its double
+            continue
+        near = np.nonzero((depth[p] <= 2.0 * e) & (depth[p] >= -2.0 * e) & (along[p] > 0) & (along[p] < 1))[0]
+        for i in near:
+            out.append((pts[p], int(i), float(max(depth[p, i], 0.0))))
+    return out
+
+
+def _turn(u, v) -> float:
+    """The angle (radians, [0, pi]) between the directions of u and v."""
+    return float(abs(math.atan2(u[0] * v[1] - u[1] * v[0], u[0] * v[0] + u[1] * v[1])))
+
+
 def tolerance_bounds(tp: TolerantPart) -> ToleranceBounds:
     """How far the funnels of the class's parts lie from ``tp.part``'s (radians).
 
-    With every hull vertex within e of the planned one and the centre of
-    mass within e_c: the direction from a contact v to the centre of mass
-    turns by at most asin((e + e_c) / |c - v|); an edge of length L by at
-    most asin(2 e / L); a diagonal of length D by at most asin(2 e / D),
-    and D is at least the part's smallest width. A curved hull's chords
-    only sample its curves, so only its real flat edges are bounded so; its
-    plans are re-simulated (as every curved outline's are), not proved.
+    With every hull vertex of a part of the class within e of the planned
+    one and its centre of mass within e_c (``tp.outline``, ``tp.com``), and
+    its orientation phi the turn of its own body frame (docs/tolerance.md):
+
+    * the direction from a contact v to the centre of mass turns by at most
+      asin((e + e_c) / |c - v|); while v is the contact that moves every
+      divergent boundary on v's piece of psi by as much;
+    * an edge of length L turns by at most asin(2 e / L): its flat
+      orientation (a stable orientation, a corner of psi) moves by that;
+    * at a flat edge, psi is measured from that edge, which has turned
+      with the part: psi there moves by both, added, and so the push's
+      effective direction is widened by both (``tau``), so that a rest
+      that only some parts of the class have is a possible rest;
+    * a drawn vertex that a part of the class may have on its hull (within
+      2 e of a hull edge, :func:`_candidates`) splits that edge into pieces:
+      each piece's turn against the edge counts as the edge's, and the
+      vertex's own direction to the centre of mass as a contact's;
+    * a diagonal of length D turns by at most asin(2 e / D), D at least the
+      part's smallest width: the **width bound**, how far a squeeze's
+      breakpoints (maxima of the jaw opening) move.
+
+    A curved hull's chords only sample its curves, so only its real flat
+    edges are bounded so; its plans are checked on parts of the class, not
+    proved.
     """
     if tp.tolerance.exact:
         return ToleranceBounds()
     part = tp.part
     e, ec = tp.outline, tp.com
     hull = part.hull
-    r = np.hypot(*(hull - part.com).T)
-    tau = float(np.max(np.arcsin(np.minimum(1.0, (e + ec) / r))))
+    com = part.com
+    r = np.hypot(*(hull - com).T)
+    direction = float(np.max(np.arcsin(np.minimum(1.0, (e + ec) / r))))
     edges = np.roll(hull, -1, axis=0) - hull
     lengths = np.hypot(edges[:, 0], edges[:, 1])
     # a curved hull's chords sample its curves: only its real flat edges rest on a fence
     flat = ~np.asarray(part.hull_curved, dtype=bool) if part.curved else np.ones(len(hull), bool)
     orientation = float(np.max(np.arcsin(np.minimum(1.0, 2.0 * e / lengths[flat])))) if flat.any() else 0.0
+    if not part.curved:
+        by_edge = {}
+        for p, i, depth in _candidates(tp, e):
+            by_edge.setdefault(i, []).append(p)
+            d = float(np.hypot(*(com - p)))
+            direction = max(direction, math.asin(min(1.0, (e + ec + depth) / max(d, 1e-300))))
+        for i, pts in by_edge.items():
+            a, b = hull[i], hull[(i + 1) % len(hull)]
+            chain = [a, *pts, b]
+            for j in range(len(chain)):
+                for k in range(j + 1, len(chain)):
+                    u = chain[k] - chain[j]
+                    ell = float(np.hypot(*u))
+                    if ell <= 0.0:
+                        orientation = max(orientation, 0.5 * np.pi)
+                        continue
+                    orientation = max(orientation, _turn(u, edges[i]) + math.asin(min(1.0, 2.0 * e / ell)))
+    orientation = min(orientation, 0.5 * np.pi)
     normals = np.stack([-edges[:, 1], edges[:, 0]], axis=1) / lengths[:, None]
     widths = [float(np.max((hull - hull[i]) @ normals[i])) for i in range(len(hull))]
     width = float(np.arcsin(min(1.0, 2.0 * e / max(min(widths), 1e-300))))
-    return ToleranceBounds(tau=tau, orientation=orientation, width=width)
+    # psi at a flat edge is measured from that edge, which tilts with the part: both terms, added
+    return ToleranceBounds(tau=direction + orientation, orientation=orientation, width=width)
 
 
 def random_member(part: Part, tolerance: Tolerance, rng) -> Part:
-    """A random part of the tolerance class of ``part``.
+    """A random part on the boundary of the tolerance class of ``part``.
 
-    The centre of mass moves to a random point of its disc. A polygon's
-    outline and hole points move radially about the centre of mass by a
-    smooth random wobble (a few Fourier terms in the angle about it, at most
-    ``tolerance.outline``). A curved outline stays smooth: its exact curves
-    go through a random affine map close to the identity (no point of the
-    part moves by more than ``tolerance.outline``) and are sampled again, so
-    the part is a curved part of the class, not a polygon with facets (whose
-    facets would rest on a fence where the curve does not).
+    The centre of mass moves to a random point of its circle. A polygon's
+    outline and hole vertices each move by the full ``tolerance.outline``,
+    each in its own random direction: the class's boundary, where plans
+    break (two neighbours moved across their edge in opposite directions
+    tilt it the most), never a smooth wobble of its interior. A curved
+    outline stays smooth: its exact curves go through a random affine map
+    close to the identity whose largest displacement of a point of the part
+    is the full ``tolerance.outline``, and are sampled again, so the part is
+    a curved part of the class, not a polygon with facets (whose facets
+    would rest on a fence where the curve does not).
 
     Examples
     --------
     >>> from feederplan.geometry.part import make_part
     >>> part = make_part([[0, 0], [20, 0], [20, 10], [0, 10]])
     >>> m = random_member(part, Tolerance(0.02, 0.05), np.random.default_rng(0))
-    >>> bool(np.max(np.hypot(*(m.outline - part.outline).T)) <= 0.02 + 1e-12)
-    True
-    >>> bool(np.hypot(*(m.com - part.com)) <= 0.05 + 1e-12)
-    True
+    >>> np.hypot(*(m.outline - part.outline).T).round(12).tolist()
+    [0.02, 0.02, 0.02, 0.02]
+    >>> round(float(np.hypot(*(m.com - part.com))), 12)
+    0.05
     """
-    rho = float(tolerance.com) * np.sqrt(rng.uniform())
     a = rng.uniform(0.0, 2.0 * np.pi)
-    com = part.com + rho * np.array([np.cos(a), np.sin(a)])
+    com = part.com + float(tolerance.com) * np.array([np.cos(a), np.sin(a)])
     if part.segments:
         from .sampling import sample_segments
         from .transform import transform_segments
@@ -400,17 +469,11 @@ def random_member(part: Part, tolerance: Tolerance, rng) -> Part:
         return make_part(sampled.points, outline_curved=sampled.curved, holes=holes, com=com, name=part.name,
                          units=part.units, segments=transform_segments(part.segments, m, shift),
                          outline_segment=sampled.segment_index)
-    k = np.arange(1, WOBBLE_TERMS + 1)
-    amp = rng.uniform(-1.0, 1.0, WOBBLE_TERMS)
-    phase = rng.uniform(0.0, 2.0 * np.pi, WOBBLE_TERMS)
-    scale = float(tolerance.outline) / max(float(np.sum(np.abs(amp))), 1e-300)
 
     def move(points):
-        rel = np.asarray(points, dtype=float) - part.com
-        angle = np.arctan2(rel[:, 1], rel[:, 0])
-        dr = scale * np.sum(amp * np.cos(np.outer(angle, k) + phase), axis=1)
-        r = np.maximum(np.hypot(rel[:, 0], rel[:, 1]), 1e-300)
-        return points + rel / r[:, None] * dr[:, None]
+        points = np.asarray(points, dtype=float)
+        t = rng.uniform(0.0, 2.0 * np.pi, len(points))
+        return points + float(tolerance.outline) * np.column_stack([np.cos(t), np.sin(t)])
 
     return make_part(move(part.outline), holes=[move(h) for h in part.holes], com=com, name=part.name,
                      units=part.units)

@@ -243,7 +243,9 @@ def _tau_map(vote: VoteCurve, period: float, lo: float, hi: float, reps: tuple, 
         blocked = blocked_regions(vote, ts.lo, ts.hi)
         b = np.concatenate([np.asarray(p.breakpoints) for p in ts.reps])
         blocked = (np.concatenate([blocked[0], b]) - grow, np.concatenate([blocked[1], b]) + grow)
-    m = step_map(ts.reps, period, blocked, label=label, merge=grow)
+    # distinct stable orientations stay distinct, however close: a part of the class rests near the one
+    # it reaches, so snapping it onto a neighbour would move it by more than the class allows
+    m = step_map(ts.reps, period, blocked, label=label)
     return m if m is None or grow == 0 else replace(m, across=True)
 
 

@@ -230,6 +230,15 @@ class _JawModel(FeederModel):
             raise NoPlanError(f"no plan exists: every admissible {self.nouns[0]} rolls the part{why}", reason="rolls")
         return maps
 
+    def indistinct(self, bounds):
+        """Nearly parallel edges flush on either jaw are one rest for the class (:func:`_squeezes`)."""
+        return self.margin_floor(bounds)
+
+    def final_spread(self, bounds):
+        """A squeeze's rests closer than its class can tell apart are one (:func:`_squeezes`): the part
+        may end at any of them, each turned by its own edge's bound."""
+        return self.margin_floor(bounds)
+
     def margin_floor(self, bounds):
         return _jaw_floor(bounds)
 

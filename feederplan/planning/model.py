@@ -221,6 +221,20 @@ class FeederModel(abc.ABC):
         """
         return 0.0 if bounds is None else 2.0 * bounds.orientation
 
+    def indistinct(self, bounds) -> float:
+        """Rests closer than this (radians) are one for a tolerance class (the proof merges them as the
+        model's step maps do); 0: the free pushes and fences keep every rest apart."""
+        return 0.0
+
+    def final_spread(self, bounds) -> float:
+        """How far (radians) a part of a tolerance class may end from the plan's final orientation.
+
+        It rests on its own copy of the final edge, which has turned by up to
+        the orientation bound (a vertex it may have on its hull that the
+        drawing does not included: :func:`~feederplan.geometry.tolerance.tolerance_bounds`).
+        """
+        return 0.0 if bounds is None else float(bounds.orientation)
+
     def bitmap_step(self, part, action, friction, spec):
         """A step of the bitmap planner's plan from its (shift, direction or side) pair."""
         raise ConfigError(f"planner: the bitmap planner plans pushes and fences, got model {self.name!r}")

@@ -153,6 +153,8 @@ class Plan:
             final["edge"] = [[float(v) for v in p] for p in self.final_edge]
         final.update(model.final_extras(self))
         final["modulo_deg"] = deg(self.period)
+        if self.tolerance is not None:      # the parts of the class rest on their own, turned, final edge
+            final["within_deg"] = deg(model.final_spread(self.tolerance.bounds))
         out = {
             "part": self.part.name,
             "units": self.part.units,

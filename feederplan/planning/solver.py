@@ -156,8 +156,7 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
             notes += list(found.notes)
     except NoPlanError as err:
         if bounds is not None and err.reason in ("stuck", "not found", "rolls"):
-            raise NoPlanError(f"{err} (for {tp.describe()}; {_largest_tolerance_hint(tp, friction, spec)})",
-                              reason=err.reason) from None
+            raise _class_without_plan(err, tp, model, friction, spec, n_starts) from None
         if friction.is_range and err.reason == "stuck":
             raise NoPlanError(f"{err} (for every mu in {friction}; a narrower friction range may help: "
                               "feederplan.planning.tradeoff.widest_subrange names the widest)",
@@ -235,6 +234,75 @@ def largest_tolerance(part: Part, friction: Friction, spec: FeederSpec, toleranc
         mid = 0.5 * (good + bad)
         good, bad = (mid, bad) if has_plan(mid) else (good, mid)
     return Tolerance(tolerance.outline * good, tolerance.com * good)
+
+
+#: Points of the centre of mass's circle tried as witnesses that a class has no plan.
+WITNESS_COM_POINTS = 8
+
+
+def class_witness(tp, friction: Friction, spec: FeederSpec) -> Optional[str]:
+    """A part of the tolerance class ``tp`` that has no plan at all, in words, or None.
+
+    The candidates are the drawing itself and the drawing with its centre
+    of mass at :data:`WITNESS_COM_POINTS` points of its circle, each planned
+    exactly (the model's exhaustive search: its "no plan" is a proof for
+    that part, oriented modulo the class's own period). One without a plan
+    is a part of the class that no plan orients, so no plan orients the
+    whole class: the only ground on which :func:`solve` says "no plan exists"
+    for a class.
+    """
+    from ..geometry.part import make_part
+
+    model = spec.feeder
+    drawn = tp.drawn
+    if drawn.curved or drawn.symmetry != tp.part.symmetry:
+        return None           # a curved part's search is not exhaustive; another period is another task
+    cands = [(drawn, "the drawing itself")]
+    if tp.tolerance.com > 0:
+        for a in np.arange(WITNESS_COM_POINTS) * 2.0 * np.pi / WITNESS_COM_POINTS:
+            c = drawn.com + tp.tolerance.com * np.array([np.cos(a), np.sin(a)])
+            try:
+                member = make_part(drawn.outline, holes=drawn.holes, com=c, name=drawn.name, units=drawn.units)
+            except ConfigError:
+                continue
+            if member.symmetry == drawn.symmetry:
+                cands.append((member, f"the part with its centre of mass at ({c[0]:.6g}, {c[1]:.6g})"))
+    for member, what in cands:
+        try:
+            s, _ = model.prepare(spec, friction, member)
+            model.shortest(member, vote_curve(member), friction, s)
+        except NoPlanError as err:
+            if err.reason in ("stuck", "rolls"):
+                return f"{what}, a part of the class, has none ({err})"
+        except ConfigError:
+            continue
+    return None
+
+
+def _class_without_plan(err: NoPlanError, tp, model, friction, spec, n_starts: int) -> NoPlanError:
+    """What to say when no plan can be proved for a tolerance class: "no plan exists" only with a
+    witness (:func:`class_witness`); otherwise that none can be proved, the largest tolerance with
+    a proved plan, and the drawing's own plan with the share of the class's parts it holds on."""
+    witness = class_witness(tp, friction, spec) if err.reason in ("stuck", "rolls") else None
+    hint = _largest_tolerance_hint(tp, friction, spec)
+    if witness is not None:
+        return NoPlanError(f"no plan exists for {tp.describe()}: {witness}; {hint}", reason=err.reason)
+    detail = str(err)
+    for head in ("no plan exists: ", "no plan exists"):
+        if detail.startswith(head):
+            detail = detail[len(head):]
+            break
+    drawn = ""
+    try:
+        plan = solve(tp.drawn, friction, spec, n_starts=min(n_starts, 2000))
+        if plan.length:
+            good, tried = check_class(tolerant_part(tp.drawn, tp.tolerance), model, plan.steps, plan.final,
+                                      plan.period, friction)
+            drawn = (f"; the drawing's own plan ({plan.length} {model.nouns[plan.length != 1]}, "
+                     f"--tolerance 0) holds on {good} of {tried} random parts of the class")
+    except (NoPlanError, ConfigError, InternalError):
+        pass
+    return NoPlanError(f"no plan can be proved for {tp.describe()} ({detail}); {hint}{drawn}", reason=err.reason)
 
 
 def _largest_tolerance_hint(tp, friction, spec) -> str:

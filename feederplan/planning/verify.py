@@ -321,8 +321,7 @@ def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
         raise ValueError("prove_plan: the proof needs a polygon hull (vote.exact)")
     model = feeder_model(model)
     bounds = None if tolerant is None or tolerant.bounds.exact else tolerant.bounds
-    # orientations a class's parts cannot tell apart are one (the planner's step maps merge them too)
-    same = ORIENT_TOL if bounds is None else max(ORIENT_TOL, model.margin_floor(bounds))
+    same = ORIENT_TOL if bounds is None else max(ORIENT_TOL, model.indistinct(bounds))
     sets = []
     X = None
     previous = None
@@ -339,11 +338,14 @@ def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
         sets.append(X)
         previous = st
     d = np.abs(wrap(X - final + 0.5 * period, period) - 0.5 * period)
-    if len(X) == 1 and d[0] <= max(FINAL_TOL, same if bounds is not None else 0.0):
+    # the jaws merge rests closer than their class can tell apart (jaws._squeezes): their final may be one of those
+    near = FINAL_TOL if bounds is None else max(FINAL_TOL, model.margin_floor(bounds))
+    if len(X) == 1 and d[0] <= near:
         every = f" for every mu in {friction}" if model.uses_friction else ""
         if bounds is not None:
             every += f"{' and' if every else ''} for {tolerant.describe()}"
-        return Proof(True, tuple(sets), f"proved: every orientation ends at {np.degrees(final):.6g} deg "
+        spread = "" if bounds is None else f" +- {np.degrees(model.final_spread(bounds)):.3g}"
+        return Proof(True, tuple(sets), f"proved: every orientation ends at {np.degrees(final):.6g}{spread} deg "
                      f"(modulo {np.degrees(period):g}){every}, by exact composition "
                      f"of the {len(steps)} step function{'s' if len(steps) != 1 else ''}")
     shown = ", ".join(f"{np.degrees(v):.6g}" for v in X[:6]) + (", ..." if len(X) > 6 else "")
