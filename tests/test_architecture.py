@@ -29,13 +29,14 @@ def test_contracts_kept():
     r = _lint(ROOT)
     assert r.returncode == 0, r.stdout + r.stderr
     assert "BROKEN" not in r.stdout
-    assert r.stdout.count("KEPT") == 4
+    assert r.stdout.count("KEPT") == 5
 
 
 @pytest.mark.parametrize("module, line, broken", [
     ("geometry/part.py", "from ..planning import solve as _upward  # noqa: F401\n", "stages point down"),
     ("planning/arcs.py", "from . import fences as _cycle  # noqa: F401\n", "no import cycles"),
     ("tolerances.py", "from .errors import ConfigError as _upward  # noqa: F401\n", "named tolerances"),
+    ("testing/adversary.py", "from ..mechanics import vote as _shared  # noqa: F401\n", "share no code"),
 ])
 def test_a_violation_is_caught(tmp_path, module, line, broken):
     shutil.copytree(ROOT / "feederplan", tmp_path / "feederplan",

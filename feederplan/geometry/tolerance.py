@@ -133,24 +133,59 @@ class ToleranceBounds:
     Attributes
     ----------
     tau : float
-        How far the direction from a contact to the centre of mass may turn:
-        a push behaves as one with its effective direction up to this far
-        off, so its step map takes every tau this close.
+        How far psi may move at any flat edge (the contact's turn and the
+        edge's tilt, added): the largest of :attr:`knots`' slacks and
+        :attr:`direction`. A push behaves as one whose effective direction is
+        up to this far off; :meth:`slack` gives what a push of given tau needs.
     orientation : float
         How far an edge may turn: a stable orientation (an edge lying flat)
-        and the breakpoint at a corner move by at most this.
+        moves by at most this.
     width : float
         How far a diagonal may turn: the breakpoints of a squeeze (maxima
         of the jaw opening) move by at most this.
+    direction : float
+        How far the direction from any contact to the centre of mass may
+        turn: every divergent boundary on a vertex's piece of psi moves by
+        at most this.
+    knots : tuple of (float, float)
+        (psi, slack) for both ends of every hull edge lying flat: the value
+        psi takes there (where the PSD's topology changes when tau crosses
+        it) and how far it may move for the class (that end's turn and the
+        edge's own tilt).
     """
 
     tau: float = 0.0
     orientation: float = 0.0
     width: float = 0.0
+    direction: float = 0.0
+    knots: tuple = ()
 
     @property
     def exact(self) -> bool:
         return self.tau == 0.0 and self.orientation == 0.0 and self.width == 0.0
+
+    def slack(self, t0: float, t1: float = None) -> float:
+        """How far (radians) a push whose tau runs over [t0, t1] must be widened for the class.
+
+        Every divergent boundary needs :attr:`direction`; a flat edge's psi
+        needs its own slack only when tau can reach it, so a push far from
+        the short edges' values is not widened by their tilts.
+
+        Examples
+        --------
+        >>> b = ToleranceBounds(tau=0.3, orientation=0.2, direction=0.01, knots=((1.0, 0.3), (1.5, 0.05)))
+        >>> b.slack(1.2), b.slack(1.46), b.slack(0.75, 0.8)
+        (0.3, 0.05, 0.3)
+        >>> ToleranceBounds().slack(1.0)
+        0.0
+        """
+        t1 = t0 if t1 is None else t1
+        if not self.knots:
+            return float(self.tau if self.direction == 0.0 else self.direction)
+        x, sl = self.__dict__.get("_knots") or self.__dict__.setdefault("_knots", tuple(
+            np.asarray(v, dtype=float) for v in zip(*self.knots)))
+        reach = (x + sl >= t0) & (x - sl <= t1)
+        return float(max(self.direction, float(np.max(sl[reach])) if reach.any() else 0.0))
 
 
 @dataclass(frozen=True)
@@ -404,12 +439,16 @@ def tolerance_bounds(tp: TolerantPart) -> ToleranceBounds:
     # a curved hull's chords sample its curves: only its real flat edges rest on a fence
     flat = ~np.asarray(part.hull_curved, dtype=bool) if part.curved else np.ones(len(hull), bool)
     orientation = float(np.max(np.arcsin(np.minimum(1.0, 2.0 * e / lengths[flat])))) if flat.any() else 0.0
+    edge_tilt = np.arcsin(np.minimum(1.0, 2.0 * e / np.maximum(lengths, 1e-300)))
+    edge_turn = {}
     if not part.curved:
         by_edge = {}
         for p, i, depth in _candidates(tp, e):
             by_edge.setdefault(i, []).append(p)
             d = float(np.hypot(*(com - p)))
-            direction = max(direction, math.asin(min(1.0, (e + ec + depth) / max(d, 1e-300))))
+            t = math.asin(min(1.0, (e + ec + depth) / max(d, 1e-300)))
+            direction = max(direction, t)
+            edge_turn[i] = max(edge_turn.get(i, 0.0), t)
         for i, pts in by_edge.items():
             a, b = hull[i], hull[(i + 1) % len(hull)]
             chain = [a, *pts, b]
@@ -417,16 +456,28 @@ def tolerance_bounds(tp: TolerantPart) -> ToleranceBounds:
                 for k in range(j + 1, len(chain)):
                     u = chain[k] - chain[j]
                     ell = float(np.hypot(*u))
-                    if ell <= 0.0:
-                        orientation = max(orientation, 0.5 * np.pi)
-                        continue
-                    orientation = max(orientation, _turn(u, edges[i]) + math.asin(min(1.0, 2.0 * e / ell)))
+                    t = 0.5 * np.pi if ell <= 0.0 else _turn(u, edges[i]) + math.asin(min(1.0, 2.0 * e / ell))
+                    edge_tilt[i] = min(max(edge_tilt[i], t), 0.5 * np.pi)
+            orientation = max(orientation, float(edge_tilt[i]))
     orientation = min(orientation, 0.5 * np.pi)
     normals = np.stack([-edges[:, 1], edges[:, 0]], axis=1) / lengths[:, None]
     widths = [float(np.max((hull - hull[i]) @ normals[i])) for i in range(len(hull))]
     width = float(np.arcsin(min(1.0, 2.0 * e / max(min(widths), 1e-300))))
-    # psi at a flat edge is measured from that edge, which tilts with the part: both terms, added
-    return ToleranceBounds(tau=direction + orientation, orientation=orientation, width=width)
+    # psi at a flat edge is measured from that edge, which tilts with the part: both terms, added, per
+    # end of every real flat edge (a vertex's own turn, the edge's own tilt)
+    knots = []
+    if not part.curved:
+        turn = np.arcsin(np.minimum(1.0, (e + ec) / r))
+        for i in range(len(hull)):
+            j = (i + 1) % len(hull)
+            tilt, tb = edge_tilt[i], max(float(turn[i]), float(turn[j]), edge_turn.get(i, 0.0))
+            for v in (hull[i], hull[j]):
+                w = com - v
+                psi = math.atan2(edges[i, 0] * w[1] - edges[i, 1] * w[0], edges[i, 0] * w[0] + edges[i, 1] * w[1])
+                knots.append((float(psi), float(tb + tilt)))
+    tau = max([direction + orientation] if part.curved or not knots else [s for _, s in knots] + [direction])
+    return ToleranceBounds(tau=float(tau), orientation=orientation, width=width, direction=direction,
+                           knots=tuple(knots))
 
 
 def random_member(part: Part, tolerance: Tolerance, rng) -> Part:

@@ -256,23 +256,23 @@ def tau_functions(vote: VoteCurve, t0: float, t1: float, index: int, bounds=None
     blocked intervals are the orientations the breakpoints sweep, with each
     push function's breakpoints (see :func:`blocked_regions`). For a
     tolerance class (``bounds``, :class:`~feederplan.geometry.tolerance.ToleranceBounds`)
-    tau runs ``bounds.tau`` further on both sides and every blocked interval
-    grows by twice ``bounds.orientation`` (a stable orientation and a corner's
-    breakpoint each move that far).
+    tau runs ``bounds.slack(t0, t1)`` further on both sides and every blocked interval
+    grows by ``bounds.orientation`` (how far a part of the class rests off the
+    planned rest it entered the step from: :meth:`FeederModel.margin_floor`).
 
     Raises
     ------
     NotProved
         When some tau of the range has no stable orientation (the part rolls).
     """
-    slack = 0.0 if bounds is None else bounds.tau
+    slack = 0.0 if bounds is None else bounds.slack(t0, t1)
     ts = tau_set(vote, t0 - slack, t1 + slack, ends=slack == 0, at=0.5 * (t0 + t1))
     if ts.rolls:
         raise NotProved(f"not proved: step {index + 1} has no stable orientation "
                         "for some friction value (the part rolls)")
     bl = blocked_regions(vote, ts.lo, ts.hi)
     b = np.concatenate([np.asarray(p.breakpoints) for p in ts.reps])
-    grow = 0.0 if bounds is None else 2.0 * bounds.orientation * (1.0 - CLASS_MARGIN_SLACK)
+    grow = 0.0 if bounds is None else bounds.orientation * (1.0 - CLASS_MARGIN_SLACK)
     return ts.reps, (np.concatenate([bl[0], b]) - grow, np.concatenate([bl[1], b]) + grow)
 
 

@@ -459,9 +459,10 @@ class _Front:
         return self.W[k], self.who[k]
 
 
-def _chain(front: _Front, margin: float, target: float, limit: Optional[int]):
-    """A_1.. until A_k >= target (returns k), a fixed point or ``limit`` steps."""
-    A = [0.0]
+def _chain(front: _Front, margin: float, target: float, limit: Optional[int], final_span: float = 0.0):
+    """A_1.. until A_k >= target (returns k), a fixed point or ``limit`` steps; A_0 is ``final_span``
+    (the arc the plan may end in: a point, unless told otherwise)."""
+    A = [float(final_span)]
     while True:
         if target <= A[-1] + SPAN_TOL:
             return len(A) - 1, A
@@ -535,7 +536,7 @@ def free_length(maps: Sequence[StepMap], *, min_margin: float = 0.0) -> PlanLeng
 
 def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None, *,
               min_margin: float = 0.0, max_length: Optional[int] = None,
-              lengths_only: bool = False):
+              lengths_only: bool = False, final_span: float = 0.0):
     """The shortest plan of freely rotated actions, with the largest smallest margin.
 
     Parameters
@@ -552,6 +553,10 @@ def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None
     lengths_only : bool
         Skip the margin search and return only the length
         (:class:`PlanLength`; :func:`free_length` says it shorter).
+    final_span : float
+        The plan may end in an arc this wide (radians) rather than one
+        orientation: the chain starts at A_0 = ``final_span``. For several
+        parts planned at once, whose copies of one rest lie that close.
 
     Returns
     -------
@@ -589,7 +594,7 @@ def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None
     floor = max(float(min_margin), MARGIN_EPS)
 
     def length_at(m, limit):
-        k, A = _chain(front, m, L1, limit)
+        k, A = _chain(front, m, L1, limit, final_span)
         return (None if k is None else k + 1), A
 
     n, A = length_at(floor, None)
@@ -631,7 +636,7 @@ def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None
         alpha = float(np.mod(sm.lo[i] + margin - x0, period))
         X = sm.image(X + alpha)
         steps.append(FreeStep(alpha, sm.label, float(margin), X))
-    if len(X) != 1:
+    if len(X) != 1 and span_of(X, period)[1] > final_span + SPAN_TOL:
         raise InternalError("the arc plan does not end in one orientation")
     margin = min((s.margin for s in steps[1:]), default=np.inf)
     return FreePlan(steps=tuple(steps), margin=float(margin), chain=tuple(A[1:]))

@@ -78,8 +78,8 @@ def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: 
                 grow: float = 0.0) -> dict:
     """The left and right fences' step maps and offset intervals.
 
-    ``slack`` (radians) widens each side's tau interval, as for free pushes
-    (:func:`feederplan.planning.push.push_actions`).
+    ``slack`` (radians, or a function of the tau interval) widens each side's
+    tau interval, as for free pushes (:func:`feederplan.planning.push.push_actions`).
 
     Examples
     --------
@@ -94,7 +94,8 @@ def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: 
     out = {}
     for side, O in (("left", (np.pi - bhi, np.pi - blo)), ("right", (blo, bhi))):
         t0, t1 = fence_taus(side, friction)
-        ts = tau_set(vote, t0 - slack, t1 + slack, ends=slack == 0, at=0.5 * (t0 + t1))
+        sl = slack(t0, t1) if callable(slack) else slack
+        ts = tau_set(vote, t0 - sl, t1 + sl, ends=sl == 0, at=0.5 * (t0 + t1))
         m = tau_map(vote, period, ts, label=side, grow=grow)
         out[side] = FenceSide(side, m, (float(O[0]), float(O[1])), ts.lo, ts.hi)
     return out
@@ -434,7 +435,7 @@ class ConveyorModel(FeederModel):
                           exits=tail_exits(spec)).length
 
     def _sides(self, part, vote, friction, spec, bounds):
-        return fence_sides(vote, part.period, friction, spec.beta_range, 0.0 if bounds is None else bounds.tau,
+        return fence_sides(vote, part.period, friction, spec.beta_range, 0.0 if bounds is None else bounds.slack,
                            self.margin_floor(bounds))
 
     def bitmap_step(self, part, action, friction, spec):

@@ -121,7 +121,8 @@ def _grasp_functions(part, vote, tau: float, sqs, bounds) -> list:
     if bounds is None or bounds.exact:
         taus = [tau]
     else:
-        taus = tau_cells(tau - bounds.tau, tau + bounds.tau, vote_extrema(vote), include_ends=True)
+        sl = bounds.slack(tau)
+        taus = tau_cells(tau - sl, tau + sl, vote_extrema(vote), include_ends=True)
     fs = [push_grasp_function(part, float(t), vote, squeeze=sq) for t in taus for sq in sqs]
     if any(f.rolls or len(f.stable) == 0 for f in fs):
         return []
@@ -169,12 +170,12 @@ def jaw_actions(part, vote: VoteCurve, friction: Friction, spec, model: str, bou
             blocked = (b - grow, b + grow)
         m = step_map(sqs, jaw_period(part), blocked, label=JawAction("squeeze"), merge=grow)
         return [] if m is None else [replace(m, across=True) if bounds is not None else m]
-    slack = 0.0 if bounds is None else bounds.tau
     out = []
     for m in push_actions(vote, part.period, friction, spec):
         a = m.label
         if a.tau_lo != a.tau_hi:
             continue                 # a push-grasp needs one push function (a friction-proof push)
+        slack = 0.0 if bounds is None else bounds.slack(a.tau_lo, a.tau_hi)
         fs = _grasp_functions(part, vote, a.tau_lo, sqs, bounds)
         if not fs:
             continue
@@ -284,7 +285,7 @@ class _JawModel(FeederModel):
         bp = np.concatenate([np.asarray(f.breakpoints) for f in fs])
         lo = hi = bp
         if step.action != "squeeze" and len(fs) > 1:
-            sweep = blocked_regions(vote, t0 - bounds.tau, t0 + bounds.tau)
+            sweep = blocked_regions(vote, t0 - bounds.slack(t0), t0 + bounds.slack(t0))
             lo, hi = np.concatenate([sweep[0], bp]), np.concatenate([sweep[1], bp])
         grow = self.margin_floor(bounds) * (1.0 - CLASS_MARGIN_SLACK)
         return tuple(fs), (lo - grow, hi + grow)

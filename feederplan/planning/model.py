@@ -210,16 +210,19 @@ class FeederModel(abc.ABC):
         """The length of the shortest plan (no margin search; raises NoPlanError)."""
 
     def margin_floor(self, bounds) -> float:
-        """How far (radians) a tolerance class's funnel boundaries may lie from a step's own.
+        """How far (radians) a tolerance class's parts may enter a step off the planned orientations.
 
-        The orientations before a step are stable orientations of the step
-        before, which move by up to ``bounds.orientation``; the step's
-        breakpoints at corners move as far (those on a vertex's piece of psi
-        are covered by the wider tau): twice the orientation bound. Every
-        blocked interval of the step's map grows by it, so a plan's margins
-        are what is left beyond the class.
+        The orientations before a step are rests of the step before, and a
+        part of the class rests on its own copy of the edge, turned by up to
+        ``bounds.orientation``: every blocked interval of the step's map grows
+        by that. The step's own funnel boundaries need no more: a part's
+        divergent boundaries lie in the sweep of the widened tau interval
+        (``bounds.tau`` covers the contact's turn and the edge's tilt), and
+        its rests are the drawing's possible rests, each turned by its edge's
+        tilt (docs/tolerance.md). A plan's margins are what is left beyond the
+        class.
         """
-        return 0.0 if bounds is None else 2.0 * bounds.orientation
+        return 0.0 if bounds is None else float(bounds.orientation)
 
     def indistinct(self, bounds) -> float:
         """Rests closer than this (radians) are one for a tolerance class (the proof merges them as the

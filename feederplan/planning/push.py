@@ -128,10 +128,11 @@ def push_actions(vote: VoteCurve, period: float, friction: Friction, spec, slack
                  grow: float = 0.0) -> list:
     """The step maps of the free pushes worth trying, largest direction margin first.
 
-    ``slack`` (radians) widens every push's tau interval on both sides: the
-    parts of a tolerance class push as if tau were that far off
-    (:class:`~feederplan.geometry.tolerance.ToleranceBounds`); it comes off
-    the direction margin. ``grow`` widens every blocked interval
+    ``slack`` (radians, or a function of the tau interval giving them:
+    :meth:`~feederplan.geometry.tolerance.ToleranceBounds.slack`) widens every
+    push's tau interval on both sides: the parts of a tolerance class push as
+    if tau were that far off; it comes off the direction margin. ``grow``
+    widens every blocked interval
     (:func:`~feederplan.planning.actions.tau_map`).
 
     Examples
@@ -156,14 +157,16 @@ def push_actions(vote: VoteCurve, period: float, friction: Friction, spec, slack
             grid = 0.5 * np.pi + k * CURVED_TAU_STEP
             taus = sorted(set(taus) | {float(t) for t in grid if fp_lo < t < fp_hi})
         for t in taus:
-            dm = max(float(np.min(np.abs(ext - t))) - slack, 0.0) if len(ext) else np.inf
-            ts = tau_set(vote, t - slack, t + slack, ends=slack == 0, at=t)
+            sl = slack(t, t) if callable(slack) else slack
+            dm = max(float(np.min(np.abs(ext - t))) - sl, 0.0) if len(ext) else np.inf
+            ts = tau_set(vote, t - sl, t + sl, ends=sl == 0, at=t)
             out.append((dm, PushAction(float(t), ts.lo, ts.hi, dm), ts))
     else:
         d = dhi if dhi < 0.5 * np.pi - tl else dlo
         t_a = float(effective_direction(d, tl))
         t_b = float(effective_direction(d, th))
-        ts = tau_set(vote, min(t_a, t_b) - slack, max(t_a, t_b) + slack, ends=slack == 0)
+        sl = slack(min(t_a, t_b), max(t_a, t_b)) if callable(slack) else slack
+        ts = tau_set(vote, min(t_a, t_b) - sl, max(t_a, t_b) + sl, ends=sl == 0)
         dm = 0.0 if len(ext) else np.inf
         out.append((dm, PushAction(float(d), ts.lo, ts.hi, dm), ts))
     out.sort(key=lambda r: -r[0])
@@ -201,7 +204,7 @@ class PushModel(FeederModel):
               "delta: push direction (deg; see the README, Conventions)")
 
     def _maps(self, part, vote, friction, spec, bounds=None):
-        maps = push_actions(vote, part.period, friction, spec, slack=0.0 if bounds is None else bounds.tau,
+        maps = push_actions(vote, part.period, friction, spec, slack=0.0 if bounds is None else bounds.slack,
                             grow=self.margin_floor(bounds))
         if not maps:
             raise NoPlanError(ROLLS, reason="rolls")

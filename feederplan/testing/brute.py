@@ -228,11 +228,13 @@ def simulate_plan(hull, com, model, steps, mu, phi0, *, step=DEFAULT_STEP):
     theta = float(np.arctan(mu))
     x = np.array(np.asarray(phi0, dtype=float), copy=True).ravel()
     ok = np.ones(x.shape, dtype=bool)
-    if model not in ("push", "conveyor"):
+    #: the plan file's model names this brute force reads: is each step a conveyor fence?
+    fences = {"push": False, "conveyor": True}.get(model)
+    if fences is None:
         raise ValueError(f"model: expected 'push' or 'conveyor', got {model!r}")
     phi = x
     for st in steps:
-        if model == "push":
+        if not fences:
             alpha = np.radians(float(st["alpha_deg"]))
             tau = effective_tau(np.radians(float(st["delta_deg"])), mu)
             rel = x + alpha
@@ -254,7 +256,7 @@ def simulate_plan(hull, com, model, steps, mu, phi0, *, step=DEFAULT_STEP):
         res, rolled = rest_orientation(hull, com, _wrap(rel[live]), tau, step=step)
         phi[live] = res
         ok[live[rolled]] = False
-        if model == "conveyor" and st.get("tail"):
+        if fences and st.get("tail"):
             # a curved tail turns the part, resting edge on it, towards the belt's motion until the
             # edge runs at TAIL_END_DEG to the belt; leaving, it turns by up to TAIL_END_DEG more:
             # the middle of that is the world frame 180 - TAIL_END_DEG / 2 (left) or TAIL_END_DEG / 2
