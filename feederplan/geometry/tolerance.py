@@ -152,6 +152,10 @@ class ToleranceBounds:
         psi takes there (where the PSD's topology changes when tau crosses
         it) and how far it may move for the class (that end's turn and the
         edge's own tilt).
+    flats : tuple of (float, float)
+        (phi, tilt) of every hull edge: the orientation at which it lies flat
+        on a fence and how far a part of the class rests off it (the edge's
+        own tilt, :meth:`pad_at`).
     """
 
     tau: float = 0.0
@@ -159,6 +163,26 @@ class ToleranceBounds:
     width: float = 0.0
     direction: float = 0.0
     knots: tuple = ()
+    flats: tuple = ()
+
+    def pad_at(self, x, period: float) -> np.ndarray:
+        """How far (radians) a part of the class rests off each of the rests ``x`` (modulo ``period``):
+        the tilt of the edge lying flat there, or :attr:`orientation` for an orientation no edge
+        lies flat at.
+
+        Examples
+        --------
+        >>> b = ToleranceBounds(orientation=0.1, flats=((0.0, 0.02), (np.pi / 2, 0.1)))
+        >>> b.pad_at([0.0, np.pi / 2, 1.0], 2 * np.pi).tolist()
+        [0.02, 0.1, 0.1]
+        """
+        x = np.asarray(x, dtype=float)
+        if not self.flats:
+            return np.full(x.shape, float(self.orientation))
+        phi, tilt = (np.asarray(v, dtype=float) for v in zip(*self.flats))
+        d = np.abs(np.mod(x[..., None] - phi + 0.5 * period, period) - 0.5 * period)
+        near = d <= 1e-7
+        return np.where(near.any(axis=-1), np.max(np.where(near, tilt, 0.0), axis=-1), float(self.orientation))
 
     @property
     def exact(self) -> bool:
@@ -476,8 +500,11 @@ def tolerance_bounds(tp: TolerantPart) -> ToleranceBounds:
                 psi = math.atan2(edges[i, 0] * w[1] - edges[i, 1] * w[0], edges[i, 0] * w[0] + edges[i, 1] * w[1])
                 knots.append((float(psi), float(tb + tilt)))
     tau = max([direction + orientation] if part.curved or not knots else [s for _, s in knots] + [direction])
+    flats = () if part.curved else tuple(
+        (float(np.mod(-math.atan2(edges[i, 1], edges[i, 0]), 2.0 * np.pi)), float(edge_tilt[i]))
+        for i in range(len(hull)))
     return ToleranceBounds(tau=float(tau), orientation=orientation, width=width, direction=direction,
-                           knots=tuple(knots))
+                           knots=tuple(knots), flats=flats)
 
 
 def random_member(part: Part, tolerance: Tolerance, rng) -> Part:

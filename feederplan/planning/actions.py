@@ -216,21 +216,25 @@ def _blocked_regions(vote: VoteCurve, t0: float, t1: float):
     return (np.concatenate([r0, vote.phi[j]]), np.concatenate([r1, vote.phi[j]]))
 
 
-def tau_map(vote: VoteCurve, period: float, ts: TauSet, label=None, grow: float = 0.0) -> StepMap | None:
+def tau_map(vote: VoteCurve, period: float, ts: TauSet, label=None, grow: float = 0.0,
+            pads=None) -> StepMap | None:
     """The step map of an action whose tau runs over ``ts`` (None if it may roll the part).
 
     ``grow`` (radians) widens every blocked interval on both sides: for a
-    tolerance class, how far its stable orientations and corner breakpoints
-    may move together (:meth:`FeederModel.margin_floor`); the map is then
-    one of the class (``across``).
+    tolerance class, how far its parts may enter the step off the planned
+    orientations (:meth:`FeederModel.margin_floor`); the map is then one of
+    the class (``across``). ``pads`` (a :class:`~feederplan.geometry.tolerance.ToleranceBounds`)
+    instead gives each rest its own pad, how far a part of the class rests
+    off it (:attr:`StepMap.pads`): the free pushes carry their parts' offsets
+    so, rest by rest, rather than as one growth of every boundary.
     """
     if ts.rolls:
         return None
-    return _tau_map(vote, float(period), ts.lo, ts.hi, ts.reps, label, float(grow))
+    return _tau_map(vote, float(period), ts.lo, ts.hi, ts.reps, label, float(grow), pads)
 
 
 @lru_cache(maxsize=PUSH_FUNCTION_CACHE)
-def _tau_map(vote: VoteCurve, period: float, lo: float, hi: float, reps: tuple, label, grow: float):
+def _tau_map(vote: VoteCurve, period: float, lo: float, hi: float, reps: tuple, label, grow: float, pads=None):
     """:func:`tau_map`, once per vote curve, tau interval, push functions, label and growth.
 
     A friction sweep meets the same action at many friction values (a
@@ -239,17 +243,19 @@ def _tau_map(vote: VoteCurve, period: float, lo: float, hi: float, reps: tuple, 
     """
     ts = TauSet(lo, hi, reps)
     blocked = None
-    if ts.hi > ts.lo or len(ts.reps) > 1 or grow > 0:
+    if ts.hi > ts.lo or len(ts.reps) > 1 or grow > 0 or pads is not None:
         blocked = blocked_regions(vote, ts.lo, ts.hi)
         b = np.concatenate([np.asarray(p.breakpoints) for p in ts.reps])
         blocked = (np.concatenate([blocked[0], b]) - grow, np.concatenate([blocked[1], b]) + grow)
     # distinct stable orientations stay distinct, however close: a part of the class rests near the one
     # it reaches, so snapping it onto a neighbour would move it by more than the class allows
     m = step_map(ts.reps, period, blocked, label=label)
+    if m is not None and pads is not None:
+        return replace(m, across=True, pads=pads.pad_at(m.values, period))
     return m if m is None or grow == 0 else replace(m, across=True)
 
 
-def tau_functions(vote: VoteCurve, t0: float, t1: float, index: int, bounds=None) -> tuple:
+def tau_functions(vote: VoteCurve, t0: float, t1: float, index: int, bounds=None, grow=None) -> tuple:
     """(push functions, blocked) of a push whose tau runs over [t0, t1], for the exact proof.
 
     The push functions are one per topology cell of tau (and its ends); the
@@ -257,8 +263,8 @@ def tau_functions(vote: VoteCurve, t0: float, t1: float, index: int, bounds=None
     push function's breakpoints (see :func:`blocked_regions`). For a
     tolerance class (``bounds``, :class:`~feederplan.geometry.tolerance.ToleranceBounds`)
     tau runs ``bounds.slack(t0, t1)`` further on both sides and every blocked interval
-    grows by ``bounds.orientation`` (how far a part of the class rests off the
-    planned rest it entered the step from: :meth:`FeederModel.margin_floor`).
+    grows by ``grow`` (default ``bounds.orientation``: how far a part of the class
+    rests off the planned rest it entered the step from, :meth:`FeederModel.margin_floor`).
 
     Raises
     ------
@@ -272,7 +278,10 @@ def tau_functions(vote: VoteCurve, t0: float, t1: float, index: int, bounds=None
                         "for some friction value (the part rolls)")
     bl = blocked_regions(vote, ts.lo, ts.hi)
     b = np.concatenate([np.asarray(p.breakpoints) for p in ts.reps])
-    grow = 0.0 if bounds is None else bounds.orientation * (1.0 - CLASS_MARGIN_SLACK)
+    if bounds is None:
+        grow = 0.0
+    else:
+        grow = (bounds.orientation if grow is None else grow) * (1.0 - CLASS_MARGIN_SLACK)
     return ts.reps, (np.concatenate([bl[0], b]) - grow, np.concatenate([bl[1], b]) + grow)
 
 

@@ -158,6 +158,11 @@ class StepMap:
         contact had its own representative: a point may end at any outcome
         between the lowest and the highest of its cell's (the runs' spans
         are that already).
+    pads : ndarray or None
+        For a tolerance class, how far (radians) a part may rest off each of
+        :attr:`values` (its own copy of the edge is turned): the arc a step
+        leaves the part in is its outcomes' arc widened by their pads, and
+        the next step must hold that (:meth:`padded_runs`). None: no pads.
     """
 
     period: float
@@ -167,6 +172,32 @@ class StepMap:
     values: np.ndarray
     label: Any = None
     across: bool = False
+    pads: Optional[np.ndarray] = None
+
+    def pad_of(self, x) -> np.ndarray:
+        """The pads (radians) of the orientations ``x``, outcomes of this map (0 without pads)."""
+        x = np.asarray(x, float)
+        if self.pads is None or len(self.values) == 0:
+            return np.zeros(x.shape)
+        P = self.period
+        d = np.abs(np.mod(x[..., None] - self.values + 0.5 * P, P) - 0.5 * P)
+        return self.pads[np.argmin(d, axis=-1)]
+
+    def padded(self, x) -> tuple:
+        """(start, span) of the arc of the orientations ``x`` (outcomes of this map), each widened by
+        its pad: where the parts of a class that rest at ``x`` lie."""
+        x0, L = span_of(x, self.period)
+        if self.pads is None:
+            return x0, L
+        rel = np.mod(np.asarray(x, float) - x0, self.period)
+        p = self.pad_of(x)
+        lo, hi = float(np.min(rel - p)), float(np.max(rel + p))
+        return x0 + lo, hi - lo
+
+    @property
+    def first_span_padded(self) -> float:
+        """:attr:`first_span` with the pads: the arc every orientation's parts end in."""
+        return self.padded(self.values)[1] if self.pads is not None else self.first_span
 
     @property
     def n_cells(self) -> int:
@@ -205,9 +236,49 @@ class StepMap:
         j = i + np.tile(np.arange(K), K)
         hi2 = np.concatenate([self.hi, self.hi + P])
         W = hi2[j] - self.lo[i]
-        _, S = cover(self.lifted(i), self.lifted(j), P)
+        start, S = cover(self.lifted(i), self.lifted(j), P)
         ok = S < P - SPAN_TOL
+        self.__dict__["_starts"] = start[ok]
         return W[ok], S[ok], i[ok], j[ok]
+
+    def padded_runs(self):
+        """:meth:`runs` with each image span widened by the largest pad of the outcomes in it (on both
+        sides): the arc the parts of a class may be in after the run. The same as :meth:`runs`
+        without pads."""
+        W, S, i, j = self.runs()
+        if self.pads is None or len(S) == 0:
+            return W, S, i, j
+        hit = self.__dict__.get("_padded")
+        if hit is None:
+            start = self.__dict__["_starts"]
+            P = self.period
+            v = np.sort(np.mod(self.values, P))
+            order = np.argsort(np.mod(self.values, P))
+            pv = np.asarray(self.pads, float)[order]
+            n = len(v)
+            v3 = np.concatenate([v - P, v, v + P, v + 2 * P])
+            p3 = np.tile(pv, 4)
+            a = np.searchsorted(v3, np.mod(start, P) - SPAN_TOL, side="left")
+            b = np.searchsorted(v3, np.mod(start, P) + S + SPAN_TOL, side="right")
+            # the largest pad in each [a, b): a sparse table of maxima over the tiled pads
+            table = [p3]
+            k = 1
+            while 2 * k <= len(p3):
+                prev = table[-1]
+                table.append(np.maximum(prev[:-k], prev[k:]))
+                k *= 2
+            length = np.maximum(b - a, 1)
+            lev = np.floor(np.log2(length)).astype(int)
+            width = 1 << lev
+            m = np.zeros(len(S))
+            for L in np.unique(lev):
+                sel = lev == L
+                t = table[L]
+                m[sel] = np.maximum(t[np.minimum(a[sel], len(t) - 1)],
+                                    t[np.minimum(b[sel] - width[sel], len(t) - 1)])
+            m = np.where(b > a, m, 0.0) if n else np.zeros(len(S))
+            hit = self.__dict__["_padded"] = (W, S + 2.0 * m, i, j)
+        return hit
 
     def image(self, x) -> np.ndarray:
         """Every possible outcome (modulo the period) of the orientations ``x``.
@@ -241,6 +312,44 @@ class StepMap:
                 out.append(lifts[(lifts >= a - SPAN_TOL) & (lifts <= b + SPAN_TOL)])
         allv = np.mod(np.concatenate(out), P)
         return _distinct(allv, P)
+
+
+def image_arcs(m: "StepMap", a, b) -> np.ndarray:
+    """Every possible outcome (modulo the period) of the arcs [a_k, b_k] (lifted, b_k >= a_k) under ``m``.
+
+    The map is monotone, so an arc ends between its low end's lowest outcome and its high end's
+    highest (an end in a blocked interval: the cell before's, the cell after's); every outcome value
+    in between is taken, as for a tolerance class's map (:attr:`StepMap.across`). A point is the arc
+    [x, x].
+
+    Examples
+    --------
+    >>> from feederplan.geometry.part import make_part
+    >>> from feederplan.mechanics.vote import vote_curve
+    >>> from feederplan.mechanics.funnels import push_function
+    >>> m = step_map([push_function(vote_curve(make_part([[0, 0], [2, 0], [2, 1], [0, 1]])), np.pi / 2)], np.pi)
+    >>> np.degrees(image_arcs(m, [0.1], [0.2])).round(6).tolist(), np.degrees(image_arcs(m, [1.0], [1.2])).tolist()
+    ([0.0], [0.0, 90.0])
+    """
+    P = m.period
+    K = m.n_cells
+    lo2 = np.concatenate([m.lo - P, m.lo, m.lo + P])
+    hi2 = np.concatenate([m.hi - P, m.hi, m.hi + P])
+    a = np.asarray(a, float).ravel()
+    b = np.asarray(b, float).ravel()
+    out = []
+    v = m.values
+    for x, y in zip(a.tolist(), b.tolist()):
+        base = P * np.floor(x / P)
+        xs, ys = x - base, y - base
+        ca = int(np.searchsorted(lo2, xs, side="right")) - 1     # the cell at or before each end
+        cb = int(np.searchsorted(lo2, ys, side="right")) - 1     # (ys < 2 P: arcs are short)
+        lo_out = float(m.lifted(ca - K).min()) + base
+        after = cb if ys < hi2[cb] else cb + 1
+        hi_out = float(m.lifted(after - K).max()) + base
+        lifts = np.concatenate([v + P * r for r in range(int(np.floor(lo_out / P)) - 1, int(np.ceil(hi_out / P)) + 2)])
+        out.append(lifts[(lifts >= lo_out - SPAN_TOL) & (lifts <= hi_out + SPAN_TOL)])
+    return _distinct(np.mod(np.concatenate(out), P), P) if out else np.zeros(0)
 
 
 def cover(a, b, period: float):
@@ -431,12 +540,13 @@ class FreePlan:
 
 
 class _Front:
-    """The runs of every action as a Pareto front: widest W for an image span <= S."""
+    """The runs of every action as a Pareto front: widest W for an image span <= S (with the pads of
+    a tolerance class's rests, :meth:`StepMap.padded_runs`, when ``padded``)."""
 
-    def __init__(self, maps):
+    def __init__(self, maps, padded: bool = False):
         Ws, Ss, who = [], [], []
         for k, m in enumerate(maps):
-            W, S, i, j = m.runs()
+            W, S, i, j = m.padded_runs() if padded else m.runs()
             Ws.append(W)
             Ss.append(S)
             who.append(np.column_stack([np.full(len(W), k), i, j]))
@@ -459,16 +569,18 @@ class _Front:
         return self.W[k], self.who[k]
 
 
-def _chain(front: _Front, margin: float, target: float, limit: Optional[int], final_span: float = 0.0):
+def _chain(front: _Front, margin: float, target: float, limit: Optional[int], final_span: float = 0.0,
+           last: Optional[_Front] = None):
     """A_1.. until A_k >= target (returns k), a fixed point or ``limit`` steps; A_0 is ``final_span``
-    (the arc the plan may end in: a point, unless told otherwise)."""
+    (the arc the plan may end in: a point, unless told otherwise). ``last`` is the front of the last
+    step (whose image is the final orientation, with no pad), ``front`` that of the steps before."""
     A = [float(final_span)]
     while True:
         if target <= A[-1] + SPAN_TOL:
             return len(A) - 1, A
         if limit is not None and len(A) - 1 >= limit:
             return None, A
-        w = front.widest(A[-1])
+        w = (last if last is not None and len(A) == 1 else front).widest(A[-1])
         nxt = -np.inf if w is None else w[0] - 2.0 * margin
         if nxt <= A[-1] + SPAN_TOL:
             return None, A          # the chain has stopped growing: it never grows again
@@ -588,13 +700,19 @@ def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None
     if not first:
         raise NoPlanError("no admissible action has a stable orientation", reason="rolls")
     period = first[0].period
-    front = _Front(maps)
-    spans = [m.first_span for m in first]
+    padded = any(m.pads is not None for m in maps + first)
+    last = _Front(maps)
+    front = _Front(maps, padded=True) if padded else last
+    raw = [m.first_span for m in first]
+    spans = [m.first_span_padded for m in first]    # what a step after the first must hold
     L1 = min(spans)
     floor = max(float(min_margin), MARGIN_EPS)
+    one = min(raw) <= final_span + SPAN_TOL          # one step orients the part (its rest needs no pad)
 
     def length_at(m, limit):
-        k, A = _chain(front, m, L1, limit, final_span)
+        if one:
+            return 1, [float(final_span)]
+        k, A = _chain(front, m, L1, limit, final_span, last)
         return (None if k is None else k + 1), A
 
     n, A = length_at(floor, None)
@@ -625,16 +743,22 @@ def free_plan(maps: Sequence[StepMap], first: Optional[Sequence[StepMap]] = None
     m = good
     _, A = length_at(m, n - 1)
     # build forward: the first action that fits, in the caller's order of preference
-    f1 = next(k for k, s in enumerate(spans) if s <= A[n - 1] + SPAN_TOL)
+    f1 = next(k for k, s in enumerate(raw if n == 1 else spans) if s <= A[n - 1] + SPAN_TOL)
     X = first[f1].values
+    made = first[f1]                # the map whose outcomes X are (their pads)
     steps = [FreeStep(0.0, first[f1].label, np.inf, X)]
     for t in range(1, n):
-        x0, L = span_of(X, period)
-        W, (k, i, j) = front.widest(A[n - 1 - t])
+        x0, L = made.padded(X)
+        W, (k, i, j) = (last if t == n - 1 else front).widest(A[n - 1 - t])
         sm = maps[k]
         margin = 0.5 * (W - L)
         alpha = float(np.mod(sm.lo[i] + margin - x0, period))
-        X = sm.image(X + alpha)
+        if made.pads is None:
+            X = sm.image(X + alpha)
+        else:                       # the parts of the class rest within their pads of X
+            p = made.pad_of(X)
+            X = image_arcs(sm, X + alpha - p, X + alpha + p)
+        made = sm
         steps.append(FreeStep(alpha, sm.label, float(margin), X))
     if len(X) != 1 and span_of(X, period)[1] > final_span + SPAN_TOL:
         raise InternalError("the arc plan does not end in one orientation")

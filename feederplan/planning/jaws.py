@@ -235,7 +235,7 @@ class _JawModel(FeederModel):
         """Nearly parallel edges flush on either jaw are one rest for the class (:func:`_squeezes`)."""
         return self.margin_floor(bounds)
 
-    def final_spread(self, bounds):
+    def final_spread(self, bounds, final=None, period=None):
         """A squeeze's rests closer than its class can tell apart are one (:func:`_squeezes`): the part
         may end at any of them, each turned by its own edge's bound."""
         return self.margin_floor(bounds)

@@ -224,19 +224,25 @@ class FeederModel(abc.ABC):
         """
         return 0.0 if bounds is None else float(bounds.orientation)
 
+    def rest_pads(self, bounds):
+        """The tolerance bounds whose per-rest offsets (:meth:`~feederplan.geometry.tolerance.ToleranceBounds.pad_at`)
+        the model's maps carry (:attr:`~feederplan.planning.arcs.StepMap.pads`), or None: the model grows
+        its blocked intervals by :meth:`margin_floor` instead."""
+        return None
+
     def indistinct(self, bounds) -> float:
         """Rests closer than this (radians) are one for a tolerance class (the proof merges them as the
         model's step maps do); 0: the free pushes and fences keep every rest apart."""
         return 0.0
 
-    def final_spread(self, bounds) -> float:
-        """How far (radians) a part of a tolerance class may end from the plan's final orientation.
+    def final_spread(self, bounds, final: float, period: float) -> float:
+        """How far (radians) a part of a tolerance class may end from the plan's final orientation ``final``.
 
         It rests on its own copy of the final edge, which has turned by up to
-        the orientation bound (a vertex it may have on its hull that the
-        drawing does not included: :func:`~feederplan.geometry.tolerance.tolerance_bounds`).
+        that edge's tilt (a vertex it may have on its hull that the drawing
+        does not included: :meth:`~feederplan.geometry.tolerance.ToleranceBounds.pad_at`).
         """
-        return 0.0 if bounds is None else float(bounds.orientation)
+        return 0.0 if bounds is None else float(bounds.pad_at([final], period)[0])
 
     def bitmap_step(self, part, action, friction, spec):
         """A step of the bitmap planner's plan from its (shift, direction or side) pair."""

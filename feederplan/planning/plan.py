@@ -154,7 +154,7 @@ class Plan:
         final.update(model.final_extras(self))
         final["modulo_deg"] = deg(self.period)
         if self.tolerance is not None:      # the parts of the class rest on their own, turned, final edge
-            final["within_deg"] = deg(model.final_spread(self.tolerance.bounds))
+            final["within_deg"] = deg(model.final_spread(self.tolerance.bounds, self.final, self.period))
         out = {
             "part": self.part.name,
             "units": self.part.units,

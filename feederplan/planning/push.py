@@ -125,14 +125,14 @@ class PushStep:
 
 
 def push_actions(vote: VoteCurve, period: float, friction: Friction, spec, slack: float = 0.0,
-                 grow: float = 0.0) -> list:
+                 grow: float = 0.0, pads=None) -> list:
     """The step maps of the free pushes worth trying, largest direction margin first.
 
     ``slack`` (radians, or a function of the tau interval giving them:
     :meth:`~feederplan.geometry.tolerance.ToleranceBounds.slack`) widens every
     push's tau interval on both sides: the parts of a tolerance class push as
     if tau were that far off; it comes off the direction margin. ``grow``
-    widens every blocked interval
+    widens every blocked interval, ``pads`` gives every rest its own
     (:func:`~feederplan.planning.actions.tau_map`).
 
     Examples
@@ -170,7 +170,7 @@ def push_actions(vote: VoteCurve, period: float, friction: Friction, spec, slack
         dm = 0.0 if len(ext) else np.inf
         out.append((dm, PushAction(float(d), ts.lo, ts.hi, dm), ts))
     out.sort(key=lambda r: -r[0])
-    maps = [tau_map(vote, period, ts, label=a, grow=grow) for _, a, ts in out]
+    maps = [tau_map(vote, period, ts, label=a, grow=grow, pads=pads) for _, a, ts in out]
     return [m for m in maps if m is not None]
 
 
@@ -205,7 +205,7 @@ class PushModel(FeederModel):
 
     def _maps(self, part, vote, friction, spec, bounds=None):
         maps = push_actions(vote, part.period, friction, spec, slack=0.0 if bounds is None else bounds.slack,
-                            grow=self.margin_floor(bounds))
+                            pads=self.rest_pads(bounds))
         if not maps:
             raise NoPlanError(ROLLS, reason="rolls")
         return maps
@@ -235,7 +235,15 @@ class PushModel(FeederModel):
         return cached_push_function(vote, float(effective_direction(step.delta, math.atan(mu))))
 
     def step_functions(self, part, vote, step, friction, index=0, bounds=None):
-        return tau_functions(vote, *push_taus(step.delta, friction), index, bounds)
+        return tau_functions(vote, *push_taus(step.delta, friction), index, bounds, grow=self.margin_floor(bounds))
+
+    def margin_floor(self, bounds) -> float:
+        """0: a free push carries each rest's own offset (:meth:`rest_pads`) instead of growing every
+        boundary by the largest."""
+        return 0.0
+
+    def rest_pads(self, bounds):
+        return None if bounds is None or bounds.exact else bounds
 
     def resting(self, part, vote, period, final, step, tol=FINAL_TOL):
         return (*resting_edge(vote, period, final, *step.tau_range, tol), None)

@@ -236,14 +236,16 @@ def _between(reps, a: float, b: float) -> list:
 
 
 def _outcomes(vote: VoteCurve, period: float, reps, blocked, x: np.ndarray, *, across: bool = False,
-              tol: float = ORIENT_TOL) -> np.ndarray:
+              tol: float = ORIENT_TOL, pads=None) -> np.ndarray:
     """Every outcome (modulo period) of the orientations x under the union of ``reps``.
 
     With ``across`` (a tolerance class, whose parts turn as if each contact
     had its own tau) a point may end at any stable orientation of any
     function between the lowest and the highest outcome of all of them
     (every part's push function is monotone, and its outcome lies between
-    those of the extreme taus).
+    those of the extreme taus). With ``pads`` (radians, one per x) a part
+    enters anywhere in [x - pad, x + pad]: it ends between the lowest
+    outcome of the low end and the highest of the high end.
     """
     from .arcs import free_gaps, lifted_outcome
 
@@ -252,6 +254,22 @@ def _outcomes(vote: VoteCurve, period: float, reps, blocked, x: np.ndarray, *, a
     out = []
     lo3 = np.concatenate([lo - period, lo, lo + period])
     hi3 = np.concatenate([hi - period, hi, hi + period])
+
+    def end(v: float, high: bool) -> float:
+        """The lowest (highest) outcome of any function from v, or from the free cell before (after) v."""
+        c = int(np.searchsorted(lo3, v, side="right")) - 1
+        if v >= hi3[c]:                     # in a blocked interval: the cell before, or the one after
+            c = c + 1 if high else c
+            eps = min(1e-9, 0.5 * (hi3[c] - lo3[c]))
+            v = lo3[c] + eps if high else hi3[c] - eps
+        ends = [float(lifted_outcome(p, np.array([v]))[0]) for p in reps]
+        return max(ends) if high else min(ends)
+
+    if pads is not None:
+        for v, p in zip(xs.tolist(), np.asarray(pads, dtype=float).tolist()):
+            out.extend(_between(reps, end(v - p, False), end(v + p, True)))
+        from .actions import unique_orientations
+        return unique_orientations(np.array(out), period, tol=tol)
     for v in xs.tolist():
         c = int(np.searchsorted(lo3, v, side="right")) - 1
         if v < hi3[c]:                       # a free cell: the same outcome for every tau of a cell
@@ -322,6 +340,7 @@ def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
     model = feeder_model(model)
     bounds = None if tolerant is None or tolerant.bounds.exact else tolerant.bounds
     same = ORIENT_TOL if bounds is None else max(ORIENT_TOL, model.indistinct(bounds))
+    padder = None if bounds is None else model.rest_pads(bounds)    # each rest's own offset for the class
     sets = []
     X = None
     previous = None
@@ -333,8 +352,9 @@ def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
         if k == 0:     # from every orientation: the stable orientations of every function
             X = unique_orientations(np.concatenate([np.asarray(p.stable) for p in reps]), period, tol=same)
         else:
+            pads = None if padder is None else padder.pad_at(X, period)
             X = _outcomes(vote, period, reps, blocked, X + model.shift(previous, st), across=bounds is not None,
-                          tol=same)
+                          tol=same, pads=pads)
         sets.append(X)
         previous = st
     d = np.abs(wrap(X - final + 0.5 * period, period) - 0.5 * period)
@@ -344,7 +364,7 @@ def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
         every = f" for every mu in {friction}" if model.uses_friction else ""
         if bounds is not None:
             every += f"{' and' if every else ''} for {tolerant.describe()}"
-        spread = "" if bounds is None else f" +- {np.degrees(model.final_spread(bounds)):.3g}"
+        spread = "" if bounds is None else f" +- {np.degrees(model.final_spread(bounds, final, period)):.3g}"
         return Proof(True, tuple(sets), f"proved: every orientation ends at {np.degrees(final):.6g}{spread} deg "
                      f"(modulo {np.degrees(period):g}){every}, by exact composition "
                      f"of the {len(steps)} step function{'s' if len(steps) != 1 else ''}")
