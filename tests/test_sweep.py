@@ -326,7 +326,9 @@ def test_progress_bar_only_when_asked_or_on_a_terminal():
 
 @pytest.mark.parametrize("argv, match", [
     (["--mu", "1:0:0.1"], r"^--mu: expected LO:HI:STEP with LO <= HI, got '1:0:0.1'$"),
-    (["--mu", "abc"], r"^--mu: expected LO:HI:STEP .*got 'abc'$"),
+    (["--mu", "abc"], r"^--mu: expected LO:HI:STEP or LO:HI .*got 'abc'$"),
+    (["--mu", "0:1:0.1:2"], r"^--mu: expected LO:HI:STEP or LO:HI .*got '0:1:0.1:2'$"),
+    (["--mu", "1:0"], r"^--mu: expected LO:HI:STEP with LO <= HI, got '1:0'$"),
     (["--mu", "0:1:0"], r"^--mu: .*STEP > 0"),
     (["--mu=-1:1:0.1"], r"^--mu: expected friction >= 0"),
     (["--mu", "0:1000:0.0001"], r"^--mu: expected at most 10000 friction values"),
@@ -339,6 +341,25 @@ def test_progress_bar_only_when_asked_or_on_a_terminal():
 def test_bad_flags_name_the_flag(argv, match):
     with pytest.raises(ConfigError, match=match):
         cli_sweep.run(parse([RECT] + argv))
+
+
+def test_mu_lo_hi_is_the_range_in_the_default_step():
+    """``sweep --mu 0:1`` reads as ``solve --mu 0:1`` does, a range: sampled in DEFAULT_MU_STEP."""
+    grid = sw.parse_mu_grid("0:1")
+    assert sw.DEFAULT_MU_STEP == "0.01"
+    assert len(grid) == 101 and grid[0] == 0.0 and grid[-1] == 1.0
+    assert grid.tolist() == sw.parse_mu_grid("0:1:0.01").tolist()
+    args = parse([RECT, "--mu", "0.2:0.25"])
+    assert args.mu == "0.2:0.25"
+    assert sw.parse_mu_grid(args.mu).tolist() == [0.2, 0.21, 0.22, 0.23, 0.24, 0.25]
+
+
+def test_sweep_cli_takes_mu_lo_hi(capsys):
+    from feederplan.cli.main import main
+    code = main(["sweep", RECT, "--mu", "0.3:0.32", "--model", "push", "--json"])
+    out, err = capsys.readouterr()
+    assert code == 0, err
+    assert json.loads(out)["mu_grid"]["values"] == [0.3, 0.31, 0.32]
 
 
 def test_bad_part_file_names_the_file(tmp_path):

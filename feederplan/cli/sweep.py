@@ -28,7 +28,7 @@ from ..planning.feeder import check_min_margin
 from ..readwrite.config import load_part_file
 from ..readwrite.report import write_atomic
 from ..readwrite.sweep_report import sweep_csv, sweep_json, sweep_table
-from ..studies import DEFAULT_MU_GRID, DEFAULT_STARTS, MIN_MARGIN, parse_mu_grid, sweep
+from ..studies import DEFAULT_MU_GRID, DEFAULT_MU_STEP, DEFAULT_STARTS, MIN_MARGIN, parse_mu_grid, sweep
 from ..studies.friction_sweep import check_count, sweep_models
 from .common import PICTURE_SUFFIXES, check_output, report_written
 
@@ -40,7 +40,8 @@ def add_arguments(parser) -> None:
 
     parser.add_argument("parts", nargs="+", metavar="part", help="part files (YAML); several make a catalogue")
     parser.add_argument("--mu", default=DEFAULT_MU_GRID,
-                        help=f"friction grid LO:HI:STEP (default {DEFAULT_MU_GRID})")
+                        help=f"friction grid LO:HI:STEP, or LO:HI in steps of {DEFAULT_MU_STEP} "
+                             f"(default {DEFAULT_MU_GRID})")
     parser.add_argument("--model", default="both",
                         help="push, conveyor, squeeze, push-grasp, both (push and conveyor, the default) or all")
     parser.add_argument("--jobs", "-j", type=int, default=1, help="worker processes (default 1)")

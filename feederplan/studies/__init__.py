@@ -40,6 +40,7 @@ _EXPORTS = {
     "sweep": "friction_sweep",
     "CRITICAL_MATCH_TOL": "grid",
     "DEFAULT_MU_GRID": "grid",
+    "DEFAULT_MU_STEP": "grid",
     "MAX_GRID": "grid",
     "parse_mu_grid": "grid",
     "MIN_MARGIN": "recommendation",

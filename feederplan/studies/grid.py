@@ -24,10 +24,12 @@ import numpy as np
 
 from ..errors import ConfigError
 
-__all__ = ["CRITICAL_MATCH_TOL", "DEFAULT_MU_GRID", "GRID_PRECISION", "MAX_GRID", "parse_mu_grid"]
+__all__ = ["CRITICAL_MATCH_TOL", "DEFAULT_MU_GRID", "DEFAULT_MU_STEP", "GRID_PRECISION", "MAX_GRID", "parse_mu_grid"]
 
 #: The --mu default.
 DEFAULT_MU_GRID = "0:1.5:0.01"
+#: The step of a grid given as ``LO:HI`` (the default grid's).
+DEFAULT_MU_STEP = "0.01"
 #: Most grid values a sweep takes.
 MAX_GRID = 10_000
 #: Significant digits of the decimal arithmetic that places the grid values
@@ -38,8 +40,10 @@ CRITICAL_MATCH_TOL = 1e-9
 
 
 def parse_mu_grid(text, *, flag: str = "--mu") -> np.ndarray:
-    """The friction grid of ``LO:HI:STEP`` (or one value), ascending.
+    """The friction grid of ``LO:HI:STEP``, ``LO:HI`` or one value, ascending.
 
+    ``LO:HI`` takes the step :data:`DEFAULT_MU_STEP`, the default grid's (as
+    ``solve --mu LO:HI`` is a range, ``sweep --mu LO:HI`` is that range sampled).
     Values are ``LO + k * STEP`` for k = 0, 1, ... up to HI (included when
     the step lands on it), computed in decimal arithmetic from the text as
     written, then each made the float nearest to it: no step accumulates
@@ -48,7 +52,7 @@ def parse_mu_grid(text, *, flag: str = "--mu") -> np.ndarray:
     Parameters
     ----------
     text : str
-        ``"0:1.5:0.01"``, or one number.
+        ``"0:1.5:0.01"``, ``"0:1.5"`` (step :data:`DEFAULT_MU_STEP`), or one number.
     flag : str
         Named at the start of error messages.
 
@@ -68,6 +72,8 @@ def parse_mu_grid(text, *, flag: str = "--mu") -> np.ndarray:
     [0.0, 0.25, 0.5, 0.75, 1.0]
     >>> parse_mu_grid("0:1:0.05")[[4, 10, 19]].tolist()
     [0.2, 0.5, 0.95]
+    >>> len(parse_mu_grid("0:1")), parse_mu_grid("0:1")[[0, 30, -1]].tolist()
+    (101, [0.0, 0.3, 1.0])
     >>> parse_mu_grid("0.3").tolist()
     [0.3]
     >>> parse_mu_grid("1:0:0.1")
@@ -77,7 +83,7 @@ def parse_mu_grid(text, *, flag: str = "--mu") -> np.ndarray:
     >>> parse_mu_grid("abc")
     Traceback (most recent call last):
     ...
-    feederplan.errors.ConfigError: --mu: expected LO:HI:STEP (numbers, e.g. 0:1.5:0.01) or one number, got 'abc'
+    feederplan.errors.ConfigError: --mu: expected LO:HI:STEP or LO:HI (numbers, e.g. 0:1.5:0.01) or a number, got 'abc'
     """
     s = str(text).strip()
     fields = s.split(":")
@@ -86,13 +92,17 @@ def parse_mu_grid(text, *, flag: str = "--mu") -> np.ndarray:
         exact = [Decimal(f.strip()) for f in fields]
     except (ValueError, InvalidOperation):
         vals = None
-    if vals is None or len(vals) not in (1, 3):
-        raise ConfigError(f"{flag}: expected LO:HI:STEP (numbers, e.g. 0:1.5:0.01) or one number, got {s!r}")
+    if vals is None or len(vals) not in (1, 2, 3):
+        raise ConfigError(f"{flag}: expected LO:HI:STEP or LO:HI (numbers, e.g. 0:1.5:0.01) "
+                          f"or a number, got {s!r}")
     if not all(math.isfinite(v) for v in vals):
         raise ConfigError(f"{flag}: expected finite numbers, got {s!r}")
     if len(vals) == 1:
         lo = hi = exact[0]
         step = Decimal(1)
+    elif len(vals) == 2:
+        lo, hi = exact
+        step = Decimal(DEFAULT_MU_STEP)
     else:
         lo, hi, step = exact
     if lo < 0:
