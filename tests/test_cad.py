@@ -417,7 +417,7 @@ def test_dxf_unknown_block_and_handle(tmp_path):
 def test_dxf_binary_dwg_and_corrupt_files(tmp_path):
     binary = tmp_path / "noise.dxf"
     binary.write_bytes(b"\x89PNG\r\n\x1a\n\x00\x00\x00\rIHDR" + bytes(range(256)))
-    _error(binary, ConfigError, r"expected a DXF file \(text or binary DXF\), got binary data$")
+    _error(binary, ConfigError, r"expected a DXF file \(text or binary DXF\), got binary data that is not DXF$")
     dwg = tmp_path / "drawing.dxf"
     dwg.write_bytes(b"AC1032\x00\x00\x00\x00\x00\x00" + bytes(100))
     assert _error(dwg, ConfigError) == f"{dwg}: this is a DWG drawing: export it as DXF (R12 or later) and give that"
@@ -429,6 +429,51 @@ def test_dxf_binary_dwg_and_corrupt_files(tmp_path):
     empty.write_bytes(b"")
     _error(empty, ConfigError, "empty file")
     _error(tmp_path / "missing.dxf", ConfigError, "no such file$")
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_random_bytes_named_dxf_are_binary_not_text(tmp_path, seed):
+    # 2000 random bytes, no NUL among them: still binary data, never "a text"
+    rng = np.random.default_rng(seed)
+    noise = tmp_path / "noise.dxf"
+    noise.write_bytes(rng.integers(1, 256, size=2000, dtype=np.uint8).tobytes())
+    message = _error(noise, ConfigError, r"expected a DXF file \(text or binary DXF\), got binary data that is not DXF$")
+    assert "text" not in message.split("expected", 1)[1].replace("text or binary DXF", "")
+
+
+def test_text_that_is_not_dxf_says_text_file(tmp_path):
+    note = tmp_path / "notes.dxf"
+    note.write_text("this drawing is on the server\n", encoding="utf-8")
+    with pytest.raises(ConfigError, match=r"got a text file that is not DXF$"):
+        read_dxf(note)
+
+
+def test_empty_dxf_gives_no_handle_hint(tmp_path):
+    doc = ezdxf.new()
+    path = _save(doc, tmp_path, "empty.dxf")
+    message = _error(path, ConfigError, r"entities in model space, got none$")
+    assert "handle:" not in message and message.endswith("got none")
+
+
+def test_open_loop_names_join_gap_not_tolerance(tmp_path):
+    doc = ezdxf.new()
+    msp = doc.modelspace()
+    for a, b in [((0, 0), (1, 0)), ((1, 0), (1, 1)), ((1, 1), (0, 1))]:
+        msp.add_line(a, b)
+    message = _error(_save(doc, tmp_path, "open.dxf"), ConfigError, "expected closed loops")
+    assert message.endswith("(close the gap in the drawing, or raise 'join_gap:' in a part file's outline)")
+    assert "'tolerance:'" not in message
+
+
+def test_unknown_outline_key_lists_join_gap_not_the_old_tolerance(tmp_path):
+    yml = tmp_path / "typo.yaml"
+    yml.write_text("outline:\n  polygon: [[0, 0], [1, 0], [0, 1]]\n  toleranse: 1\n", encoding="utf-8")
+    message = _error(yml, ConfigError, r"outline: unknown key 'toleranse'")
+    assert message == (f"{yml}: outline: unknown key 'toleranse' (did you mean 'join_gap', once called 'tolerance'?); "
+                       "expected one of 'polygon', 'path', 'svg', 'dxf', 'svg_file', 'block', 'handle', 'id', "
+                       "'join_gap', 'layer'")
+    yml.write_text("outline:\n  polygon: [[0, 0], [1, 0], [0, 1]]\n  joingap: 1\n", encoding="utf-8")
+    assert "(did you mean 'join_gap'?)" in _error(yml, ConfigError, "unknown key 'joingap'")
 
 
 def test_bad_cad_keys(tmp_path):

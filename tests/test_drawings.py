@@ -252,7 +252,9 @@ def test_handle_of_a_bin_holds_parts_with_holes(tmp_path):
 
     with pytest.raises(ConfigError, match=rf"expected one part, got the outline LWPOLYLINE {bins[0]} that looks like "
                                           rf"a drawing frame or a bin: it holds the closed loops {plate} \(each with "
-                                          rf"holes of its own\); give `handle: {plate}` to pick one part$") as info:
+                                          rf"holes of its own\); give `handle: {plate}` to pick one part \(in a part file: "
+                                          rf"`outline: {{dxf: sheet.dxf, handle: {plate}}}`, or `feederplan import "
+                                          rf"sheet.dxf --handle {plate}`\)$") as info:
         read_dxf(path, handle=bins[0])
     assert "\n" not in str(info.value)
 
@@ -331,7 +333,8 @@ def test_frame_around_parts_with_holes_names_them(tmp_path):
     message = _one_line_error(path, ConfigError, "looks like a drawing frame")
     assert message == (f"{path}: expected one part, got the outline LWPOLYLINE {h['frame']} that looks like a drawing "
                        f"frame or a bin: it holds the closed loops {h['plate']}, {h['disc']} (each with holes of its "
-                       f"own); give `handle: {h['plate']}` to pick one part")
+                       f"own); give `handle: {h['plate']}` to pick one part (in a part file: `outline: {{dxf: "
+                       f"drawing.dxf, handle: {h['plate']}}}`, or `feederplan import drawing.dxf --handle {h['plate']}`)")
     yml = tmp_path / "disc.yaml"
     yml.write_text(f"outline: {{dxf: drawing.dxf, handle: '{h['disc']}'}}\n", encoding="utf-8")
     pf = load_part_file(yml)
@@ -345,7 +348,8 @@ def test_frame_with_a_title_block_warns(tmp_path, capsys):
     assert warning == (f"{path}: the outline LWPOLYLINE {h['frame']} looks like a drawing frame: it holds the closed "
                        f"loops {h['part']}, {h['title']}, not all holes of one part (the rectangle LWPOLYLINE "
                        f"{h['title']} at its edge looks like a title block); give `handle: {h['part']}` to pick "
-                       "one part")
+                       f"one part (in a part file: `outline: {{dxf: drawing.dxf, handle: {h['part']}}}`, or "
+                       f"`feederplan import drawing.dxf --handle {h['part']}`)")
     assert main(["solve", str(path), "--mu", "0.3"]) in (0, 1)
     err = capsys.readouterr().err
     assert err.splitlines()[0] == f"warning: {warning}"
@@ -376,8 +380,95 @@ def test_svg_frame_says_id(tmp_path):
         '<rect id="part" x="20" y="20" width="60" height="40"/></svg>', encoding="utf-8")
     # the title block shares the frame's edges: the frame is no valid part, and the error says why
     message = _one_line_error(path, GeometryError, "expected holes that do not touch each other")
-    assert message.endswith("at its edge looks like a title block); give `id: part` to pick one part)")
+    assert message.endswith("at its edge looks like a title block); give `id: part` to pick one part (in a part "
+                            "file: `outline: {svg_file: drawing.svg, id: part}`, or `feederplan import drawing.svg "
+                            "--id part`))")
     assert "(the outline rect#frame looks like a drawing frame: it holds the closed loops title, part," in message
+
+
+def _sparse_frame(tmp_path, *, text=True):
+    """A 15 x 13 frame holding one 2 x 1 loop, and a TEXT "PART 123" beside it (the loop covers 1%)."""
+    doc = ezdxf.new(units=4)
+    msp = doc.modelspace()
+    frame = _rect(msp, 0, 0, 15, 13)
+    part = _rect(msp, 6, 6, 8, 7)
+    if text:
+        msp.add_text("PART 123", dxfattribs={"insert": (1, 1), "height": 0.5})
+    path = tmp_path / "framed.dxf"
+    doc.saveas(path)
+    return path, frame.dxf.handle, part.dxf.handle
+
+
+def test_small_loop_in_a_rectangle_with_text_warns_of_a_frame(tmp_path):
+    path, frame, part = _sparse_frame(tmp_path)
+    (warning,) = load_part_file(path).warnings
+    assert warning == (f"{path}: the outline LWPOLYLINE {frame} looks like a drawing frame, not a plate with a hole: "
+                       f"its closed loop {part} covers 1% of it, and the drawing holds text (1 text entity); if the "
+                       f"part is the loop, give `handle: {part}` to pick one part (in a part file: `outline: {{dxf: "
+                       f"framed.dxf, handle: {part}}}`, or `feederplan import framed.dxf --handle {part}`)")
+
+
+def test_plate_with_a_small_hole_and_no_text_is_no_frame(tmp_path):
+    path, frame, part = _sparse_frame(tmp_path, text=False)
+    pf = load_part_file(path)
+    assert pf.warnings == () and len(pf.part.holes) == 1
+
+
+def test_svg_sparse_frame_names_the_group_id(tmp_path):
+    path = tmp_path / "framed.svg"
+    path.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg" width="150mm" height="130mm" viewBox="0 0 150 130">'
+        '<rect width="150" height="130"/><g id="part"><path d="M 60 60 h 20 v 10 h -20 Z"/></g>'
+        '<text x="10" y="120">PART 123</text></svg>', encoding="utf-8")
+    (warning,) = load_part_file(path).warnings
+    assert "<an id" not in warning
+    assert warning.endswith("give `id: part` to pick one part (in a part file: `outline: {svg_file: framed.svg, "
+                            "id: part}`, or `feederplan import framed.svg --id part`)")
+    assert "the outline rect 1 looks like a drawing frame, not a plate with a hole: its closed loop part covers 1%" \
+        in warning
+
+
+def test_import_handle_writes_the_part_inside_the_frame(tmp_path, capsys):
+    path, frame, part = _sparse_frame(tmp_path)
+    out = tmp_path / "part.yaml"
+    assert main(["import", str(path), "--handle", part, "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "warning" not in err and f" written to {out}" in err
+    pf = load_part_file(out)
+    assert pf.part.area == pytest.approx(2.0) and pf.part.holes == () and pf.warnings == ()
+    assert pf.part.com.tolist() == pytest.approx([7.0, 6.5])
+
+
+def test_import_id_writes_the_svg_group(tmp_path, capsys):
+    path = tmp_path / "framed.svg"
+    path.write_text(
+        '<svg xmlns="http://www.w3.org/2000/svg" width="150mm" height="130mm" viewBox="0 0 150 130">'
+        '<rect width="150" height="130"/><g id="part"><path d="M 60 60 h 20 v 10 h -20 Z"/></g>'
+        '<text x="10" y="120">PART 123</text></svg>', encoding="utf-8")
+    assert main(["import", str(path), "--id", "part"]) == 0
+    out = capsys.readouterr().out
+    yml = tmp_path / "part.yaml"
+    yml.write_text(out, encoding="utf-8")
+    assert load_part_file(yml).part.area == pytest.approx(200.0)
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["--id", "part"], r"framed.dxf: --id: expected a SVG drawing, got a DXF drawing \(give --handle\)$"),
+    (["--handle", "FFFF"], r"framed.dxf: handle: expected the handle of an entity in model space, got 'FFFF'$"),
+])
+def test_import_bad_picks_are_one_line(tmp_path, capsys, argv, match):
+    path, frame, part = _sparse_frame(tmp_path)
+    assert main(["import", str(path), *argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "\n" not in err and "Traceback" not in err
+    assert __import__("re").search(match, err), err
+
+
+def test_import_handle_of_a_part_file_says_where_it_goes(tmp_path, capsys):
+    yml = tmp_path / "p.yaml"
+    yml.write_text("outline: {polygon: [[0, 0], [1, 0], [0, 1]]}\n", encoding="utf-8")
+    with pytest.raises(ConfigError, match=r"p.yaml: --handle: expected a DXF or SVG drawing, got a part file"):
+        load_part_file(yml, handle="2F")
 
 
 # ---------------------------------------------------------------------------

@@ -86,18 +86,19 @@ def save_picture(fig, path):
     save_figure(fig, path)
 
 
-def load_part(args):
+def load_part(args, **pick):
     """The part file of ``args.part``, and the friction: ``--mu`` if given, else the file's.
 
     A command with ``--mu`` run on a part file without friction says so on
     stderr (:func:`friction_note`): friction is never silently zero.
 
     The part file's warnings (a drawing frame read as the outline, ...) go to
-    stderr, one ``warning: ...`` line each.
+    stderr, one ``warning: ...`` line each. ``pick`` (``handle=``, ``id=``)
+    goes to :func:`~feederplan.readwrite.config.load_part_file`.
     """
     from ..readwrite.config import load_part_file
 
-    pf = load_part_file(args.part)
+    pf = load_part_file(args.part, **pick)
     for line in pf.warnings:
         print(f"warning: {line}", file=sys.stderr)
     if getattr(args, "mu", None) is not None:

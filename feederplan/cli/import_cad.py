@@ -26,7 +26,7 @@ def _cmd_import(args):
         what = "a text file (a part file is YAML already)" if found == "text" else describe_kind(found)
         raise ConfigError(f"{args.part}: expected a DXF or SVG drawing, got {what}")
     check_output(args.output, (".yaml", ".yml"), "-o")
-    pf, _ = load_part(args)
+    pf, _ = load_part(args, handle=args.handle, id=args.id)
     text = part_file_yaml(pf)
     if args.output:
         write_atomic(args.output, text)
@@ -40,3 +40,6 @@ def register(sub) -> None:
     """Add ``import`` to the subparsers ``sub``."""
     s = add_part_command(sub, "import", "write the part file (YAML) of a DXF or SVG drawing, to edit", _cmd_import)
     s.add_argument("-o", "--output", help="part file to write (.yaml); default: print it")
+    s.add_argument("--handle", metavar="H", help="DXF: the part is the loop through the entity with this handle, "
+                   "the loops inside it its holes (a part inside a drawing frame or on a nesting sheet)")
+    s.add_argument("--id", metavar="ID", help="SVG: the part is the element (or the group) with this id")

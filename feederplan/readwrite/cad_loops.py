@@ -202,7 +202,7 @@ def chain_loops(pieces, where: str, *, tol: float):
             raise ConfigError(
                 f"{where}: expected closed loops, got an open end at {_fmt(ends[i])} of "
                 f"{open_[i // 2].source} that meets no other end within {tol:.3g}{nearest} "
-                "(close the gap in the drawing, or raise 'tolerance:')")
+                "(close the gap in the drawing, or raise 'join_gap:' in a part file's outline)")
         partner[i] = near[0]
     used = np.zeros(len(open_), bool)
     for k0 in range(len(open_)):
@@ -223,13 +223,15 @@ def chain_loops(pieces, where: str, *, tol: float):
     return loops
 
 
-def _classify(loops, where, close_tol_rel, *, pick=None, pick_hint="", pick_key="handle"):
+def _classify(loops, where, close_tol_rel, *, pick=None, pick_hint="", pick_key="handle", file="", texts=0):
     """Sample the loops, find the outline and the holes directly inside it.
 
     The outline is the one outer loop, or the loop through the entity
     labelled `pick` (a DXF handle's or an SVG id's label), which may lie
     inside other loops (a part on a nesting sheet, in a bin, in a drawing
-    frame): the loops outside it are then ignored.
+    frame): the loops outside it are then ignored. `file` (the drawing's
+    name) and `texts` (how many text entities the drawing holds) go into
+    the advice on a drawing frame (:func:`_pick_advice`, :func:`_sparse_frame`).
     """
     import shapely
     from shapely.geometry import Polygon
@@ -282,7 +284,7 @@ def _classify(loops, where, close_tol_rel, *, pick=None, pick_hint="", pick_key=
         if _is_rectangle(outline):
             raise ConfigError(f"{where}: expected one part, got the outline {outline.label} that looks like a drawing "
                               f"frame or a bin: it holds the closed loops {names} (each with holes of its own); "
-                              f"give `{pick_key}: {_pick_name(built[parents[0]][0], pick_key)}` to pick one part")
+                              + _pick_advice(pick_key, _pick_name(built[parents[0]][0], pick_key), file))
         raise GeometryError(f"{where}: expected holes in the outline, got a loop of {built[deeper[0]][0].label} "
                             f"inside a hole (a part inside a part); give `{pick_key}: "
                             f"{_pick_name(built[parents[0]][0], pick_key)}` to pick the part it is a hole of")
@@ -292,9 +294,48 @@ def _classify(loops, where, close_tol_rel, *, pick=None, pick_hint="", pick_key=
             rest = sorted((i for i in children if i not in block), key=lambda i: -built[i][0].area) or block
             warnings = (f"{where}: the outline {outline.label} looks like a drawing frame: it holds the closed loops "
                         f"{_pick_names(built, children, pick_key)}, not all holes of one part (the rectangle "
-                        f"{built[block[0]][0].label} at its edge looks like a title block); give `{pick_key}: "
-                        f"{_pick_name(built[rest[0]][0], pick_key)}` to pick one part",)
+                        f"{built[block[0]][0].label} at its edge looks like a title block); "
+                        + _pick_advice(pick_key, _pick_name(built[rest[0]][0], pick_key), file),)
+    elif pick is None and children and texts and _is_rectangle(outline):
+        warnings = _sparse_frame(built, root, children, where, pick_key, file, texts)
     return outline, tuple(built[i][0] for i in children), warnings
+
+
+#: Holes of a rectangular outline that together cover at most this fraction of it, in a drawing that
+#: holds text, are more likely a part inside a drawing frame than the holes of a plate.
+FRAME_FILL = 0.05
+
+
+def _pick_advice(key, name, file) -> str:
+    """How to pick the part `name` by `key` (``handle`` or ``id``) from the drawing `file`.
+
+    Examples
+    --------
+    >>> print(_pick_advice("handle", "31", "framed.dxf").replace(", or", ",\\n or"))
+    give `handle: 31` to pick one part (in a part file: `outline: {dxf: framed.dxf, handle: 31}`,
+     or `feederplan import framed.dxf --handle 31`)
+    """
+    kind = "dxf" if key == "handle" else "svg_file"
+    if not file or name.startswith("<"):
+        return f"give `{key}: {name}` to pick one part (in a part file's `outline: {{{kind}: ...}}`)"
+    return (f"give `{key}: {name}` to pick one part (in a part file: `outline: {{{kind}: {file}, {key}: {name}}}`, "
+            f"or `feederplan import {file} --{key} {name}`)")
+
+
+def _sparse_frame(built, root, children, where, pick_key, file, texts):
+    """The warning for a rectangle whose few small holes, beside text, look like parts in a drawing frame."""
+    outline = built[root][0]
+    fill = sum(built[i][0].area for i in children) / outline.area
+    if fill > FRAME_FILL:
+        return ()
+    biggest = max(children, key=lambda i: built[i][0].area)
+    loops, cover = ("loop", "covers") if len(children) == 1 else ("loops", "cover")
+    names = _pick_names(built, children, pick_key)
+    return (f"{where}: the outline {outline.label} looks like a drawing frame, not a plate with "
+            f"{'a hole' if len(children) == 1 else 'holes'}: its closed {loops} {names} "
+            f"{cover} {100 * fill:.2g}% of it, and the drawing holds text ({texts} text "
+            f"entit{'y' if texts == 1 else 'ies'}); if the part is the loop, "
+            + _pick_advice(pick_key, _pick_name(built[biggest][0], pick_key), file),)
 
 
 #: A loop within this fraction of the frame's shorter side from the frame's edge touches it (a title block).
@@ -338,7 +379,7 @@ def _pick_names(built, indices, key, most=8) -> str:
 
 
 def _finish(pieces, where, tolerance, scale, units, note, *, pick=None, pick_hint="", pick_key="handle",
-            matrix=None):
+            matrix=None, file="", texts=0):
     """Scale the pieces to the part's units, chain, classify; the CadOutline."""
     m = np.diag([scale, scale]) if matrix is None else matrix
     if not np.allclose(m, np.eye(2), rtol=0, atol=0):
@@ -351,7 +392,8 @@ def _finish(pieces, where, tolerance, scale, units, note, *, pick=None, pick_hin
         tol = float(tolerance) * abs(np.linalg.det(m)) ** 0.5
     loops = chain_loops(pieces, where, tol=tol)
     rel = max(tol / max(1.0, extent), 1e-12)
-    outer, holes, warnings = _classify(loops, where, rel, pick=pick, pick_hint=pick_hint, pick_key=pick_key)
+    outer, holes, warnings = _classify(loops, where, rel, pick=pick, pick_hint=pick_hint, pick_key=pick_key,
+                                       file=file, texts=texts)
     note += f"; outline of {len(outer.segments)} segments" + (f", {len(holes)} hole{'s' * (len(holes) != 1)}"
                                                                if holes else ", no holes")
     return CadOutline(outer, holes, units, note, rel, warnings)

@@ -71,6 +71,8 @@ OUTLINE_KEYS = ("polygon", "path", "svg", "dxf", "svg_file")
 #: ``tolerance`` is its old name, still read with a warning (``tolerance:`` at the top of a part file is
 #: the part's tolerance class).
 CAD_OPTIONS = {"dxf": ("layer", "block", "handle", "join_gap", "tolerance"), "svg_file": ("id", "join_gap", "tolerance")}
+#: Old names of CAD options, still read (with a warning) but offered no more.
+OLD_CAD_OPTIONS = {"tolerance": "join_gap"}
 FRICTION_KEYS = ("mu",)
 UNITS = ("mm", "cm", "m", "in", "um")
 
@@ -110,13 +112,19 @@ class PartFile:
         return Tolerance(default.outline if o is None else float(o), default.com if c is None else float(c))
 
 
-def _unknown(mapping, allowed, where):
+def _unknown(mapping, allowed, where, *, shown=None):
+    """Refuse a key not in `allowed`, with a did-you-mean among `shown` (default `allowed`: old names
+    still read are left out of it)."""
+    shown = allowed if shown is None else shown
     for key in mapping:
         if key not in allowed:
-            near = close_matches(str(key), allowed, n=1)
+            near = close_matches(str(key), shown, n=1)
             hint = f" (did you mean {near[0]!r}?)" if near else ""
+            old = close_matches(str(key), [a for a in allowed if a in OLD_CAD_OPTIONS], n=1)
+            if old and not near:
+                hint = f" (did you mean {OLD_CAD_OPTIONS[old[0]]!r}, once called {old[0]!r}?)"
             raise ConfigError(f"{where}: unknown key {key!r}{hint}; expected one of "
-                              + ", ".join(repr(a) for a in allowed))
+                              + ", ".join(repr(a) for a in shown))
 
 
 def _number(v, where, *, positive=False, nonneg=False):
@@ -170,7 +178,8 @@ def _outline(data, where, *, base_dir="", units=None, cad_where=None):
         raise ConfigError(f"{where}: expected a mapping with one of 'polygon', 'path', 'svg', 'dxf', 'svg_file', "
                           f"got {data!r:.60}")
     options = sorted({k for ks in CAD_OPTIONS.values() for k in ks}, key=str)
-    _unknown(data, OUTLINE_KEYS + tuple(options), where)
+    _unknown(data, OUTLINE_KEYS + tuple(options), where,
+             shown=OUTLINE_KEYS + tuple(k for k in options if k not in OLD_CAD_OPTIONS))
     given = [k for k in OUTLINE_KEYS if k in data]
     if len(given) != 1:
         raise ConfigError(f"{where}: expected exactly one of 'polygon', 'path', 'svg', 'dxf', 'svg_file', got "
@@ -485,12 +494,21 @@ def _yaml_value_words(data) -> str:
     return f"a YAML {type(data).__name__} ({data!r:.40})"
 
 
-def load_part_file(path) -> PartFile:
+def load_part_file(path, *, handle=None, id=None) -> PartFile:
     """Read and validate a part file (YAML), or a DXF or SVG drawing with a part file's defaults.
 
     The file is recognised by its content (:func:`~feederplan.readwrite.cad_checks.sniff_file`),
     whatever its name: a DXF named ``part.txt`` is read as DXF, a DWG gets
     the one line "export it as DXF", anything else is read as YAML.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+    handle, id : str, optional
+        For a drawing given itself: the part is the loop through the DXF
+        entity with this handle, or the SVG element with this id (as
+        ``outline: {dxf: ..., handle: H}`` / ``{svg_file: ..., id: ID}`` in a
+        part file), e.g. a part inside a drawing frame.
 
     Raises
     ------
@@ -513,8 +531,21 @@ def load_part_file(path) -> PartFile:
         raise dwg_error(path)
     if found in ("dxf", "svg") or (found not in ("text", "empty") and suffix in (".dxf", ".svg")):
         kind = "dxf" if (found == "dxf" or (found != "svg" and suffix == ".dxf")) else "svg_file"
-        return part_file_from_mapping({"outline": {kind: os.path.basename(path)}}, where=path,
+        outline = {kind: os.path.basename(path)}
+        for key, flag, value, wanted in (("handle", "--handle", handle, "dxf"), ("id", "--id", id, "svg_file")):
+            if value is None:
+                continue
+            if kind != wanted:
+                raise ConfigError(f"{path}: {flag}: expected a {'DXF' if wanted == 'dxf' else 'SVG'} drawing, got "
+                                  f"{'an SVG' if kind == 'svg_file' else 'a DXF'} drawing (give "
+                                  f"{'--id' if kind == 'svg_file' else '--handle'})")
+            outline[key] = value
+        return part_file_from_mapping({"outline": outline}, where=path,
                                       base_dir=os.path.dirname(path), cad_where=path)
+    for flag, value in (("--handle", handle), ("--id", id)):
+        if value is not None:
+            raise ConfigError(f"{path}: {flag}: expected a DXF or SVG drawing, got a part file (give {flag[2:]}: "
+                              "beside dxf: or svg_file: in its outline)")
     if found == "binary":
         raise ConfigError(f"{path}: expected a UTF-8 YAML text file (a part file) or a DXF or SVG drawing, "
                           "got binary data")

@@ -46,7 +46,7 @@ from ..errors import ConfigError, FeederplanError
 from ..geometry.segments import Arc, CubicBezier, EllipticalArc, Line, QuadraticBezier
 from ..geometry.transform import transform_segments
 from ..tolerances import FLAT_TOL, PLANE_TOL
-from .cad_checks import _MM, MAX_ENTITIES, _check_file, _first_line
+from .cad_checks import _MM, MAX_ENTITIES, _check_file, _first_line, sniff_file
 from .cad_loops import CadOutline, _finish, _Piece
 
 __all__ = ["read_dxf"]
@@ -320,14 +320,16 @@ def read_dxf(path, *, layer=None, block=None, handle=None, tolerance=None, units
         if len(pieces) > MAX_ENTITIES:
             raise ConfigError(f"{where}: expected at most {MAX_ENTITIES} outline entities, got more")
     hint = _dxf_hint(entities, layer, block)
-    if not pieces:
+    if not pieces:     # nothing to pick a handle of: name only the blocks and layers there are
+        others = _dxf_hint(entities, layer, block, choose=False)
         raise ConfigError(f"{where}: expected LINE, ARC, CIRCLE, LWPOLYLINE, POLYLINE, ELLIPSE or SPLINE "
-                          f"entities in {space_name}{' on layer ' + repr(layer) if layer else ''}, got none{hint}")
+                          f"entities in {space_name}{' on layer ' + repr(layer) if layer else ''}, got none{others}")
     note = (f"{os.path.basename(os.fspath(path))}: {len(pieces)} entities in {space_name}"
             + (f" on layer {layer!r}" if layer else "") + f", units {unit_note}")
     return _finish(pieces, where, tolerance, scale, part_units, note,
                    pick=None if handle is None else _handle_label(entities, handle),
-                   pick_hint=hint)
+                   pick_hint=hint, file=os.path.basename(os.fspath(path)),
+                   texts=sum(e.dxftype() in _DXF_TEXTS for e in entities))
 
 
 def _handle_label(entities, handle):
@@ -337,8 +339,16 @@ def _handle_label(entities, handle):
     return handle  # pragma: no cover - checked before
 
 
-def _dxf_hint(entities, layer, block):
-    """How to choose one part from a sheet: the keys and the choices the file offers."""
+#: Entities that are writing on a drawing (a frame's title, a part number), not geometry.
+_DXF_TEXTS = frozenset({"TEXT", "MTEXT", "ATTDEF"})
+
+
+def _dxf_hint(entities, layer, block, *, choose=True):
+    """How to choose one part from a sheet: the keys and the choices the file offers.
+
+    With ``choose=False`` (no outline entity to pick a handle of) only the
+    other blocks and layers, or nothing.
+    """
     layers = sorted({e.dxf.layer for e in entities if e.dxftype() in _DXF_CURVES})
     inserts = [e for e in entities if e.dxftype() == "INSERT"]
     bits = []
@@ -347,6 +357,8 @@ def _dxf_hint(entities, layer, block):
         bits.append("block: " + ", ".join(names[:6]))
     if not layer and len(layers) > 1:
         bits.append("layer: " + ", ".join(layers[:6]))
+    if not choose:
+        return ("; read another with " + ", or ".join(bits) + " in a part file's outline: {dxf: ...}") if bits else ""
     choose = "; choose one part with 'handle:' (the handle of one of its entities)"
     return choose + ("".join(f", or {b}" for b in bits)) + " in a part file's outline: {dxf: ...}"
 
@@ -360,8 +372,8 @@ def _read_dxf_doc(path, where):
     if head.startswith(b"AC10") and head[4:6].isdigit():
         raise ConfigError(f"{where}: expected a DXF file, got a DWG drawing (binary AutoCAD format); "
                           "export it as DXF")
-    if not head.startswith(b"AutoCAD Binary DXF") and b"\x00" in head:
-        raise ConfigError(f"{where}: expected a DXF file (text or binary DXF), got binary data")
+    if not head.startswith(b"AutoCAD Binary DXF") and (b"\x00" in head or sniff_file(path) == "binary"):
+        raise ConfigError(f"{where}: expected a DXF file (text or binary DXF), got binary data that is not DXF")
     quiet = logging.getLogger("ezdxf")     # its notes on a damaged file ("Ignored invalid ...") are no part's
     level = quiet.level
     quiet.setLevel(logging.ERROR)
@@ -375,7 +387,7 @@ def _read_dxf_doc(path, where):
     except OSError as err:
         if err.errno is None:         # ezdxf's "is not a DXF file": no 0 / SECTION group at the start
             raise ConfigError(f"{where}: expected a DXF file (text starting with the groups 0 and SECTION), "
-                              "got a text that is not DXF") from None
+                              "got a text file that is not DXF") from None
         raise ConfigError(f"{where}: cannot read file ({err.strerror or err})") from None
     except Exception as err:  # noqa: BLE001 - ezdxf on a damaged file: StopIteration, ValueError, ... never a traceback
         raise ConfigError(f"{where}: expected a DXF file, got unreadable data "

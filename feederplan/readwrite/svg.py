@@ -53,6 +53,8 @@ from .cad_loops import CadOutline, _finish, _Piece
 
 __all__ = ["read_svg_file"]
 
+id_ = id     # the builtin, before `read_svg_file`'s parameter `id` hides it
+
 # SVG lengths: millimetres per unit
 _SVG_MM = {"mm": 1.0, "cm": 10.0, "in": 25.4, "pt": 25.4 / 72, "pc": 25.4 / 6, "q": 0.25, "px": 25.4 / 96}
 
@@ -202,12 +204,20 @@ def read_svg_file(path, *, id=None, tolerance=None, units=None, where=None) -> C
             pick = f"{target.values.get('tag', type(target).__name__.lower())}#{target.id}"
         else:
             shapes = [e for e in target.select() if isinstance(e, se.Shape)] if hasattr(target, "select") else []
+    # a shape without an id is picked by the id of the innermost group around it (not the root's)
+    group_of = {}
+    for e in svg.elements():
+        if isinstance(e, se.Group) and e is not svg and getattr(e, "id", None) and hasattr(e, "select"):
+            inside = [s for s in e.select() if isinstance(s, se.Shape)]
+            if len(inside) < len(shapes):
+                group_of.update({id_(s): e.id for s in inside})
     scale, part_units, unit_note = _svg_units(svg, units, where)
     page_height = float(svg.height or 0.0) * scale
     pieces = []
     for k, shape in enumerate(shapes):
-        label = f"{shape.values.get('tag', type(shape).__name__.lower())}#{shape.id}" if shape.id \
-            else f"{shape.values.get('tag', type(shape).__name__.lower())} {k + 1}"
+        tag = shape.values.get('tag', type(shape).__name__.lower())
+        label = f"{tag}#{shape.id}" if shape.id else f"{tag} {k + 1}" + (
+            f" in g#{group_of[id_(shape)]}" if id_(shape) in group_of else "")
         t = shape.transform
         matrix = np.array([[t.a, t.c], [t.b, t.d]], dtype=float)
         offset = np.array([t.e, t.f], dtype=float)
@@ -226,6 +236,8 @@ def read_svg_file(path, *, id=None, tolerance=None, units=None, where=None) -> C
     if not pieces:
         raise ConfigError(f"{where}: expected a path, rect, circle, ellipse, polygon, polyline or line"
                           f"{' in element ' + repr(id) if id else ''}, got none")
-    note = (f"{os.path.basename(os.fspath(path))}: {len(pieces)} shapes"
+    note = (f"{os.path.basename(os.fspath(path))}: {len(pieces)} shape{'s' * (len(pieces) != 1)}"
             + (f" in {id!r}" if id and pick is None else "") + f", units {part_units} ({unit_note})")
-    return _finish(pieces, where, tolerance, 1.0, part_units, note, pick=pick, pick_hint=hint, pick_key="id")
+    texts = sum(isinstance(e, se.Text) for e in (svg.elements() if pick is None and id is None else ()))
+    return _finish(pieces, where, tolerance, 1.0, part_units, note, pick=pick, pick_hint=hint, pick_key="id",
+                   file=os.path.basename(os.fspath(path)), texts=texts)
