@@ -8,6 +8,7 @@ JSON and the CLI; and, with MuJoCo, a bundled squeeze plan at full size.
 """
 
 import json
+import math
 
 import numpy as np
 import pytest
@@ -28,6 +29,7 @@ from feederplan.mechanics.vote import vote_curve
 from feederplan.planning.feeder import FeederSpec
 from feederplan.planning.solver import solve
 from feederplan.planning.verify import prove_plan
+from feederplan.readwrite.config import load_part_file
 from feederplan.readwrite.plan_file import plan_from_dict
 
 TRIANGLE = make_part(TRIANGLE_VERTICES, name="triangle")
@@ -179,13 +181,54 @@ def test_cli_solves_jaw_models(parts_dir, model, capsys, tmp_path):
     out, err = capsys.readouterr()
     assert code == 0, err
     assert f"plan for l-bracket: 3 {model}" in out and "proved: every orientation" in out
-    assert "jaws touch" in out
+    assert "between the jaws: " in out and "resting on" not in out
     if model == "squeeze":
         assert "a squeeze cannot tell these apart" in out
     assert out_file.exists()
     code = main(["solve", str(parts_dir / "l-bracket.yaml"), "--model", model, "--json", "--starts", "1000"])
     d = json.loads(capsys.readouterr()[0])
     assert d["model"] == model and {s["action"] for s in d["steps"]} == {model}
+
+
+def _jaw_heights(part, phi, points):
+    """Heights of body-frame points with the part at orientation phi (the jaw frame)."""
+    p = np.atleast_2d(np.asarray(points, dtype=float))
+    return p[:, 0] * math.sin(phi) + p[:, 1] * math.cos(phi)
+
+
+@pytest.mark.parametrize("name, line", [
+    ("right-triangle", "between the jaws: edge (0, 3) - (4, 0) on one jaw, vertex (0, 0) on the other"),
+    ("thin-l", "between the jaws: edge (1, 10) - (10, 1) on one jaw, vertex (0, 0) on the other"),
+])
+def test_squeeze_final_names_what_touches_each_jaw(parts_dir, capsys, name, line):
+    """Between jaws nothing rests: the final line names the edge flush with one jaw and the vertex on the
+    other, and the JSON's ``final.jaws`` says which jaw, each checked against the rotated hull."""
+    code = main(["solve", str(parts_dir / f"{name}.yaml"), "--model", "squeeze", "--starts", "1000"])
+    out = capsys.readouterr().out
+    assert code == 0
+    (final,) = [t for t in out.splitlines() if t.startswith("final: ")]
+    assert final.endswith(line) and "resting on" not in out
+    assert main(["solve", str(parts_dir / f"{name}.yaml"), "--model", "squeeze", "--starts", "1000", "--json"]) == 0
+    d = json.loads(capsys.readouterr().out)["final"]
+    part = load_part_file(parts_dir / f"{name}.yaml").part
+    phi = math.radians(d["orientation_deg"])
+    hull_y = _jaw_heights(part, phi, part.hull)
+    jaws = d["jaws"]
+    assert set(jaws) == {"lower", "upper"}
+    for which, level in (("lower", hull_y.min()), ("upper", hull_y.max())):
+        ((kind, pts),) = jaws[which].items()
+        assert np.allclose(_jaw_heights(part, phi, pts), level, atol=1e-9 * part.size), which
+    assert "edge" in jaws["upper"] and "vertex" in jaws["lower"]     # as the plan picture draws it
+    assert d["edge"] == jaws["upper"]["edge"]                          # the highlighted edge is the upper jaw's
+    assert jaws["lower"]["vertex"] == [0.0, 0.0]
+
+
+def test_push_grasp_final_names_the_lower_and_upper_jaw(parts_dir, capsys):
+    """A push-grasp knows the part's half: the jaws are named."""
+    assert main(["solve", str(parts_dir / "right-triangle.yaml"), "--model", "push-grasp", "--starts", "1000"]) == 0
+    out = capsys.readouterr().out
+    (final,) = [t for t in out.splitlines() if t.startswith("final: ")]
+    assert final.endswith("between the jaws: edge (4, 0) - (0, 3) on the lower jaw, vertex (0, 0) on the upper one")
 
 
 def test_cli_rejects_the_bitmap_planner_for_jaws(parts_dir, capsys):

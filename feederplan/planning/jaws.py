@@ -205,6 +205,65 @@ def resting_jaws(part, vote, period, final, step, tol: float = FINAL_TOL):
     return o.edge, o.contact, np.asarray(f.contacts[i])
 
 
+#: Hull vertices within this fraction of the part's size of a jaw touch it (two of them: an edge flush).
+JAW_TOUCH_TOL = 1e-7
+
+
+def jaw_touches(part, phi, contacts=None, tol: float = JAW_TOUCH_TOL):
+    """What touches the lower and the upper jaw with the part at orientation ``phi``.
+
+    The jaws are the lines y = min and y = max of the hull rotated by ``phi``
+    (the jaw frame of :mod:`feederplan.mechanics.squeeze`: the lower jaw is
+    the fence of a push).
+
+    Parameters
+    ----------
+    part : Part
+    phi : float
+        Orientation (radians).
+    contacts : ndarray (2, 2), optional
+        The (lower, upper) jaw contacts (body frame), the exact points on a
+        curve; default the extreme hull vertices.
+    tol : float
+        Relative to ``part.size``.
+
+    Returns
+    -------
+    tuple of two (kind, points)
+        For the lower jaw, then the upper: ``("edge", ndarray (2, 2))`` (its
+        ends left to right along the jaw, body frame), ``("vertex", (x, y))``
+        or ``("curve", (x, y))``.
+
+    Examples
+    --------
+    The 3-4-5 triangle squeezed at 36.87 deg: its long edge lies flush with
+    the upper jaw, its right-angle vertex on the lower one.
+
+    >>> from feederplan.geometry.part import make_part
+    >>> tri = make_part([[0, 0], [4, 0], [0, 3]])
+    >>> (lk, lp), (uk, up) = jaw_touches(tri, math.atan2(3, 4))
+    >>> lk, lp.tolist(), uk, up.tolist()
+    ('vertex', [0.0, 0.0], 'edge', [[0.0, 3.0], [4.0, 0.0]])
+    """
+    hull = np.asarray(part.hull, dtype=float)
+    c, s = math.cos(phi), math.sin(phi)
+    x = hull[:, 0] * c - hull[:, 1] * s
+    y = hull[:, 0] * s + hull[:, 1] * c
+    gap = tol * part.size
+    out = []
+    for k, height in enumerate((y, -y)):
+        near = np.nonzero(height - height.min() <= gap)[0]
+        if len(near) >= 2:
+            ends = [near[np.argmin(x[near])], near[np.argmax(x[near])]]
+            out.append(("edge", hull[ends].copy()))
+            continue
+        i = int(near[0])
+        curved = bool(part.hull_curved[i] or part.hull_curved[i - 1])
+        point = hull[i] if contacts is None or not curved else np.asarray(contacts[k], dtype=float)
+        out.append(("curve" if curved else "vertex", np.asarray(point, dtype=float).copy()))
+    return tuple(out)
+
+
 def _degrees(x) -> str:
     return f"{math.degrees(x):.2f}"
 
@@ -290,10 +349,16 @@ class _JawModel(FeederModel):
         return (Column("alpha", 9, lambda s: _degrees(s.alpha)), Column("action", 10, lambda s: s.action),
                 Column("delta", 8, lambda s: _degrees(s.delta) if s.action == "push-grasp" else "-"))
 
+    def final_touches(self, plan):
+        touches = jaw_touches(plan.part, plan.final, plan.final_jaws)
+        return tuple((which, kind, pts) for which, (kind, pts) in zip(("lower", "upper"), touches))
+
     def final_extras(self, plan):
         out = {}
         if plan.final_jaws is not None:
             out["jaw_contacts"] = [[float(v) for v in p] for p in plan.final_jaws]
+        out["jaws"] = {which: {kind: np.asarray(pts, dtype=float).tolist()}
+                       for which, kind, pts in self.final_touches(plan)}
         if plan.jaw_ambiguity:
             out["either_deg"] = [deg(v) for v in plan.jaw_ambiguity]
         return out

@@ -275,6 +275,12 @@ class FeederModel(abc.ABC):
         """Model-specific keys of the JSON ``final`` object."""
         return {}
 
+    def final_touches(self, plan):
+        """What touches each side of the final rest, for a model where the part rests on no single
+        fence (parallel jaws): ``(which, kind, points)`` triples, or None (the part rests on
+        ``plan.final_edge``)."""
+        return None
+
     def plan_extras(self, plan) -> dict:
         """Model-specific top-level keys of the plan's JSON."""
         return {}

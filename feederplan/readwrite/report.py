@@ -30,6 +30,29 @@ def _pt(p):
     return f"({q[0]:.4g}, {q[1]:.4g})"
 
 
+def _touch_words(touches, *, either: bool) -> str:
+    """What touches each jaw, in words: the edges first; "one jaw" and "the other" when a squeeze
+    cannot tell the part's two halves apart (``either``), else "the lower jaw" and "the upper one".
+
+    Examples
+    --------
+    >>> t = (("lower", "vertex", (0, 0)), ("upper", "edge", ((0, 3), (4, 0))))
+    >>> _touch_words(t, either=True)
+    'edge (0, 3) - (4, 0) on one jaw, vertex (0, 0) on the other'
+    >>> _touch_words(t, either=False)
+    'edge (0, 3) - (4, 0) on the upper jaw, vertex (0, 0) on the lower one'
+    """
+    def words(kind, pts):
+        if kind == "edge":
+            return "edge " + " - ".join(_pt(q) for q in pts)
+        return f"{'vertex' if kind == 'vertex' else 'curve at'} {_pt(pts)}"
+
+    first, second = sorted(touches, key=lambda t: t[1] != "edge")
+    if either:
+        return f"{words(*first[1:])} on one jaw, {words(*second[1:])} on the other"
+    return f"{words(*first[1:])} on the {first[0]} jaw, {words(*second[1:])} on the {second[0]} one"
+
+
 def tolerance_lines(tp) -> list:
     """What a tolerance class does to a part, in a few lines (nothing for the drawing taken as exact)."""
     if tp is None or tp.tolerance.exact:
@@ -204,12 +227,14 @@ def plan_table(plan: Plan, hint=None) -> str:
         lines.append(f"{i:4d} " + " ".join(f"{c.cell(s):>{c.width}}" for c in cols) + f" {m:>8}  "
                      + ", ".join(_d(o, 2) for o in s.orientations))
     lines.append(model.legend_text(plan))
-    edge = ("edge " + " - ".join(_pt(q) for q in plan.final_edge)) if plan.final_edge is not None \
-        else "curve at " + _pt(plan.final_contact)
-    lines.append(f"final: orientation {_d(plan.final, 3)} deg (modulo {np.degrees(plan.period):g}), "
-                 f"resting on {edge}")
-    if plan.final_jaws is not None:
-        lines.append("       jaws touch " + " and ".join(_pt(q) for q in plan.final_jaws))
+    touches = model.final_touches(plan)
+    if touches is None:
+        edge = ("edge " + " - ".join(_pt(q) for q in plan.final_edge)) if plan.final_edge is not None \
+            else "curve at " + _pt(plan.final_contact)
+        rest = f"resting on {edge}"
+    else:
+        rest = "between the jaws: " + _touch_words(touches, either=bool(plan.jaw_ambiguity))
+    lines.append(f"final: orientation {_d(plan.final, 3)} deg (modulo {np.degrees(plan.period):g}), {rest}")
     if plan.jaw_ambiguity:
         lines.append("note: a squeeze cannot tell these apart: the part is at "
                      + " or ".join(f"{_d(v, 3)}" for v in plan.jaw_ambiguity)
