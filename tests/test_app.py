@@ -514,3 +514,23 @@ def test_bad_input_in_the_page_shows_the_cli_line(server, page):
     page.locator("#error").filter(has_text="beta_deg").wait_for()
     assert page.locator("#plan-length").inner_text() == "no plan"
     assert _get(f"{server}/api/plan.json?part=l-bracket&mu=0.3")[0] == 200      # still serving
+
+
+@pytest.mark.parametrize("query", ["?part=nonexistent", "?part=nonexistent&model=conveyor&mu=0.3"])
+def test_an_unknown_part_in_the_address_is_one_line_and_kept(server, page, query):
+    """``?part=nonexistent``: one red line naming the bundled parts, the dropdown and the share link keep the
+    address's part (not the L-bracket, drawn without a word)."""
+    page.goto(f"{server}/{query}")
+    err = page.locator("#error")
+    err.filter(has_text="nonexistent").wait_for()
+    line = err.inner_text()
+    assert line.startswith("feederplan: error: part: expected a bundled part (") and "\n" not in line
+    assert line.endswith("got 'nonexistent'")
+    assert page.locator("#part").inner_text().strip().startswith("nonexistent")
+    assert "part=nonexistent" in page.url
+    page.wait_for_timeout(300)
+    assert "l-bracket" not in (page.locator("#share").get_attribute("href") or "")
+    assert page.locator("#plan-length").inner_text() in ("", "no plan")
+    assert err.evaluate("e => getComputedStyle(e).color") == "rgb(207, 34, 46)"      # the red of every error line
+    if "model=conveyor" in query:
+        assert page.get_by_label("conveyor").is_checked()

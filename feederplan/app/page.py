@@ -331,7 +331,7 @@ def build_app(sources, *, title: str = "feederplan designer") -> Dash:
     app = Dash(__name__, title=title, update_title=None)
     app.index_string = _INDEX
     app.layout = _layout(sources)
-    _address_callbacks(app)
+    _address_callbacks(app, sources)
     _update_callback(app, sources)
     _background_callback(app, sources)
     _part_callbacks(app, sources)
@@ -339,7 +339,7 @@ def build_app(sources, *, title: str = "feederplan designer") -> Dash:
     return app
 
 
-def _address_callbacks(app) -> None:
+def _address_callbacks(app, sources) -> None:
     """An address opened or typed sets the controls; the error line and the friction's slider, in the browser."""
     app.clientside_callback(_ADDRESS_JS, Output("address", "data"), Input("url", "search"), State("knobs", "data"))
     app.clientside_callback(_ERROR_JS, Output("error", "children"), Input("err-knobs", "data"),
@@ -347,10 +347,33 @@ def _address_callbacks(app) -> None:
     app.clientside_callback(_FRICTION_MODE_JS, Output("mu-box", "style"), Output("mu-range-box", "style"),
                             Input("mu-mode", "value"))
 
-    @app.callback(*[Output(i, p) for i, p in _CONTROLS], Output("err-address", "data"), Input("address", "data"),
+    @app.callback(*[Output(i, p) for i, p in _CONTROLS], Output("err-address", "data"),
+                  Output("part", "options", allow_duplicate=True), Input("address", "data"),
                   prevent_initial_call=True)
     def from_address(address):
-        return controls_from_query(address[0] if address else "")
+        search = address[0] if address else ""
+        return (*controls_from_query(search), part_options(sources, knobs_from_query_or_none(search)))
+
+
+def knobs_from_query_or_none(search: str):
+    """The knobs of an address, or None for a bad one (its line comes from :func:`controls_from_query`)."""
+    try:
+        return knobs_from_query(search or "")
+    except FeederplanError:
+        return None
+
+
+def part_options(sources, knobs) -> list:
+    """The Part dropdown's options: the parts the page offers, and the address's part when it is none of them.
+
+    An address that names an unknown part (``?part=nonexistent``) keeps that name in the dropdown, the
+    share link and the address, and the error line says what the page offers: it is not swapped for
+    the default part without a word.
+    """
+    options = [{"label": b, "value": a} for a, b in sources.choices()]
+    if knobs is not None and knobs.part not in {o["value"] for o in options}:
+        options.append({"label": f"{knobs.part} (not found)", "value": knobs.part})
+    return options
 
 
 def controls_from_query(search: str) -> tuple:
