@@ -616,3 +616,42 @@ def test_save_figure_rejects_other_suffixes(rect, tmp_path):
     assert not path.exists()
     with pytest.raises(ValueError, match="got ''"):
         drawing.save_figure(ax.figure, tmp_path / "part")
+
+
+HEX_NUT = ("name: hex-nut\nunits: mm\n"
+           "outline:\n  polygon: [[10, 0], [5, 8.66], [-5, 8.66], [-10, 0], [-5, -8.66], [5, -8.66]]\n"
+           "holes:\n  - path: [{arc: {center: [0, 0], radius: 4, start_deg: 0, end_deg: 360}}]\n"
+           "friction: {mu: 0.3}\n")
+
+
+def test_hex_nut_picture_title_agrees_with_solve(tmp_path, monkeypatch, capsys):
+    """A hex nut drawn to 0.01 mm is 2-fold symmetric as drawn and 6-fold within the tolerance, as solve plans
+    it: the picture's title says 6-fold (and the drawing's 2-fold), not "(2-fold symmetric)" alone."""
+    from feederplan.cli import pictures
+    from feederplan.cli.main import main
+
+    path = tmp_path / "hex-nut.yaml"
+    path.write_text(HEX_NUT, encoding="utf-8")
+    assert main(["solve", str(path)]) == 0
+    assert "symmetry 6-fold" in capsys.readouterr().out.splitlines()[0]
+    figs = []
+    monkeypatch.setattr(pictures, "save_picture", lambda fig, out: figs.append(fig))
+    assert main(["show", str(path), "-o", str(tmp_path / "nut.png")]) == 0
+    (fig,) = figs
+    assert fig.axes[0].get_title() == "hex-nut  (6-fold symmetric within the tolerance, 2-fold as drawn)"
+    square = make_part([[0, 0], [1, 0], [1, 1], [0, 1]], name="square")
+    assert drawing.plot_part(square).get_title() == "square  (4-fold symmetric)"
+
+
+def test_app_part_figure_title_names_the_planned_symmetry(tmp_path):
+    pytest.importorskip("plotly")
+    from feederplan.app import figures as app_figures
+    from feederplan.geometry.tolerance import tolerant_part
+    from feederplan.readwrite.config import load_part_file
+
+    path = tmp_path / "hex-nut.yaml"
+    path.write_text(HEX_NUT, encoding="utf-8")
+    pf = load_part_file(path)
+    k = tolerant_part(pf.part, pf.tolerance_class()).part.symmetry
+    fig = app_figures.part_figure(pf.part, symmetry=k)
+    assert fig.layout.title.text.startswith("hex-nut (6-fold symmetric within the tolerance, 2-fold as drawn)")

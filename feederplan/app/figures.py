@@ -48,6 +48,7 @@ import numpy as np
 import plotly.graph_objects as go
 from plotly.colors import sample_colorscale
 
+from ..drawing.part import symmetry_title
 from ..drawing.psd import LINK_TOL, link_rows
 from ..drawing.style import (
     ANTICLOCKWISE_COLOR,
@@ -302,7 +303,7 @@ def _mu_text(f: Friction) -> str:
 # -- the part --------------------------------------------------------------------------------------------
 
 
-def part_figure(part, *, com_tolerance: float = 0.0, editable: bool = True) -> go.Figure:
+def part_figure(part, *, com_tolerance: float = 0.0, editable: bool = True, symmetry: int | None = None) -> go.Figure:
     """The part to scale: outline, holes, convex hull, centre of mass and its draggable tolerance disc.
 
     Parameters
@@ -314,6 +315,9 @@ def part_figure(part, *, com_tolerance: float = 0.0, editable: bool = True) -> g
     editable : bool
         Mark the ``"com"`` shape editable (the page also needs ``config={"editable": True,
         "edits": {"shapePosition": True}}``).
+    symmetry : int, optional
+        The symmetry the plans use (the planned part's of the tolerance class); the title names
+        it where it is more than the drawing's. Default ``part.symmetry``.
 
     Returns
     -------
@@ -374,7 +378,8 @@ def part_figure(part, *, com_tolerance: float = 0.0, editable: bool = True) -> g
                   fillcolor="rgba(214, 39, 40, 0.18)")
     pad = 0.12 * size
     _geometry_axes(fig, units, part.hull.min(axis=0) - pad, part.hull.max(axis=0) + pad)
-    title = part.name + (f" ({part.symmetry}-fold symmetric)" if part.symmetry > 1 else "")
+    words = symmetry_title(part.symmetry, symmetry)
+    title = part.name + (f" ({words})" if words else "")
     if editable:
         title += "<br><sup>drag the red disc to move the centre of mass</sup>"
     # the legend below the x axis's title (the plot is short in the page: -0.16 of it put the two together)

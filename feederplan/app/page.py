@@ -644,9 +644,10 @@ def render_view(sources, query: str, *, tab: str | None = None, part_key: str | 
         v = compute.view(sources, k)
         vote = _vote(v.part)
         mu_now = v.friction.mu_lo if not v.friction.is_range else (v.friction.mu_lo, v.friction.mu_hi)
-        key = f"{k.part}|{k.poly}|{k.com}|{v.tolerance.com}"
+        key = f"{k.part}|{k.poly}|{k.com}|{v.tolerance.com}|{v.tolerance.outline}"
         part_fig = no_update if key == part_key else sources.cache.get(
-            ("part-figure", key), lambda: figures.for_page(figures.part_figure(v.part, com_tolerance=v.tolerance.com)))
+            ("part-figure", key), lambda: figures.for_page(figures.part_figure(
+                v.part, com_tolerance=v.tolerance.com, symmetry=_planned_symmetry(v))))
         # the pictures of the part's curves depend on the part and the friction alone: kept per (part, friction)
         # (a model or a margin changed leaves them as they were)
         fr = (v.friction.mu_lo, v.friction.mu_hi)
@@ -674,6 +675,15 @@ def render_view(sources, query: str, *, tab: str | None = None, part_key: str | 
     return (part_fig, plan_fig, tabs["psd"], tabs["vote"], tabs["epsd"], tabs["layout"], v.length_text,
             "proved" if v.proved else "", v.table or (v.error or ""), marks, marks,
             share, share, note, v.error or "", key, new_plan_key, play)
+
+
+def _planned_symmetry(v) -> int:
+    """The symmetry the view's plans use: the planned part's of its tolerance class, as solve prints it."""
+    if v.plan is not None:
+        return v.plan.part.symmetry
+    from ..geometry.tolerance import tolerant_part
+
+    return tolerant_part(v.part, v.tolerance).part.symmetry
 
 
 def _animated(v) -> bool:

@@ -58,7 +58,7 @@ def _cmd_show(args):
     vote = vote_curve(tp.part)
     if args.output:
         from .. import drawing
-        ax = drawing.plot_part(pf.part)
+        ax = drawing.plot_part(pf.part, symmetry=tp.part.symmetry)
         save_picture(ax.figure, args.output)
         report_written(f"picture of {pf.part.name}", args.output)
     print(part_summary(_ResolvedPart(pf.part), vote, tp))

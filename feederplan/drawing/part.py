@@ -17,7 +17,7 @@ if TYPE_CHECKING:  # pragma: no cover
 
     from ..geometry.part import Part
 
-__all__ = ["plot_part"]
+__all__ = ["plot_part", "symmetry_title"]
 
 #: Relative tolerance (of the part's size) below which the hull centroid is
 #: considered to coincide with the centre of mass.
@@ -33,7 +33,22 @@ def _label_placement(u):
     return dict(xytext=(LABEL_OFFSET * u[0], LABEL_OFFSET * u[1]), ha=ha, va=va)
 
 
-def plot_part(part: "Part", ax: "Axes | None" = None) -> "Axes":
+def symmetry_title(drawn: int, planned: int | None = None) -> str:
+    """The title's words on a part's symmetry: the k-fold symmetry plans use (within the tolerance
+    class, as ``solve`` prints it) and, where it is more, the drawing's own.
+
+    Examples
+    --------
+    >>> symmetry_title(2, 6), symmetry_title(2), symmetry_title(1, 1)
+    ('6-fold symmetric within the tolerance, 2-fold as drawn', '2-fold symmetric', '')
+    """
+    k = drawn if planned is None else int(planned)
+    if k > drawn:
+        return f"{k}-fold symmetric within the tolerance, {drawn}-fold as drawn"
+    return f"{drawn}-fold symmetric" if drawn > 1 else ""
+
+
+def plot_part(part: "Part", ax: "Axes | None" = None, *, symmetry: int | None = None) -> "Axes":
     """Draw a part: outline, holes, convex hull, centre of mass, edge numbers.
 
     Parameters
@@ -41,6 +56,11 @@ def plot_part(part: "Part", ax: "Axes | None" = None) -> "Axes":
     part : Part
     ax : matplotlib Axes, optional
         Where to draw; a new Figure is made when None.
+    symmetry : int, optional
+        The symmetry the plans use, the planned part's of the tolerance class
+        (:func:`feederplan.geometry.tolerance.tolerant_part`); the title names
+        it when it is more than the drawing's (``solve`` plans a hex nut drawn
+        to 0.01 mm as 6-fold). Default ``part.symmetry``.
 
     Returns
     -------
@@ -121,8 +141,9 @@ def plot_part(part: "Part", ax: "Axes | None" = None) -> "Axes":
     ax.set_xlabel(f"x ({part.units})")
     ax.set_ylabel(f"y ({part.units})")
     title = part.name
-    if part.symmetry > 1:
-        title += f"  ({part.symmetry}-fold symmetric)"
+    words = symmetry_title(part.symmetry, symmetry)
+    if words:
+        title += f"  ({words})"
     ax.set_title(title)
     handles = [ax.patches[0]] + [ln for ln in ax.lines if ln.get_label()[:1] != "_"]
     if not part.curved:
