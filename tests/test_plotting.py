@@ -269,6 +269,34 @@ def test_plot_epsd_crossings(rect_epsd):
     assert sorted({round(float(c.get_data_3d()[2][0]), 9) for c in crit}) == [0.5, 2.0]
 
 
+def _overlap(a, b) -> bool:
+    return a.x0 < b.x1 and b.x0 < a.x1 and a.y0 < b.y1 and b.y0 < a.y1
+
+
+def test_epsd_mu_labels_never_overlap():
+    """The L-bracket's critical friction values 0.143 and 0.2 lie close: one label names both, and no two
+    labels of the mu axis, nor its title, overlap."""
+    from shared import bundled_path
+
+    from feederplan.readwrite.config import load_part_file
+
+    part = load_part_file(bundled_path("l-bracket")).part
+    ax = drawing.plot_epsd(extended_psd(vote_curve(part), 2.5, n_mu=11, resolution=np.radians(1)))
+    fig = ax.figure
+    FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    labels = [t for t in ax.get_zticklabels() if t.get_text()]
+    texts = [t.get_text() for t in labels]
+    assert "$\\mu$ = 0.143, 0.2" in texts and "$\\mu$ = 2.33" in texts
+    boxes = [t.get_window_extent(renderer) for t in labels]
+    for i in range(len(boxes)):
+        for j in range(i + 1, len(boxes)):
+            assert not _overlap(boxes[i], boxes[j]), (texts[i], texts[j])
+    title = ax.zaxis.label.get_window_extent(renderer)
+    assert not any(_overlap(title, b) for b in boxes)
+
+
 def test_plot_epsd_rejects_2d_axes(rect_epsd):
     with pytest.raises(FeederplanError, match="expected a 3-D Axes"):
         drawing.plot_epsd(rect_epsd, ax=new_ax())

@@ -286,6 +286,35 @@ def plot_psd(psd: "PushStabilityDiagram", vote: "VoteCurve | None" = None,
 # the extended PSD
 
 
+#: Critical friction values closer than this fraction of the mu axis share one label (theirs overlap).
+EPSD_LABEL_GAP = 0.06
+#: The mu axis's title this far (points) from the axis: beyond the widest "mu = ..., ..." label.
+EPSD_ZLABEL_PAD = 40
+
+
+def epsd_tick_labels(ticks, crit, span) -> list:
+    """The mu axis's labels: ``"mu = 0.5"`` at a critical value, the value at an end; critical values
+    closer together than :data:`EPSD_LABEL_GAP` x ``span`` named in one label at the lowest, the others
+    left blank (their ticks stay), so that no two labels overlap and every value is named.
+
+    Examples
+    --------
+    >>> print(epsd_tick_labels([0.0, 0.143, 0.2, 1.0, 2.5], [0.143, 0.2, 1.0], 2.5))
+    ['0', '$\\\\mu$ = 0.143, 0.2', '', '$\\\\mu$ = 1', '2.5']
+    """
+    labels = [f"{t:g}" for t in ticks]
+    group = []
+    for i, t in enumerate(list(ticks) + [np.inf]):
+        if group and (t not in crit or t - ticks[group[-1]] >= EPSD_LABEL_GAP * span):
+            labels[group[0]] = "$\\mu$ = " + ", ".join(f"{ticks[j]:.3g}" for j in group)
+            for j in group[1:]:
+                labels[j] = ""
+            group = []
+        if t in crit:
+            group.append(i)
+    return labels
+
+
 def plot_epsd(epsd: "ExtendedPSD", ax: "Axes | None" = None, *,
               jump: float = JUMP_TOL, planes: bool = True) -> "Axes":
     """Draw the extended PSD in 3-D (phi, delta, mu), like the seed's figure 12.
@@ -373,17 +402,18 @@ def plot_epsd(epsd: "ExtendedPSD", ax: "Axes | None" = None, *,
     crit = [float(m) for m in np.asarray(epsd.critical_mu, dtype=float)]
     span = mu_hi - mu_lo if mu_hi > mu_lo else 1.0
     ends = [m for m in (mu_lo, mu_hi)
-            if all(abs(m - c) > 0.06 * span for c in crit)]
+            if all(abs(m - c) > EPSD_LABEL_GAP * span for c in crit)]
     ticks = sorted(ends + crit)
     ax.set_zticks(ticks)
-    ax.set_zticklabels([f"$\\mu$ = {t:.3g}" if t in crit else f"{t:g}" for t in ticks])
+    ax.set_zticklabels(epsd_tick_labels(ticks, crit, span))
     for t, lab in zip(ticks, ax.get_zticklabels()):
+        lab.set_horizontalalignment("left")     # beside its tick, not across it
         if t in crit:
             lab.set_color(CRITICAL_COLOR)
             lab.set_gid("critical label")
     ax.set_xlabel("orientation $\\phi$ (deg)")
     ax.set_ylabel("push direction $\\delta$ (deg)")
-    ax.set_zlabel("friction $\\mu$", labelpad=14)
+    ax.set_zlabel("friction $\\mu$", labelpad=EPSD_ZLABEL_PAD)
     ax.set_box_aspect((2.0, 1.2, 1.1), zoom=0.95)
     ax.view_init(elev=22, azim=-58)
     ax.set_title("Extended push-stability diagram")
