@@ -85,3 +85,30 @@ def test_cli_diameter_bad_part(run_cli, tmp_path):
     code, out, err = run_cli(["diameter", part, "-o", tmp_path / "d.png"])
     assert code == 2 and err.count("\n") == 1 and str(part) in err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.yaml"]
+
+
+def test_a_tie_is_one_marker_explained(bundled_part):
+    """The L-bracket's d has a minimum and a maximum at 26.6 deg (and 206.6): not two triangles on top of each
+    other without a word, but one tie marker, labelled, and a legend entry saying what a tie is."""
+    part = bundled_part("l-bracket")
+    ax = drawing.plot_diameter(part)
+    (ties,) = by_gid(ax.lines, "ties")
+    tie_x = np.asarray(ties.get_xdata())
+    np.testing.assert_allclose(tie_x, [np.degrees(np.arctan(0.5)), 180 + np.degrees(np.arctan(0.5))], atol=1e-6)
+    (mins,) = by_gid(ax.lines, "minima")
+    (maxs,) = by_gid(ax.lines, "maxima")
+    shown_min = np.asarray(mins.get_xdata())[mins.get_markevery()]
+    shown_max = np.asarray(maxs.get_xdata())[maxs.get_markevery()]
+    for x in tie_x:              # the data keep every extremum; no triangle is drawn at a tie
+        assert np.min(np.abs(np.asarray(mins.get_xdata()) - x)) < 1e-6
+        assert np.min(np.abs(shown_min - x)) > 1 and np.min(np.abs(shown_max - x)) > 1
+    labels = [t.get_text() for t in ax.texts]
+    assert "26.6° tie" in labels and "206.6° tie" in labels
+    legend = [t.get_text() for t in ax.get_legend().get_texts()]
+    assert any(t.startswith("tie: a minimum and a maximum at once") for t in legend)
+
+
+def test_no_tie_no_tie_marker(rect):
+    ax = drawing.plot_diameter(rect)
+    assert by_gid(ax.lines, "ties") == []
+    assert not any("tie" in t.get_text() for t in ax.get_legend().get_texts())

@@ -211,6 +211,18 @@ def plot_radius(part: "Part", ax: "Axes | None" = None, *, step: float = CURVE_S
 # the diameter function (parallel-jaw grippers)
 
 
+#: A minimum and a maximum of d this close (deg) are one tie.
+TIE_DEG = 1e-6
+#: The colour of a tie's marker.
+TIE_COLOR = "#b8860b"
+
+
+def _near_any(v: float, others) -> bool:
+    """Whether the orientation ``v`` (deg) is within :data:`TIE_DEG` of one of ``others``, modulo 360."""
+    others = np.asarray(others, dtype=float)
+    return bool(len(others)) and bool(np.any(np.abs((others - v + 180.0) % 360.0 - 180.0) <= TIE_DEG))
+
+
 def plot_diameter(part: "Part", ax: "Axes | None" = None, *, step: float = CURVE_STEP,
                   annotate: int = 12) -> "Axes":
     """Draw the diameter function d(phi) with the squeeze function's steps.
@@ -234,7 +246,10 @@ def plot_diameter(part: "Part", ax: "Axes | None" = None, *, step: float = CURVE
     -------
     Axes
         d is the line with gid ``"diameter"``, the minima the markers
-        ``"minima"``, the maxima the markers ``"maxima"``; the staircase
+        ``"minima"``, the maxima the markers ``"maxima"`` (their data hold
+        every one; a tie, a minimum and a maximum at one orientation, shows
+        neither marker but one of its own, ``"ties"``, named in the legend
+        and labelled "tie"); the staircase
         (gid ``"squeeze"``) is on the twin axes with gid ``"squeeze-axes"``
         (in ``ax.figure.axes``).
 
@@ -263,17 +278,30 @@ def plot_diameter(part: "Part", ax: "Axes | None" = None, *, step: float = CURVE
     mx, my = np.degrees(dc.minima), dc.at(dc.minima)
     seam = mx <= 1e-9
     mx, my = np.concatenate([mx, mx[seam] + 360.0]), np.concatenate([my, my[seam]])
-    ax.plot(mx, my, ls="none", marker="v", ms=8, color=CONVERGENT_COLOR, mec="white", gid="minima",
-            clip_on=False, zorder=4, label="local minima (stable squeezes)")
     bx, by = np.degrees(dc.maxima), dc.at(dc.maxima)
+    # a tie: a minimum and a maximum at one orientation (the vertex opposite a flush edge lies over
+    # its end); one marker of its own there, explained, rather than two triangles on top of each other
+    min_tie = np.array([_near_any(v, bx) for v in mx], dtype=bool)
+    max_tie = np.array([_near_any(v, mx) for v in bx], dtype=bool)
+    ax.plot(mx, my, ls="none", marker="v", ms=8, color=CONVERGENT_COLOR, mec="white", gid="minima",
+            clip_on=False, zorder=4, label="local minima (stable squeezes)",
+            markevery=[int(i) for i in np.nonzero(~min_tie)[0]])
     ax.plot(bx, by, ls="none", marker="^", ms=7, color=DIVERGENT_COLOR, mec="white", gid="maxima",
-            clip_on=False, zorder=4, label="local maxima (breakpoints)")
+            clip_on=False, zorder=4, label="local maxima (breakpoints)",
+            markevery=[int(i) for i in np.nonzero(~max_tie)[0]])
+    if min_tie.any():
+        ax.plot(mx[min_tie], my[min_tie], ls="none", marker="D", ms=7, color=TIE_COLOR, mec="white",
+                gid="ties", clip_on=False, zorder=5,
+                label="tie: a minimum and a maximum at once\n(the part may stall there or turn on)")
     for b in bx:
         ax.axvline(b, color=DIVERGENT_COLOR, ls=":", lw=1.0)
     if len(dc.minima) <= annotate:
-        for xi, yi in zip(mx[:len(dc.minima)], my[:len(dc.minima)]):
-            ax.annotate(f"{xi:.1f}°", xy=(xi, yi), xytext=(0, -16), textcoords="offset points",
-                        ha="center", fontsize=8, color=CONVERGENT_COLOR)
+        n = len(dc.minima)
+        for xi, yi, tie in zip(mx[:n], my[:n], min_tie[:n]):
+            ax.annotate(f"{xi:.1f}° tie" if tie else f"{xi:.1f}°", xy=(xi, yi), xytext=(0, 9 if tie else -16),
+                        textcoords="offset points", ha="center", fontsize=8,
+                        color=TIE_COLOR if tie else CONVERGENT_COLOR,
+                        bbox=dict(fc="white", ec="none", pad=0.5, alpha=0.85) if tie else None)
     _degree_ticks(ax, x=True)
     span = float(dc.d.max() - dc.d.min())
     pad = 0.15 * span if span > 0 else 0.1 * max(float(dc.d.max()), 1.0)
