@@ -534,3 +534,68 @@ def test_an_unknown_part_in_the_address_is_one_line_and_kept(server, page, query
     assert err.evaluate("e => getComputedStyle(e).color") == "rgb(207, 34, 46)"      # the red of every error line
     if "model=conveyor" in query:
         assert page.get_by_label("conveyor").is_checked()
+
+
+_TEXT_WIDTH_JS = """e => {
+    const c = document.createElement("canvas").getContext("2d");
+    const s = getComputedStyle(e);
+    c.font = `${s.fontStyle} ${s.fontWeight} ${s.fontSize} ${s.fontFamily}`;
+    const pad = parseFloat(s.paddingLeft) + parseFloat(s.paddingRight);
+    return [c.measureText(e.placeholder).width, e.clientWidth - pad];
+}"""
+
+#: For each row of the trade-off table: the gaps (px) between the text of neighbouring cells.
+_CELL_GAPS_JS = """t => [...t.rows].map(row => {
+    const boxes = [...row.cells].filter(c => c.textContent.trim()).map(c => {
+        const r = document.createRange(); r.selectNodeContents(c); return r.getBoundingClientRect();
+    });
+    return boxes.slice(1).map((b, i) => b.left - boxes[i].right);
+})"""
+
+
+def _boxes_overlap(a, b) -> bool:
+    return (a["x"] < b["x"] + b["width"] and b["x"] < a["x"] + a["width"]
+            and a["y"] < b["y"] + b["height"] and b["y"] < a["y"] + a["height"])
+
+
+@pytest.mark.parametrize("width", [1500, 1200])
+def test_screenshot_placeholders_plan_text_and_tradeoff_table(server, page, tmp_path, width):
+    """What the page shows is whole: the number boxes' placeholders ("default", "file's") fit between their
+    - and + buttons, the plan text wraps instead of scrolling, the trade-off table's cells have room between
+    them ("critical, range" then "2.08"), and the Play button stands clear of the plan picture's x-axis title,
+    before Play and after (Plotly's own buttons). The screenshot is saved (FEEDERPLAN_SCREENSHOT_DIR, else
+    pytest's tmp_path) to be looked at."""
+    import os
+
+    page.set_viewport_size({"width": width, "height": 1100})
+    try:
+        page.goto(f"{server}/?part=l-bracket&model=conveyor&mu=0.3")
+        _length(page, _solve_text("l-bracket", "conveyor", 0.3))
+        page.locator("#tradeoff-table").wait_for()
+        page.wait_for_timeout(500)
+        for box in ("belt", "tol", "comtol"):
+            text, room = page.locator(f"#{box}").evaluate(_TEXT_WIDTH_JS)
+            assert text <= room, (box, text, room)
+        plan_text = page.locator("#plan-table")
+        assert plan_text.evaluate("e => e.scrollWidth <= e.clientWidth"), "the plan text scrolls sideways"
+        gaps = page.locator("#tradeoff-table").evaluate(_CELL_GAPS_JS)
+        assert gaps and all(g >= 8 for row in gaps for g in row), gaps
+        assert "critical, range" in page.locator("#tradeoff-table").inner_text()
+        assert page.locator("#tradeoff").evaluate(
+            "e => e.querySelector('table').getBoundingClientRect().right <= e.getBoundingClientRect().right")
+        title = page.locator("#plan-graph .xtitle").bounding_box()
+        play = page.locator("#plan-play")
+        assert play.is_visible() and not _boxes_overlap(play.bounding_box(), title)
+        out_dir = Path(os.environ.get("FEEDERPLAN_SCREENSHOT_DIR") or tmp_path)
+        page.screenshot(path=str(out_dir / f"app-{width}.png"), full_page=True)
+        play.click()
+        page.locator("#plan-graph .updatemenu-button").first.wait_for()
+        page.wait_for_timeout(300)
+        title = page.locator("#plan-graph .xtitle").bounding_box()
+        for button in page.locator("#plan-graph .updatemenu-button").all():
+            assert not _boxes_overlap(button.bounding_box(), title)
+        slider = page.locator("#plan-graph .slider-container").bounding_box()
+        assert not _boxes_overlap(slider, title)
+        page.locator("#plan-box").screenshot(path=str(out_dir / f"plan-box-{width}.png"))
+    finally:
+        page.set_viewport_size({"width": 1500, "height": 1100})

@@ -938,6 +938,13 @@ def _animation_frame(plan, i: int, entry, jaws: bool, reach: float, kept=None) -
                 + _direction_traces(delta, label, reach))
 
 
+#: Where the animation's buttons (and slider) start, in paper units below the plot: under the x axis's
+#: tick labels and its title (the plot is 210 px tall on the page, its margin below 110 px), not on them.
+ANIMATION_CONTROLS_Y = -0.3
+#: The slider's left end (paper units): right of the Play and Pause buttons, at the plan box's narrowest.
+ANIMATION_SLIDER_X = 0.5
+
+
 def _animation_controls(frames: list) -> dict:
     """Play/Pause buttons and a slider over ``frames``, as layout keys."""
     slider_steps = []
@@ -951,11 +958,12 @@ def _animation_controls(frames: list) -> dict:
                 mode="immediate")
     pause = dict(frame=dict(duration=0, redraw=False), transition=dict(duration=0), mode="immediate")
     return dict(
-        updatemenus=[dict(type="buttons", direction="left", x=0.0, y=-0.08, xanchor="left", yanchor="top",
-                          showactive=False,
+        updatemenus=[dict(type="buttons", direction="left", x=0.0, y=ANIMATION_CONTROLS_Y, xanchor="left",
+                          yanchor="top", showactive=False,
                           buttons=[dict(label="▶ Play", method="animate", args=[None, play]),
                                    dict(label="❚❚ Pause", method="animate", args=[[None], pause])])],
-        sliders=[dict(active=0, steps=slider_steps, x=0.18, len=0.82, y=-0.04, yanchor="top",
+        sliders=[dict(active=0, steps=slider_steps, x=ANIMATION_SLIDER_X, len=1.0 - ANIMATION_SLIDER_X,
+                      y=ANIMATION_CONTROLS_Y + 0.04, yanchor="top",
                       currentvalue=dict(prefix="step ", visible=False), ticklen=2, pad=dict(t=10))])
 
 

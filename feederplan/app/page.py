@@ -69,6 +69,10 @@ _GRAPH = {"height": "380px"}
 _CONFIG = {"displaylogo": False}
 
 
+#: A number box with a placeholder: wide enough for the placeholder between its - and + buttons.
+_NUMBER_BOX = {"width": "10em"}
+
+
 def _label(text, child):
     return html.Div([html.Label(text, style={"fontWeight": "600", "fontSize": "0.9em"}), child],
                     style={"marginBottom": "10px"})
@@ -100,7 +104,7 @@ def _controls(sources):
                                                                tooltip={"placement": "bottom"})),
         html.Div([
             _label("Belt width", dcc.Input(id="belt", type="number", min=0, debounce=True, placeholder="default",
-                                           style={"width": "7em"})),
+                                           style=_NUMBER_BOX)),
             _label("Min. margin (deg)", dcc.Input(id="margin", type="number", min=0, max=44.9, value=0,
                                                   debounce=True, style={"width": "6em"})),
         ], style={"display": "flex", "gap": "12px"}),
@@ -110,9 +114,9 @@ def _controls(sources):
                      {"label": "straight", "value": "off"}])),
         html.Div([
             _label("Tolerance", dcc.Input(id="tol", type="number", min=0, debounce=True, placeholder="file's",
-                                          style={"width": "7em"})),
+                                          style=_NUMBER_BOX)),
             _label("CoM tolerance", dcc.Input(id="comtol", type="number", min=0, debounce=True,
-                                              placeholder="file's", style={"width": "7em"})),
+                                              placeholder="file's", style=_NUMBER_BOX)),
         ], style={"display": "flex", "gap": "12px"}),
         html.Button("Reset the centre of mass", id="com-reset", n_clicks=0),
         html.Div([html.Button(name, id=f"dl-{name.replace('.', '-')}", n_clicks=0, style={"marginRight": "4px"})
@@ -131,7 +135,9 @@ def _graph(gid, title):
 
 
 #: The Play button of the plan's first frame, where the animation's own buttons come once its frames are here.
-_PLAY = {"position": "absolute", "left": "60px", "bottom": "62px", "zIndex": 2, "fontSize": "12px",
+#: It stands where Plotly's own Play comes (:data:`~feederplan.app.figures.ANIMATION_CONTROLS_Y`), below the
+#: x axis's title.
+_PLAY = {"position": "absolute", "left": "60px", "bottom": "22px", "zIndex": 2, "fontSize": "12px",
          "padding": "3px 10px", "color": "#2a3f5f", "background": "#f4fafe", "border": "1px solid #bec8d9",
          "borderRadius": "3px", "cursor": "pointer"}
 _HIDDEN = {"display": "none"}
@@ -156,7 +162,7 @@ def _plan_box():
 #: The plan box's "computing…" shows after this wait (ms): a plan that comes sooner does not flash it.
 BUSY_DELAY_MS = 250
 
-#: The page's own style sheet: the plan box's busy state (:func:`_plan_box`).
+#: The page's own style sheet: the plan box's busy state (:func:`_plan_box`), the trade-off table's cells.
 _STYLE = f"""
 #plan-box .plan-busy {{position: absolute; top: 8px; right: 10px; z-index: 3; padding: 2px 10px;
     border: 1px solid #f0c36d; border-radius: 3px; background: #fff8e1; color: #8a5a00; font-size: 0.85em;
@@ -164,6 +170,8 @@ _STYLE = f"""
 #plan-box.computing .plan-busy {{visibility: visible; opacity: 1;
     transition: visibility 0s linear {BUSY_DELAY_MS}ms, opacity 0.1s linear {BUSY_DELAY_MS}ms;}}
 #plan-box.computing #plan-graph {{opacity: 0.5; transition: opacity 0.1s linear {BUSY_DELAY_MS}ms;}}
+#tradeoff-table th, #tradeoff-table td {{padding: 2px 16px 2px 0; text-align: left; vertical-align: bottom;}}
+#tradeoff-table td {{white-space: nowrap;}}
 """
 
 _INDEX = """<!DOCTYPE html>
@@ -197,7 +205,8 @@ def _views():
             _plan_box(),
         ], style={"display": "grid", "gridTemplateColumns": "1fr 1fr", "gap": "10px"}),
         html.Div([html.Div("Plan", style={"fontWeight": "600"}),
-                  html.Pre(id="plan-table", style={"fontSize": "0.8em", "overflowX": "auto"})], style=_BOX),
+                  html.Pre(id="plan-table", style={"fontSize": "0.8em", "whiteSpace": "pre-wrap",
+                                                   "overflowWrap": "anywhere"})], style=_BOX),
         html.Div(dcc.Tabs(id="views-tab", value="psd", children=[
             dcc.Tab(label="Push-stability diagram", value="psd", children=_graph("psd-graph", "")),
             dcc.Tab(label="Vote transition curve", value="vote", children=_graph("vote-graph", "")),
