@@ -269,6 +269,34 @@ def test_plot_epsd_crossings(rect_epsd):
     assert sorted({round(float(c.get_data_3d()[2][0]), 9) for c in crit}) == [0.5, 2.0]
 
 
+def _overlap(a, b) -> bool:
+    return a.x0 < b.x1 and b.x0 < a.x1 and a.y0 < b.y1 and b.y0 < a.y1
+
+
+def test_epsd_mu_labels_never_overlap():
+    """The L-bracket's critical friction values 0.143 and 0.2 lie close: one label names both, and no two
+    labels of the mu axis, nor its title, overlap."""
+    from shared import bundled_path
+
+    from feederplan.readwrite.config import load_part_file
+
+    part = load_part_file(bundled_path("l-bracket")).part
+    ax = drawing.plot_epsd(extended_psd(vote_curve(part), 2.5, n_mu=11, resolution=np.radians(1)))
+    fig = ax.figure
+    FigureCanvasAgg(fig)
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    labels = [t for t in ax.get_zticklabels() if t.get_text()]
+    texts = [t.get_text() for t in labels]
+    assert "$\\mu$ = 0.143, 0.2" in texts and "$\\mu$ = 2.33" in texts
+    boxes = [t.get_window_extent(renderer) for t in labels]
+    for i in range(len(boxes)):
+        for j in range(i + 1, len(boxes)):
+            assert not _overlap(boxes[i], boxes[j]), (texts[i], texts[j])
+    title = ax.zaxis.label.get_window_extent(renderer)
+    assert not any(_overlap(title, b) for b in boxes)
+
+
 def test_plot_epsd_rejects_2d_axes(rect_epsd):
     with pytest.raises(FeederplanError, match="expected a 3-D Axes"):
         drawing.plot_epsd(rect_epsd, ax=new_ax())
@@ -616,3 +644,42 @@ def test_save_figure_rejects_other_suffixes(rect, tmp_path):
     assert not path.exists()
     with pytest.raises(ValueError, match="got ''"):
         drawing.save_figure(ax.figure, tmp_path / "part")
+
+
+HEX_NUT = ("name: hex-nut\nunits: mm\n"
+           "outline:\n  polygon: [[10, 0], [5, 8.66], [-5, 8.66], [-10, 0], [-5, -8.66], [5, -8.66]]\n"
+           "holes:\n  - path: [{arc: {center: [0, 0], radius: 4, start_deg: 0, end_deg: 360}}]\n"
+           "friction: {mu: 0.3}\n")
+
+
+def test_hex_nut_picture_title_agrees_with_solve(tmp_path, monkeypatch, capsys):
+    """A hex nut drawn to 0.01 mm is 2-fold symmetric as drawn and 6-fold within the tolerance, as solve plans
+    it: the picture's title says 6-fold (and the drawing's 2-fold), not "(2-fold symmetric)" alone."""
+    from feederplan.cli import pictures
+    from feederplan.cli.main import main
+
+    path = tmp_path / "hex-nut.yaml"
+    path.write_text(HEX_NUT, encoding="utf-8")
+    assert main(["solve", str(path)]) == 0
+    assert "symmetry 6-fold" in capsys.readouterr().out.splitlines()[0]
+    figs = []
+    monkeypatch.setattr(pictures, "save_picture", lambda fig, out: figs.append(fig))
+    assert main(["show", str(path), "-o", str(tmp_path / "nut.png")]) == 0
+    (fig,) = figs
+    assert fig.axes[0].get_title() == "hex-nut  (6-fold symmetric within the tolerance, 2-fold as drawn)"
+    square = make_part([[0, 0], [1, 0], [1, 1], [0, 1]], name="square")
+    assert drawing.plot_part(square).get_title() == "square  (4-fold symmetric)"
+
+
+def test_app_part_figure_title_names_the_planned_symmetry(tmp_path):
+    pytest.importorskip("plotly")
+    from feederplan.app import figures as app_figures
+    from feederplan.geometry.tolerance import tolerant_part
+    from feederplan.readwrite.config import load_part_file
+
+    path = tmp_path / "hex-nut.yaml"
+    path.write_text(HEX_NUT, encoding="utf-8")
+    pf = load_part_file(path)
+    k = tolerant_part(pf.part, pf.tolerance_class()).part.symmetry
+    fig = app_figures.part_figure(pf.part, symmetry=k)
+    assert fig.layout.title.text.startswith("hex-nut (6-fold symmetric within the tolerance, 2-fold as drawn)")

@@ -48,6 +48,7 @@ import numpy as np
 import plotly.graph_objects as go
 from plotly.colors import sample_colorscale
 
+from ..drawing.part import symmetry_title
 from ..drawing.psd import LINK_TOL, link_rows
 from ..drawing.style import (
     ANTICLOCKWISE_COLOR,
@@ -302,7 +303,7 @@ def _mu_text(f: Friction) -> str:
 # -- the part --------------------------------------------------------------------------------------------
 
 
-def part_figure(part, *, com_tolerance: float = 0.0, editable: bool = True) -> go.Figure:
+def part_figure(part, *, com_tolerance: float = 0.0, editable: bool = True, symmetry: int | None = None) -> go.Figure:
     """The part to scale: outline, holes, convex hull, centre of mass and its draggable tolerance disc.
 
     Parameters
@@ -314,6 +315,9 @@ def part_figure(part, *, com_tolerance: float = 0.0, editable: bool = True) -> g
     editable : bool
         Mark the ``"com"`` shape editable (the page also needs ``config={"editable": True,
         "edits": {"shapePosition": True}}``).
+    symmetry : int, optional
+        The symmetry the plans use (the planned part's of the tolerance class); the title names
+        it where it is more than the drawing's. Default ``part.symmetry``.
 
     Returns
     -------
@@ -374,7 +378,8 @@ def part_figure(part, *, com_tolerance: float = 0.0, editable: bool = True) -> g
                   fillcolor="rgba(214, 39, 40, 0.18)")
     pad = 0.12 * size
     _geometry_axes(fig, units, part.hull.min(axis=0) - pad, part.hull.max(axis=0) + pad)
-    title = part.name + (f" ({part.symmetry}-fold symmetric)" if part.symmetry > 1 else "")
+    words = symmetry_title(part.symmetry, symmetry)
+    title = part.name + (f" ({words})" if words else "")
     if editable:
         title += "<br><sup>drag the red disc to move the centre of mass</sup>"
     # the legend below the x axis's title (the plot is short in the page: -0.16 of it put the two together)
@@ -933,6 +938,13 @@ def _animation_frame(plan, i: int, entry, jaws: bool, reach: float, kept=None) -
                 + _direction_traces(delta, label, reach))
 
 
+#: Where the animation's buttons (and slider) start, in paper units below the plot: under the x axis's
+#: tick labels and its title (the plot is 210 px tall on the page, its margin below 110 px), not on them.
+ANIMATION_CONTROLS_Y = -0.3
+#: The slider's left end (paper units): right of the Play and Pause buttons, at the plan box's narrowest.
+ANIMATION_SLIDER_X = 0.5
+
+
 def _animation_controls(frames: list) -> dict:
     """Play/Pause buttons and a slider over ``frames``, as layout keys."""
     slider_steps = []
@@ -946,11 +958,12 @@ def _animation_controls(frames: list) -> dict:
                 mode="immediate")
     pause = dict(frame=dict(duration=0, redraw=False), transition=dict(duration=0), mode="immediate")
     return dict(
-        updatemenus=[dict(type="buttons", direction="left", x=0.0, y=-0.08, xanchor="left", yanchor="top",
-                          showactive=False,
+        updatemenus=[dict(type="buttons", direction="left", x=0.0, y=ANIMATION_CONTROLS_Y, xanchor="left",
+                          yanchor="top", showactive=False,
                           buttons=[dict(label="▶ Play", method="animate", args=[None, play]),
                                    dict(label="❚❚ Pause", method="animate", args=[[None], pause])])],
-        sliders=[dict(active=0, steps=slider_steps, x=0.18, len=0.82, y=-0.04, yanchor="top",
+        sliders=[dict(active=0, steps=slider_steps, x=ANIMATION_SLIDER_X, len=1.0 - ANIMATION_SLIDER_X,
+                      y=ANIMATION_CONTROLS_Y + 0.04, yanchor="top",
                       currentvalue=dict(prefix="step ", visible=False), ticklen=2, pad=dict(t=10))])
 
 

@@ -69,6 +69,10 @@ _GRAPH = {"height": "380px"}
 _CONFIG = {"displaylogo": False}
 
 
+#: A number box with a placeholder: wide enough for the placeholder between its - and + buttons.
+_NUMBER_BOX = {"width": "10em"}
+
+
 def _label(text, child):
     return html.Div([html.Label(text, style={"fontWeight": "600", "fontSize": "0.9em"}), child],
                     style={"marginBottom": "10px"})
@@ -100,7 +104,7 @@ def _controls(sources):
                                                                tooltip={"placement": "bottom"})),
         html.Div([
             _label("Belt width", dcc.Input(id="belt", type="number", min=0, debounce=True, placeholder="default",
-                                           style={"width": "7em"})),
+                                           style=_NUMBER_BOX)),
             _label("Min. margin (deg)", dcc.Input(id="margin", type="number", min=0, max=44.9, value=0,
                                                   debounce=True, style={"width": "6em"})),
         ], style={"display": "flex", "gap": "12px"}),
@@ -110,9 +114,9 @@ def _controls(sources):
                      {"label": "straight", "value": "off"}])),
         html.Div([
             _label("Tolerance", dcc.Input(id="tol", type="number", min=0, debounce=True, placeholder="file's",
-                                          style={"width": "7em"})),
+                                          style=_NUMBER_BOX)),
             _label("CoM tolerance", dcc.Input(id="comtol", type="number", min=0, debounce=True,
-                                              placeholder="file's", style={"width": "7em"})),
+                                              placeholder="file's", style=_NUMBER_BOX)),
         ], style={"display": "flex", "gap": "12px"}),
         html.Button("Reset the centre of mass", id="com-reset", n_clicks=0),
         html.Div([html.Button(name, id=f"dl-{name.replace('.', '-')}", n_clicks=0, style={"marginRight": "4px"})
@@ -131,7 +135,9 @@ def _graph(gid, title):
 
 
 #: The Play button of the plan's first frame, where the animation's own buttons come once its frames are here.
-_PLAY = {"position": "absolute", "left": "60px", "bottom": "62px", "zIndex": 2, "fontSize": "12px",
+#: It stands where Plotly's own Play comes (:data:`~feederplan.app.figures.ANIMATION_CONTROLS_Y`), below the
+#: x axis's title.
+_PLAY = {"position": "absolute", "left": "60px", "bottom": "22px", "zIndex": 2, "fontSize": "12px",
          "padding": "3px 10px", "color": "#2a3f5f", "background": "#f4fafe", "border": "1px solid #bec8d9",
          "borderRadius": "3px", "cursor": "pointer"}
 _HIDDEN = {"display": "none"}
@@ -156,7 +162,7 @@ def _plan_box():
 #: The plan box's "computing…" shows after this wait (ms): a plan that comes sooner does not flash it.
 BUSY_DELAY_MS = 250
 
-#: The page's own style sheet: the plan box's busy state (:func:`_plan_box`).
+#: The page's own style sheet: the plan box's busy state (:func:`_plan_box`), the trade-off table's cells.
 _STYLE = f"""
 #plan-box .plan-busy {{position: absolute; top: 8px; right: 10px; z-index: 3; padding: 2px 10px;
     border: 1px solid #f0c36d; border-radius: 3px; background: #fff8e1; color: #8a5a00; font-size: 0.85em;
@@ -164,6 +170,8 @@ _STYLE = f"""
 #plan-box.computing .plan-busy {{visibility: visible; opacity: 1;
     transition: visibility 0s linear {BUSY_DELAY_MS}ms, opacity 0.1s linear {BUSY_DELAY_MS}ms;}}
 #plan-box.computing #plan-graph {{opacity: 0.5; transition: opacity 0.1s linear {BUSY_DELAY_MS}ms;}}
+#tradeoff-table th, #tradeoff-table td {{padding: 2px 16px 2px 0; text-align: left; vertical-align: bottom;}}
+#tradeoff-table td {{white-space: nowrap;}}
 """
 
 _INDEX = """<!DOCTYPE html>
@@ -197,7 +205,8 @@ def _views():
             _plan_box(),
         ], style={"display": "grid", "gridTemplateColumns": "1fr 1fr", "gap": "10px"}),
         html.Div([html.Div("Plan", style={"fontWeight": "600"}),
-                  html.Pre(id="plan-table", style={"fontSize": "0.8em", "overflowX": "auto"})], style=_BOX),
+                  html.Pre(id="plan-table", style={"fontSize": "0.8em", "whiteSpace": "pre-wrap",
+                                                   "overflowWrap": "anywhere"})], style=_BOX),
         html.Div(dcc.Tabs(id="views-tab", value="psd", children=[
             dcc.Tab(label="Push-stability diagram", value="psd", children=_graph("psd-graph", "")),
             dcc.Tab(label="Vote transition curve", value="vote", children=_graph("vote-graph", "")),
@@ -331,7 +340,7 @@ def build_app(sources, *, title: str = "feederplan designer") -> Dash:
     app = Dash(__name__, title=title, update_title=None)
     app.index_string = _INDEX
     app.layout = _layout(sources)
-    _address_callbacks(app)
+    _address_callbacks(app, sources)
     _update_callback(app, sources)
     _background_callback(app, sources)
     _part_callbacks(app, sources)
@@ -339,7 +348,7 @@ def build_app(sources, *, title: str = "feederplan designer") -> Dash:
     return app
 
 
-def _address_callbacks(app) -> None:
+def _address_callbacks(app, sources) -> None:
     """An address opened or typed sets the controls; the error line and the friction's slider, in the browser."""
     app.clientside_callback(_ADDRESS_JS, Output("address", "data"), Input("url", "search"), State("knobs", "data"))
     app.clientside_callback(_ERROR_JS, Output("error", "children"), Input("err-knobs", "data"),
@@ -347,10 +356,33 @@ def _address_callbacks(app) -> None:
     app.clientside_callback(_FRICTION_MODE_JS, Output("mu-box", "style"), Output("mu-range-box", "style"),
                             Input("mu-mode", "value"))
 
-    @app.callback(*[Output(i, p) for i, p in _CONTROLS], Output("err-address", "data"), Input("address", "data"),
+    @app.callback(*[Output(i, p) for i, p in _CONTROLS], Output("err-address", "data"),
+                  Output("part", "options", allow_duplicate=True), Input("address", "data"),
                   prevent_initial_call=True)
     def from_address(address):
-        return controls_from_query(address[0] if address else "")
+        search = address[0] if address else ""
+        return (*controls_from_query(search), part_options(sources, knobs_from_query_or_none(search)))
+
+
+def knobs_from_query_or_none(search: str):
+    """The knobs of an address, or None for a bad one (its line comes from :func:`controls_from_query`)."""
+    try:
+        return knobs_from_query(search or "")
+    except FeederplanError:
+        return None
+
+
+def part_options(sources, knobs) -> list:
+    """The Part dropdown's options: the parts the page offers, and the address's part when it is none of them.
+
+    An address that names an unknown part (``?part=nonexistent``) keeps that name in the dropdown, the
+    share link and the address, and the error line says what the page offers: it is not swapped for
+    the default part without a word.
+    """
+    options = [{"label": b, "value": a} for a, b in sources.choices()]
+    if knobs is not None and knobs.part not in {o["value"] for o in options}:
+        options.append({"label": f"{knobs.part} (not found)", "value": knobs.part})
+    return options
 
 
 def controls_from_query(search: str) -> tuple:
@@ -621,9 +653,10 @@ def render_view(sources, query: str, *, tab: str | None = None, part_key: str | 
         v = compute.view(sources, k)
         vote = _vote(v.part)
         mu_now = v.friction.mu_lo if not v.friction.is_range else (v.friction.mu_lo, v.friction.mu_hi)
-        key = f"{k.part}|{k.poly}|{k.com}|{v.tolerance.com}"
+        key = f"{k.part}|{k.poly}|{k.com}|{v.tolerance.com}|{v.tolerance.outline}"
         part_fig = no_update if key == part_key else sources.cache.get(
-            ("part-figure", key), lambda: figures.for_page(figures.part_figure(v.part, com_tolerance=v.tolerance.com)))
+            ("part-figure", key), lambda: figures.for_page(figures.part_figure(
+                v.part, com_tolerance=v.tolerance.com, symmetry=_planned_symmetry(v))))
         # the pictures of the part's curves depend on the part and the friction alone: kept per (part, friction)
         # (a model or a margin changed leaves them as they were)
         fr = (v.friction.mu_lo, v.friction.mu_hi)
@@ -651,6 +684,15 @@ def render_view(sources, query: str, *, tab: str | None = None, part_key: str | 
     return (part_fig, plan_fig, tabs["psd"], tabs["vote"], tabs["epsd"], tabs["layout"], v.length_text,
             "proved" if v.proved else "", v.table or (v.error or ""), marks, marks,
             share, share, note, v.error or "", key, new_plan_key, play)
+
+
+def _planned_symmetry(v) -> int:
+    """The symmetry the view's plans use: the planned part's of its tolerance class, as solve prints it."""
+    if v.plan is not None:
+        return v.plan.part.symmetry
+    from ..geometry.tolerance import tolerant_part
+
+    return tolerant_part(v.part, v.tolerance).part.symmetry
 
 
 def _animated(v) -> bool:
