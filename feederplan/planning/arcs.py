@@ -313,16 +313,59 @@ def lifted_outcome(fn, x) -> np.ndarray:
     return s_l[j] - xw + x
 
 
-def _snap(x, values, period: float, tol: float) -> np.ndarray:
-    """Each (lifted) x moved onto the nearest of ``values`` (modulo period) when within ``tol``."""
+def _clusters(v, period: float, tol: float) -> tuple:
+    """(members, reps): the distinct values of ``v`` modulo ``period``, sorted, and the representative of each.
+
+    Clusters are runs of consecutive values each within ``tol`` of the run's
+    first value, its representative; they start after the largest gap round
+    the circle. Unlike a chain (each value within ``tol`` of the one before),
+    a cluster is never wider than ``tol``: values farther apart than ``tol``
+    are never one.
+
+    Examples
+    --------
+    >>> m, r = _clusters(np.radians([10.0, 10.8, 11.6, 200.0]), 2 * np.pi, np.radians(1.0))
+    >>> np.degrees(r).round(6).tolist()
+    [10.0, 10.0, 11.6, 200.0]
+    >>> m, r = _clusters(np.radians([359.6, 0.3, 90.0]), 2 * np.pi, np.radians(1.0))
+    >>> np.degrees(m).round(6).tolist(), np.degrees(r).round(6).tolist()
+    ([0.3, 90.0, 359.6], [359.6, 90.0, 359.6])
+    """
+    m = _distinct(v, period)
+    n = len(m)
+    if n <= 1:
+        return m, m.copy()
+    gaps = np.diff(np.concatenate([m, [m[0] + period]]))
+    s = (int(np.argmax(gaps)) + 1) % n           # the first value after the largest gap
+    lifted = np.concatenate([m[s:], m[:s] + period])
+    rep = np.empty(n)
+    i = 0
+    while i < n:
+        j = i
+        while j + 1 < n and lifted[j + 1] - lifted[i] <= tol:
+            j += 1
+        rep[i:j + 1] = lifted[i]
+        i = j + 1
+    reps = np.empty(n)
+    reps[(np.arange(n) + s) % n] = np.mod(rep, period)
+    return m, reps
+
+
+def _snap(x, members, reps, period: float, tol: float) -> np.ndarray:
+    """Each (lifted) x within ``tol`` of one of ``members`` (modulo period) moved onto that member's representative.
+
+    The move is lifted: x stays next to itself, so a non-decreasing column of
+    outcomes stays non-decreasing.
+    """
     x = np.asarray(x, float)
-    if len(values) == 0:
+    if len(members) == 0:
         return x
     r = np.mod(x, period)
-    d = np.mod(r[..., None] - values + 0.5 * period, period) - 0.5 * period
+    d = np.mod(r[..., None] - members + 0.5 * period, period) - 0.5 * period
     j = np.argmin(np.abs(d), axis=-1)
-    near = np.take_along_axis(np.abs(d), j[..., None], axis=-1)[..., 0] <= tol
-    return np.where(near, x - np.take_along_axis(d, j[..., None], axis=-1)[..., 0], x)
+    dj = np.take_along_axis(d, j[..., None], axis=-1)[..., 0]
+    shift = np.mod(reps - members + 0.5 * period, period) - 0.5 * period
+    return np.where(np.abs(dj) <= tol, x - dj + shift[j], x)
 
 
 def step_map(functions: Sequence, period: float, blocked=None, *, label=None, merge: float = 0.0) -> Optional[StepMap]:
@@ -345,7 +388,9 @@ def step_map(functions: Sequence, period: float, blocked=None, *, label=None, me
         Stored on the result.
     merge : float
         Outcomes closer than this (radians) are one (a tolerance class
-        cannot tell them apart): each is moved onto the first of its cluster.
+        cannot tell them apart): each is moved onto the first of its cluster,
+        and a cluster is never wider than ``merge`` (:func:`_clusters`), so
+        the map's ``values`` are exactly the outcomes it gives.
 
     Returns
     -------
@@ -378,10 +423,13 @@ def step_map(functions: Sequence, period: float, blocked=None, *, label=None, me
         return None
     mid = 0.5 * (lo + hi)
     outs = np.column_stack([lifted_outcome(f, mid) for f in functions])
-    values = _distinct(np.concatenate([np.asarray(f.stable, float) for f in functions]), period,
-                       tol=max(merge, 1e-9))
-    if merge > 0:
-        outs = _snap(outs, values, period, merge)
+    stable = np.concatenate([np.asarray(f.stable, float) for f in functions])
+    if merge > 0:       # every outcome onto its cluster's first: the map's values are exactly what it sends to
+        members, reps = _clusters(stable, period, merge)
+        outs = _snap(outs, members, reps, period, merge)
+        values = _distinct(reps, period)
+    else:
+        values = _distinct(stable, period)
     return StepMap(period=float(period), lo=lo, hi=hi, outcomes=outs, values=values, label=label)
 
 
