@@ -671,3 +671,52 @@ def test_long_plan_warns_and_points_at_a_friction(random_polygon, write_part, ru
     assert re.search(r"warning: \d+ pushes is a long plan", out)
     hint = [ln for ln in out.splitlines() if ln.startswith("hint:")]
     assert len(hint) == 1 and "gives a 1-push plan" in hint[0]
+
+
+# ---------------------------------------------------------------------------
+# No internal error on any bundled part, any model, with the centre of mass moved
+# ---------------------------------------------------------------------------
+
+BUNDLED = sorted(p.name for p in (ROOT / "configs" / "parts").iterdir() if p.suffix in (".yaml", ".dxf", ".svg"))
+
+
+def _moved_com_part(tmp_path, name, k):
+    """A part file of the bundled part ``name`` with its centre of mass 0.9 of the way to hull vertex k/3 round."""
+    from feederplan.readwrite.config import load_part_file
+
+    path = ROOT / "configs" / "parts" / name
+    part = load_part_file(path).part
+    hull = part.hull
+    q = part.com + 0.9 * (hull[(k * len(hull)) // 3] - part.com)
+    com = f"com: [{float(q[0])!r}, {float(q[1])!r}]\n"
+    if path.suffix == ".yaml":
+        text = "".join(line for line in path.read_text().splitlines(keepends=True) if not line.startswith("com:"))
+        text = text.rstrip("\n") + "\n" + com
+    else:
+        key = "dxf" if path.suffix == ".dxf" else "svg_file"
+        text = f"name: {path.stem}\noutline: {{{key}: {path}}}\nfriction: {{mu: 0.3}}\n" + com
+    out = tmp_path / f"{path.stem}-{k}.yaml"
+    out.write_text(text)
+    return out
+
+
+@pytest.mark.parametrize("model", ["push", "conveyor", "squeeze", "push-grasp"])
+@pytest.mark.parametrize("name", BUNDLED)
+def test_no_internal_error_with_the_centre_of_mass_moved(run_cli, tmp_path, name, model):
+    """A curved part's conveyor design once 'did not end in one orientation' (exit 3): the step
+    maps of a tolerance class merged outcomes in chains wider than what the class cannot tell
+    apart, so the search saw one orientation where the design left several."""
+    for k in (1, 2):
+        part = _moved_com_part(tmp_path, name, k)
+        code, out, err = run_cli(["solve", part, "--model", model, *STARTS])
+        assert code in (0, 1), err
+        assert "internal error" not in err and "Traceback" not in err
+
+
+def test_step_map_clusters_are_never_wider_than_the_merge():
+    """The outcomes of a tolerance class's step map are merged onto representatives within the merge
+    distance, and the map's values are exactly the outcomes it gives."""
+    from feederplan.planning.arcs import _clusters
+
+    m, r = _clusters(np.radians([13.352, 13.636, 14.469, 15.022, 15.043, 270.0]), 2 * np.pi, np.radians(1.375))
+    assert np.degrees(r).round(3).tolist() == [13.352, 13.352, 13.352, 15.022, 15.022, 270.0]
