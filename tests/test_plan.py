@@ -655,3 +655,44 @@ def test_bundled_cad_parts_get_verified_plans(bundled_part_file, name, model):
     assert plan.verification.ok and plan.verification.success_fraction == 1.0
     # arcs stay arcs: both CAD parts have curved hulls, so they are re-simulated, not proved
     assert plan.verification.method == ("sampled" if pf.part.curved else "proof")
+
+
+# ---------------------------------------------------------------------------
+# The two margins: the planner's (margin_deg) and the re-simulation's closest boundary
+# ---------------------------------------------------------------------------
+
+def _l_bracket_plan(model="push", **kw):
+    pf = load_part_file(Path(__file__).resolve().parents[1] / "configs" / "parts" / "l-bracket.yaml")
+    return solve(pf.part, pf.friction, pf.feeder.with_model(model), n_starts=1000,
+                 tolerance=pf.tolerance_class(), **kw)
+
+
+def test_the_two_margins_are_named_for_what_they_measure():
+    plan = _l_bracket_plan()
+    d = plan.to_dict()
+    assert "min_margin_deg" not in d["verified"]
+    assert d["margin_deg"] == pytest.approx(12.841, abs=1e-3)
+    # an orientation inside the arc lies next to a boundary inside it: closer than the margin
+    assert d["verified"]["closest_boundary_deg"] == pytest.approx(5.855, abs=1e-3)
+
+
+@pytest.mark.parametrize("model", ["push", "conveyor", "push-grasp"])
+def test_a_plan_read_back_keeps_the_planners_margin(model):
+    from feederplan.readwrite.plan_file import plan_from_dict
+
+    plan = _l_bracket_plan(model)
+    again = plan_from_dict(plan.tolerance.drawn, plan.to_dict(), n_starts=1000)
+    assert again.verification.ok
+    assert again.margin == pytest.approx(plan.margin, abs=1e-7)      # the file keeps 9 decimals of a degree
+    assert [s.margin for s in again.steps] == pytest.approx([s.margin for s in plan.steps], abs=1e-7)
+    assert again.to_dict()["margin_deg"] == pytest.approx(plan.to_dict()["margin_deg"], abs=1e-6)
+
+
+def test_a_bitmap_plans_margin_is_measured_as_the_arc_planners():
+    from feederplan.planning.margins import plan_margins
+
+    rect = make_part(RECT_VERTICES)
+    plan = solve(rect, Friction(0.0), FeederSpec(), n_starts=1000, planner="bitmap")
+    m = plan_margins(rect, vote_curve(rect), plan.period, "push", plan.steps, plan.friction)
+    assert plan.margin == pytest.approx(min(m[1:]))
+    assert plan.margin <= plan.verification.min_margin + 1e-9 or plan.length == 1

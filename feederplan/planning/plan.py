@@ -58,16 +58,24 @@ class Plan:
         Resting contact point (the edge's midpoint for an edge).
     margin : float
         The plan's margin: the smallest step margin of the plan (radians;
-        inf for a one-step plan), how far the possible orientations before
-        each step after the first lie from a funnel boundary, for every
-        friction value of the range. The JSON's ``margin_deg``.
+        inf for a one-step plan). A step's margin is how far the two ends of
+        the smallest arc holding the orientations possible before it lie
+        from the funnel boundaries beyond them (for every friction value of
+        the range and, for a tolerance class, every part of it): the part
+        may be turned by less than that before the step, either way, and the
+        plan still works. Boundaries inside the arc do not count (crossing
+        one changes which orientation the part reaches next, not whether
+        the plan works). The JSON's ``margin_deg``.
     direction_margin : float
         Smallest direction margin of the pushes (radians).
     verification : Verification
-        Its ``min_margin`` is the smallest such distance *seen* in the
-        re-simulation (the JSON's ``verified.min_margin_deg``): at least
-        :attr:`margin`, larger where no sampled start came near the
-        boundary the margin measures.
+        Its ``min_margin`` (the JSON's ``verified.closest_boundary_deg``) is
+        another figure: the closest the re-simulated orientations came to
+        *any* funnel boundary of the next step, those inside the arc
+        included, on the planned part. It is often smaller than
+        :attr:`margin` (the L-bracket's push plan: 5.86 deg against 12.84:
+        an orientation inside the arc lies next to a boundary), and may be
+        larger for a tolerance class (whose boundaries the margin widens).
     belt_width : float or None
         Conveyor plans: the belt width used for fence lengths.
     planner : str
@@ -144,8 +152,9 @@ class Plan:
         """A JSON-ready description (degrees).
 
         ``margin_deg`` is the plan's margin (:attr:`margin`, a guarantee for
-        every start); ``verified.min_margin_deg`` the smallest distance the
-        re-simulation saw, which is never smaller.
+        every start); ``verified.closest_boundary_deg`` the closest the
+        re-simulation came to any funnel boundary, those inside the arc
+        included (see :attr:`verification`): neither bounds the other.
         """
         model = self.feeder
         final = {"orientation_deg": deg(self.final), "contact": [float(v) for v in self.final_contact]}

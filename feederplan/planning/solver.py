@@ -180,13 +180,17 @@ def solve(part: Part, friction: Friction, spec: Optional[FeederSpec] = None, *,
                               f"not proved; {_largest_tolerance_hint(tp, friction, spec)})", reason="not found")
         notes.append(f"checked on {tried} random parts of the tolerance class ({CLASS_STARTS} starts each): every "
                      f"start ended within {np.degrees(CLASS_END_TOL):g} deg of the final orientation")
+    if planner == "bitmap":     # its steps' margins as the arc planner defines them
+        from .margins import plan_margins
+
+        sets = ver.proof.sets if ver.proof is not None else None
+        margins = plan_margins(part, vote, period, model, steps, friction, sets=sets, bounds=bounds)
+        steps = tuple(replace(st, margin=float(m)) for st, m in zip(steps, margins))
     if planner == "bitmap" and ver.proof is not None:
         steps = tuple(replace(st, orientations=tuple(float(v) for v in X)) for st, X in zip(steps, ver.proof.sets))
     same = model.margin_floor(bounds) if bounds is not None else 0.0
     edge, contact, jaws = model.resting(part, vote, period, final, steps[-1], max(FINAL_TOL, same))
     margin = min((st.margin for st in steps[1:]), default=np.inf)
-    if planner == "bitmap":
-        margin = ver.min_margin if len(steps) > 1 else np.inf
     dm = min((st.direction_margin for st in steps), default=np.inf)
     plan = Plan(part=part, model=model.name, friction=friction, steps=tuple(steps), final=final,
                 final_edge=edge, final_contact=contact, margin=float(margin), direction_margin=dm,

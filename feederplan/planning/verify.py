@@ -62,7 +62,10 @@ class Verification:
         (start, mu) pairs that ended in the plan's final orientation.
     min_margin : float
         Smallest distance (radians) seen between an orientation and a funnel
-        breakpoint before each push after the first.
+        breakpoint before each push after the first: any breakpoint, those
+        inside the arc of possible orientations too, so it is not the plan's
+        margin (:func:`feederplan.planning.margins.plan_margins`) and may be
+        smaller. The JSON's ``closest_boundary_deg``.
     proof : Proof or None
         The exact proof, for polygon hulls (None for curved outlines).
     """
@@ -101,7 +104,7 @@ class Verification:
             d["proof"] = self.proof.detail
         d.update({"starts": self.n_starts, "mu": [float(m) for m in self.mu],
                   "trials": self.trials, "success_fraction": self.success_fraction,
-                  "min_margin_deg": (float(np.degrees(self.min_margin))
+                  "closest_boundary_deg": (float(np.degrees(self.min_margin))
                                      if np.isfinite(self.min_margin) else None)})
         return d
 

@@ -94,8 +94,16 @@ def plan_from_dict(part: Part, data, *, where: str = "plan", n_starts: int = N_S
         edge, contact, jaws = model.resting(part, vote, period, final, steps[-1], max(1e-6, same))
     except InternalError:          # a hand-edited plan may end anywhere: its verification says so
         edge, contact = None, np.full(2, np.nan)
+    # the plan's margin as the planner defines it (not the re-simulation's closest boundary)
+    from dataclasses import replace
+
+    from ..planning.margins import plan_margins
+    margins = plan_margins(part, vote, period, model, steps, friction,
+                           sets=ver.proof.sets if ver.proof is not None else None,
+                           bounds=None if tolerant is None or tolerant.bounds.exact else tolerant.bounds)
+    steps = [replace(st, margin=float(m)) for st, m in zip(steps, margins)]
     plan = Plan(part=part, model=model.name, friction=friction, steps=tuple(steps), final=final,
-                final_edge=edge, final_contact=contact, margin=float(ver.min_margin),
+                final_edge=edge, final_contact=contact, margin=float(min(margins[1:], default=np.inf)),
                 direction_margin=np.inf, verification=ver,
                 belt_width=belt if model.uses_belt else None, final_jaws=jaws, tolerance=tolerant)
     return model.lay_out(plan, None)       # the fences as they stand on the plan's belt
