@@ -411,3 +411,47 @@ def test_report_opens_in_a_browser_with_no_missing_image(rect_sweep, tmp_path):
     assert n >= 9 and broken == 0        # part, lengths, PSD, extended PSD, fence layout, CoM maps and regions
     n, broken = _browser_count(chromium, out / "index.html", profile)
     assert n == 1 and broken == 0
+
+
+# --------------------------------------------------------------------------
+# one failing part does not end a catalogue's sweep
+
+
+def _fail_for(monkeypatch, name, error):
+    """Make every solve of the part called ``name`` raise ``error`` (in this process: --jobs 1)."""
+    from feederplan.studies import solving
+
+    real = solving._solve
+
+    def solve(part, *args, **kwargs):
+        if part.name == name:
+            raise error
+        return real(part, *args, **kwargs)
+    monkeypatch.setattr(solving, "_solve", solve)
+
+
+def test_a_failing_part_is_reported_in_one_line_and_the_others_swept(tmp_path, monkeypatch, capsys):
+    from feederplan.errors import InternalError
+
+    _fail_for(monkeypatch, "triangle-3-4-5", InternalError("the fence design does not end in one orientation"))
+    csv = tmp_path / "s.csv"
+    args = parse([TRIANGLE, RECT, "--mu", "0:1:0.5", "--model", "push", "--starts", "1000", "--json",
+                  "--csv", str(csv)])
+    assert cli_sweep.run(args) == 0
+    out, err = capsys.readouterr()
+    assert err.splitlines() == [f"feederplan: warning: sweep: {TRIANGLE}: skipped, internal error (a bug in "
+                                "feederplan; please report it): the fence design does not end in one orientation",
+                                f"sweep rows (CSV) written to {csv}"]
+    d = json.loads(out)
+    assert {r["part"] for r in d["rows"]} == {"rectangle-2x1"}
+    assert d["skipped"] == [{"part": TRIANGLE, "message": "the fence design does not end in one orientation",
+                             "internal_error": True}]
+    assert "triangle" not in csv.read_text()
+
+
+def test_every_part_failing_is_the_error_of_the_first(monkeypatch):
+    from feederplan.errors import InternalError
+
+    _fail_for(monkeypatch, "rectangle-2x1", InternalError("a bug"))
+    with pytest.raises(InternalError, match=r"^.*rectangle\.yaml: a bug$"):
+        sw.sweep([load_part_file(RECT)], "0:1:0.5", models="push", n_starts=STARTS, recommend_plans=False)

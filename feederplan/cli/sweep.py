@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import math
 import os
+import sys
 
 from ..backends import check_dask
 from ..errors import ConfigError
@@ -125,6 +126,10 @@ def run(args) -> int:
     res = sweep(part_files, grid, models=models, jobs=jobs, n_starts=starts, min_margin=min_margin,
                 dask=address,
                 progress=getattr(args, "progress", None), grid_text=mu_text, tolerance="file")
+    for path, message, bug in res.skipped:       # one line each; the other parts are swept
+        what = "internal error (a bug in feederplan; please report it)" if bug else "error"
+        message = message.removeprefix(f"{path}: ")
+        print(f"feederplan: warning: sweep: {path}: skipped, {what}: {message}", file=sys.stderr)
     # render everything first: nothing is written unless all of it is ready
     plot_bytes = None
     if plot_path:

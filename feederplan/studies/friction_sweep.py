@@ -92,7 +92,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..backends import Progress, backend_for, run_all
-from ..errors import ConfigError
+from ..errors import ConfigError, FeederplanError, InternalError
 from ..geometry.part import Part
 from ..mechanics.critical import critical_mu
 from ..planning.feeder import FeederSpec
@@ -212,6 +212,25 @@ def _part_task(part, spec, label, where, items, models, n_starts, crit, toleranc
                                      min_margin, crit, tolerance) for m in models}
 
 
+@dataclass(frozen=True)
+class _Failed:
+    """What a worker task returns instead of raising: the error of one part (``internal``: a bug)."""
+
+    message: str
+    internal: bool
+
+
+def _guarded(fn, *args):
+    """``fn(*args)``, or a :class:`_Failed` when it raises a feederplan error: one part's failure
+    must not end a catalogue's sweep (its other parts are swept, and the failure reported)."""
+    try:
+        return fn(*args)
+    except InternalError as err:
+        return _Failed(str(err), True)
+    except FeederplanError as err:
+        return _Failed(str(err), False)
+
+
 def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), jobs: int = 1,
           n_starts: int = DEFAULT_STARTS, min_margin: float = MIN_MARGIN, dask: str | None = None,
           progress: bool | None = None, recommend_plans: bool = True,
@@ -253,12 +272,17 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
     Returns
     -------
     SweepResult
+        A part whose sweep fails (a feederplan error while solving it, or
+        an internal error) is left out of ``parts`` and listed in
+        ``skipped`` with its error's line; the others are swept.
 
     Raises
     ------
     ConfigError
         A bad grid, model, job count or part (a path not read); dask
-        missing or unreachable.
+        missing or unreachable; every part failing with bad input.
+    InternalError
+        Every part failing, one of them with an internal error.
 
     See Also
     --------
@@ -289,8 +313,8 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
     grid_tasks, owner = [], []
     for k, pf in enumerate(pfs):
         for c in range(0, len(items), chunk):
-            grid_tasks.append((_grid_chunk, (pf.part, pf.feeder, labels[k], wheres[k],
-                                             tuple(items[c:c + chunk]), ms, n_starts, crits[k], pf.tolerance)))
+            grid_tasks.append((_guarded, (_grid_chunk, pf.part, pf.feeder, labels[k], wheres[k],
+                                          tuple(items[c:c + chunk]), ms, n_starts, crits[k], pf.tolerance)))
             owner.append(k)
     # the costliest parts (most vote-curve knots) first, for a balanced end; results
     # are put back in order, so the order of work changes nothing in them
@@ -301,35 +325,55 @@ def sweep(parts: Sequence, mu=DEFAULT_MU_GRID, *, models=("push", "conveyor"), j
     whole = recommend_plans and workers > 1 and len(grid_tasks) == len(pfs)
     n_rec = len(pfs) * len(ms) if recommend_plans and not whole else 0
     bar = Progress(len(grid_tasks) + n_rec, enabled=progress)
+    failed = {}         # part index -> its first failure
+
+    def fail(k, res):
+        if isinstance(res, _Failed):
+            failed.setdefault(k, res)
+            return True
+        return k in failed
+
     try:
         rows = [[] for _ in pfs]
         recs = [{} for _ in pfs]
         if whole:
-            tasks = [(_part_task, args + (mu_grid, min_margin)) for _, args in grid_tasks]
-            for k, (res, rec) in enumerate(run_all(backend, tasks, bar, order=lambda t: -cost[owner[t]])):
-                rows[owner[k]].extend(res)
-                recs[owner[k]] = rec
+            tasks = [(_guarded, (_part_task,) + args[1:] + (mu_grid, min_margin)) for _, args in grid_tasks]
+            for k, out in enumerate(run_all(backend, tasks, bar, order=lambda t: -cost[owner[t]])):
+                if not fail(owner[k], out):
+                    rows[owner[k]].extend(out[0])
+                    recs[owner[k]] = out[1]
         else:
             chunks = run_all(backend, grid_tasks, bar, order=lambda t: -cost[owner[t]])
             for t, res in enumerate(chunks):
-                rows[owner[t]].extend(res)
+                if not fail(owner[t], res):
+                    rows[owner[t]].extend(res)
         if recommend_plans and not whole:
             rec_tasks, keys = [], []
             for k, pf in enumerate(pfs):
+                if k in failed:
+                    continue
                 for m in ms:
-                    rec_tasks.append((_recommend_task, (pf.part, pf.feeder, labels[k], wheres[k], m, mu_grid,
-                                                        *_lengths_margins(rows[k], m),
-                                                        n_starts, min_margin, crits[k], pf.tolerance)))
+                    rec_tasks.append((_guarded, (_recommend_task, pf.part, pf.feeder, labels[k], wheres[k], m,
+                                                 mu_grid, *_lengths_margins(rows[k], m),
+                                                 n_starts, min_margin, crits[k], pf.tolerance)))
                     keys.append((k, m))
             done = run_all(backend, rec_tasks, bar, order=lambda t: -cost[keys[t][0]])
             for (k, m), rec in zip(keys, done):
-                recs[k][m] = rec
+                if not fail(k, rec):
+                    recs[k][m] = rec
     finally:
         bar.close()
         backend.close()
+    skipped = tuple((f"{pfs[k].path or labels[k]}", failed[k].message, failed[k].internal) for k in sorted(failed))
+    if len(failed) == len(pfs):       # nothing to report: the first part's error, as a single part's sweep has it
+        first = failed[min(failed)]
+        where = skipped[0][0]
+        raise (InternalError if first.internal else ConfigError)(
+            first.message if first.message.startswith(where) else f"{where}: {first.message}")
     parts_out = tuple(PartSweep(label=labels[k], part=pf.part, spec=pf.feeder, path=pf.path,
                                 critical_mu=np.asarray(crits[k]),
                                 rows=tuple(sorted(rows[k], key=lambda r: r.index)),
                                 recommendations=recs[k])
-                      for k, pf in enumerate(pfs))
-    return SweepResult(mu=grid, models=ms, parts=parts_out, n_starts=n_starts, grid_text=grid_text)
+                      for k, pf in enumerate(pfs) if k not in failed)
+    return SweepResult(mu=grid, models=ms, parts=parts_out, n_starts=n_starts, grid_text=grid_text,
+                       skipped=skipped)

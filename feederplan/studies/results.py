@@ -290,6 +290,9 @@ class SweepResult:
         Initial orientations verified per friction value.
     grid_text : str or None
         The ``LO:HI:STEP`` the grid came from.
+    skipped : tuple of (str, str, bool)
+        The parts left out: (path or label, the error's one line, whether it
+        was an internal error, a bug) (:func:`feederplan.studies.sweep`).
 
     See Also
     --------
@@ -303,6 +306,7 @@ class SweepResult:
     parts: tuple
     n_starts: int
     grid_text: str | None = None
+    skipped: tuple = ()
 
     @property
     def rows(self) -> list:
@@ -328,4 +332,6 @@ class SweepResult:
             "recommendation": {ps.label: {m: ps.recommendations[m].to_dict() for m in self.models
                                           if m in ps.recommendations}
                                for ps in self.parts},
+            **({"skipped": [{"part": p, "message": msg, "internal_error": bool(bug)} for p, msg, bug in self.skipped]}
+               if self.skipped else {}),
         }
