@@ -14,7 +14,7 @@ import os
 import numpy as np
 import pytest
 from bruteforce import rest_orientation, simulate_plan
-from shared import BUNDLED_YAML
+from shared import BUNDLED_YAML, ROOT
 from test_squeeze import BruteSqueeze
 
 import feederplan as fp
@@ -127,7 +127,8 @@ def test_a_part_file_gives_its_tolerance(write_part):
                       "com_tolerance: 0.2\n")
     pf = fp.load_part_file(path)
     assert pf.tolerance_class() == Tolerance(0.05, 0.2)
-    assert pf.tolerance_class(outline=0.0) == Tolerance(0.0, 0.2)
+    assert pf.tolerance_class(outline=0.0) == Tolerance(0.0, 0.0)      # --tolerance 0 alone: the drawing as exact
+    assert pf.tolerance_class(outline=0.0, com=0.2) == Tolerance(0.0, 0.2)
     pf = fp.load_part_file(write_part("outline:\n  polygon: [[0, 0], [20, 0], [20, 10], [0, 10]]\n"))
     assert pf.tolerance_class() == Tolerance(0.02, 0.02) == default_tolerance(pf.part)
 
@@ -302,3 +303,93 @@ def test_sweep_plans_each_part_file_for_its_class(run_cli, write_part):
     code, out, err = run_cli(["sweep", path, "--mu", "0.3:0.3:0.1", "--model", "push", "--json", "--starts", "1000",
                               "--tolerance", "0", "--com-tolerance", "0"])
     assert code == 0 and json.loads(out)["rows"][0]["push_length"] == 4
+
+
+# --------------------------------------------------------------------------------------------
+# --tolerance 0 alone takes the drawing as exact; a tolerance that swallows the part is refused
+
+HEXAGON_FILE = str(ROOT / "configs" / "parts" / "hexagon.yaml")
+LBRACKET_FILE = str(ROOT / "configs" / "parts" / "l-bracket.yaml")
+
+
+def test_tolerance_0_alone_takes_the_drawing_as_exact(run_cli):
+    """The hex nut once got 'no plan exists' (the default CoM tolerance kept, its critical friction split)."""
+    code, out, err = run_cli(["solve", HEXAGON_FILE, "--tolerance", "0", "--json", "--starts", "1000"])
+    assert code == 0, err
+    d = json.loads(out)
+    assert d["tolerance"] == {"outline": 0.0, "com": 0.0} and d["length"] == 1
+    code, out, _ = run_cli(["show", HEXAGON_FILE, "--tolerance", "0"])
+    assert code == 0 and "tolerance: none (the drawing is taken as exact)" in out
+    code, out, _ = run_cli(["stable", HEXAGON_FILE, "--delta", "90", "--tolerance", "0", "--json"])
+    assert code == 0 and "for_some_parts_deg" not in json.loads(out)
+    code, out, _ = run_cli(["com-map", HEXAGON_FILE, "--tolerance", "0", "--grid", "3", "--model", "push"])
+    assert code == 0 and out.splitlines()[0].endswith("the drawing as exact")
+
+
+def test_tolerance_0_alone_on_sweep_and_simulate(write_part):
+    import argparse
+
+    from feederplan.cli import sweep as cli_sweep
+    from feederplan.cli.common import tolerance_for
+
+    path = write_part("outline:\n  polygon: [[0, 0], [20, 0], [20, 10], [0, 10]]\ncom_tolerance: 0.2\n")
+    pf = fp.load_part_file(path)
+    # simulate, solve, show, stable and com-map share this
+    assert tolerance_for(argparse.Namespace(tolerance=0.0, com_tolerance=None), pf) == Tolerance(0.0, 0.0)
+    assert tolerance_for(argparse.Namespace(tolerance=0.0, com_tolerance=0.1), pf) == Tolerance(0.0, 0.1)
+    p = argparse.ArgumentParser()
+    cli_sweep.add_arguments(p)
+    args = p.parse_args([str(path), "--tolerance", "0", "--mu", "0.3", "--model", "push", "--starts", "1000",
+                         "--json"])
+    import contextlib
+    import io
+    buf = io.StringIO()
+    with contextlib.redirect_stdout(buf):
+        assert cli_sweep.run(args) == 0
+    rec = json.loads(buf.getvalue())["recommendation"]["part"]["push"]
+    assert rec["plan"]["tolerance"] == {"outline": 0.0, "com": 0.0}
+
+
+@pytest.mark.parametrize("command", ["solve", "show", "stable", "com-map", "simulate"])
+def test_help_says_what_tolerance_0_does(run_cli, monkeypatch, command):
+    monkeypatch.setenv("COLUMNS", "1000")      # argparse wraps at hyphens otherwise
+    code, out, _ = run_cli([command, "--help"])
+    assert code == 0
+    text = " ".join(out.split())
+    assert "0 without --com-tolerance takes the drawing as exact (both tolerances 0)" in text
+    assert "default 1e-3 of the part's size, 0 with --tolerance 0" in text
+
+
+@pytest.mark.parametrize("argv, msg", [
+    (["--tolerance", "100"], "--tolerance: expected a tolerance that, with the centre of mass's (0.03), stays below "
+                             "7.5 mm, the distance from the centre of mass to the nearest edge of the hull"),
+    (["--com-tolerance", "7.5"], "--com-tolerance: expected a tolerance that, with the outline's (0.03), stays "
+                                 "below 7.5 mm"),
+    (["--tolerance", "4", "--com-tolerance", "4"], "--tolerance: expected a tolerance that, with the centre of "
+                                                   "mass's (4), stays below 7.5 mm"),
+])
+@pytest.mark.parametrize("command", ["solve", "show", "stable", "com-map"])
+def test_a_tolerance_that_swallows_the_part_is_refused(run_cli, tmp_path, argv, msg, command):
+    extra = {"solve": ["-o", tmp_path / "plan.yaml", "--starts", "1000"], "stable": ["--delta", "90"]}
+    code, out, err = run_cli([command, LBRACKET_FILE, *argv, *extra.get(command, [])])
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and err.startswith(f"feederplan: error: {msg}")
+    assert not (tmp_path / "plan.yaml").exists()
+
+
+def test_a_tolerance_that_swallows_the_part_in_a_part_file(run_cli, write_part):
+    path = write_part("outline:\n  polygon: [[0, 0], [20, 0], [20, 10], [0, 10]]\ntolerance: 6\nfriction: {mu: 0.3}\n")
+    code, out, err = run_cli(["solve", path, "--starts", "1000"])
+    assert code == 2 and out == "" and err.count("\n") == 1
+    assert err.startswith(f"feederplan: error: {path}: tolerance: expected a tolerance that, with the centre of "
+                          "mass's (0.02), stays below 5 mm")
+    with pytest.raises(fp.ConfigError, match=r"com_tolerance: expected a tolerance that, with the outline's \(0.02\)"):
+        fp.load_part_file(write_part("outline:\n  polygon: [[0, 0], [20, 0], [20, 10], [0, 10]]\n"
+                                     "com_tolerance: 5\n", "b.yaml")).tolerance_class()
+
+
+def test_nothing_to_orient_is_one_consistent_answer(run_cli):
+    """A tolerance within the limit that leaves nothing to orient says only that (no 'orients the part modulo')."""
+    code, out, err = run_cli(["solve", HEXAGON_FILE, "--tolerance", "3", "--com-tolerance", "1", "--starts", "1000"])
+    assert code == 0, err
+    assert "nothing to orient" in out and "orients the part modulo" not in out and "merged:" not in out

@@ -125,14 +125,17 @@ def add_tolerance_options(parser) -> None:
     """``--tolerance`` and ``--com-tolerance``: the tolerance class a plan holds for."""
     parser.add_argument("--tolerance", type=float, metavar="LENGTH",
                         help="how far each vertex of a real part may lie from the drawing, in the part's units "
-                        "(overrides the file; default 1e-3 of the part's size; 0 takes the drawing as exact)")
+                        "(overrides the file; default 1e-3 of the part's size); 0 without --com-tolerance takes "
+                        "the drawing as exact (both tolerances 0). With the centre of mass's, below the distance "
+                        "from the centre of mass to the nearest hull edge")
     parser.add_argument("--com-tolerance", type=float, metavar="LENGTH",
                         help="how far the real centre of mass may lie from the drawn one (overrides the file; "
-                        "default 1e-3 of the part's size)")
+                        "default 1e-3 of the part's size, 0 with --tolerance 0)")
 
 
 def tolerance_for(args, pf):
-    """The tolerance class of a command: ``--tolerance``/``--com-tolerance``, else the part file's, else the default."""
+    """The tolerance class of a command: ``--tolerance``/``--com-tolerance``, else the part file's, else the default
+    (:meth:`~feederplan.readwrite.config.PartFile.tolerance_class`: ``--tolerance 0`` alone is the drawing as exact)."""
     from ..geometry.tolerance import check_tolerance
 
     o, c = getattr(args, "tolerance", None), getattr(args, "com_tolerance", None)

@@ -48,10 +48,13 @@ def add_arguments(parser) -> None:
     parser.add_argument("--starts", type=int, default=DEFAULT_STARTS,
                         help=f"initial orientations verified per friction value (default {DEFAULT_STARTS})")
     parser.add_argument("--tolerance", type=float, metavar="LENGTH",
-                        help="how far each vertex of a real part may lie from the drawing (overrides the files; "
-                        "default 1e-3 of each part's size; 0 takes the drawings as exact)")
+                        help="how far each vertex of a real part may lie from the drawing, in each part's units "
+                        "(overrides the files; default 1e-3 of each part's size); 0 without --com-tolerance takes "
+                        "the drawings as exact (both tolerances 0). With the centre of mass's, below the distance "
+                        "from the centre of mass to the nearest hull edge")
     parser.add_argument("--com-tolerance", type=float, metavar="LENGTH",
-                        help="how far the real centre of mass may lie from the drawn one (default 1e-3 of the size)")
+                        help="how far the real centre of mass may lie from the drawn one (overrides the files; "
+                        "default 1e-3 of each part's size, 0 with --tolerance 0)")
     parser.add_argument("--min-margin", type=float, default=math.degrees(MIN_MARGIN), metavar="DEG",
                         help="smallest margin of a recommended plan in degrees "
                         f"(default {math.degrees(MIN_MARGIN):g})")
@@ -121,8 +124,8 @@ def run(args) -> int:
         from ..geometry.tolerance import check_tolerance
         o = None if o is None else check_tolerance(o, "--tolerance")
         c = None if c is None else check_tolerance(c, "--com-tolerance")
-        part_files = [replace(pf, tolerance=(pf.tolerance[0] if o is None else o, pf.tolerance[1] if c is None else c))
-                      for pf in part_files]
+        classes = [pf.tolerance_class(o, c) for pf in part_files]     # --tolerance 0 alone: the drawings as exact
+        part_files = [replace(pf, tolerance=(t.outline, t.com)) for pf, t in zip(part_files, classes)]
     res = sweep(part_files, grid, models=models, jobs=jobs, n_starts=starts, min_margin=min_margin,
                 dask=address,
                 progress=getattr(args, "progress", None), grid_text=mu_text, tolerance="file")

@@ -99,15 +99,82 @@ class PartFile:
     hole_segments: tuple = ()
     tolerance: tuple = (None, None)
 
-    def tolerance_class(self, outline=None, com=None):
+    def tolerance_class(self, outline=None, com=None, names=("--tolerance", "--com-tolerance")):
         """The :class:`~feederplan.geometry.tolerance.Tolerance` to plan for: ``outline`` and ``com``
-        (the CLI's) if given, else the file's, else the default relative to the part's size."""
+        (the CLI's) if given, else the file's, else the default relative to the part's size.
+
+        An outline tolerance of 0 given without a centre-of-mass tolerance
+        (``--tolerance 0``, or ``tolerance: 0`` in a file without
+        ``com_tolerance:``) takes the drawing as exact: both are 0.
+
+        Raises
+        ------
+        ConfigError
+            A given tolerance (``names``: the CLI's options; the file's keys)
+            that, with the other, reaches the centre of mass's clearance
+            (:func:`com_clearance`): the class would hold parts whose centre
+            of mass lies on the edge of their hull, which no feeder orients.
+
+        Examples
+        --------
+        >>> from feederplan.geometry.part import make_part
+        >>> pf = PartFile(make_part([[0, 0], [20, 0], [20, 10], [0, 10]]), Friction(0.3), FeederSpec(),
+        ...               path="plate.yaml", tolerance=(None, 0.05))
+        >>> pf.tolerance_class(), pf.tolerance_class(0.0)
+        (Tolerance(outline=0.02, com=0.05), Tolerance(outline=0.0, com=0.0))
+        >>> pf.tolerance_class(6.0)
+        Traceback (most recent call last):
+        ...
+        feederplan.errors.ConfigError: --tolerance: expected a tolerance that, with the centre of mass's (0.05), stays below 5 mm, the distance from the centre of mass to the nearest edge of the hull (a larger one admits parts whose centre of mass lies on their hull's edge), got 6
+        """
         from ..geometry.tolerance import Tolerance, default_tolerance
 
         default = default_tolerance(self.part)
-        o = outline if outline is not None else self.tolerance[0]
-        c = com if com is not None else self.tolerance[1]
-        return Tolerance(default.outline if o is None else float(o), default.com if c is None else float(c))
+        file_o, file_c = self.tolerance
+        where = f"{self.path}: " if self.path else ""
+        if outline is not None:
+            o, o_name = float(outline), names[0]
+            c_file = 0.0 if o == 0.0 else file_c
+        else:
+            o, o_name = file_o, (f"{where}tolerance" if file_o is not None else None)
+            c_file = 0.0 if file_o == 0.0 and file_c is None else file_c
+        if com is not None:
+            c, c_name = float(com), names[1]
+        else:
+            c, c_name = c_file, (f"{where}com_tolerance" if file_c is not None and c_file == file_c else None)
+        tol = Tolerance(default.outline if o is None else float(o), default.com if c is None else float(c))
+        given = [n for n in (o_name, c_name) if n is not None]
+        reach = com_clearance(self.part)
+        if given and tol.outline + tol.com >= reach:
+            u = f" {self.part.units}" if self.part.units else ""
+            if o_name is not None:
+                what, value, other = o_name, tol.outline, f"the centre of mass's ({tol.com:g})"
+            else:
+                what, value, other = c_name, tol.com, f"the outline's ({tol.outline:g})"
+            raise ConfigError(f"{what}: expected a tolerance that, with {other}, stays below {reach:.4g}{u}, the "
+                              "distance from the centre of mass to the nearest edge of the hull (a larger one "
+                              f"admits parts whose centre of mass lies on their hull's edge), got {value:g}")
+        return tol
+
+
+def com_clearance(part) -> float:
+    """The distance from the part's centre of mass to the nearest edge of its convex hull (the part's units).
+
+    A tolerance class whose outline and centre-of-mass tolerances add up to
+    this holds parts whose centre of mass lies on their hull's edge: they may
+    rest in any orientation on it, and no sensorless feeder orients them.
+
+    Examples
+    --------
+    >>> from feederplan.geometry.part import make_part
+    >>> com_clearance(make_part([[0, 0], [20, 0], [20, 10], [0, 10]]))
+    5.0
+    """
+    hull, c = np.asarray(part.hull, float), np.asarray(part.com, float)
+    edges = np.roll(hull, -1, axis=0) - hull
+    t = np.clip(np.einsum("ij,ij->i", c - hull, edges) / np.maximum(np.einsum("ij,ij->i", edges, edges), 1e-300),
+                0.0, 1.0)
+    return float(np.min(np.hypot(*(hull + t[:, None] * edges - c).T)))
 
 
 def _unknown(mapping, allowed, where):

@@ -35,9 +35,10 @@ def tolerance_lines(tp) -> list:
     if tp is None or tp.tolerance.exact:
         return ["tolerance: none (the drawing is taken as exact)"] if tp is not None else []
     lines = [f"tolerance: {tp.describe()}"]
-    if tp.nothing_to_orient:
+    if tp.nothing_to_orient:     # one answer: what the planned hull's symmetry or merges would say is moot
         lines.append("nothing to orient: every orientation of the part is the same within the tolerance "
                      "(its hull lies within it of a circle about the centre of mass)")
+        return lines
     if tp.symmetry_gained:
         lines.append(f"symmetry: {tp.part.symmetry}-fold within the tolerance ({tp.drawn.symmetry}-fold as drawn): "
                      f"the features that break it are smaller than the tolerance, so no sensorless feeder can tell "
