@@ -44,6 +44,7 @@ __version__ = "0.1.0"
 # every name loads its module on first use: the command line imports only what its command needs
 __getattr__, __dir__, _ = lazy_exports(__name__, {
     "Part": "geometry.part", "make_part": "geometry.part", "radius_function": "geometry.radius",
+    "Tolerance": "geometry.tolerance",
     "ExtendedPSD": "mechanics.critical", "FrictionInterval": "mechanics.critical",
     "critical_mu": "mechanics.critical", "extended_psd": "mechanics.critical",
     "friction_intervals": "mechanics.critical",
@@ -67,7 +68,7 @@ __getattr__, __dir__, _ = lazy_exports(__name__, {
 __all__ = [
     "ConfigError", "DiameterFunction", "ExtendedPSD", "FeederModel", "FeederSpec", "FeederplanError",
     "Friction", "FrictionInterval", "GeometryError", "InternalError", "NoPlanError", "Part", "PartFile",
-    "Plan", "PushFunction", "PushStabilityDiagram", "SqueezeFunction", "StableOrientation", "Verification",
+    "Plan", "PushFunction", "PushStabilityDiagram", "SqueezeFunction", "StableOrientation", "Tolerance", "Verification",
     "VoteCurve", "critical_mu", "diameter_function", "effective_direction", "extended_psd", "feeder_model",
     "friction_intervals", "load_part_file", "make_part", "model_names", "plan_from_dict", "push_function",
     "push_grasp_function", "push_stability_diagram", "radius_function", "solve", "squeeze_function", "sweep",

@@ -41,3 +41,40 @@ def test_friction_study_recommends_a_surface():
     # right to 0.005 deg: two pushes over the whole range are recommended
     assert "rectangle-2x1 push: 2 pushes for mu in [0, 1.2]" in out
     assert "rectangle-2x1 conveyor: 1 fence for mu in [0.5, 1.2] (width 0.7; ends: critical, range" in out
+
+
+def _readme_api_block():
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    start = text.index("## Python API")
+    return text[text.index("```python\n", start) + len("```python\n"):text.index("```\n", text.index("```python\n", start) + 10)]
+
+
+def test_readme_api_example_plans_as_the_command_line(tmp_path, monkeypatch, run_cli, capsys):
+    """The README's API example gives the CLI's plan of the thin L (once 3 pushes, 0.59 deg against 4, 8.4 deg)."""
+    import json
+
+    pytest.importorskip("matplotlib")
+    monkeypatch.setenv("MPLBACKEND", "Agg")
+    (tmp_path / "configs").symlink_to(ROOT / "configs")
+    monkeypatch.chdir(tmp_path)
+    code = _readme_api_block()
+    assert "fp.Tolerance()" in code and "tolerance=pf.tolerance_class()" in code
+    scope = {}
+    exec(compile(code, "README.md", "exec"), scope)
+    plan, exact = scope["plan"], scope["exact"]
+    assert (tmp_path / "plan.png").stat().st_size > 5000
+    printed = capsys.readouterr().out.splitlines()
+    assert printed[-2:] == ["4 8.38", "3"]          # what its comments say
+    rc, out, err = run_cli(["solve", ROOT / "configs" / "parts" / "thin-l.yaml", "--json"])
+    assert rc == 0, err
+    cli = json.loads(out)
+    assert plan.length == cli["length"] == 4
+    assert plan.to_dict()["margin_deg"] == pytest.approx(cli["margin_deg"], abs=1e-9)
+    assert plan.to_dict()["tolerance"] == cli["tolerance"]
+    assert exact.length == 3 and exact.tolerance is None
+
+
+def test_tolerance_is_exported():
+    import feederplan as fp
+
+    assert "Tolerance" in fp.__all__ and fp.Tolerance(0.1, 0.2).com == 0.2
