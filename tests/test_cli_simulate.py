@@ -80,3 +80,41 @@ def test_plan_file_round_trip_and_a_broken_plan(run_cli, tmp_path):
     assert d["plan"]["verified"]["success_fraction"] < 1.0
     assert d["success_fraction"] < 1.0
     assert (tmp_path / "run.gif").stat().st_size > 1000
+
+
+def _plan_file(run_cli, tmp_path, part, name="plan.yaml"):
+    path = tmp_path / name
+    code, _, err = run_cli(["solve", part, "-o", str(path), "--starts", "1000"])
+    assert code == 0, err
+    return path
+
+
+def test_a_plan_for_another_part_is_refused(run_cli, tmp_path):
+    """An L-bracket plan once ran on the rectangle without a word."""
+    plan = _plan_file(run_cli, tmp_path, bundled_path("l-bracket"))
+    one_line_error(*run_cli(["simulate", RECT, "--plan", str(plan), "--starts", "1"]),
+                   f"{plan}: expected a plan for the part 'rectangle-2x1' ({RECT}), got one for 'l-bracket'")
+
+
+def test_a_plan_for_a_part_of_the_same_name_with_another_centre_of_mass_is_refused(run_cli, tmp_path):
+    plan = _plan_file(run_cli, tmp_path, RECT)
+    moved = tmp_path / "moved.yaml"
+    moved.write_text(bundled_path("rectangle").read_text() + "com: [1.2, 0.5]\n")
+    one_line_error(*run_cli(["simulate", str(moved), "--plan", str(plan), "--starts", "1"]),
+                   f"{plan}: expected a plan for the part 'rectangle-2x1' ({moved}), got one for a part of the "
+                   "same name with another hull or centre of mass (part_fingerprint")
+    code, _, err = run_cli(["com-map", str(moved), "--plan", str(plan)])
+    assert code == 2 and "got one for a part of the same name with another hull or centre of mass" in err
+
+
+def test_a_plan_file_without_a_fingerprint_is_read_by_its_name(tmp_path):
+    """Plan files written before fingerprints are still read (their part is checked by name)."""
+    import feederplan as fp
+
+    pf = fp.load_part_file(RECT)
+    d = fp.solve(pf.part, pf.friction, n_starts=1000).to_dict()
+    assert d["part_fingerprint"] == pf.part.fingerprint()
+    del d["part_fingerprint"]
+    assert fp.plan_from_dict(pf.part, d, n_starts=1000).verification.ok
+    with pytest.raises(fp.ConfigError, match=r"^plan: expected a plan for the part 'rectangle-2x1', got one for 'x'$"):
+        fp.plan_from_dict(pf.part, {**d, "part": "x"}, n_starts=1000)

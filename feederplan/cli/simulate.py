@@ -43,8 +43,7 @@ def _cmd_simulate(args):
     _check_belt_flags(args)
     from .. import sim
 
-    sim.require_mujoco()
-    pf, friction = load_part(args)
+    pf, friction = load_part(args)       # the part and its plan checked before MuJoCo is asked for
     if args.plan:
         import yaml
 
@@ -58,8 +57,10 @@ def _cmd_simulate(args):
         except (yaml.YAMLError, UnicodeDecodeError) as err:
             raise ConfigError(f"{args.plan}: expected a plan file (YAML or JSON), got unreadable "
                               f"text ({str(err).splitlines()[0]})") from None
-        plan = plan_from_dict(pf.part, data, where=args.plan, belt_width=pf.feeder.belt_width)
+        plan = plan_from_dict(pf.part, data, where=args.plan, belt_width=pf.feeder.belt_width, part_file=args.part)
+        sim.require_mujoco()
     else:
+        sim.require_mujoco()
         spec = pf.feeder.with_model(args.model) if args.model else pf.feeder
         spec = tails_for(args, spec)
         if args.belt:

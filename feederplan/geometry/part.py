@@ -130,6 +130,28 @@ class Part:
         """The part as a shapely polygon with its holes."""
         return Polygon(self.outline, [h for h in self.holes])
 
+    def fingerprint(self) -> str:
+        """16 hex digits identifying the part as a plan sees it: its hull, centre of mass and units.
+
+        Coordinates are taken to 1e-9 of the part's size, so float noise
+        does not change it; a plan file records it, and a plan is refused for
+        a part with another.
+
+        Examples
+        --------
+        >>> a = make_part([[0, 0], [2, 0], [2, 1], [0, 1]])
+        >>> a.fingerprint() == make_part([[0, 0], [2, 0], [2, 1], [0, 1 + 1e-13]]).fingerprint()
+        True
+        >>> a.fingerprint() == make_part([[0, 0], [2, 0], [2, 1], [0, 1]], com=[1.2, 0.5]).fingerprint()
+        False
+        """
+        import hashlib
+
+        q = np.round(np.concatenate([np.asarray(self.hull, float).ravel(), np.asarray(self.com, float)])
+                     / self.size, 9) + 0.0
+        text = f"{len(self.hull)};{self.units};" + ",".join(f"{v:.9f}" for v in q)
+        return hashlib.sha256(text.encode()).hexdigest()[:16]
+
 
 def _point_text(p) -> str:
     return f"({p[0]:.6g}, {p[1]:.6g})"

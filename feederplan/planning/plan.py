@@ -162,8 +162,10 @@ class Plan:
             final["edge"] = [[float(v) for v in p] for p in self.final_edge]
         final.update(model.final_extras(self))
         final["modulo_deg"] = deg(self.period)
+        drawn = self.tolerance.drawn if self.tolerance is not None else self.part
         out = {
             "part": self.part.name,
+            "part_fingerprint": drawn.fingerprint(),
             "units": self.part.units,
             "model": self.model,
             "mu": self.friction.to_json(),

@@ -24,7 +24,7 @@ __all__ = ["plan_from_dict"]
 
 
 def plan_from_dict(part: Part, data, *, where: str = "plan", n_starts: int = N_STARTS,
-                   n_mu: int = N_MU, belt_width: Optional[float] = None) -> Plan:
+                   n_mu: int = N_MU, belt_width: Optional[float] = None, part_file=None) -> Plan:
     """Rebuild a :class:`Plan` for ``part`` from its :meth:`Plan.to_dict` form
     (a plan file written by ``feederplan solve -o``), and verify it again.
 
@@ -33,10 +33,17 @@ def plan_from_dict(part: Part, data, *, where: str = "plan", n_starts: int = N_S
     checked. Each step is read by its model
     (:meth:`~feederplan.planning.model.FeederModel.step_from_dict`).
 
+    A plan written for another part is refused: one whose ``part`` name
+    differs, or whose ``part_fingerprint`` (:meth:`Part.fingerprint`: the
+    hull, centre of mass and units) does not match. A plan file written
+    before fingerprints is checked by its name only.
+
     Raises
     ------
     ConfigError
-        A plan file that is not of that form (the message names the key).
+        A plan file that is not of that form (the message names the key),
+        or a plan for another part (the message names ``part_file``, the
+        part's file, when given).
 
     Examples
     --------
@@ -54,6 +61,14 @@ def plan_from_dict(part: Part, data, *, where: str = "plan", n_starts: int = N_S
         if key not in data:
             raise ConfigError(f"{where}: {key}: expected a value (as written by 'feederplan solve -o'), "
                               "got nothing")
+    name = f"{part.name!r}" + (f" ({part_file})" if part_file else "")
+    if "part" in data and data["part"] != part.name:
+        raise ConfigError(f"{where}: expected a plan for the part {name}, got one for {data['part']!r:.60}")
+    mark = data.get("part_fingerprint")
+    if mark is not None and mark != part.fingerprint():
+        raise ConfigError(f"{where}: expected a plan for the part {name}, got one for a part of the same name "
+                          f"with another hull or centre of mass (part_fingerprint {mark!r:.40}, the part's "
+                          f"{part.fingerprint()!r})")
     if data["model"] not in model_names():
         raise ConfigError(f"{where}: model: expected one of {', '.join(repr(m) for m in model_names())}, "
                           f"got {data['model']!r:.40}")
