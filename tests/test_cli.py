@@ -720,3 +720,15 @@ def test_step_map_clusters_are_never_wider_than_the_merge():
 
     m, r = _clusters(np.radians([13.352, 13.636, 14.469, 15.022, 15.043, 270.0]), 2 * np.pi, np.radians(1.375))
     assert np.degrees(r).round(3).tolist() == [13.352, 13.352, 13.352, 15.022, 15.022, 270.0]
+
+
+@pytest.mark.parametrize("mu, near", [
+    ("1e300", "2.33333"),          # once 0.142857: every |crit - 1e300| rounds to 1e300
+    ("100", "2.33333"),
+    ("0.3", "0.2"),                # atan: 16.7 deg, 11.3 (0.2) and 23.2 (0.428571)
+    ("0.25:0.45", "0.428571"),     # a critical value inside the range
+])
+def test_nearest_critical_friction_is_compared_as_friction_angles(run_cli, mu, near):
+    code, out, err = run_cli(["solve", bundled_path("l-bracket"), "--mu", mu, *STARTS])
+    assert code == 0, err
+    assert f"nearest critical friction: mu = {near} (the push-stability diagram changes there)" in out

@@ -66,6 +66,31 @@ def critical_within(mus, tp) -> np.ndarray:
     return np.tan([np.mean(g) for g in groups])
 
 
+def nearest_critical(crit, friction) -> float:
+    """The critical friction value nearest ``friction`` (a value or a range), compared as friction angles.
+
+    The push-stability diagram depends on theta = atan(mu), the friction
+    cone's half-angle, so "nearest" is measured there: for a huge mu (theta
+    near 90 deg) it is the largest critical value, where the difference of
+    the mu values themselves would round every distance to the same float.
+    A critical value inside a range is at distance 0.
+
+    Examples
+    --------
+    >>> from feederplan.mechanics.friction import Friction
+    >>> crit = np.array([1 / 7, 0.2, 3.5])
+    >>> float(nearest_critical(crit, Friction(1e300))), float(nearest_critical(crit, Friction(0.18)))
+    (3.5, 0.2)
+    >>> float(nearest_critical(crit, Friction(0.1, 1.0)))       # inside the range: the first of them
+    0.14285714285714285
+    """
+    crit = np.asarray(crit, dtype=float)
+    th = np.arctan(crit)
+    lo, hi = friction.theta_lo, friction.theta_hi
+    d = np.where((th >= lo) & (th <= hi), 0.0, np.minimum(np.abs(th - lo), np.abs(th - hi)))
+    return crit[int(np.argmin(d))]
+
+
 def part_summary(part: Part, vote: VoteCurve, tolerant=None) -> str:
     """A few lines describing the part as the fence sees it (``tolerant``: within its tolerance class)."""
     lines = [
@@ -249,8 +274,7 @@ def plan_table(plan: Plan, hint=None) -> str:
                      "'feederplan sweep' compares fence surfaces")
     crit = critical_within(critical_mu(vote_curve(part)), plan.tolerance) if model.uses_friction else ()
     if len(crit):
-        lo, hi = plan.friction.mu_lo, plan.friction.mu_hi
-        near = crit[np.argmin(np.minimum(np.abs(crit - lo), np.abs(crit - hi)))]
+        near = nearest_critical(crit, plan.friction)
         lines.append(f"nearest critical friction: mu = {near:.6g} (the push-stability diagram changes there)")
     if part.outline_symmetry < part.symmetry:
         lines.append(f"warning: the outline is only {part.outline_symmetry}-fold symmetric; the fence "
