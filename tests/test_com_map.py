@@ -363,3 +363,11 @@ def test_dask_cluster_gives_the_same_map(lbracket):
                     dask=cluster.scheduler_address)
     assert a.to_dict() == b.to_dict()
 
+
+
+@pytest.mark.parametrize("name", ["rounded-rectangle", "bracket.dxf"])
+def test_conveyor_map_of_a_curved_part_has_no_internal_error(run_cli, name):
+    """Once exit 3, "the fence design does not end in one orientation", at some centre of mass of the grid."""
+    code, out, err = run_cli(["com-map", shared.bundled_path(name), "--model", "conveyor", "--grid", "8"])
+    assert code == 0, err
+    assert "internal error" not in err and out.startswith("CoM map of ")
