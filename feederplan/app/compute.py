@@ -260,7 +260,7 @@ def _view(sources: Sources, knobs: Knobs) -> View:
     pf = sources.part_file(knobs)
     friction = _friction(knobs, pf)
     spec = _spec(knobs, pf)
-    tolerance = pf.tolerance_class(knobs.tol, knobs.comtol)
+    tolerance = pf.tolerance_class(knobs.tol, knobs.comtol, names=("tol", "comtol"))
     crit = tuple(float(c) for c in critical_mu(vote_curve(pf.part)))
     try:
         plan = solve(pf.part, friction, spec, n_starts=N_STARTS, where="feeder", tolerance=tolerance)
@@ -339,14 +339,14 @@ def _tradeoff_task(pf, knobs, mu_range):
     from ..planning.tradeoff import tradeoff
 
     return tradeoff(pf.part, _spec(knobs, pf), knobs.model, mu_range, min_margin=math.radians(max(knobs.margin, 1.0)),
-                    tolerance=pf.tolerance_class(knobs.tol, knobs.comtol))
+                    tolerance=pf.tolerance_class(knobs.tol, knobs.comtol, names=("tol", "comtol")))
 
 
 def _com_map_task(pf, knobs, grid):
     from ..studies.com_map import com_map
 
     return com_map(pf.part, _friction(knobs, pf), models=(knobs.model,), spec=_spec(knobs, pf), grid=grid,
-                   tolerance=pf.tolerance_class(knobs.tol, knobs.comtol), progress=False)
+                   tolerance=pf.tolerance_class(knobs.tol, knobs.comtol, names=("tol", "comtol")), progress=False)
 
 
 #: The friction range of the page's trade-off table.
