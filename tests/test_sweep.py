@@ -455,3 +455,10 @@ def test_every_part_failing_is_the_error_of_the_first(monkeypatch):
     _fail_for(monkeypatch, "rectangle-2x1", InternalError("a bug"))
     with pytest.raises(InternalError, match=r"^.*rectangle\.yaml: a bug$"):
         sw.sweep([load_part_file(RECT)], "0:1:0.5", models="push", n_starts=STARTS, recommend_plans=False)
+
+
+def test_a_tolerance_that_swallows_a_part_is_refused(capsys):
+    args = parse([RECT, TRIANGLE, "--mu", "0.3", "--model", "push", "--tolerance", "0.6", "--starts", "1000"])
+    with pytest.raises(ConfigError, match=r"^--tolerance: expected a tolerance that, with the centre of mass's "
+                                          r"\(0.002\), stays below 0.5 cm, the distance from the centre of mass"):
+        cli_sweep.run(args)
