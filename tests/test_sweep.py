@@ -108,6 +108,7 @@ def test_recommendation_is_the_picked_tradeoff_row_reverified_at_every_grid_mu(r
         assert (rec.plan.friction.mu_lo, rec.plan.friction.mu_hi) == rec.proved
         d = rec.to_dict()
         assert d["reverification"]["all_ok"] is True and d["reverification"]["grid_mu"] == inside
+        assert "min_margin_deg" not in d["reverification"] and "closest_boundary_deg" in d["reverification"]
         assert d["interval"] == list(rec.interval) and d["limited_by"] == list(rec.limited_by)
         assert [r["length"] for r in d["tradeoff"]] == [r.length for r in rec.tradeoff.rows]
         assert set(d["tradeoff"][0]) >= {"length", "mu_lo", "mu_hi", "limited_by", "margin_deg", "plan"}

@@ -248,7 +248,7 @@ class Recommendation:
                 "successes": [v.successes for _, v in ver],
                 "success_fraction": [v.success_fraction for _, v in ver],
                 "all_ok": self.reverified_ok,
-                "min_margin_deg": _deg(min(mins)) if mins else None,
+                "closest_boundary_deg": _deg(min(mins)) if mins else None,     # not a margin (Plan.verification)
             },
         }
 
