@@ -43,7 +43,8 @@ __version__ = "0.1.0"
 
 # every name loads its module on first use: the command line imports only what its command needs
 __getattr__, __dir__, _ = lazy_exports(__name__, {
-    "Part": "geometry.part", "make_part": "geometry.part", "Tolerance": "geometry.tolerance", "radius_function": "geometry.radius",
+    "Part": "geometry.part", "make_part": "geometry.part", "radius_function": "geometry.radius",
+    "Tolerance": "geometry.tolerance",
     "ExtendedPSD": "mechanics.critical", "FrictionInterval": "mechanics.critical",
     "critical_mu": "mechanics.critical", "extended_psd": "mechanics.critical",
     "friction_intervals": "mechanics.critical",

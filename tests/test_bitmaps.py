@@ -11,7 +11,6 @@ import os
 
 import numpy as np
 import pytest
-from feederplan.testing.brute import simulate_plan
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from polygons import random_star_polygon
@@ -26,6 +25,7 @@ from feederplan.planning.bitmaps import RESOLUTION, BitmapPlan, bitmap_plan, fun
 from feederplan.planning.feeder import FeederSpec
 from feederplan.planning.solver import solve
 from feederplan.readwrite.config import load_part_file
+from feederplan.testing.brute import simulate_plan
 
 PARTS = [str(p) for p in BUNDLED_YAML]
 FRICTIONS = {"0": Friction(0.0), "0.3": Friction(0.3), "0.2-0.4": Friction(0.2, 0.4)}

@@ -9,7 +9,6 @@ feederplan's vote/funnels/psd modules).
 
 import numpy as np
 import pytest
-from feederplan.testing.brute import DEFAULT_STEP, effective_tau, rest_orientation, simulate_plan
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from polygons import random_convex_part, random_star_part
@@ -29,6 +28,7 @@ from feederplan.mechanics.vote import vote_curve
 from feederplan.planning.feeder import FeederSpec
 from feederplan.planning.solver import solve
 from feederplan.planning.verify import simulate as library_simulate
+from feederplan.testing.brute import DEFAULT_STEP, effective_tau, rest_orientation, simulate_plan
 
 TWO_PI = 2.0 * np.pi
 

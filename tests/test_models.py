@@ -12,13 +12,12 @@ import math
 
 import numpy as np
 import pytest
-from feederplan.testing.brute import rest_orientation, simulate_plan
 from shared import PARTS as PARTS_DIR
-from feederplan.testing.brute import BruteSqueeze
 
 import feederplan as fp
 from feederplan.planning.model import FeederModel, feeder_model, model_names, registered_models
 from feederplan.readwrite.report import plan_table
+from feederplan.testing.brute import BruteSqueeze, rest_orientation, simulate_plan
 
 TWO_PI = 2 * np.pi
 PARTS = {

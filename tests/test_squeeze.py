@@ -9,7 +9,6 @@ import math
 
 import numpy as np
 import pytest
-from feederplan.testing.brute import BruteSqueeze, rest_orientation
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from polygons import random_part
@@ -26,6 +25,7 @@ from feederplan.mechanics.squeeze import (
 )
 from feederplan.mechanics.vote import vote_curve
 from feederplan.readwrite.config import part_file_from_mapping
+from feederplan.testing.brute import BruteSqueeze, rest_orientation
 
 TWO_PI = 2 * np.pi
 SQUARE = make_part([[0, 0], [1, 0], [1, 1], [0, 1]], name="square")

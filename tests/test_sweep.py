@@ -108,6 +108,7 @@ def test_recommendation_is_the_picked_tradeoff_row_reverified_at_every_grid_mu(r
         assert (rec.plan.friction.mu_lo, rec.plan.friction.mu_hi) == rec.proved
         d = rec.to_dict()
         assert d["reverification"]["all_ok"] is True and d["reverification"]["grid_mu"] == inside
+        assert "min_margin_deg" not in d["reverification"] and "closest_boundary_deg" in d["reverification"]
         assert d["interval"] == list(rec.interval) and d["limited_by"] == list(rec.limited_by)
         assert [r["length"] for r in d["tradeoff"]] == [r.length for r in rec.tradeoff.rows]
         assert set(d["tradeoff"][0]) >= {"length", "mu_lo", "mu_hi", "limited_by", "margin_deg", "plan"}
@@ -432,3 +433,54 @@ def test_report_opens_in_a_browser_with_no_missing_image(rect_sweep, tmp_path):
     assert n >= 9 and broken == 0        # part, lengths, PSD, extended PSD, fence layout, CoM maps and regions
     n, broken = _browser_count(chromium, out / "index.html", profile)
     assert n == 1 and broken == 0
+
+
+# --------------------------------------------------------------------------
+# one failing part does not end a catalogue's sweep
+
+
+def _fail_for(monkeypatch, name, error):
+    """Make every solve of the part called ``name`` raise ``error`` (in this process: --jobs 1)."""
+    from feederplan.studies import solving
+
+    real = solving._solve
+
+    def solve(part, *args, **kwargs):
+        if part.name == name:
+            raise error
+        return real(part, *args, **kwargs)
+    monkeypatch.setattr(solving, "_solve", solve)
+
+
+def test_a_failing_part_is_reported_in_one_line_and_the_others_swept(tmp_path, monkeypatch, capsys):
+    from feederplan.errors import InternalError
+
+    _fail_for(monkeypatch, "triangle-3-4-5", InternalError("the fence design does not end in one orientation"))
+    csv = tmp_path / "s.csv"
+    args = parse([TRIANGLE, RECT, "--mu", "0:1:0.5", "--model", "push", "--starts", "1000", "--json",
+                  "--csv", str(csv)])
+    assert cli_sweep.run(args) == 0
+    out, err = capsys.readouterr()
+    assert err.splitlines() == [f"feederplan: warning: sweep: {TRIANGLE}: skipped, internal error (a bug in "
+                                "feederplan; please report it): the fence design does not end in one orientation",
+                                f"sweep rows (CSV) written to {csv}"]
+    d = json.loads(out)
+    assert {r["part"] for r in d["rows"]} == {"rectangle-2x1"}
+    assert d["skipped"] == [{"part": TRIANGLE, "message": "the fence design does not end in one orientation",
+                             "internal_error": True}]
+    assert "triangle" not in csv.read_text()
+
+
+def test_every_part_failing_is_the_error_of_the_first(monkeypatch):
+    from feederplan.errors import InternalError
+
+    _fail_for(monkeypatch, "rectangle-2x1", InternalError("a bug"))
+    with pytest.raises(InternalError, match=r"^.*rectangle\.yaml: a bug$"):
+        sw.sweep([load_part_file(RECT)], "0:1:0.5", models="push", n_starts=STARTS, recommend_plans=False)
+
+
+def test_a_tolerance_that_swallows_a_part_is_refused(capsys):
+    args = parse([RECT, TRIANGLE, "--mu", "0.3", "--model", "push", "--tolerance", "0.6", "--starts", "1000"])
+    with pytest.raises(ConfigError, match=r"^--tolerance: expected a tolerance that, with the centre of mass's "
+                                          r"\(0.002\), stays below 0.5 cm, the distance from the centre of mass"):
+        cli_sweep.run(args)
