@@ -154,8 +154,9 @@ def main(argv=None):
         tot = sum(d.values())
         within = sum(c for k, c in d.items() if k <= 1)
         dist = ", ".join(f"{k:+d}: {d[k]}" for k in sorted(d))
+        share = row["none_with_bound"] / max(row["classes"], 1)
         print(f"{rel:9g}  {row['classes']:7d}  {row['plans']:5d}  {within:5d} ({within / max(tot, 1):6.1%})    "
-              f"{dist:30s} {row['none']:7d}  {row['none_with_bound']:4d} ({row['none_with_bound'] / max(row['classes'], 1):.1%})")
+              f"{dist:30s} {row['none']:7d}  {row['none_with_bound']:4d} ({share:.1%})")
         od = row["own_diff"]
         print(f"{'':9s}  class - own bound: " + ", ".join(f"{k:+d}: {od[k]}" for k in sorted(od)))
     return 0

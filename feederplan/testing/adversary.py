@@ -546,7 +546,7 @@ def check_class(outline, com, outline_tol: float, com_tol: float, steps, final: 
         scored.append((margin, len(scored), m))
     if not failed and outline_tol + com_tol > 0:
         scored.sort(key=lambda t: t[:2])
-        for margin, _, m in scored[:n_search]:
+        for _, _, m in scored[:n_search]:
             best, ok, mm, why, n = _search(m, outline, com, outline_tol, com_tol, steps, mus, final, period, rng,
                                            passes, final_tol)
             tried += n
