@@ -241,7 +241,7 @@ def largest_tolerance(part: Part, friction: Friction, spec: FeederSpec, toleranc
 
 
 #: Points of the centre of mass's circle tried as witnesses that a class has no plan.
-WITNESS_COM_POINTS = 8
+WITNESS_COM_POINTS = 4
 
 
 def class_witness(tp, friction: Friction, spec: FeederSpec) -> Optional[str]:
