@@ -129,14 +129,14 @@ def test_a_gear_gets_a_plan_not_nothing_to_orient():
 
 def test_no_plan_exists_only_with_a_witness(run_cli, write_part):
     """The 2 x 1 rectangle at mu 0 with one fixed push direction... has no plan as drawn: a witness.
-    The L-bracket at a tolerance of 1 mm has no proved plan, and says so without claiming none exists."""
+    The L-bracket at a tolerance of 1.5 mm has no proved plan, and says so without claiming none exists."""
     path = write_part("name: rect\noutline:\n  polygon: [[0, 0], [2, 0], [2, 1], [0, 1]]\nfriction: {mu: 3}\n"
                       "feeder: {delta_deg: [10, 20]}\ntolerance: 0.001\n")
     code, _, err = run_cli(["solve", path])
     assert code == 1 and "no plan exists for every part within 0.001 mm" in err
     assert "the drawing itself, a part of the class, has none" in err
-    code, _, err = run_cli(["solve", "configs/parts/l-bracket.yaml", "--tolerance", "1", "--com-tolerance", "1"])
-    assert code == 1 and "no plan can be proved for every part within 1 mm of the drawing" in err
+    code, _, err = run_cli(["solve", "configs/parts/l-bracket.yaml", "--tolerance", "1.5", "--com-tolerance", "1.5"])
+    assert code == 1 and "no plan can be proved for every part within 1.5 mm of the drawing" in err
     assert "no plan exists" not in err
     assert "the largest tolerance with a plan is about --tolerance" in err
     assert "the drawing's own plan (3 pushes, --tolerance 0) holds on" in err

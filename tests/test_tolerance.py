@@ -199,11 +199,11 @@ def test_plans_for_a_larger_tolerance_are_never_shorter(path, model):
 
 def test_no_plan_for_the_class_names_the_largest_tolerance_with_one(run_cli):
     path = [p for p in POLYGONS if p.name == "l-bracket.yaml"][0]
-    code, out, err = run_cli(["solve", path, "--tolerance", "1", "--com-tolerance", "1"])
-    assert code == 1 and "for every part within 1 mm of the drawing" in err
+    code, out, err = run_cli(["solve", path, "--tolerance", "1.5", "--com-tolerance", "1.5"])
+    assert code == 1 and "for every part within 1.5 mm of the drawing" in err
     assert "the largest tolerance with a plan is about --tolerance" in err
     best = float(err.split("--tolerance ")[1].split()[0])
-    assert 0.03 < best < 1
+    assert 0.03 < best < 1.5
     code, out, err = run_cli(["solve", path, "--tolerance", f"{0.9 * best:g}", "--com-tolerance", f"{0.9 * best:g}"])
     assert code == 0, err
 
@@ -387,8 +387,15 @@ def test_a_tolerance_that_swallows_the_part_in_a_part_file(run_cli, write_part):
                                      "com_tolerance: 5\n", "b.yaml")).tolerance_class()
 
 
-def test_nothing_to_orient_is_one_consistent_answer(run_cli):
-    """A tolerance within the limit that leaves nothing to orient says only that (no 'orients the part modulo')."""
+def test_a_large_tolerance_is_one_consistent_answer(run_cli, write_part):
+    """A tolerance within the limit but too large for a proof says only that, in one line (no 'nothing to
+    orient' beside 'orients the part modulo': a polygon always has edges to rest on); a disc drawn with
+    an arc at a tolerance that covers its wobble has nothing to orient, and says only that."""
     code, out, err = run_cli(["solve", HEXAGON_FILE, "--tolerance", "3", "--com-tolerance", "1", "--starts", "1000"])
+    assert code == 1 and out == "" and err.count("\n") == 1
+    assert "no plan can be proved for every part within 3 mm" in err and "nothing to orient" not in err
+    disc = write_part("outline:\n  path: [{arc: {center: [0, 0], radius: 5, start_deg: 0, end_deg: 360}}]\n"
+                      "com: [0.01, 0]\ntolerance: 0.02\nfriction: {mu: 0.3}\n")
+    code, out, err = run_cli(["solve", disc, "--starts", "1000"])
     assert code == 0, err
     assert "nothing to orient" in out and "orients the part modulo" not in out and "merged:" not in out

@@ -152,10 +152,13 @@ class ToleranceBounds:
         psi takes there (where the PSD's topology changes when tau crosses
         it) and how far it may move for the class (that end's turn and the
         edge's own tilt).
-    flats : tuple of (float, float)
-        (phi, tilt) of every hull edge: the orientation at which it lies flat
-        on a fence and how far a part of the class rests off it (the edge's
-        own tilt, :meth:`pad_at`).
+    flats : tuple of (float, float, float, float, float)
+        (phi, tilt, left, right, turn) of every hull edge: the orientation at
+        which it lies flat on a fence, how far a part of the class rests off
+        it (the edge's own tilt, :meth:`pad_at`), how far psi at its left and
+        at its right end may move there (the end's turn and the tilt), and
+        how far the direction from its left end (the contact on the piece of
+        psi that starts there) to the centre of mass may turn.
     """
 
     tau: float = 0.0
@@ -172,14 +175,14 @@ class ToleranceBounds:
 
         Examples
         --------
-        >>> b = ToleranceBounds(orientation=0.1, flats=((0.0, 0.02), (np.pi / 2, 0.1)))
+        >>> b = ToleranceBounds(orientation=0.1, flats=((0.0, 0.02, 0, 0, 0), (np.pi / 2, 0.1, 0, 0, 0)))
         >>> b.pad_at([0.0, np.pi / 2, 1.0], 2 * np.pi).tolist()
         [0.02, 0.1, 0.1]
         """
         x = np.asarray(x, dtype=float)
         if not self.flats:
             return np.full(x.shape, float(self.orientation))
-        phi, tilt = (np.asarray(v, dtype=float) for v in zip(*self.flats))
+        phi, tilt = (np.asarray(v, dtype=float) for v in list(zip(*self.flats))[:2])
         d = np.abs(np.mod(x[..., None] - phi + 0.5 * period, period) - 0.5 * period)
         near = d <= 1e-7
         return np.where(near.any(axis=-1), np.max(np.where(near, tilt, 0.0), axis=-1), float(self.orientation))
@@ -489,20 +492,22 @@ def tolerance_bounds(tp: TolerantPart) -> ToleranceBounds:
     width = float(np.arcsin(min(1.0, 2.0 * e / max(min(widths), 1e-300))))
     # psi at a flat edge is measured from that edge, which tilts with the part: both terms, added, per
     # end of every real flat edge (a vertex's own turn, the edge's own tilt)
-    knots = []
+    knots, flats = [], []
     if not part.curved:
         turn = np.arcsin(np.minimum(1.0, (e + ec) / r))
         for i in range(len(hull)):
             j = (i + 1) % len(hull)
-            tilt, tb = edge_tilt[i], max(float(turn[i]), float(turn[j]), edge_turn.get(i, 0.0))
-            for v in (hull[i], hull[j]):
+            tilt, extra = float(edge_tilt[i]), edge_turn.get(i, 0.0)
+            ends = []
+            for v, t in ((hull[i], turn[i]), (hull[j], turn[j])):
                 w = com - v
                 psi = math.atan2(edges[i, 0] * w[1] - edges[i, 1] * w[0], edges[i, 0] * w[0] + edges[i, 1] * w[1])
-                knots.append((float(psi), float(tb + tilt)))
+                ends.append(max(float(t), extra) + tilt)
+                knots.append((float(psi), ends[-1]))
+            flats.append((float(np.mod(-math.atan2(edges[i, 1], edges[i, 0]), 2.0 * np.pi)), tilt, ends[0], ends[1],
+                          max(float(turn[i]), extra)))
     tau = max([direction + orientation] if part.curved or not knots else [s for _, s in knots] + [direction])
-    flats = () if part.curved else tuple(
-        (float(np.mod(-math.atan2(edges[i, 1], edges[i, 0]), 2.0 * np.pi)), float(edge_tilt[i]))
-        for i in range(len(hull)))
+    flats = tuple(flats)
     return ToleranceBounds(tau=float(tau), orientation=orientation, width=width, direction=direction,
                            knots=tuple(knots), flats=flats)
 

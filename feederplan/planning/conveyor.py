@@ -75,11 +75,14 @@ def fence_taus(side: str, friction: Friction) -> tuple:
 
 
 def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: tuple, slack: float = 0.0,
-                grow: float = 0.0) -> dict:
+                grow: float = 0.0, bounds=None) -> dict:
     """The left and right fences' step maps and offset intervals.
 
     ``slack`` (radians, or a function of the tau interval) widens each side's
-    tau interval, as for free pushes (:func:`feederplan.planning.push.push_actions`).
+    tau interval, as for free pushes (:func:`feederplan.planning.push.push_actions`). For a
+    polygon's tolerance class (``bounds``) each side's map comes from its bounds
+    (:func:`~feederplan.planning.classes.class_step_map`, its blocked intervals grown by the
+    largest tilt: the fence search carries no pads), and ``slack`` and ``grow`` are not used.
 
     Examples
     --------
@@ -94,6 +97,12 @@ def fence_sides(vote: VoteCurve, period: float, friction: Friction, beta_range: 
     out = {}
     for side, O in (("left", (np.pi - bhi, np.pi - blo)), ("right", (blo, bhi))):
         t0, t1 = fence_taus(side, friction)
+        if bounds is not None and vote.exact:
+            from .classes import class_step_map
+
+            m = class_step_map(vote, period, t0, t1, bounds, label=side, grow=True)
+            out[side] = FenceSide(side, m, (float(O[0]), float(O[1])), t0, t1)
+            continue
         sl = slack(t0, t1) if callable(slack) else slack
         ts = tau_set(vote, t0 - sl, t1 + sl, ends=sl == 0, at=0.5 * (t0 + t1))
         m = tau_map(vote, period, ts, label=side, grow=grow)
@@ -436,7 +445,7 @@ class ConveyorModel(FeederModel):
 
     def _sides(self, part, vote, friction, spec, bounds):
         return fence_sides(vote, part.period, friction, spec.beta_range, 0.0 if bounds is None else bounds.slack,
-                           self.margin_floor(bounds))
+                           self.margin_floor(bounds), bounds=bounds)
 
     def bitmap_step(self, part, action, friction, spec):
         side, beta = action
@@ -456,6 +465,16 @@ class ConveyorModel(FeederModel):
             raise NotProved(f"not proved: fence {index + 1} at beta = {np.degrees(step.beta):.2f} deg "
                             f"jams the part at mu = {friction.mu_hi:g}")
         return tau_functions(vote, *fence_taus(step.side, friction), index, bounds)
+
+    class_maps = True
+
+    def class_map(self, part, vote, step, friction, bounds):
+        from .classes import class_step_map
+
+        if step.beta >= 0.5 * np.pi - friction.theta_hi:
+            raise NotProved(f"not proved: a fence at beta = {np.degrees(step.beta):.2f} deg "
+                            f"jams the part at mu = {friction.mu_hi:g}")
+        return class_step_map(vote, part.period, *fence_taus(step.side, friction), bounds, grow=True)
 
     def resting(self, part, vote, period, final, step, tol=FINAL_TOL):
         return (*resting_edge(vote, period, final, *step.tau_range, tol), None)

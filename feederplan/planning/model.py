@@ -224,6 +224,16 @@ class FeederModel(abc.ABC):
         """
         return 0.0 if bounds is None else float(bounds.orientation)
 
+    #: True when the model's steps have maps for a whole tolerance class (:meth:`class_map`), which its
+    #: search and its proof use for a polygon's class.
+    class_maps: bool = False
+
+    def class_map(self, part, vote, step, friction, bounds):
+        """The step's map for every part of the class ``bounds`` (:func:`~feederplan.planning.classes.class_step_map`),
+        which the proof composes (its rests carry pads, or its blocked intervals are grown); None where a
+        part of the class may roll. Raises NotProved where the step cannot work (a fence that jams)."""
+        raise NotImplementedError(f"{self.name}: no class maps")
+
     def rest_pads(self, bounds):
         """The tolerance bounds whose per-rest offsets (:meth:`~feederplan.geometry.tolerance.ToleranceBounds.pad_at`)
         the model's maps carry (:attr:`~feederplan.planning.arcs.StepMap.pads`), or None: the model grows

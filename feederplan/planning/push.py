@@ -146,6 +146,7 @@ def push_actions(vote: VoteCurve, period: float, friction: Friction, spec, slack
     tl, th = friction.theta_lo, friction.theta_hi
     ext = vote_extrema(vote)
     out = []
+    klass = pads is not None and vote.exact      # a polygon's class: the map from its bounds, in one place
     fp_lo, fp_hi = max(dlo, 0.5 * np.pi - tl), min(dhi, 0.5 * np.pi + tl)
     if fp_lo <= fp_hi:
         taus = tau_cells(fp_lo, fp_hi, ext, include_ends=False)
@@ -159,18 +160,30 @@ def push_actions(vote: VoteCurve, period: float, friction: Friction, spec, slack
         for t in taus:
             sl = slack(t, t) if callable(slack) else slack
             dm = max(float(np.min(np.abs(ext - t))) - sl, 0.0) if len(ext) else np.inf
+            if klass:
+                out.append((dm, PushAction(float(t), float(t), float(t), dm), (float(t), float(t))))
+                continue
             ts = tau_set(vote, t - sl, t + sl, ends=sl == 0, at=t)
             out.append((dm, PushAction(float(t), ts.lo, ts.hi, dm), ts))
     else:
         d = dhi if dhi < 0.5 * np.pi - tl else dlo
         t_a = float(effective_direction(d, tl))
         t_b = float(effective_direction(d, th))
-        sl = slack(min(t_a, t_b), max(t_a, t_b)) if callable(slack) else slack
-        ts = tau_set(vote, min(t_a, t_b) - sl, max(t_a, t_b) + sl, ends=sl == 0)
         dm = 0.0 if len(ext) else np.inf
-        out.append((dm, PushAction(float(d), ts.lo, ts.hi, dm), ts))
+        if klass:
+            lo, hi = min(t_a, t_b), max(t_a, t_b)
+            out.append((dm, PushAction(float(d), lo, hi, dm), (lo, hi)))
+        else:
+            sl = slack(min(t_a, t_b), max(t_a, t_b)) if callable(slack) else slack
+            ts = tau_set(vote, min(t_a, t_b) - sl, max(t_a, t_b) + sl, ends=sl == 0)
+            out.append((dm, PushAction(float(d), ts.lo, ts.hi, dm), ts))
     out.sort(key=lambda r: -r[0])
-    maps = [tau_map(vote, period, ts, label=a, grow=grow, pads=pads) for _, a, ts in out]
+    if klass:
+        from .classes import class_step_map
+
+        maps = [class_step_map(vote, period, *ts, pads, label=a) for _, a, ts in out]
+    else:
+        maps = [tau_map(vote, period, ts, label=a, grow=grow, pads=pads) for _, a, ts in out]
     return [m for m in maps if m is not None]
 
 
@@ -236,6 +249,13 @@ class PushModel(FeederModel):
 
     def step_functions(self, part, vote, step, friction, index=0, bounds=None):
         return tau_functions(vote, *push_taus(step.delta, friction), index, bounds, grow=self.margin_floor(bounds))
+
+    class_maps = True
+
+    def class_map(self, part, vote, step, friction, bounds):
+        from .classes import class_step_map
+
+        return class_step_map(vote, part.period, *push_taus(step.delta, friction), bounds)
 
     def margin_floor(self, bounds) -> float:
         """0: a free push carries each rest's own offset (:meth:`rest_pads`) instead of growing every

@@ -337,6 +337,7 @@ def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
     'not proved: after step 1 the part may be in 2 orientations (0, 90 deg)'
     """
     from .actions import unique_orientations
+    from .arcs import image_arcs
 
     if not vote.exact:
         raise ValueError("prove_plan: the proof needs a polygon hull (vote.exact)")
@@ -347,7 +348,26 @@ def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
     sets = []
     X = None
     previous = None
+    made = None
     for k, st in enumerate(steps):
+        if bounds is not None and model.class_maps:
+            # the class's own map (planning.classes): every rest it may end at, each within its pad
+            try:
+                klass = model.class_map(part, vote, st, friction, bounds)
+            except NotProved as why:
+                return Proof(False, tuple(sets), str(why))
+            if klass is None:
+                return Proof(False, tuple(sets), f"not proved: step {k + 1} may roll a part of the class")
+            if k == 0:
+                X = klass.values
+            else:
+                x = X + model.shift(previous, st)
+                p = made.pad_of(X) if made.pads is not None else np.zeros(len(X))
+                X = image_arcs(klass, x - p, x + p)
+            made = klass
+            sets.append(X)
+            previous = st
+            continue
         try:
             reps, blocked = model.step_functions(part, vote, st, friction, k, bounds)
         except NotProved as why:
@@ -370,7 +390,8 @@ def prove_plan(vote: VoteCurve, period: float, model, steps, final: float,
         spread = "" if bounds is None else f" +- {np.degrees(model.final_spread(bounds, final, period)):.3g}"
         return Proof(True, tuple(sets), f"proved: every orientation ends at {np.degrees(final):.6g}{spread} deg "
                      f"(modulo {np.degrees(period):g}){every}, by exact composition "
-                     f"of the {len(steps)} step function{'s' if len(steps) != 1 else ''}")
+                     f"of the {len(steps)} step {'map' if made is not None else 'function'}"
+                     f"{'s' if len(steps) != 1 else ''}{' of the class' if made is not None else ''}")
     shown = ", ".join(f"{np.degrees(v):.6g}" for v in X[:6]) + (", ..." if len(X) > 6 else "")
     return Proof(False, tuple(sets), f"not proved: after step {len(steps)} the part may be in "
                  f"{len(X)} orientation{'s' if len(X) != 1 else ''} ({shown} deg)")
