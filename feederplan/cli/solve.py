@@ -72,6 +72,15 @@ def no_plan_json(part_name: str, model: str, friction, err: NoPlanError) -> str:
 
 
 def _cmd_solve(args):
+    from ..readwrite.solid_file import is_solid_file
+
+    if is_solid_file(args.part):        # a mesh, or a part file with solid: (trimesh only then)
+        from .solve_solid import solve_solid
+        return solve_solid(args)
+    for flag in ("pose", "fence_height", "support_mu"):
+        if getattr(args, flag) is not None:
+            raise ConfigError(f"--{flag.replace('_', '-')}: an option for solids (a mesh or solid: part file), "
+                              f"got the planar part {args.part}")
     from ..planning.solver import solve
     from ..readwrite.report import plan_json, plan_table, plan_yaml, write_atomic
 
@@ -174,6 +183,11 @@ def register(sub) -> None:
     add_tails_option(s, "conveyor fences end in curved tails that leave the part aligned with the belt "
                         "(--no-tails: straight fences; default: tails where a design with them exists)")
     s.add_argument("--starts", type=int, default=10_000, help="initial orientations verified (default 10000)")
+    s.add_argument("--pose", type=int, metavar="N", help="solids: the stable pose to design for (default: the "
+                   "likeliest with a plan)")
+    s.add_argument("--fence-height", type=float, metavar="LENGTH",
+                   help="solids: the fences' height above the belt (default: the part's whole height)")
+    s.add_argument("--support-mu", type=float, metavar="MU", help="solids: belt friction, for toppling (default 0.5)")
     s.add_argument("--json", action="store_true", help="print the plan as JSON")
     s.add_argument("-o", "--output", help="write the plan (.yaml or .json)")
     s.add_argument("--plot", help="draw the plan trace (.png, .svg, .pdf)")

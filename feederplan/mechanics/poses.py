@@ -193,7 +193,7 @@ def stable_poses(solid: Solid) -> tuple:
     Returns
     -------
     tuple of Pose
-        Sorted by probability (then by tipping margin), both descending.
+        Sorted by probability (then by tipping margin), both descending; ties by the normal (-z first).
     """
     hull = hull_facets(solid)
     com = solid.com
@@ -213,7 +213,9 @@ def stable_poses(solid: Solid) -> tuple:
                           solid_angle=float(omega[r]), basin=tuple(int(i) for i in np.flatnonzero(rest == r)),
                           tipping_margin=float(np.arctan2(margin[r], z[r])), com_height=float(z[r]), rotation=R,
                           com_belt=c, support=support))
-    poses.sort(key=lambda p: (-round(p.probability, 12), -p.tipping_margin, p.facet))
+    # ties (a symmetric solid): the larger margin, then the normal pointing most downwards in the solid's frame
+    poses.sort(key=lambda p: (-round(p.probability, 12), -round(p.tipping_margin, 12),
+                              *np.round(p.normal[::-1], 9)))
     return tuple(poses)
 
 
