@@ -513,27 +513,37 @@ def box_mesh(a: float, b: float, c: float):
     return prism_mesh([[0, 0], [a, 0], [a, b], [0, b]], c)
 
 
-def prism_mesh(polygon, height: float):
-    """The closed mesh of a polygon (anticlockwise, convex or not, no holes) extruded from z = 0 to ``height``.
+def prism_mesh(polygon, height: float, holes=()):
+    """The closed mesh of a polygon (convex or not, with holes) extruded from z = 0 to ``height``.
+
+    Parameters
+    ----------
+    polygon : array_like, shape (n, 2)
+        The outline, either orientation.
+    height : float
+    holes : sequence of array_like
+        Hole polygons (through holes).
 
     Examples
     --------
     >>> v, f = prism_mesh([[0, 0], [2, 0], [2, 1], [1, 1], [1, 2], [0, 2]], 1.0)
     >>> round(make_solid(v, f).volume, 9)
     3.0
+    >>> v, f = prism_mesh([[0, 0], [4, 0], [4, 4], [0, 4]], 1.0, holes=[[[1, 1], [2, 1], [2, 2], [1, 2]]])
+    >>> round(make_solid(v, f).volume, 9)
+    15.0
     """
     import shapely  # noqa: PLC0415
+    from shapely.geometry.polygon import orient  # noqa: PLC0415
 
-    p = np.asarray(polygon, dtype=float)
+    poly = orient(shapely.Polygon(np.asarray(polygon, float), [np.asarray(h, float) for h in holes]), 1.0)
+    rings = [np.asarray(poly.exterior.coords)[:-1]] + [np.asarray(r.coords)[:-1] for r in poly.interiors]
+    p = np.concatenate(rings)
     n = len(p)
-    if shapely.Polygon(p).exterior.is_ccw is False:
-        p = p[::-1]
     v = np.concatenate([np.c_[p, np.zeros(n)], np.c_[p, np.full(n, float(height))]])
-    poly = shapely.Polygon(p)
-    tris = shapely.constrained_delaunay_triangles(poly)
     index = {tuple(q): i for i, q in enumerate(p.tolist())}
     caps = []
-    for t in tris.geoms:
+    for t in shapely.constrained_delaunay_triangles(poly).geoms:
         if not poly.contains(t.representative_point()):
             continue
         ids = [index[tuple(q)] for q in np.asarray(t.exterior.coords)[:3].tolist()]
@@ -543,8 +553,11 @@ def prism_mesh(polygon, height: float):
         caps.append(ids)
     caps = np.array(caps)
     faces = [caps[:, ::-1], caps + n]           # bottom faces down, top faces up
-    i = np.arange(n)
-    j = (i + 1) % n
-    faces.append(np.stack([i, j, j + n], axis=1))
-    faces.append(np.stack([i, j + n, i + n], axis=1))
+    start = 0
+    for ring in rings:                          # material on the left of every ring: walls face right (out)
+        i = start + np.arange(len(ring))
+        j = start + (np.arange(len(ring)) + 1) % len(ring)
+        faces.append(np.stack([i, j, j + n], axis=1))
+        faces.append(np.stack([i, j + n, i + n], axis=1))
+        start += len(ring)
     return v, np.concatenate(faces)
