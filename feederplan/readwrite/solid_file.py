@@ -132,24 +132,34 @@ def read_mesh(path, *, where: str, kind: Optional[str] = None):
     except ImportError:
         raise ConfigError(f"{where}: reading solids needs trimesh: pip install 'feederplan[3d]'") from None
     suffix = os.path.splitext(path)[1].lower()[1:]
+    with open(path, "rb") as fh:
+        head = fh.read(1 << 16)
     if kind is None:
-        with open(path, "rb") as fh:
-            head = fh.read(1 << 16)
         kind = suffix if suffix in SOLID_KEYS else (_sniff_mesh(head, size) or suffix)
+    if kind == "stl" and _sniff_mesh(head, size) is None and len(head) >= 84 and not head.lstrip().startswith(b"solid"):
+        n = int.from_bytes(head[80:84], "little")
+        raise ConfigError(f"{where}: expected a binary STL of {84 + 50 * n} bytes (its header says {n} triangles), "
+                          f"got {size} bytes: the file is cut short or damaged")
     if kind not in SOLID_KEYS:
         raise ConfigError(f"{where}: expected a mesh (STL, OBJ, PLY or 3MF), got a file that is none of them")
     import logging  # noqa: PLC0415
 
+    import numpy as np  # noqa: PLC0415
+
     logging.getLogger("trimesh").setLevel(logging.CRITICAL)     # its warnings are not ours to print
+    import warnings  # noqa: PLC0415
+
     try:
-        mesh = trimesh.load(path, file_type=kind, force="mesh", process=True)
-        vertices = mesh.vertices
-        faces = mesh.faces
+        with warnings.catch_warnings():     # numpy's warnings on a damaged file: the error below says it
+            warnings.simplefilter("ignore")
+            mesh = trimesh.load(path, file_type=kind, force="mesh", process=True)
+            vertices = np.asarray(mesh.vertices, dtype=float)
+            faces = np.asarray(mesh.faces)
         units = getattr(mesh, "units", None)
     except Exception as err:  # noqa: BLE001 - a damaged file may raise anything inside trimesh
         text = str(err).strip().splitlines()[0][:120] if str(err).strip() else type(err).__name__
         raise ConfigError(f"{where}: expected a readable {kind.upper()} mesh, got a damaged file ({text})") from None
-    if len(faces) == 0:
+    if faces.ndim != 2 or len(faces) == 0:
         raise ConfigError(f"{where}: expected a mesh (STL, OBJ, PLY or 3MF), got no triangles")
     return vertices, faces, units
 
