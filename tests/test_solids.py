@@ -289,6 +289,23 @@ def test_every_mesh_format_reads_the_same_solid(tmp_path, suffix):
     assert sf.solid.units == "mm"
 
 
+@pytest.mark.parametrize("encoding", ["binary", "ascii"])
+def test_the_numpy_stl_reader_agrees_with_trimesh(tmp_path, encoding):
+    from feederplan.readwrite.solid_file import read_stl
+
+    path = tmp_path / "b.stl"
+    path.write_bytes(trimesh.exchange.stl.export_stl(BUNDLED_MESH()) if encoding == "binary"
+                     else trimesh.exchange.stl.export_stl_ascii(BUNDLED_MESH()).encode())
+    v, f = read_stl(path, where="b.stl")
+    theirs = trimesh.load(path, force="mesh")
+    assert len(v) == len(theirs.vertices) and len(f) == len(theirs.faces)
+    assert make_solid(v, f).volume == pytest.approx(theirs.volume, rel=1e-6)
+
+
+def BUNDLED_MESH():
+    return trimesh.load(BUNDLED_STL, force="mesh")
+
+
 def test_a_part_file_names_a_solid(tmp_path, write_part):
     from feederplan.readwrite.solid_file import load_solid_file
 

@@ -475,15 +475,41 @@ def silhouette(solid: Solid, rotation, *, height=None):
                     pts.append((a + s * (b - a))[:2])
             if len(pts) >= 3:
                 polys.append(shapely.Polygon(pts))
+        shadow = shapely.union_all(polys, grid_size=None)
     else:
-        polys = shapely.polygons(tri[:, :, :2])
-    shadow = shapely.union_all(polys, grid_size=None)
+        shadow = _shadow_from_contour(solid.faces[down], v[:, :2], shapely.polygons(tri[:, :, :2]))
     shadow = _close_cracks(shadow, CRACK_TOL * size * size)
     if shadow.geom_type != "Polygon":
         parts = getattr(shadow, "geoms", ())
         raise GeometryError(f"{solid.source or solid.name}: expected one solid body, got a shadow of "
                             f"{len(parts)} separate pieces (several bodies in one file?)")
     return shadow
+
+
+def _shadow_from_contour(faces: np.ndarray, xy: np.ndarray, triangles):
+    """The union of the projected down-facing triangles ``faces``, through their contour.
+
+    The union's boundary lies on the projections of the contour edges (edges of one down-facing
+    triangle only: two down-facing neighbours project to both sides of their edge). The noded
+    contour is polygonized, and the faces of that arrangement inside some down-facing triangle
+    are the shadow: far fewer edges to node than a union of every triangle.
+    """
+    import shapely  # noqa: PLC0415
+
+    e = np.concatenate([faces[:, [0, 1]], faces[:, [1, 2]], faces[:, [2, 0]]])
+    key = np.minimum(e[:, 0], e[:, 1]).astype(np.int64) * len(xy) + np.maximum(e[:, 0], e[:, 1])
+    uniq, counts = np.unique(key, return_counts=True)
+    once = uniq[counts == 1]
+    ends = np.stack([once // len(xy), once % len(xy)], axis=1)
+    segs = shapely.linestrings(xy[ends])
+    noded = shapely.union_all(segs)
+    faces_2d = shapely.get_parts(shapely.polygonize(shapely.get_parts(noded)))
+    if len(faces_2d) == 0:
+        return shapely.union_all(triangles)
+    probes = shapely.point_on_surface(faces_2d)
+    hit = shapely.STRtree(triangles).query(probes, predicate="intersects")
+    inside = np.unique(hit[0])
+    return shapely.union_all(faces_2d[inside])
 
 
 def _close_cracks(geom, min_area: float):

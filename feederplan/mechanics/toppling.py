@@ -64,7 +64,7 @@ __all__ = ["ToppleLimit", "topple_height", "DEFAULT_SUPPORT_MU", "RING"]
 #: The belt friction assumed when a part file gives none (rubber-like belts are 0.3 to 1).
 DEFAULT_SUPPORT_MU = 0.5
 #: Directions of the ring evaluated besides the edge normals.
-RING = 720
+RING = 90
 
 
 @dataclass(frozen=True)

@@ -19,8 +19,9 @@ defaults; a part file names one with ``solid:``::
 
 The mesh must be closed (watertight), wound consistently (outward
 normals: a mesh facing inwards is flipped, with a warning) and of a
-plausible size for its units (a warning otherwise). trimesh is imported
-only here, when a solid is read (``pip install 'feederplan[3d]'``).
+plausible size for its units (a warning otherwise). STL files are read
+with numpy (:func:`read_stl`), the others with trimesh, imported only here,
+when such a file is read (``pip install 'feederplan[3d]'``).
 Every error is one line: a damaged, empty or non-mesh file included.
 
 Examples
@@ -44,7 +45,8 @@ from typing import Optional
 
 from ..errors import ConfigError, FeederplanError
 
-__all__ = ["SOLID_SUFFIXES", "SolidFile", "is_solid_file", "load_solid_file", "read_mesh", "MAX_MESH_BYTES"]
+__all__ = ["SOLID_SUFFIXES", "SolidFile", "is_solid_file", "load_solid_file", "read_mesh", "read_stl",
+           "MAX_MESH_BYTES"]
 
 #: The mesh files read (by trimesh), by suffix.
 SOLID_SUFFIXES = (".stl", ".obj", ".ply", ".3mf")
@@ -127,10 +129,6 @@ def read_mesh(path, *, where: str, kind: Optional[str] = None):
         raise ConfigError(f"{where}: expected a mesh (STL, OBJ, PLY or 3MF), got an empty file")
     if size > MAX_MESH_BYTES:
         raise ConfigError(f"{where}: file too large to be a part ({size} bytes; expected at most {MAX_MESH_BYTES})")
-    try:
-        import trimesh  # noqa: PLC0415  (only when a solid is read)
-    except ImportError:
-        raise ConfigError(f"{where}: reading solids needs trimesh: pip install 'feederplan[3d]'") from None
     suffix = os.path.splitext(path)[1].lower()[1:]
     with open(path, "rb") as fh:
         head = fh.read(1 << 16)
@@ -140,6 +138,13 @@ def read_mesh(path, *, where: str, kind: Optional[str] = None):
         n = int.from_bytes(head[80:84], "little")
         raise ConfigError(f"{where}: expected a binary STL of {84 + 50 * n} bytes (its header says {n} triangles), "
                           f"got {size} bytes: the file is cut short or damaged")
+    if kind == "stl":
+        return read_stl(path, where=where) + (None,)
+    try:
+        import trimesh  # noqa: PLC0415  (only when a solid is read)
+    except ImportError:
+        raise ConfigError(f"{where}: reading {kind.upper()} files needs trimesh: "
+                          "pip install 'feederplan[3d]'") from None
     if kind not in SOLID_KEYS:
         raise ConfigError(f"{where}: expected a mesh (STL, OBJ, PLY or 3MF), got a file that is none of them")
     import logging  # noqa: PLC0415
@@ -162,6 +167,49 @@ def read_mesh(path, *, where: str, kind: Optional[str] = None):
     if faces.ndim != 2 or len(faces) == 0:
         raise ConfigError(f"{where}: expected a mesh (STL, OBJ, PLY or 3MF), got no triangles")
     return vertices, faces, units
+
+
+_FLOAT = rb"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
+_VERTEX = re.compile(rb"^\s*vertex\s+(" + _FLOAT + rb")\s+(" + _FLOAT + rb")\s+(" + _FLOAT + rb")\s*$", re.M)
+
+
+def read_stl(path, *, where: str):
+    """The vertices (merged where equal) and triangles of a binary or ASCII STL file, read with numpy.
+
+    trimesh reads the other formats; its import (it imports scipy.spatial and more) takes about a
+    second, half of what ``solve`` on a 10,000-triangle STL may take, and an STL needs none of it.
+
+    Raises
+    ------
+    ConfigError
+        A file that is neither a whole binary STL nor an ASCII STL of whole facets.
+    """
+    import numpy as np  # noqa: PLC0415
+
+    with open(path, "rb") as fh:
+        data = fh.read()
+    binary = len(data) >= 84 and len(data) == 84 + 50 * int.from_bytes(data[80:84], "little")
+    if binary:
+        rec = np.frombuffer(data, dtype=[("n", "<f4", 3), ("v", "<f4", (3, 3)), ("attr", "<u2")], offset=84)
+        corners = rec["v"].reshape(-1, 3).astype(float)
+    else:
+        if not data.lstrip()[:5].lower() == b"solid":
+            raise ConfigError(f"{where}: expected an STL mesh (binary, or ASCII starting with 'solid'), got neither")
+        found = _VERTEX.findall(data)
+        n_facets = len(re.findall(rb"^\s*endfacet\b", data, re.M))
+        if not found or len(found) != 3 * n_facets:
+            raise ConfigError(f"{where}: expected an ASCII STL of facets with 3 vertices each, got {len(found)} "
+                              f"vertices in {n_facets} facets (a damaged file?)")
+        try:
+            corners = np.array(found, dtype=float)
+        except ValueError:
+            raise ConfigError(f"{where}: expected numbers in the vertex lines, got a damaged file") from None
+    if len(corners) == 0:
+        raise ConfigError(f"{where}: expected a mesh (STL, OBJ, PLY or 3MF), got no triangles")
+    if not np.all(np.isfinite(corners)):
+        raise ConfigError(f"{where}: expected finite coordinates, got NaN or infinity (a damaged file?)")
+    vertices, index = np.unique(corners, axis=0, return_inverse=True)
+    return vertices, index.reshape(-1, 3)
 
 
 def _friction(data, where):
