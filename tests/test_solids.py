@@ -446,3 +446,10 @@ def test_solve_on_a_polygon_does_not_import_trimesh():
     r = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     assert r.stdout.splitlines()[-1] == "False False False"
+
+
+def test_other_commands_say_a_solid_is_for_solve(run_cli):
+    code, _, err = run_cli(["show", BUNDLED_STL])
+    assert code == 2
+    assert err == (f"feederplan: error: {BUNDLED_STL}: expected a planar part (YAML, DXF or SVG), got a solid "
+                   "(a 3-D mesh or solid:); 'feederplan solve' plans solids, pose by pose\n")
