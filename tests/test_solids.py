@@ -203,12 +203,18 @@ def test_cylinder_with_a_flat_rolls_on_its_side():
 def test_toppling_height_closed_form():
     sq = np.array([[0, 0], [30, 0], [30, 10], [0, 10]], float)      # the block on its 30 x 10 face
     for mu_f, mu_s in [(0, 0.5), (0.3, 0.5), (0.5, 1.0)]:
-        t = topple_height(sq, sq, [15, 5], mu_fence=mu_f, mu_support=mu_s)
+        t = topple_height(sq, sq, [15, 5], mu_fence=mu_f, mu_support=mu_s, credit_fence_friction=True)
         assert t.max_height == pytest.approx(5 / mu_s + mu_f * 5)
+        assert topple_height(sq, sq, [15, 5], mu_fence=mu_f, mu_support=mu_s).max_height == pytest.approx(5 / mu_s)
     assert topple_height(sq, sq, [15, 5], mu_fence=0.3, mu_support=0).max_height == np.inf
+    # a fence that wedges the part (mu_s mu_f >= 1): any contact above mu_f (d_far + d_fence) may tip it
+    assert topple_height(sq, sq, [15, 5], mu_fence=1.0, mu_support=2.0,
+                         credit_fence_friction=True).max_height == pytest.approx(10)
+    assert topple_height(sq, sq, [15, 5], mu_fence=1.0, mu_support=2.0).max_height == pytest.approx(2.5)
     # an overhang behind the support: the fence touches farther back, its friction helps more
     shadow = np.array([[-10, 0], [30, 0], [30, 10], [-10, 10]], float)
-    assert topple_height(sq, shadow, [15, 5], mu_fence=0.3, mu_support=0.5).max_height == pytest.approx(11.5)
+    assert topple_height(sq, shadow, [15, 5], mu_fence=0.3, mu_support=0.5,
+                         credit_fence_friction=True).max_height == pytest.approx(11.5)
 
 
 def test_standing_block_warns_of_toppling_in_the_report(run_cli, tmp_path):
@@ -216,7 +222,7 @@ def test_standing_block_warns_of_toppling_in_the_report(run_cli, tmp_path):
     block_mesh().export(stl)
     code, out, err = run_cli(["solve", stl, "--mu", "0.3", *STARTS])
     assert code == 0, err
-    assert "warning: pose 5: a fence 30 mm high may topple it (keep the fence contact below 11.5 mm" in out
+    assert "warning: pose 5: a fence 30 mm high may topple it (keep the fence contact below 10 mm" in out
     code, out, err = run_cli(["solve", stl, "--mu", "0.3", "--fence-height", "9", *STARTS])
     assert code == 0 and "may topple" not in out
 

@@ -29,7 +29,9 @@ support friction, at most mu_s N, gives way). Over every push direction
 (every orientation of the part against the fence) the safe heights are
 h < min over u of h_topple(u). Both terms are support functions of convex
 polygons, so the minimum is at one of their edge normals: it is evaluated
-there exactly, and on a fine ring of directions besides.
+there exactly, and on a ring of directions besides. By default the limit
+leaves the fence friction's help out (d_far / mu_s): a simulated block tipped
+a little below the limit with it (see :func:`topple_height`).
 
 Assumptions: a quasi-static push (no inertia), Coulomb friction, a rigid
 part and belt; the fence's contact force acts at one height h (the
@@ -44,7 +46,9 @@ Examples
 >>> t = topple_height(sq, sq, [15, 10], mu_fence=0.0, mu_support=0.5)
 >>> round(t.max_height, 9)            # 10 from the CoM to the nearest edge, over mu_s = 0.5
 20.0
->>> round(topple_height(sq, sq, [15, 10], mu_fence=0.3, mu_support=0.5).max_height, 9)   # + 0.3 * 10
+>>> round(topple_height(sq, sq, [15, 10], mu_fence=0.3, mu_support=0.5).max_height, 9)   # the fence's help not counted
+20.0
+>>> round(topple_height(sq, sq, [15, 10], mu_fence=0.3, mu_support=0.5, credit_fence_friction=True).max_height, 9)
 23.0
 
 References
@@ -94,8 +98,14 @@ def _outward_normals(poly: np.ndarray) -> np.ndarray:
     return n[length > 0] / length[length > 0, None]
 
 
-def topple_height(support, shadow, com, *, mu_fence: float, mu_support: float) -> ToppleLimit:
+def topple_height(support, shadow, com, *, mu_fence: float, mu_support: float,
+                  credit_fence_friction: bool = False) -> ToppleLimit:
     """The highest fence contact at which no push direction can topple the part (see the module).
+
+    By default the fence friction's help (the ``mu_f d_fence`` term) is not counted: in MuJoCo
+    (benchmarks/bench_toppling.py) a standing block tipped about 0.5 mm below the limit with it
+    (the fence friction's downward pull at the onset came out at about two thirds of Coulomb's)
+    and at the limit without it. ``d_far / mu_s`` is below the wedging bound too.
 
     Parameters
     ----------
@@ -123,8 +133,11 @@ def topple_height(support, shadow, com, *, mu_fence: float, mu_support: float) -
     U = np.concatenate([_outward_normals(sup), -_outward_normals(hull), np.stack([np.cos(ring), np.sin(ring)], 1)])
     d_far = (sup @ U.T).max(axis=0) - U @ c
     d_fence = U @ c - (hull @ U.T).min(axis=0)
-    h = d_far / mu_support + mu_fence * d_fence
-    if mu_support * mu_fence >= 1:
+    if not credit_fence_friction:
+        h = d_far / mu_support          # below mu_f (d_far + d_fence) too when the fence wedges the part
+    elif mu_support * mu_fence >= 1:
         h = mu_fence * (d_far + d_fence)
+    else:
+        h = d_far / mu_support + mu_fence * d_fence
     i = int(np.argmin(h))
     return ToppleLimit(float(h[i]), float(np.arctan2(U[i, 1], U[i, 0])), float(mu_fence), float(mu_support))

@@ -85,7 +85,7 @@ def solid_table(sp: SolidPlan, *, pose_asked: bool = False) -> str:
                      f"{_plan_words(pp)}{mark}")
     lines.append("odds: quasi-static (no bounce); tips at: the smallest tilt that takes the centre of mass over an "
                  f"edge; topples above: fence contact height ({u}) above which a push may tip the pose over "
-                 f"(fence mu {sp.friction.mu_lo:g}, belt mu {sp.support_mu:g})")
+                 f"(belt mu {sp.support_mu:g}; the fence friction's help not counted)")
     rolling = [pp for pp in sp.poses if pp.part is None and pp.reason.startswith("rolls")]
     if rolling:
         share = sum(pp.pose.probability for pp in rolling)
