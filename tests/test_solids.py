@@ -268,6 +268,17 @@ def test_pose_part_carries_the_projected_com_and_holes():
     assert part.area == pytest.approx(400 - 16)
 
 
+def test_what_the_target_fences_do_to_the_other_poses():
+    # the block upside down is the same rectangle: the target's plan orients it too
+    sp = plan_solid(solid_of(block_mesh()), Friction(0.3), n_starts=1000)
+    assert sp.under_target[0] is None and len(sp.under_target[1]) == 1
+    # the L-bracket upside down is the mirrored L: the L's plan leaves it in two orientations
+    sp = plan_solid(solid_of(extruded(L_OUTLINE, 8)), Friction(0.3), n_starts=1000)
+    flipped = next(i for i, pp in enumerate(sp.poses) if pp.pose.normal[2] > 0.99)
+    assert sp.poses[sp.target].pose.normal[2] < -0.99
+    assert len(sp.under_target[flipped]) == 2
+
+
 def test_target_share_and_pose_choice():
     s = solid_of(block_mesh())
     sp = plan_solid(s, Friction(0.3), n_starts=1000)
@@ -430,6 +441,7 @@ def test_solve_json_on_a_solid(run_cli, tmp_path):
     assert set(first) >= {"probability", "normal", "tipping_margin_deg", "fence_height", "plan"}
     assert first["normal"] == [0, 0, -1] and first["plan"]["length"] == 3
     assert d["target_pose"] == 1 and d["target_share"] == pytest.approx(first["probability"])
+    assert first["under_target_deg"] is None and len(d["poses"][2]["under_target_deg"]) == 1
 
 
 def test_pose_option_picks_the_target(run_cli):

@@ -15,8 +15,9 @@ which the part rolls rather than rests.
 The design targets one pose (the likeliest one that has a plan, unless
 asked otherwise): of the incoming parts, the pose's odds times the plan's
 verified success fraction leave in the target orientation; parts in other
-poses leave in those poses (another face down) and need rejecting or
-recirculating.
+poses leave in those poses (another face down), in the orientations the
+target's fences leave their silhouettes in (``under_target``), and need
+rejecting or recirculating.
 
 Examples
 --------
@@ -106,6 +107,11 @@ class SolidPlan:
     support_mu : float
     fence_height : float or None
         As given (None: each pose's whole height).
+    under_target : tuple
+        For each pose, what the target's fences do to it: the orientations (radians, of that pose's
+        own silhouette) its parts may end in, exactly (a proof's composition of the target's steps on
+        that silhouette, the drawing taken as exact); None for the target itself, a pose without a
+        planar part, or when there is no target.
     """
 
     solid: Solid
@@ -114,6 +120,7 @@ class SolidPlan:
     friction: Friction
     support_mu: float
     fence_height: Optional[float]
+    under_target: tuple = ()
 
     @property
     def target_share(self) -> float:
@@ -207,4 +214,17 @@ def plan_solid(solid: Solid, friction: Friction, spec: Optional[FeederSpec] = No
         if out[target].plan is None:
             raise ConfigError(f"--pose: pose {target + 1} has no plan ({out[target].reason}); pick another")
     return SolidPlan(solid=solid, poses=tuple(out), target=target, friction=friction, support_mu=float(support_mu),
-                     fence_height=None if fence_height is None else float(fence_height))
+                     fence_height=None if fence_height is None else float(fence_height),
+                     under_target=tuple(_under(pp, out[target].plan, friction) if target is not None and i != target
+                                        else None for i, pp in enumerate(out)))
+
+
+def _under(pp: PosePlan, plan: Plan, friction: Friction):
+    """The orientations a pose's parts end in under another pose's plan (None if it has no planar part)."""
+    from ..mechanics.vote import vote_curve  # noqa: PLC0415
+    from .verify import prove_plan  # noqa: PLC0415
+
+    if pp.part is None or not plan.steps:
+        return None
+    proof = prove_plan(vote_curve(pp.part), pp.part.period, plan.model, plan.steps, plan.final, friction, part=pp.part)
+    return tuple(float(x) for x in proof.sets[-1]) if len(proof.sets) == len(plan.steps) else None

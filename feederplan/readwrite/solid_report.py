@@ -7,7 +7,9 @@
      "target_pose" (1-based, or null), "target_share",
      "poses": [{"pose", "probability", "normal", "solid_angle_sr", "tipping_margin_deg", "height",
                 "fence_height", "max_fence_height" (no toppling below; null: none topples it), "topples",
-                "plan": {...the planar JSON...} | null, "reason"}]}
+                "plan": {...the planar JSON...} | null, "reason",
+                "under_target_deg": the orientations of this pose's silhouette after the target's fences
+                                    (null for the target itself and for poses that roll)}]}
 
 sorted by odds, ``normal`` the resting face's outward normal in the solid's frame.
 """
@@ -51,7 +53,9 @@ def solid_dict(sp: SolidPlan) -> dict:
             "height": pp.height, "fence_height": pp.fence_height,
             "max_fence_height": None if t is None or not np.isfinite(t.max_height) else t.max_height,
             "topples": bool(pp.topples), "plan": None if pp.plan is None else pp.plan.to_dict(),
-            "reason": pp.reason or None})
+            "reason": pp.reason or None,
+            "under_target_deg": (None if not sp.under_target or sp.under_target[k - 1] is None
+                                 else [float(np.degrees(x)) for x in sp.under_target[k - 1]])})
     return {"solid": s.name, "units": s.units, "triangles": s.n_triangles, "volume": s.volume,
             "com": [float(x) for x in s.com], "mass": s.mass, "mu": sp.friction.to_json(), "support_mu": sp.support_mu,
             "fence_height": sp.fence_height, "target_pose": None if sp.target is None else sp.target + 1,
@@ -107,10 +111,19 @@ def solid_table(sp: SolidPlan, *, pose_asked: bool = False) -> str:
     others = [(k, pp) for k, pp in enumerate(sp.poses, 1) if k - 1 != sp.target]
     if others:
         rest = 1.0 - sp.target_share
-        lines.append(f"others: {rest:.2%} arrive with another face down (poses "
-                     + ", ".join(f"{k}: {pp.pose.probability:.2%}" for k, pp in others)
-                     + "); the target's fences do not turn them over: reject or recirculate them "
-                     "(or a feeder per pose: its plan below)")
+        lines.append(f"others: {rest:.2%} arrive with another face down; the target's fences do not turn them "
+                     "over (reject or recirculate them, or a feeder per pose: its plan below); under the "
+                     "target's fences:")
+        for k, pp in others:
+            X = sp.under_target[k - 1] if sp.under_target else None
+            if X is None:
+                what = "not on a flat face (it rolls)" if pp.part is None else "not computed"
+            elif len(X) == 1:
+                what = f"oriented too: one orientation, {np.degrees(X[0]):.3f} deg of its own silhouette"
+            else:
+                shown = ", ".join(f"{np.degrees(x):.2f}" for x in X[:6]) + (", ..." if len(X) > 6 else "")
+                what = f"{len(X)} orientations ({shown} deg)"
+            lines.append(f"  pose {k} ({pp.pose.probability:.2%}): {what}")
     for k, pp in enumerate(sp.poses, 1):
         if pp.plan is None:
             continue
