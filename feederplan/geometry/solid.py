@@ -509,7 +509,7 @@ def _shadow_from_contour(faces: np.ndarray, xy: np.ndarray, triangles):
     probes = shapely.point_on_surface(faces_2d)
     hit = shapely.STRtree(triangles).query(probes, predicate="intersects")
     inside = np.unique(hit[0])
-    return shapely.union_all(faces_2d[inside])
+    return shapely.coverage_union_all(faces_2d[inside])     # the faces of one arrangement: a coverage
 
 
 def _close_cracks(geom, min_area: float):
