@@ -125,6 +125,20 @@ def test_silhouette_keeps_through_holes_and_is_clipped_at_the_fence_height():
     assert silhouette(s, side, height=5).area == pytest.approx(80)
 
 
+def test_a_slice_in_pieces_is_planned_on_their_hull():
+    # the L-bracket on its diagonal hull facet touches the belt with the ends of its two arms: a fence
+    # 3 high sees two pieces, and a straight fence touches only their convex hull
+    s = solid_of(extruded(L_OUTLINE, 8))
+    pose = next(p for p in stable_poses(s) if p.normal[0] > 0.4 and p.normal[1] > 0.8)
+    with pytest.raises(GeometryError, match="got a shadow of 2 separate pieces"):
+        silhouette(s, pose.rotation, height=3)
+    part = pose_part(s, pose, fence_height=3)
+    assert len(part.outline) == len(part.hull) == 4
+    pieces = silhouette(s, pose.rotation, height=3, pieces=True)
+    assert pieces.geom_type == "MultiPolygon" and pieces.area == pytest.approx(120)    # two 8 x 7.5 pieces
+    assert part.area == pytest.approx(pieces.convex_hull.area)
+
+
 def test_two_bodies_are_refused():
     a, b = block_mesh(), block_mesh()
     b.apply_translation([100, 0, 0])

@@ -73,6 +73,8 @@ COPLANAR_TOL = 1e-9
 MAX_TRIANGLES = 2_000_000
 #: Triangles whose projected area is below this fraction of size**2 are edge-on: no shadow.
 EDGE_ON_TOL = 1e-12
+#: The grid (times the size) a clipped silhouette is joined on, so that clipped neighbours meet.
+GRID_TOL = 1e-9
 #: Silhouette holes smaller than this fraction of size**2 are cracks between triangles, not holes.
 CRACK_TOL = 1e-9
 
@@ -422,7 +424,7 @@ def belt_rotation(normal) -> np.ndarray:
     return np.eye(3) + s * K + (1 - c) * (K @ K)
 
 
-def silhouette(solid: Solid, rotation, *, height=None):
+def silhouette(solid: Solid, rotation, *, height=None, pieces: bool = False):
     """The solid's shadow on the belt plane, rotated by ``rotation``, up to ``height`` above its lowest point.
 
     The union of the projections of the triangles that face down (every
@@ -438,16 +440,19 @@ def silhouette(solid: Solid, rotation, *, height=None):
         Solid frame to belt frame (e.g. :func:`belt_rotation`).
     height : float, optional
         Fence height above the belt (the part's units); default the whole solid.
+    pieces : bool
+        Return a shadow in several pieces (a MultiPolygon) instead of refusing it: a slice below a
+        fence height may be (the two ends of an arch).
 
     Returns
     -------
-    shapely.Polygon
+    shapely.Polygon (or MultiPolygon with ``pieces``)
         In belt coordinates (x, y).
 
     Raises
     ------
     GeometryError
-        The shadow is in several pieces (a solid of separate bodies).
+        The shadow is in several pieces (a solid of separate bodies), unless ``pieces``.
     """
     import shapely  # noqa: PLC0415
 
@@ -475,11 +480,11 @@ def silhouette(solid: Solid, rotation, *, height=None):
                     pts.append((a + s * (b - a))[:2])
             if len(pts) >= 3:
                 polys.append(shapely.Polygon(pts))
-        shadow = shapely.union_all(polys, grid_size=None)
+        shadow = shapely.union_all(polys, grid_size=GRID_TOL * size)     # clipped edges meet on the grid
     else:
         shadow = _shadow_from_contour(solid.faces[down], v[:, :2], shapely.polygons(tri[:, :, :2]))
     shadow = _close_cracks(shadow, CRACK_TOL * size * size)
-    if shadow.geom_type != "Polygon":
+    if shadow.geom_type != "Polygon" and not (pieces and shadow.geom_type == "MultiPolygon"):
         parts = getattr(shadow, "geoms", ())
         raise GeometryError(f"{solid.source or solid.name}: expected one solid body, got a shadow of "
                             f"{len(parts)} separate pieces (several bodies in one file?)")

@@ -134,12 +134,17 @@ class SolidPlan:
 def pose_part(solid: Solid, pose: Pose, *, fence_height: Optional[float] = None, name: str = "") -> Part:
     """The planar part the fences see of ``solid`` in ``pose``: its silhouette up to ``fence_height``, CoM projected.
 
+    A slice below the fence height may be in several pieces (a part resting on the two ends of an
+    arch): a straight fence touches only their convex hull, which is then the outline.
+
     Raises
     ------
     GeometryError
-        The silhouette is not a valid part (several pieces).
+        The silhouette is not a valid part (a solid of several bodies).
     """
-    shadow = silhouette(solid, pose.rotation, height=fence_height)
+    shadow = silhouette(solid, pose.rotation, height=fence_height, pieces=fence_height is not None)
+    if shadow.geom_type == "MultiPolygon":
+        shadow = shadow.convex_hull
     shadow = shadow.simplify(1e-9 * solid.size)      # collinear points of the triangles' edges
     outline = np.asarray(shadow.exterior.coords)[:-1]
     holes = [np.asarray(r.coords)[:-1] for r in shadow.interiors]

@@ -96,6 +96,9 @@ def solid_table(sp: SolidPlan, *, pose_asked: bool = False) -> str:
         lines.append(f"note: {len(rolling)} pose{'s' * (len(rolling) != 1)} ({share:.2%} of the parts) tip at "
                      "under 1 deg: facets of a curved surface, on which the part rolls; not planned")
     for k, pp in enumerate(sp.poses, 1):
+        if pp.plan is None and not pp.reason.startswith("rolls"):
+            lines.append(f"note: pose {k}: {pp.reason}")
+    for k, pp in enumerate(sp.poses, 1):
         if pp.topples:
             lines.append(f"warning: pose {k}: a fence {_g(pp.fence_height)} {u} high may topple it (keep the fence "
                          f"contact below {_g(pp.topple.max_height)} {u}, or give fence_height:)")
@@ -117,7 +120,8 @@ def solid_table(sp: SolidPlan, *, pose_asked: bool = False) -> str:
         for k, pp in others:
             X = sp.under_target[k - 1] if sp.under_target else None
             if X is None:
-                what = "not on a flat face (it rolls)" if pp.part is None else "not computed"
+                what = ("not on a flat face (it rolls)" if pp.reason.startswith("rolls")
+                        else pp.reason if pp.part is None else "not computed")
             elif len(X) == 1:
                 what = f"oriented too: one orientation, {np.degrees(X[0]):.3f} deg of its own silhouette"
             else:
