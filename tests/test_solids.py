@@ -204,7 +204,7 @@ def test_cylinder_with_a_flat_rolls_on_its_side():
     flat = [pp for pp in sp.poses if pp.pose.normal[1] < -0.99]
     caps = [pp for pp in sp.poses if abs(pp.pose.normal[2]) > 0.99]
     assert len(flat) == 1 and flat[0].plan is not None
-    assert len(caps) == 2 and all(pp.plan is not None for pp in caps)
+    assert len(caps) == 1 and len(caps[0].pose.alike) == 1 and caps[0].plan is not None    # the two ends alike
     rolling = [pp for pp in sp.poses if pp.reason.startswith("rolls")]
     assert rolling and all(np.degrees(pp.pose.tipping_margin) < 1 for pp in rolling)
     assert sum(pp.pose.probability for pp in sp.poses) == pytest.approx(1)
@@ -236,7 +236,7 @@ def test_standing_block_warns_of_toppling_in_the_report(run_cli, tmp_path):
     block_mesh().export(stl)
     code, out, err = run_cli(["solve", stl, "--mu", "0.3", *STARTS])
     assert code == 0, err
-    assert "warning: pose 5: a fence 30 mm high may topple it (keep the fence contact below 10 mm" in out
+    assert "warning: pose 3: a fence 30 mm high may topple it (keep the fence contact below 10 mm" in out
     code, out, err = run_cli(["solve", stl, "--mu", "0.3", "--fence-height", "9", *STARTS])
     assert code == 0 and "may topple" not in out
 
@@ -257,6 +257,7 @@ def test_block_on_its_large_face_is_planned_as_the_30_x_20_rectangle():
     tol = Tolerance(0.03, 0.03)
     sp = plan_solid(s, Friction(0.3), tolerance=tol, n_starts=1000)
     down = sp.poses[0]
+    assert [n.tolist() for n in down.pose.alike] == [[0, 0, 1]]
     assert down.pose.normal.tolist() == [0, 0, -1]
     rect = make_part([[0, 0], [30, 0], [30, 20], [0, 20]])
     _same_plan(down.plan, solve(rect, Friction(0.3), n_starts=1000, tolerance=tol))
@@ -284,7 +285,7 @@ def test_pose_part_carries_the_projected_com_and_holes():
 
 def test_what_the_target_fences_do_to_the_other_poses():
     # the block upside down is the same rectangle: the target's plan orients it too
-    sp = plan_solid(solid_of(block_mesh()), Friction(0.3), n_starts=1000)
+    sp = plan_solid(solid_of(block_mesh()), Friction(0.3), n_starts=1000, merge=False)
     assert sp.under_target[0] is None and len(sp.under_target[1]) == 1
     # the L-bracket upside down is the mirrored L: the L's plan leaves it in two orientations
     sp = plan_solid(solid_of(extruded(L_OUTLINE, 8)), Friction(0.3), n_starts=1000)
@@ -295,12 +296,31 @@ def test_what_the_target_fences_do_to_the_other_poses():
 
 def test_target_share_and_pose_choice():
     s = solid_of(block_mesh())
-    sp = plan_solid(s, Friction(0.3), n_starts=1000)
+    sp = plan_solid(s, Friction(0.3), n_starts=1000, merge=False)
     assert sp.target == 0 and sp.target_share == pytest.approx(face_odds(15, 10, 5))
-    sp3 = plan_solid(s, Friction(0.3), n_starts=1000, target=2)
+    sp3 = plan_solid(s, Friction(0.3), n_starts=1000, target=2, merge=False)
     assert sp3.target_share == pytest.approx(face_odds(15, 5, 10))
     with pytest.raises(ConfigError, match="--pose: expected a pose from 1 to 6, got 9"):
-        plan_solid(s, Friction(0.3), n_starts=1000, target=8)
+        plan_solid(s, Friction(0.3), n_starts=1000, target=8, merge=False)
+    # the faces alike merged: the plan orients both, so the share doubles
+    merged = plan_solid(s, Friction(0.3), n_starts=1000)
+    assert len(merged.poses) == 3 and merged.target_share == pytest.approx(2 * face_odds(15, 10, 5))
+
+
+def test_poses_alike_under_symmetry():
+    from feederplan.mechanics.poses import merge_alike
+
+    hexagon = solid_of(hexagon_mesh())
+    merged = merge_alike(hexagon, stable_poses(hexagon))
+    assert [len(p.alike) for p in merged] == [1, 5]
+    assert sum(p.probability for p in merged) == pytest.approx(1)
+    # the L-bracket upside down is its mirror image, not alike: nothing merges
+    bracket = solid_of(extruded(L_OUTLINE, 8))
+    assert len(merge_alike(bracket, stable_poses(bracket))) == len(stable_poses(bracket))
+    # a centre of mass off the symmetry: the block's faces are no longer alike
+    off = make_solid(*box_mesh(30, 20, 10), com=[15, 10, 4])
+    # (a half turn about the vertical through it keeps the sides alike in pairs; the top and bottom differ)
+    assert len(merge_alike(off, stable_poses(off))) == 4
 
 
 # ---------------------------------------------------------------------------

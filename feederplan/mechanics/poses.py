@@ -53,8 +53,8 @@ import numpy as np
 
 from ..geometry.solid import Facet, Hull, Solid, belt_rotation, hull_facets
 
-__all__ = ["Pose", "stable_poses", "facet_solid_angle", "solid_angles", "rest_of", "sampled_odds", "fibonacci_sphere",
-           "REST_TOL"]
+__all__ = ["Pose", "stable_poses", "merge_alike", "facet_solid_angle", "solid_angles", "rest_of", "sampled_odds",
+           "fibonacci_sphere", "ALIKE_TOL", "REST_TOL"]
 
 #: A facet is a rest when c's projection lies farther than this (times the size) inside every edge.
 REST_TOL = 1e-9
@@ -86,6 +86,10 @@ class Pose:
         The centre of mass in the belt frame (x, y as the rotation leaves them; z = com_height).
     support : ndarray, shape (k, 2)
         The resting facet in the belt plane (x, y), anticlockwise seen from above.
+    alike : tuple of ndarray
+        The normals of the other facets on which the solid rests alike (a rotation of the solid onto
+        itself, centre of mass included, takes one pose to the other); ``probability`` is the
+        sum over them (:func:`merge_alike`).
     """
 
     facet: int
@@ -98,6 +102,7 @@ class Pose:
     rotation: np.ndarray
     com_belt: np.ndarray
     support: np.ndarray
+    alike: tuple = ()
 
 
 def _triangle_solid_angle(a, b, c) -> np.ndarray:
@@ -217,6 +222,77 @@ def stable_poses(solid: Solid) -> tuple:
     poses.sort(key=lambda p: (-round(p.probability, 12), -round(p.tipping_margin, 12),
                               *np.round(p.normal[::-1], 9)))
     return tuple(poses)
+
+
+#: Poses are alike when a rotation maps every vertex within this (times the size) of a vertex.
+ALIKE_TOL = 1e-6
+
+
+def _belt_vertices(solid: Solid, pose: Pose) -> np.ndarray:
+    v = (solid.vertices - solid.com) @ pose.rotation.T
+    return v
+
+
+def _alike(solid: Solid, a: Pose, b: Pose, tree, tol: float) -> bool:
+    """Whether a rotation about the vertical through the centre of mass takes pose a's solid onto pose b's."""
+    if (abs(a.probability - b.probability) > 1e-9 or abs(a.tipping_margin - b.tipping_margin) > 1e-9
+            or abs(a.com_height - b.com_height) > tol or len(a.support) != len(b.support)):
+        return False
+    ca, cb = a.support - a.com_belt[:2], b.support - b.com_belt[:2]
+    ra, rb = np.linalg.norm(ca, axis=1), np.linalg.norm(cb, axis=1)
+    if abs(np.sort(ra) - np.sort(rb)).max() > tol:
+        return False
+    va = _belt_vertices(solid, a)
+    for j in np.flatnonzero(np.abs(rb - ra[0]) <= tol):
+        t = np.arctan2(cb[j, 1], cb[j, 0]) - np.arctan2(ca[0, 1], ca[0, 0])
+        Rz = np.array([[np.cos(t), -np.sin(t), 0.0], [np.sin(t), np.cos(t), 0.0], [0.0, 0.0, 1.0]])
+        d, _ = tree.query(va @ Rz.T, distance_upper_bound=2 * tol)
+        if np.all(d <= tol):
+            return True
+    return False
+
+
+def merge_alike(solid: Solid, poses) -> tuple:
+    """The poses with those alike under the solid's symmetry merged: one per class, odds summed.
+
+    Two poses are alike when a rotation of the solid onto itself (its mesh and its centre of mass,
+    within :data:`ALIKE_TOL` of its size) takes one to the other: the part then lies the same way on
+    the belt. Mirror images are not alike (the fences see mirrored silhouettes). The first pose of a
+    class (in the order given) stands for it, with the others' normals in :attr:`Pose.alike`.
+
+    Examples
+    --------
+    >>> from feederplan.geometry.solid import box_mesh, make_solid
+    >>> s = make_solid(*box_mesh(30, 20, 10))
+    >>> [(round(p.probability, 4), len(p.alike)) for p in merge_alike(s, stable_poses(s))]
+    [(0.645, 1), (0.2427, 1), (0.1123, 1)]
+    """
+    from dataclasses import replace  # noqa: PLC0415
+
+    from scipy.spatial import cKDTree  # noqa: PLC0415
+
+    tol = ALIKE_TOL * solid.size
+    poses = list(poses)
+    trees = {}
+    taken = [False] * len(poses)
+    out = []
+    for i, a in enumerate(poses):
+        if taken[i]:
+            continue
+        same = []
+        for j in range(i + 1, len(poses)):
+            if not taken[j]:
+                b = poses[j]
+                if j not in trees:
+                    trees[j] = cKDTree(_belt_vertices(solid, b))
+                if _alike(solid, a, b, trees[j], tol):
+                    taken[j] = True
+                    same.append(b)
+        out.append(replace(a, probability=a.probability + sum(b.probability for b in same),
+                           basin=a.basin + tuple(f for b in same for f in b.basin),
+                           alike=tuple(b.normal for b in same)))
+    out.sort(key=lambda p: -round(p.probability, 12))      # stable: ties keep their order
+    return tuple(out)
 
 
 def fibonacci_sphere(n: int) -> np.ndarray:

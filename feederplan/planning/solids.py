@@ -24,10 +24,10 @@ Examples
 >>> from feederplan.geometry.solid import box_mesh, make_solid
 >>> from feederplan.mechanics.friction import Friction
 >>> sp = plan_solid(make_solid(*box_mesh(30, 20, 10), name="block"), Friction(0.3), n_starts=1000)
->>> [(round(p.pose.probability, 3), p.plan.length) for p in sp.poses]
-[(0.323, 2), (0.323, 2), (0.121, 2), (0.121, 2), (0.056, 2), (0.056, 2)]
+>>> [(round(p.pose.probability, 3), len(p.pose.alike), p.plan.length) for p in sp.poses]   # faces alike merged
+[(0.645, 1, 2), (0.243, 1, 2), (0.112, 1, 2)]
 >>> round(sp.target_share, 3)
-0.323
+0.645
 """
 
 from __future__ import annotations
@@ -155,7 +155,8 @@ def pose_part(solid: Solid, pose: Pose, *, fence_height: Optional[float] = None,
 def plan_solid(solid: Solid, friction: Friction, spec: Optional[FeederSpec] = None, *,
                tolerance: Optional[Tolerance] = None, fence_height: Optional[float] = None,
                support_mu: float = DEFAULT_SUPPORT_MU, n_starts: int = 10_000, target: Optional[int] = None,
-               min_tipping_margin: float = MIN_TIPPING_MARGIN, where: str = "feeder") -> SolidPlan:
+               min_tipping_margin: float = MIN_TIPPING_MARGIN, merge: bool = True,
+               where: str = "feeder") -> SolidPlan:
     """Plan a feeder for every stable pose of ``solid``.
 
     Parameters
@@ -176,6 +177,9 @@ def plan_solid(solid: Solid, friction: Friction, spec: Optional[FeederSpec] = No
         Index (into the poses, likeliest first) of the pose to design for; default the likeliest with a plan.
     min_tipping_margin : float
         Poses that tip at a smaller tilt (radians) are not planned (the part rolls there).
+    merge : bool
+        Merge poses alike under the solid's symmetry, their odds summed
+        (:func:`~feederplan.mechanics.poses.merge_alike`).
 
     Raises
     ------
@@ -188,7 +192,11 @@ def plan_solid(solid: Solid, friction: Friction, spec: Optional[FeederSpec] = No
         t = DEFAULT_RELATIVE_TOLERANCE * solid.size
         tolerance = Tolerance(t, t)
     out = []
-    for k, pose in enumerate(stable_poses(solid)):
+    poses = stable_poses(solid)
+    if merge:
+        from ..mechanics.poses import merge_alike  # noqa: PLC0415
+        poses = merge_alike(solid, poses)
+    for k, pose in enumerate(poses):
         R = pose.rotation
         z = solid.vertices @ R[2]
         height = float(z.max() - z.min())

@@ -5,7 +5,8 @@
 
     {"solid", "units", "triangles", "volume", "com", "mass", "mu", "support_mu", "fence_height",
      "target_pose" (1-based, or null), "target_share",
-     "poses": [{"pose", "probability", "normal", "solid_angle_sr", "tipping_margin_deg", "height",
+     "poses": [{"pose", "probability", "normal", "alike_normals" (the faces merged into this pose),
+                "solid_angle_sr", "tipping_margin_deg", "height",
                 "fence_height", "max_fence_height" (no toppling below; null: none topples it), "topples",
                 "plan": {...the planar JSON...} | null, "reason",
                 "under_target_deg": the orientations of this pose's silhouette after the target's fences
@@ -49,6 +50,7 @@ def solid_dict(sp: SolidPlan) -> dict:
         t = pp.topple
         poses.append({
             "pose": k, "probability": pp.pose.probability, "normal": [float(x) for x in pp.pose.normal],
+            "alike_normals": [[float(x) for x in n] for n in pp.pose.alike],
             "solid_angle_sr": pp.pose.solid_angle, "tipping_margin_deg": float(np.degrees(pp.pose.tipping_margin)),
             "height": pp.height, "fence_height": pp.fence_height,
             "max_fence_height": None if t is None or not np.isfinite(t.max_height) else t.max_height,
@@ -76,15 +78,17 @@ def solid_table(sp: SolidPlan, *, pose_asked: bool = False) -> str:
     lines = [f"solid {s.name}: {s.n_triangles} triangles, volume {_g(s.volume, 6)} {u}^3, centre of mass "
              f"{_vec(s.com, 6)}{' (given)' if s.com_given else ''}{mass}",
              f"{len(sp.poses)} stable pose{'s' * (len(sp.poses) != 1)} (quasi-static odds: the solid angle, seen "
-             "from the centre of mass, of the directions that fall onto each face)",
-             f"{'pose':>4} {'odds':>7}  {'normal (solid frame)':<24} {'tips at':>8} {'height':>8} "
+             "from the centre of mass, of the directions that fall onto each face"
+             + ("; faces alike under the solid's symmetry merged, their odds summed)"
+                if any(pp.pose.alike for pp in sp.poses) else ")"),
+             f"{'pose':>4} {'odds':>7} {'faces':>5}  {'normal (solid frame)':<24} {'tips at':>8} {'height':>8} "
              f"{'topples above':>13}  plan"]
     for k, pp in enumerate(sp.poses, 1):
         t = pp.topple
         top = "-" if t is None else ("never" if not np.isfinite(t.max_height) or t.max_height >= pp.height
                                      else _g(t.max_height))
         mark = " <- target" if sp.target == k - 1 else ""
-        lines.append(f"{k:4d} {pp.pose.probability:7.2%}  {_vec(pp.pose.normal, 3):<24} "
+        lines.append(f"{k:4d} {pp.pose.probability:7.2%} {1 + len(pp.pose.alike):5d}  {_vec(pp.pose.normal, 3):<24} "
                      f"{np.degrees(pp.pose.tipping_margin):7.2f}d {_g(pp.height):>8} {top:>13}  "
                      f"{_plan_words(pp)}{mark}")
     lines.append("odds: quasi-static (no bounce); tips at: the smallest tilt that takes the centre of mass over an "
