@@ -508,7 +508,7 @@ def _shadow_from_contour(faces: np.ndarray, xy: np.ndarray, triangles):
     ends = np.stack([once // len(xy), once % len(xy)], axis=1)
     segs = shapely.linestrings(xy[ends])
     noded = shapely.union_all(segs)
-    faces_2d = shapely.get_parts(shapely.polygonize(shapely.get_parts(noded)))
+    faces_2d = shapely.get_parts(shapely.polygonize([noded]))
     if len(faces_2d) == 0:
         return shapely.union_all(triangles)
     probes = shapely.point_on_surface(faces_2d)

@@ -125,17 +125,20 @@ def topple_height(support, shadow, com, *, mu_fence: float, mu_support: float,
     import shapely  # noqa: PLC0415
 
     sup = np.asarray(support, dtype=float)
-    hull = np.asarray(shapely.MultiPoint(np.asarray(shadow, dtype=float)).convex_hull.exterior.coords)[:-1]
     c = np.asarray(com, dtype=float)
     if mu_support <= 0:
         return ToppleLimit(np.inf, 0.0, float(mu_fence), float(mu_support))
-    ring = np.linspace(0, 2 * np.pi, RING, endpoint=False)
-    U = np.concatenate([_outward_normals(sup), -_outward_normals(hull), np.stack([np.cos(ring), np.sin(ring)], 1)])
+    ring = np.stack([np.cos(t := np.linspace(0, 2 * np.pi, RING, endpoint=False)), np.sin(t)], axis=1)
+    if not credit_fence_friction:   # the support's edge normals (and the ring): the fence's place does not enter
+        U = np.concatenate([_outward_normals(sup), ring])
+        h = ((sup @ U.T).max(axis=0) - U @ c) / mu_support    # below mu_f (d_far + d_fence) when the fence wedges
+        i = int(np.argmin(h))
+        return ToppleLimit(float(h[i]), float(np.arctan2(U[i, 1], U[i, 0])), float(mu_fence), float(mu_support))
+    hull = np.asarray(shapely.MultiPoint(np.asarray(shadow, dtype=float)).convex_hull.exterior.coords)[:-1]
+    U = np.concatenate([_outward_normals(sup), -_outward_normals(hull), ring])
     d_far = (sup @ U.T).max(axis=0) - U @ c
     d_fence = U @ c - (hull @ U.T).min(axis=0)
-    if not credit_fence_friction:
-        h = d_far / mu_support          # below mu_f (d_far + d_fence) too when the fence wedges the part
-    elif mu_support * mu_fence >= 1:
+    if mu_support * mu_fence >= 1:
         h = mu_fence * (d_far + d_fence)
     else:
         h = d_far / mu_support + mu_fence * d_fence
