@@ -72,7 +72,7 @@ def no_plan_json(part_name: str, model: str, friction, err: NoPlanError) -> str:
 
 
 def _cmd_solve(args):
-    from ..readwrite.solid_file import is_solid_file
+    from ..readwrite.mesh_sniff import is_solid_file
 
     if is_solid_file(args.part):        # a mesh, or a part file with solid: (trimesh only then)
         from .solve_solid import solve_solid

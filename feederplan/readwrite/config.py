@@ -507,7 +507,7 @@ def load_part_file(path) -> PartFile:
         raise ConfigError(f"{path}: no such file")
     if os.path.isdir(path):
         raise ConfigError(f"{path}: expected a part file, got a directory")
-    from .solid_file import is_solid_file  # noqa: PLC0415
+    from .mesh_sniff import is_solid_file  # noqa: PLC0415
 
     if is_solid_file(path):     # a mesh, or a part file with solid: (feederplan.readwrite.solid_file reads them)
         raise ConfigError(f"{path}: expected a planar part (YAML, DXF or SVG), got a solid (a 3-D mesh or solid:); "

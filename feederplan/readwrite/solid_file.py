@@ -44,12 +44,11 @@ from dataclasses import dataclass
 from typing import Optional
 
 from ..errors import ConfigError, FeederplanError
+from .mesh_sniff import SOLID_SUFFIXES, is_solid_file, sniff_mesh
 
 __all__ = ["SOLID_SUFFIXES", "SolidFile", "is_solid_file", "load_solid_file", "read_mesh", "read_stl",
            "MAX_MESH_BYTES"]
 
-#: The mesh files read (by trimesh), by suffix.
-SOLID_SUFFIXES = (".stl", ".obj", ".ply", ".3mf")
 #: Larger mesh files are not parts.
 MAX_MESH_BYTES = 256 << 20
 TOP_KEYS = ("name", "units", "solid", "com", "mass", "density", "tolerance", "com_tolerance", "fence_height",
@@ -64,7 +63,6 @@ _TRIMESH_UNITS = {"millimeter": "mm", "millimeters": "mm", "mm": "mm", "centimet
 _MM = {"mm": 1.0, "cm": 10.0, "m": 1000.0, "in": 25.4, "um": 1e-3}
 #: A solid smaller or larger than these (mm) is probably in other units: a warning.
 PLAUSIBLE_MM = (0.5, 5000.0)
-_SOLID_KEY = re.compile(rb"^solid[ \t]*:", re.M)
 
 
 @dataclass(frozen=True)
@@ -81,34 +79,6 @@ class SolidFile:
     tolerance: tuple = (None, None)
     note: str = ""
     warnings: tuple = ()
-
-
-def _sniff_mesh(head: bytes, size: int) -> Optional[str]:
-    if len(head) >= 84 and size == 84 + 50 * int.from_bytes(head[80:84], "little"):
-        return "stl"
-    low = head.lstrip()[:200].lower()
-    if low.startswith(b"solid") and b"facet" in head.lower():
-        return "stl"
-    if head.startswith(b"ply\n") or head.startswith(b"ply\r\n"):
-        return "ply"
-    return None
-
-
-def is_solid_file(path) -> bool:
-    """True for a mesh file (by suffix or content) or a part file with a top-level ``solid:`` key.
-
-    Cheap: reads the first 64 KB, parses nothing.
-    """
-    path = os.fspath(path)
-    if os.path.splitext(path)[1].lower() in SOLID_SUFFIXES:
-        return True
-    try:
-        size = os.path.getsize(path)
-        with open(path, "rb") as fh:
-            head = fh.read(1 << 16)
-    except OSError:
-        return False
-    return _sniff_mesh(head, size) is not None or bool(_SOLID_KEY.search(head))
 
 
 def read_mesh(path, *, where: str, kind: Optional[str] = None):
@@ -133,8 +103,8 @@ def read_mesh(path, *, where: str, kind: Optional[str] = None):
     with open(path, "rb") as fh:
         head = fh.read(1 << 16)
     if kind is None:
-        kind = suffix if suffix in SOLID_KEYS else (_sniff_mesh(head, size) or suffix)
-    if kind == "stl" and _sniff_mesh(head, size) is None and len(head) >= 84 and not head.lstrip().startswith(b"solid"):
+        kind = suffix if suffix in SOLID_KEYS else (sniff_mesh(head, size) or suffix)
+    if kind == "stl" and sniff_mesh(head, size) is None and len(head) >= 84 and not head.lstrip().startswith(b"solid"):
         n = int.from_bytes(head[80:84], "little")
         raise ConfigError(f"{where}: expected a binary STL of {84 + 50 * n} bytes (its header says {n} triangles), "
                           f"got {size} bytes: the file is cut short or damaged")
@@ -310,7 +280,7 @@ def load_solid_file(path) -> SolidFile:
     size = os.path.getsize(path)
     with open(path, "rb") as fh:
         head = fh.read(1 << 16)
-    kind = suffix[1:] if suffix in SOLID_SUFFIXES else _sniff_mesh(head, size)
+    kind = suffix[1:] if suffix in SOLID_SUFFIXES else sniff_mesh(head, size)
     if kind is not None:
         return solid_file_from_mapping({"solid": {kind: os.path.basename(path)}}, where=path,
                                        base_dir=os.path.dirname(path), mesh_where=path)
