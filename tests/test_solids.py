@@ -374,7 +374,7 @@ def test_a_part_file_names_a_solid(tmp_path, write_part):
 
 @pytest.mark.parametrize("text, match", [
     ("solid: {stl: b.stl}\nmas: 1\n", "unknown key 'mas' \\(did you mean 'mass'\\?\\)"),
-    ("solid: {stp: b.stl}\n", "solid: unknown key 'stp' \\(did you mean 'stl'\\?\\)"),
+    ("solid: {stlx: b.stl}\n", "solid: unknown key 'stlx' \\(did you mean 'stl'\\?\\)"),
     ("solid: {stl: b.stl, obj: b.obj}\n", "solid: expected exactly one of"),
     ("solid: b.stl\n", "solid: expected a mapping with one of 'stl', 'obj', 'ply', '3mf'"),
     ("solid: {stl: b.stl}\ncom: [1, 2]\n", "com: expected a point \\[x, y, z\\], got \\[1, 2\\]"),
@@ -505,3 +505,34 @@ def test_other_commands_say_a_solid_is_for_solve(run_cli):
     assert code == 2
     assert err == (f"feederplan: error: {BUNDLED_STL}: expected a planar part (YAML, DXF or SVG), got a solid "
                    "(a 3-D mesh or solid:); 'feederplan solve' plans solids, pose by pose\n")
+
+
+def _step_file(path, shape):
+    from OCP.STEPControl import STEPControl_AsIs, STEPControl_Writer
+
+    writer = STEPControl_Writer()
+    writer.Transfer(shape, STEPControl_AsIs)
+    writer.Write(str(path))
+    return path
+
+
+def test_a_step_file_is_read_through_open_cascade(tmp_path, run_cli):
+    pytest.importorskip("OCP")
+    from OCP.BRepPrimAPI import BRepPrimAPI_MakeBox, BRepPrimAPI_MakeCylinder
+
+    from feederplan.readwrite.solid_file import load_solid_file
+
+    box = _step_file(tmp_path / "block.step", BRepPrimAPI_MakeBox(30.0, 20.0, 10.0).Shape())
+    s = load_solid_file(box).solid
+    assert s.volume == pytest.approx(6000) and s.units == "mm"
+    assert sorted(round(p.probability, 9) for p in stable_poses(s)) == \
+        sorted(round(face_odds(*x), 9) for x in [(15, 10, 5)] * 2 + [(15, 5, 10)] * 2 + [(10, 5, 15)] * 2)
+    # a cylinder: its side tessellated into strips on which it rolls, its ends flat
+    cyl = _step_file(tmp_path / "pin.stp", BRepPrimAPI_MakeCylinder(5.0, 30.0).Shape())
+    sp = plan_solid(load_solid_file(cyl).solid, Friction(0.3), n_starts=1000)
+    assert sp.poses[0].pose.probability > 0.5 and sp.poses[0].reason.startswith("rolls")
+    assert any(pp.plan is not None and abs(pp.pose.normal[2]) > 0.99 for pp in sp.poses)
+    bad = tmp_path / "bad.step"
+    bad.write_text("ISO-10303-21;\nHEADER;\nnonsense\n")
+    code, _, err = run_cli(["solve", bad, *STARTS])
+    assert code == 2 and err.count("\n") == 1 and "STEP" in err

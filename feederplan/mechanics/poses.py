@@ -233,20 +233,16 @@ def _belt_vertices(solid: Solid, pose: Pose) -> np.ndarray:
     return v
 
 
-def _alike(solid: Solid, a: Pose, b: Pose, tree, tol: float) -> bool:
+def _alike(a: Pose, b: Pose, va: np.ndarray, tree_b, tol: float) -> bool:
     """Whether a rotation about the vertical through the centre of mass takes pose a's solid onto pose b's."""
-    if (abs(a.probability - b.probability) > 1e-9 or abs(a.tipping_margin - b.tipping_margin) > 1e-9
-            or abs(a.com_height - b.com_height) > tol or len(a.support) != len(b.support)):
-        return False
     ca, cb = a.support - a.com_belt[:2], b.support - b.com_belt[:2]
     ra, rb = np.linalg.norm(ca, axis=1), np.linalg.norm(cb, axis=1)
     if abs(np.sort(ra) - np.sort(rb)).max() > tol:
         return False
-    va = _belt_vertices(solid, a)
     for j in np.flatnonzero(np.abs(rb - ra[0]) <= tol):
         t = np.arctan2(cb[j, 1], cb[j, 0]) - np.arctan2(ca[0, 1], ca[0, 0])
         Rz = np.array([[np.cos(t), -np.sin(t), 0.0], [np.sin(t), np.cos(t), 0.0], [0.0, 0.0, 1.0]])
-        d, _ = tree.query(va @ Rz.T, distance_upper_bound=2 * tol)
+        d, _ = tree_b.query(va @ Rz.T, distance_upper_bound=2 * tol)
         if np.all(d <= tol):
             return True
     return False
@@ -259,6 +255,8 @@ def merge_alike(solid: Solid, poses) -> tuple:
     within :data:`ALIKE_TOL` of its size) takes one to the other: the part then lies the same way on
     the belt. Mirror images are not alike (the fences see mirrored silhouettes). The first pose of a
     class (in the order given) stands for it, with the others' normals in :attr:`Pose.alike`.
+    Candidates are first compared by what a turn about the vertical keeps (odds, margin, the
+    heights of the vertices), then vertex by vertex.
 
     Examples
     --------
@@ -273,6 +271,8 @@ def merge_alike(solid: Solid, poses) -> tuple:
 
     tol = ALIKE_TOL * solid.size
     poses = list(poses)
+    belt = [_belt_vertices(solid, p) for p in poses]
+    heights = [np.sort(v[:, 2]) for v in belt]
     trees = {}
     taken = [False] * len(poses)
     out = []
@@ -281,13 +281,15 @@ def merge_alike(solid: Solid, poses) -> tuple:
             continue
         same = []
         for j in range(i + 1, len(poses)):
-            if not taken[j]:
-                b = poses[j]
-                if j not in trees:
-                    trees[j] = cKDTree(_belt_vertices(solid, b))
-                if _alike(solid, a, b, trees[j], tol):
-                    taken[j] = True
-                    same.append(b)
+            b = poses[j]
+            if (taken[j] or abs(a.probability - b.probability) > 1e-9 or abs(a.tipping_margin - b.tipping_margin) > 1e-9
+                    or len(a.support) != len(b.support) or abs(heights[i] - heights[j]).max() > tol):
+                continue
+            if j not in trees:
+                trees[j] = cKDTree(belt[j])
+            if _alike(a, b, belt[i], trees[j], tol):
+                taken[j] = True
+                same.append(b)
         out.append(replace(a, probability=a.probability + sum(b.probability for b in same),
                            basin=a.basin + tuple(f for b in same for f in b.basin),
                            alike=tuple(b.normal for b in same)))

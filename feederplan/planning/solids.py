@@ -179,7 +179,8 @@ def plan_solid(solid: Solid, friction: Friction, spec: Optional[FeederSpec] = No
         Poses that tip at a smaller tilt (radians) are not planned (the part rolls there).
     merge : bool
         Merge poses alike under the solid's symmetry, their odds summed
-        (:func:`~feederplan.mechanics.poses.merge_alike`).
+        (:func:`~feederplan.mechanics.poses.merge_alike`), and every pose on which the part rolls
+        into one (the likeliest stands for them, the others' normals in its ``alike``).
 
     Raises
     ------
@@ -193,9 +194,17 @@ def plan_solid(solid: Solid, friction: Friction, spec: Optional[FeederSpec] = No
         tolerance = Tolerance(t, t)
     out = []
     poses = stable_poses(solid)
-    if merge:
+    if merge:       # poses alike merged; the facets of curved surfaces, on which the part rolls, in one line
+        from dataclasses import replace  # noqa: PLC0415
+
         from ..mechanics.poses import merge_alike  # noqa: PLC0415
-        poses = merge_alike(solid, poses)
+        rolling = [p for p in poses if p.tipping_margin < min_tipping_margin]
+        poses = list(merge_alike(solid, [p for p in poses if p.tipping_margin >= min_tipping_margin]))
+        if rolling:
+            poses.append(replace(rolling[0], probability=sum(p.probability for p in rolling),
+                                 basin=tuple(f for p in rolling for f in p.basin),
+                                 alike=tuple(p.normal for p in rolling[1:])))
+            poses.sort(key=lambda p: -round(p.probability, 12))
     for k, pose in enumerate(poses):
         R = pose.rotation
         z = solid.vertices @ R[2]

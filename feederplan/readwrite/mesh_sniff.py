@@ -23,13 +23,13 @@ from typing import Optional
 __all__ = ["SOLID_SUFFIXES", "is_solid_file", "sniff_mesh"]
 
 #: The mesh files read, by suffix.
-SOLID_SUFFIXES = (".stl", ".obj", ".ply", ".3mf")
+SOLID_SUFFIXES = (".stl", ".obj", ".ply", ".3mf", ".step", ".stp")
 _SOLID_KEY = re.compile(rb"^solid[ \t]*:", re.M)
 
 
 def sniff_mesh(head: bytes, size: int) -> Optional[str]:
-    """The mesh format of a file from its first bytes and its size: "stl" (binary by size, or ASCII), "ply", or None.
-    """
+    """The format of a solid from its first bytes and its size: "stl" (binary by size, or ASCII), "ply", "step",
+    or None."""
     if len(head) >= 84 and size == 84 + 50 * int.from_bytes(head[80:84], "little"):
         return "stl"
     low = head.lstrip()[:200].lower()
@@ -37,6 +37,8 @@ def sniff_mesh(head: bytes, size: int) -> Optional[str]:
         return "stl"
     if head.startswith(b"ply\n") or head.startswith(b"ply\r\n"):
         return "ply"
+    if head.lstrip().startswith(b"ISO-10303-21"):
+        return "step"
     return None
 
 

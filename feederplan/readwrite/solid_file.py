@@ -5,7 +5,7 @@ defaults; a part file names one with ``solid:``::
 
     name: bracket
     units: mm                  # optional: mm (default), cm, m, in, um (3MF files carry their own)
-    solid: {stl: bracket.stl}  # or obj:, ply:, 3mf: (relative to the part file)
+    solid: {stl: bracket.stl}  # or obj:, ply:, 3mf:, step: (relative to the part file)
     density: 7800              # optional, kg/m^3: the mass (the quasi-static answers do not depend on it)
     mass: 0.05                 # optional, kg (instead of density)
     com: [x, y, z]             # optional; default the volume centroid (a homogeneous part)
@@ -20,8 +20,9 @@ defaults; a part file names one with ``solid:``::
 The mesh must be closed (watertight), wound consistently (outward
 normals: a mesh facing inwards is flipped, with a warning) and of a
 plausible size for its units (a warning otherwise). STL files are read
-with numpy (:func:`read_stl`), the others with trimesh, imported only here,
-when such a file is read (``pip install 'feederplan[3d]'``).
+with numpy (:func:`read_stl`), OBJ, PLY and 3MF with trimesh, STEP with
+Open CASCADE (:func:`read_step`, cadquery-ocp), each imported only here,
+when such a file is read (``pip install 'feederplan[3d]'``; ``[step]``).
 Every error is one line: a damaged, empty or non-mesh file included.
 
 Examples
@@ -46,14 +47,16 @@ from typing import Optional
 from ..errors import ConfigError, FeederplanError
 from .mesh_sniff import SOLID_SUFFIXES, is_solid_file, sniff_mesh
 
-__all__ = ["SOLID_SUFFIXES", "SolidFile", "is_solid_file", "load_solid_file", "read_mesh", "read_stl",
+__all__ = ["SOLID_SUFFIXES", "SolidFile", "is_solid_file", "load_solid_file", "read_mesh", "read_stl", "read_step",
            "MAX_MESH_BYTES"]
 
 #: Larger mesh files are not parts.
 MAX_MESH_BYTES = 256 << 20
 TOP_KEYS = ("name", "units", "solid", "com", "mass", "density", "tolerance", "com_tolerance", "fence_height",
             "friction", "feeder")
-SOLID_KEYS = tuple(s[1:] for s in SOLID_SUFFIXES)
+SOLID_KEYS = ("stl", "obj", "ply", "3mf", "step")
+#: A suffix's part-file key.
+_KIND = {".stp": "step"}
 FRICTION_KEYS = ("mu", "support_mu")
 #: trimesh's unit names (3MF files) in the part file's words.
 _TRIMESH_UNITS = {"millimeter": "mm", "millimeters": "mm", "mm": "mm", "centimeter": "cm", "cm": "cm",
@@ -82,12 +85,14 @@ class SolidFile:
 
 
 def read_mesh(path, *, where: str, kind: Optional[str] = None):
-    """The vertices, triangles and units (or None) of a mesh file, read by trimesh.
+    """The vertices, triangles and units (or None) of a mesh or STEP file.
+
+    STL by :func:`read_stl`, STEP by :func:`read_step`, OBJ, PLY and 3MF by trimesh.
 
     Raises
     ------
     ConfigError
-        No such file, too large, empty, not a mesh, damaged (one line, whatever trimesh says).
+        No such file, too large, empty, not a mesh, damaged (one line, whatever the library says).
     """
     path = os.fspath(path)
     if not os.path.exists(path):
@@ -99,7 +104,8 @@ def read_mesh(path, *, where: str, kind: Optional[str] = None):
         raise ConfigError(f"{where}: expected a mesh (STL, OBJ, PLY or 3MF), got an empty file")
     if size > MAX_MESH_BYTES:
         raise ConfigError(f"{where}: file too large to be a part ({size} bytes; expected at most {MAX_MESH_BYTES})")
-    suffix = os.path.splitext(path)[1].lower()[1:]
+    suffix = os.path.splitext(path)[1].lower()
+    suffix = _KIND.get(suffix, suffix[1:])
     with open(path, "rb") as fh:
         head = fh.read(1 << 16)
     if kind is None:
@@ -110,13 +116,16 @@ def read_mesh(path, *, where: str, kind: Optional[str] = None):
                           f"got {size} bytes: the file is cut short or damaged")
     if kind == "stl":
         return read_stl(path, where=where) + (None,)
+    if kind == "step":
+        return read_step(path, where=where) + ("mm",)
+    if kind not in SOLID_KEYS:
+        raise ConfigError(f"{where}: expected a mesh (STL, OBJ, PLY, 3MF) or a STEP file, got a file that is "
+                          "none of them")
     try:
         import trimesh  # noqa: PLC0415  (only when a solid is read)
     except ImportError:
         raise ConfigError(f"{where}: reading {kind.upper()} files needs trimesh: "
                           "pip install 'feederplan[3d]'") from None
-    if kind not in SOLID_KEYS:
-        raise ConfigError(f"{where}: expected a mesh (STL, OBJ, PLY or 3MF), got a file that is none of them")
     import logging  # noqa: PLC0415
 
     import numpy as np  # noqa: PLC0415
@@ -180,6 +189,101 @@ def read_stl(path, *, where: str):
         raise ConfigError(f"{where}: expected finite coordinates, got NaN or infinity (a damaged file?)")
     vertices, index = np.unique(corners, axis=0, return_inverse=True)
     return vertices, index.reshape(-1, 3)
+
+
+#: STEP surfaces are tessellated to this deflection, relative to each edge's size, and this angle (radians): fine
+#: enough that a curved side tips at under MIN_TIPPING_MARGIN (the part rolls there, as a real one does).
+STEP_DEFLECTION = 1e-3
+STEP_ANGLE = 0.01
+
+
+class _quiet:
+    """Send the process's stdout and stderr (file descriptors 1 and 2) to the null device for a while."""
+
+    def __enter__(self):
+        import sys  # noqa: PLC0415
+
+        for stream in (sys.stdout, sys.stderr):
+            stream.flush()
+        self.saved = [os.dup(1), os.dup(2)]
+        null = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(null, 1)
+        os.dup2(null, 2)
+        os.close(null)
+        return self
+
+    def __exit__(self, *exc):
+        os.dup2(self.saved[0], 1)
+        os.dup2(self.saved[1], 2)
+        for fd in self.saved:
+            os.close(fd)
+        return False
+
+
+def read_step(path, *, where: str):
+    """The vertices and triangles of a STEP file's solid, tessellated by Open CASCADE (cadquery-ocp).
+
+    Lengths come in millimetres (Open CASCADE converts the file's units). Optional: ``pip install
+    cadquery-ocp-novtk`` (imported only here).
+
+    Raises
+    ------
+    ConfigError
+        No Open CASCADE, a file it cannot read, or one without faces.
+    """
+    import numpy as np  # noqa: PLC0415
+
+    try:
+        from OCP.BRep import BRep_Tool  # noqa: PLC0415
+        from OCP.BRepMesh import BRepMesh_IncrementalMesh  # noqa: PLC0415
+        from OCP.IFSelect import IFSelect_RetDone  # noqa: PLC0415
+        from OCP.STEPControl import STEPControl_Reader  # noqa: PLC0415
+        from OCP.TopAbs import TopAbs_FACE, TopAbs_REVERSED  # noqa: PLC0415
+        from OCP.TopExp import TopExp_Explorer  # noqa: PLC0415
+        from OCP.TopLoc import TopLoc_Location  # noqa: PLC0415
+        from OCP.TopoDS import TopoDS  # noqa: PLC0415
+    except ImportError:
+        raise ConfigError(f"{where}: reading STEP files needs Open CASCADE: pip install cadquery-ocp-novtk "
+                          "(or export the part as STL)") from None
+    triangulation = getattr(BRep_Tool, "Triangulation_s", None) or BRep_Tool.Triangulation
+    as_face = getattr(TopoDS, "Face_s", None) or TopoDS.Face
+    try:
+        reader = STEPControl_Reader()
+        with _quiet():      # Open CASCADE prints its own messages on the C streams
+            status = reader.ReadFile(os.fspath(path))
+            if status == IFSelect_RetDone:
+                reader.TransferRoots()
+        if status != IFSelect_RetDone:
+            raise ConfigError(f"{where}: expected a readable STEP file, got one Open CASCADE cannot read")
+        shape = reader.OneShape()
+        BRepMesh_IncrementalMesh(shape, STEP_DEFLECTION, True, STEP_ANGLE, True)
+        corners, faces = [], []
+        explorer = TopExp_Explorer(shape, TopAbs_FACE)
+        while explorer.More():
+            face = as_face(explorer.Current())
+            loc = TopLoc_Location()
+            tri = triangulation(face, loc)
+            explorer.Next()
+            if tri is None:
+                continue
+            trsf = loc.Transformation()
+            n0 = len(corners)
+            for i in range(1, tri.NbNodes() + 1):
+                q = tri.Node(i).Transformed(trsf)
+                corners.append((q.X(), q.Y(), q.Z()))
+            flip = face.Orientation() == TopAbs_REVERSED
+            for i in range(1, tri.NbTriangles() + 1):
+                a, b, c = tri.Triangle(i).Get()
+                faces.append((n0 + a - 1, n0 + c - 1, n0 + b - 1) if flip else (n0 + a - 1, n0 + b - 1, n0 + c - 1))
+    except ConfigError:
+        raise
+    except Exception as err:  # noqa: BLE001 - Open CASCADE's errors on a damaged file are of its own kinds
+        text = str(err).strip().splitlines()[0][:120] if str(err).strip() else type(err).__name__
+        raise ConfigError(f"{where}: expected a readable STEP file, got a damaged one ({text})") from None
+    if not faces:
+        raise ConfigError(f"{where}: expected a STEP file of a solid, got no faces")
+    vertices, index = np.unique(np.array(corners, dtype=float), axis=0, return_inverse=True)
+    return vertices, index.reshape(-1)[np.array(faces)]
 
 
 def _friction(data, where):
@@ -280,7 +384,7 @@ def load_solid_file(path) -> SolidFile:
     size = os.path.getsize(path)
     with open(path, "rb") as fh:
         head = fh.read(1 << 16)
-    kind = suffix[1:] if suffix in SOLID_SUFFIXES else sniff_mesh(head, size)
+    kind = _KIND.get(suffix, suffix[1:]) if suffix in SOLID_SUFFIXES else sniff_mesh(head, size)
     if kind is not None:
         return solid_file_from_mapping({"solid": {kind: os.path.basename(path)}}, where=path,
                                        base_dir=os.path.dirname(path), mesh_where=path)

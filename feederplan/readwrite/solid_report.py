@@ -97,8 +97,9 @@ def solid_table(sp: SolidPlan, *, pose_asked: bool = False) -> str:
     rolling = [pp for pp in sp.poses if pp.part is None and pp.reason.startswith("rolls")]
     if rolling:
         share = sum(pp.pose.probability for pp in rolling)
-        lines.append(f"note: {len(rolling)} pose{'s' * (len(rolling) != 1)} ({share:.2%} of the parts) tip at "
-                     "under 1 deg: facets of a curved surface, on which the part rolls; not planned")
+        facets = sum(1 + len(pp.pose.alike) for pp in rolling)
+        lines.append(f"note: {share:.2%} of the parts land on {facets} facet{'s' * (facets != 1)} that tip at under "
+                     "1 deg: facets of a curved surface, on which the part rolls; not planned")
     for k, pp in enumerate(sp.poses, 1):
         if pp.plan is None and not pp.reason.startswith("rolls"):
             lines.append(f"note: pose {k}: {pp.reason}")
