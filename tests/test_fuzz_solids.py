@@ -54,3 +54,25 @@ def test_damaged_meshes_give_one_line_errors(tmp_path, sources, name, mutation):
         path = tmp_path / f"{k}-{name}"
         path.write_bytes(MUTATORS[mutation](data, rng))
         check_one(path)
+
+
+#: Mutations per kind of a STEP file (each read in a child process: Open CASCADE crashes on some).
+STEP_MUTATIONS = 3
+
+
+@pytest.mark.parametrize("mutation", sorted(MUTATORS))
+def test_damaged_step_files_give_one_line_errors(tmp_path, mutation):
+    pytest.importorskip("OCP")
+    from OCP.BRepPrimAPI import BRepPrimAPI_MakeBox
+    from OCP.STEPControl import STEPControl_AsIs, STEPControl_Writer
+
+    source = tmp_path / "box.step"
+    writer = STEPControl_Writer()
+    writer.Transfer(BRepPrimAPI_MakeBox(30.0, 20.0, 10.0).Shape(), STEPControl_AsIs)
+    writer.Write(str(source))
+    data = source.read_bytes()
+    rng = random.Random(f"step/{mutation}")
+    for k in range(STEP_MUTATIONS):
+        path = tmp_path / f"{k}.step"
+        path.write_bytes(MUTATORS[mutation](data, rng))
+        check_one(path)

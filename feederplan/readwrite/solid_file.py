@@ -197,41 +197,62 @@ STEP_DEFLECTION = 1e-3
 STEP_ANGLE = 0.01
 
 
-class _quiet:
-    """Send the process's stdout and stderr (file descriptors 1 and 2) to the null device for a while."""
-
-    def __enter__(self):
-        import sys  # noqa: PLC0415
-
-        for stream in (sys.stdout, sys.stderr):
-            stream.flush()
-        self.saved = [os.dup(1), os.dup(2)]
-        null = os.open(os.devnull, os.O_WRONLY)
-        os.dup2(null, 1)
-        os.dup2(null, 2)
-        os.close(null)
-        return self
-
-    def __exit__(self, *exc):
-        os.dup2(self.saved[0], 1)
-        os.dup2(self.saved[1], 2)
-        for fd in self.saved:
-            os.close(fd)
-        return False
-
-
 def read_step(path, *, where: str):
     """The vertices and triangles of a STEP file's solid, tessellated by Open CASCADE (cadquery-ocp).
 
     Lengths come in millimetres (Open CASCADE converts the file's units). Optional: ``pip install
-    cadquery-ocp-novtk`` (imported only here).
+    cadquery-ocp-novtk`` (imported only then). Open CASCADE runs in a child process: on some damaged
+    files it crashes the process it runs in, which must not be ``feederplan``'s (that is an error
+    message, not a crash).
 
     Raises
     ------
     ConfigError
-        No Open CASCADE, a file it cannot read, or one without faces.
+        No Open CASCADE, a file it cannot read or crashes on, one without faces.
     """
+    import subprocess  # noqa: PLC0415
+    import sys  # noqa: PLC0415
+    import tempfile  # noqa: PLC0415
+
     import numpy as np  # noqa: PLC0415
+
+    import feederplan  # noqa: PLC0415
+
+    root = os.path.dirname(os.path.dirname(os.path.abspath(feederplan.__file__)))
+    with tempfile.TemporaryDirectory(prefix="feederplan-step-") as d:
+        out = os.path.join(d, "mesh.npz")
+        env = dict(os.environ, PYTHONPATH=os.pathsep.join([root, os.environ.get("PYTHONPATH", "")]).rstrip(os.pathsep))
+        code = ("import sys; from feederplan.readwrite.solid_file import _step_child; "
+                "sys.exit(_step_child(*sys.argv[1:]))")
+        try:
+            r = subprocess.run([sys.executable, "-c", code, os.path.abspath(os.fspath(path)), out],
+                               capture_output=True, text=True, env=env, timeout=STEP_TIMEOUT)
+        except subprocess.TimeoutExpired:
+            raise ConfigError(f"{where}: expected a STEP file Open CASCADE reads, got none within "
+                              f"{STEP_TIMEOUT} s") from None
+        if r.returncode == 0:
+            with np.load(out) as z:
+                return z["vertices"], z["faces"]
+    lines = [ln for ln in r.stderr.splitlines() if ln.startswith("feederplan-step: ")]
+    if r.returncode == 3 and lines:
+        raise ConfigError(f"{where}: {lines[-1].split(': ', 1)[1]}")
+    raise ConfigError(f"{where}: expected a readable STEP file, got one Open CASCADE crashed on (exit code "
+                      f"{r.returncode}: a damaged file?)")
+
+
+#: Longest a STEP file may take to read and tessellate (s).
+STEP_TIMEOUT = 300
+
+
+def _step_child(path: str, out: str) -> int:
+    """In the child process: tessellate ``path`` into ``out`` (an .npz); 3 and a line on stderr on failure."""
+    import sys  # noqa: PLC0415
+
+    import numpy as np  # noqa: PLC0415
+
+    def fail(text):
+        print(f"feederplan-step: {text}", file=sys.stderr)
+        return 3
 
     try:
         from OCP.BRep import BRep_Tool  # noqa: PLC0415
@@ -243,18 +264,15 @@ def read_step(path, *, where: str):
         from OCP.TopLoc import TopLoc_Location  # noqa: PLC0415
         from OCP.TopoDS import TopoDS  # noqa: PLC0415
     except ImportError:
-        raise ConfigError(f"{where}: reading STEP files needs Open CASCADE: pip install cadquery-ocp-novtk "
-                          "(or export the part as STL)") from None
+        return fail("reading STEP files needs Open CASCADE: pip install 'feederplan[step]' (or export the part "
+                    "as STL)")
     triangulation = getattr(BRep_Tool, "Triangulation_s", None) or BRep_Tool.Triangulation
     as_face = getattr(TopoDS, "Face_s", None) or TopoDS.Face
     try:
         reader = STEPControl_Reader()
-        with _quiet():      # Open CASCADE prints its own messages on the C streams
-            status = reader.ReadFile(os.fspath(path))
-            if status == IFSelect_RetDone:
-                reader.TransferRoots()
-        if status != IFSelect_RetDone:
-            raise ConfigError(f"{where}: expected a readable STEP file, got one Open CASCADE cannot read")
+        if reader.ReadFile(path) != IFSelect_RetDone:
+            return fail("expected a readable STEP file, got one Open CASCADE cannot read")
+        reader.TransferRoots()
         shape = reader.OneShape()
         BRepMesh_IncrementalMesh(shape, STEP_DEFLECTION, True, STEP_ANGLE, True)
         corners, faces = [], []
@@ -275,15 +293,14 @@ def read_step(path, *, where: str):
             for i in range(1, tri.NbTriangles() + 1):
                 a, b, c = tri.Triangle(i).Get()
                 faces.append((n0 + a - 1, n0 + c - 1, n0 + b - 1) if flip else (n0 + a - 1, n0 + b - 1, n0 + c - 1))
-    except ConfigError:
-        raise
     except Exception as err:  # noqa: BLE001 - Open CASCADE's errors on a damaged file are of its own kinds
         text = str(err).strip().splitlines()[0][:120] if str(err).strip() else type(err).__name__
-        raise ConfigError(f"{where}: expected a readable STEP file, got a damaged one ({text})") from None
+        return fail(f"expected a readable STEP file, got a damaged one ({text})")
     if not faces:
-        raise ConfigError(f"{where}: expected a STEP file of a solid, got no faces")
+        return fail("expected a STEP file of a solid, got no faces")
     vertices, index = np.unique(np.array(corners, dtype=float), axis=0, return_inverse=True)
-    return vertices, index.reshape(-1)[np.array(faces)]
+    np.savez(out, vertices=vertices, faces=index.reshape(-1)[np.array(faces)])
+    return 0
 
 
 def _friction(data, where):
