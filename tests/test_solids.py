@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from feederplan.errors import ConfigError, GeometryError
 from feederplan.geometry.part import make_part
@@ -536,3 +538,34 @@ def test_a_step_file_is_read_through_open_cascade(tmp_path, run_cli):
     bad.write_text("ISO-10303-21;\nHEADER;\nnonsense\n")
     code, _, err = run_cli(["solve", bad, *STARTS])
     assert code == 2 and err.count("\n") == 1 and "STEP" in err
+
+
+# ---------------------------------------------------------------------------
+# Properties (hypothesis, seeded)
+# ---------------------------------------------------------------------------
+
+@settings(max_examples=25, deadline=None, derandomize=True)
+@given(st.floats(1, 50), st.floats(1, 50), st.floats(1, 50))
+def test_any_box_has_the_closed_form_odds(a, b, c):
+    s = make_solid(*box_mesh(a, b, c))
+    poses = stable_poses(s)
+    assert len(poses) == 6
+    half = np.array([a, b, c]) / 2
+    for p in poses:
+        k = int(np.argmax(np.abs(p.normal)))
+        u, v = [half[i] for i in range(3) if i != k]
+        assert p.probability == pytest.approx(face_odds(u, v, half[k]), abs=1e-9)
+
+
+@settings(max_examples=15, deadline=None, derandomize=True)
+@given(st.integers(0, 2**32 - 1), st.floats(0.2, 5.0))
+def test_odds_and_margins_are_invariant_under_rotation_and_scale(seed, scale):
+    rng = np.random.default_rng(seed)
+    base = make_solid(*prism_mesh(L_OUTLINE, 8))
+    Q, R = np.linalg.qr(rng.normal(size=(3, 3)))
+    Q = Q * np.sign(np.diag(R))
+    if np.linalg.det(Q) < 0:
+        Q[:, 0] = -Q[:, 0]
+    moved = make_solid(scale * base.vertices @ Q.T + rng.normal(size=3) * 10, base.faces)
+    key = lambda s: sorted((round(p.probability, 9), round(p.tipping_margin, 9)) for p in stable_poses(s))
+    assert key(moved) == key(base)
