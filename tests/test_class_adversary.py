@@ -179,3 +179,19 @@ def test_no_plan_for_a_random_polygon_breaks_on_its_class(seed, model, mu, relat
         pytest.skip("no plan can be proved for this class")
     r = check_plan(plan, n_random=12, n_search=1, passes=1, seed=seed)
     assert r.ok, r.details
+
+
+@pytest.mark.parametrize("model, tails", [("push", None), ("conveyor", True), ("conveyor", False), ("push-grasp", None)])
+@pytest.mark.parametrize("name", ["l-bracket", "thin-l", "trapezoid"])
+def test_no_plan_over_a_friction_range_breaks_on_its_class(name, model, tails):
+    """Over mu 0.2:0.4 a part of the class meets every friction value of the range: the checker runs
+    both ends (a step's outcome over a range is the union over it, and both ends are its extremes)."""
+    pf = fp.load_part_file(f"configs/parts/{name}.yaml")
+    t = 1e-3 * pf.part.size
+    spec = fp.FeederSpec(model) if tails is None else fp.FeederSpec(model, tails=tails)
+    try:
+        plan = fp.solve(pf.part, fp.Friction(0.2, 0.4), spec, tolerance=fp.Tolerance(t, t), n_starts=500)
+    except fp.NoPlanError:
+        pytest.skip("no plan can be proved for this class over the range")
+    r = check_plan(plan, n_random=12, n_search=1, passes=1)
+    assert r.ok, r.details

@@ -50,7 +50,7 @@ def _readme_api_block():
 
 
 def test_readme_api_example_plans_as_the_command_line(tmp_path, monkeypatch, run_cli, capsys):
-    """The README's API example gives the CLI's plan of the thin L (once 3 pushes, 0.59 deg against 4, 8.4 deg)."""
+    """The README's API example gives the CLI's plan of the thin L (once the API planned the drawing as exact)."""
     import json
 
     pytest.importorskip("matplotlib")
@@ -64,11 +64,11 @@ def test_readme_api_example_plans_as_the_command_line(tmp_path, monkeypatch, run
     plan, exact = scope["plan"], scope["exact"]
     assert (tmp_path / "plan.png").stat().st_size > 5000
     printed = capsys.readouterr().out.splitlines()
-    assert printed[-2:] == ["4 8.38", "3"]          # what its comments say
+    assert printed[-3:] == ["3 0.34", "3", "True"]          # what its comments say
     rc, out, err = run_cli(["solve", ROOT / "configs" / "parts" / "thin-l.yaml", "--json"])
     assert rc == 0, err
     cli = json.loads(out)
-    assert plan.length == cli["length"] == 4
+    assert plan.length == cli["length"] == 3
     assert plan.to_dict()["margin_deg"] == pytest.approx(cli["margin_deg"], abs=1e-9)
     assert plan.to_dict()["tolerance"] == cli["tolerance"]
     assert exact.length == 3 and exact.tolerance is None
