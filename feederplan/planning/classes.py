@@ -164,6 +164,14 @@ def _class_map(vote, period, t0, t1, bounds, label, grow):
     high = np.where(up, hi_up, hi_dn) - x + mid
     if not np.all(np.isfinite(low) & np.isfinite(high)) or np.any(high - low >= period):
         return None
+    # every part's push function is monotone: it ends from a cell no lower than from any cell before
+    # (nor higher than from any after), so each bound tightens by the others' (two laps for the seam)
+    K = len(mid)
+    low2 = np.maximum.accumulate(np.concatenate([low - period, low]))[K:]
+    high2 = np.minimum.accumulate(np.concatenate([high, high + period])[::-1])[::-1][:K]
+    low, high = np.maximum(low, low2), np.minimum(high, high2)
+    if np.any(high < low - 1e-12):
+        return None
     outcomes = np.column_stack([low, high])
     values = np.sort(np.mod(phi[possible], period))
     keep = np.concatenate([[True], np.diff(values) > 1e-9]) if len(values) else np.zeros(0, bool)
