@@ -580,7 +580,11 @@ def test_screenshot_placeholders_plan_text_and_tradeoff_table(server, page, tmp_
         assert plan_text.evaluate("e => e.scrollWidth <= e.clientWidth"), "the plan text scrolls sideways"
         gaps = page.locator("#tradeoff-table").evaluate(_CELL_GAPS_JS)
         assert gaps and all(g >= 8 for row in gaps for g in row), gaps
-        assert "critical, range" in page.locator("#tradeoff-table").inner_text()
+        import re
+
+        # a "limited by" cell ("critical, range", "margin, range", ...) stands apart from the next cell
+        kinds = "(critical|range|margin|cone|belt)"
+        assert re.search(f"{kinds}, {kinds}\t", page.locator("#tradeoff-table").inner_text())
         assert page.locator("#tradeoff").evaluate(
             "e => e.querySelector('table').getBoundingClientRect().right <= e.getBoundingClientRect().right")
         title = page.locator("#plan-graph .xtitle").bounding_box()

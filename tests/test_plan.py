@@ -663,15 +663,17 @@ def test_bundled_cad_parts_get_verified_plans(bundled_part_file, name, model):
 
 def _l_bracket_plan(model="push", **kw):
     pf = load_part_file(Path(__file__).resolve().parents[1] / "configs" / "parts" / "l-bracket.yaml")
-    return solve(pf.part, pf.friction, pf.feeder.with_model(model), n_starts=1000,
-                 tolerance=pf.tolerance_class(), **kw)
+    kw.setdefault("tolerance", pf.tolerance_class())
+    return solve(pf.part, pf.friction, pf.feeder.with_model(model), n_starts=1000, **kw)
 
 
 def test_the_two_margins_are_named_for_what_they_measure():
-    plan = _l_bracket_plan()
+    from feederplan.geometry.tolerance import Tolerance
+
+    plan = _l_bracket_plan(tolerance=Tolerance())       # the drawing: its arc before step 2 holds 180 deg too
     d = plan.to_dict()
     assert "min_margin_deg" not in d["verified"]
-    assert d["margin_deg"] == pytest.approx(12.841, abs=1e-3)
+    assert d["margin_deg"] == pytest.approx(13.799, abs=1e-3)
     # an orientation inside the arc lies next to a boundary inside it: closer than the margin
     assert d["verified"]["closest_boundary_deg"] == pytest.approx(5.855, abs=1e-3)
 

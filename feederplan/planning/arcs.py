@@ -271,7 +271,7 @@ class StepMap:
             lev = np.floor(np.log2(length)).astype(int)
             width = 1 << lev
             m = np.zeros(len(S))
-            for L in np.unique(lev):
+            for L in range(int(lev.max()) + 1 if len(lev) else 0):   # (np.unique would import numpy.ma)
                 sel = lev == L
                 t = table[L]
                 m[sel] = np.maximum(t[np.minimum(a[sel], len(t) - 1)],

@@ -110,8 +110,27 @@ def plan_margins(part, vote, period: float, model, steps, friction, *, sets=None
     if sets is None or len(sets) != len(steps):
         sets = _reached(part, vote, model, steps, friction, n_starts, n_mu)
     out = [np.inf]
+    klass = bounds is not None and not bounds.exact and model.class_maps and vote.exact
     for k in range(1, len(steps)):
         x = _distinct(np.asarray(sets[k - 1], float) + model.shift(steps[k - 1], steps[k]), period)
+        if klass:       # the class's own maps: their free cells, and each rest widened by its pad
+            try:
+                before = model.class_map(part, vote, steps[k - 1], friction, bounds)
+                m = model.class_map(part, vote, steps[k], friction, bounds)
+            except NotProved:
+                m = None
+            if m is None or before is None:
+                out.append(0.0)
+                continue
+            prev = _distinct(np.asarray(sets[k - 1], float), period)
+            p = before.pad_of(prev) if before.pads is not None else np.zeros(len(prev))
+            shift = model.shift(steps[k - 1], steps[k])
+            x = _distinct(np.concatenate([prev + shift - p, prev + shift + p]), period)
+            lo, hi = m.lo, m.hi
+            lo3 = np.concatenate([lo - period, lo, lo + period])
+            hi3 = np.concatenate([hi - period, hi, hi + period])
+            out.append(_arc_margin(x, period, lo3, hi3) if len(x) and len(lo) else 0.0)
+            continue
         try:
             _, (blo, bhi) = model.step_functions(part, vote, steps[k], friction, k, bounds)
         except NotProved:

@@ -147,6 +147,8 @@ def push_actions(vote: VoteCurve, period: float, friction: Friction, spec, slack
     ext = vote_extrema(vote)
     out = []
     klass = pads is not None and vote.exact      # a polygon's class: the map from its bounds, in one place
+    if klass and pads.knots:     # the class's pushes change where tau meets an edge end's psi give or take its slack
+        ext = np.sort(np.concatenate([ext] + [np.array([p - s, p + s]) for p, s in pads.knots]))
     fp_lo, fp_hi = max(dlo, 0.5 * np.pi - tl), min(dhi, 0.5 * np.pi + tl)
     if fp_lo <= fp_hi:
         taus = tau_cells(fp_lo, fp_hi, ext, include_ends=False)
@@ -158,7 +160,7 @@ def push_actions(vote: VoteCurve, period: float, friction: Friction, spec, slack
             grid = 0.5 * np.pi + k * CURVED_TAU_STEP
             taus = sorted(set(taus) | {float(t) for t in grid if fp_lo < t < fp_hi})
         for t in taus:
-            sl = slack(t, t) if callable(slack) else slack
+            sl = 0.0 if klass else slack(t, t) if callable(slack) else slack     # a class's cuts hold its slacks
             dm = max(float(np.min(np.abs(ext - t))) - sl, 0.0) if len(ext) else np.inf
             if klass:
                 out.append((dm, PushAction(float(t), float(t), float(t), dm), (float(t), float(t))))

@@ -457,10 +457,11 @@ def _seeds(lo: float, hi: float, bands) -> list:
 def critical_bands(vote, bounds=None) -> list:
     """The critical friction values as bands (lo, hi) in mu: a point each, widened for a tolerance class.
 
-    A tolerance class's pushes take every effective direction within
-    ``bounds.tau`` of the planned one (:class:`~feederplan.geometry.tolerance.ToleranceBounds`),
-    so the topology change at a critical half-angle theta_c is seen for
-    every theta within ``bounds.tau`` of it.
+    For a tolerance class (:class:`~feederplan.geometry.tolerance.ToleranceBounds`) the value
+    psi takes at an edge's end moves by that end's own slack, so the class's topology changes
+    wherever tau (90 deg -+ theta) meets that value give or take its slack: the band of each
+    critical half-angle is its own slack wide on each side (``bounds.knots``; a curved outline's,
+    which has none, ``bounds.tau``).
 
     Examples
     --------
@@ -471,6 +472,12 @@ def critical_bands(vote, bounds=None) -> list:
     """
     from ..mechanics.critical import critical_thetas
 
+    if bounds is not None and bounds.knots and vote.exact:
+        out = set()
+        for psi, s in bounds.knots:
+            t = abs(psi - 0.5 * math.pi)
+            out.add((math.tan(max(t - s, 0.0)), math.tan(min(t + s, 0.5 * math.pi - 1e-9))))
+        return sorted(out)
     b = 0.0 if bounds is None else float(bounds.tau)
     return [(math.tan(max(t - b, 0.0)), math.tan(min(t + b, 0.5 * math.pi - 1e-9)) if b else math.tan(t))
             for t in critical_thetas(vote)]
