@@ -236,7 +236,11 @@ class StepMap:
         j = i + np.tile(np.arange(K), K)
         hi2 = np.concatenate([self.hi, self.hi + P])
         W = hi2[j] - self.lo[i]
-        start, S = cover(self.lifted(i), self.lifted(j), P)
+        if self.across:     # a tolerance class: anything between the lowest and the highest outcome
+            start = self.lifted(i).min(axis=-1)
+            S = self.lifted(j).max(axis=-1) - start
+        else:
+            start, S = cover(self.lifted(i), self.lifted(j), P)
         ok = S < P - SPAN_TOL
         self.__dict__["_starts"] = start[ok]
         return W[ok], S[ok], i[ok], j[ok]

@@ -342,6 +342,9 @@ class _Graph:
         A, B = m.lifted(ls[u % Cs]), m.lifted(le[v % Ce])
         if A.shape[1] == 1:
             start, span = A[:, 0], B[:, 0] - A[:, 0]
+        elif m.across:      # a tolerance class: anything between the lowest and the highest outcome
+            start = A.min(axis=1)
+            span = B.max(axis=1) - start
         else:
             idx, start, span = covers_all(A, B, P)
             row, c0, c1 = row[idx], c0[idx], c1[idx]
