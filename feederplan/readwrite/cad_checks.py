@@ -114,13 +114,26 @@ def _first_line(err) -> str:
     return (text[0] if text else type(err).__name__)[:120]
 
 
-def _check_file(path, where):
+def check_path(path, where: str, kind: str) -> int:
+    """The size (bytes) of the file at ``path``, or a one-line ConfigError: no such file, or a
+    directory where ``kind`` ("a CAD file", "a mesh file") was expected. Shared by the readers.
+
+    >>> check_path(".", "part.yaml: solid.stl", "a mesh file")
+    Traceback (most recent call last):
+    ...
+    feederplan.errors.ConfigError: part.yaml: solid.stl: expected a mesh file, got a directory
+    """
     path = os.fspath(path)
     if not os.path.exists(path):
         raise ConfigError(f"{where}: no such file")
     if os.path.isdir(path):
-        raise ConfigError(f"{where}: expected a CAD file, got a directory")
-    size = os.path.getsize(path)
+        raise ConfigError(f"{where}: expected {kind}, got a directory")
+    return os.path.getsize(path)
+
+
+def _check_file(path, where):
+    path = os.fspath(path)
+    size = check_path(path, where, "a CAD file")
     if size > MAX_CAD_BYTES:
         raise ConfigError(f"{where}: file too large to be a part ({size} bytes; expected at most {MAX_CAD_BYTES})")
     if size == 0:

@@ -45,6 +45,7 @@ from dataclasses import dataclass
 from typing import Optional
 
 from ..errors import ConfigError, FeederplanError
+from .cad_checks import check_path
 from .mesh_sniff import SOLID_SUFFIXES, is_solid_file, sniff_mesh
 
 __all__ = ["SOLID_SUFFIXES", "SolidFile", "is_solid_file", "load_solid_file", "read_mesh", "read_stl", "read_step",
@@ -95,11 +96,7 @@ def read_mesh(path, *, where: str, kind: Optional[str] = None):
         No such file, too large, empty, not a mesh, damaged (one line, whatever the library says).
     """
     path = os.fspath(path)
-    if not os.path.exists(path):
-        raise ConfigError(f"{where}: no such file")
-    if os.path.isdir(path):
-        raise ConfigError(f"{where}: expected a mesh file, got a directory")
-    size = os.path.getsize(path)
+    size = check_path(path, where, "a mesh file")
     if size == 0:
         raise ConfigError(f"{where}: expected a mesh (STL, OBJ, PLY or 3MF), got an empty file")
     if size > MAX_MESH_BYTES:
